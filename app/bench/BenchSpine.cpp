@@ -1,0 +1,133 @@
+// tc-bench: renders real stores from a fixed camera set at a given size with each LOD rule and
+// prints ms per frame (GL timer queries where the driver has them; wall clock around
+// dispatch + glFinish always), steps and texel fetches per ray. Exact mode (level 0 everywhere)
+// is the baseline each LOD rule is compared with, in the same invocation.
+//
+//   tc-bench [--size 1920x1080] [--repeats N] [--csv out.csv] NAME=STORE ...
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/cli/Args.h"
+#include "app/render/EglContext.h"
+#include "app/render/RayCaster.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+#include "geo/Error.h"
+
+using namespace tc;
+
+namespace {
+
+struct View {
+  std::string name;
+  geo::CameraPose pose;
+  double heightScale;
+};
+
+/// The fixed camera set, by store name (the names scripts/bench.sh uses).
+std::vector<View> viewsFor(const std::string& store) {
+  if (store == "etopo5" || store == "marble")
+    return {{"down-india", {20, 80, 3500000, 0, -90, 0}, 1},
+            {"oblique-himalaya", {18, 86, 900000, 0, -22, 0}, 20},
+            {"low-alps", {44.5, 7.0, 60000, 45, -12, 0}, 20},
+            {"grazing-andes", {-22, -75, 9000, 80, -2, 0}, 5}};
+  if (store == "srtm3")
+    return {{"down", {57.5, 11.5, 90000, 0, -90, 0}, 1},
+            {"oblique-gothenburg", {57.55, 11.70, 6000, 30, -30, 0}, 3},
+            {"low-coast", {57.72, 11.80, 400, 90, -8, 0}, 3},
+            {"grazing", {57.3, 11.9, 200, 0, -1, 0}, 3}};
+  if (store == "olinda")
+    return {{"down", {-7.995, -34.871, 14000, 0, -90, 0}, 1},
+            {"oblique", {-8.07, -34.87, 2500, 0, -35, 0}, 5},
+            {"low", {-8.02, -34.90, 300, 45, -10, 0}, 5},
+            {"grazing", {-8.03, -34.92, 120, 20, -2, 0}, 5}};
+  throw Error("tc-bench: no camera set for store name '" + store + "' (etopo5, marble, srtm3, olinda)");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv"}, {});
+    const auto [w, h] = cli::parseSize(a.get("--size").value_or("1920x1080"));
+    const int repeats = a.integer("--repeats", 5);
+    if (a.positional.empty()) throw Error("usage: tc-bench [--size WxH] [--repeats N] [--csv F] NAME=STORE ...");
+    render::EglContext ctx;
+    std::printf("device: %s | %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str(), ctx.platform().c_str());
+    std::printf("size %dx%d, %d timed dispatches per row (median), all tiles resident\n\n", w, h, repeats);
+    std::printf("| store | view | lod | gpu ms | wall ms | vs exact | steps/ray | p99 steps | fetches/ray | hit %% | mean level |\n");
+    std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::ofstream csv;
+    if (auto c = a.get("--csv")) {
+      csv.open(*c);
+      csv << "store,view,lod,width,height,gpu_ms,wall_ms,ratio_vs_exact,steps_per_ray,p99_steps,fetches_per_ray,hit_fraction,mean_level,renderer\n";
+    }
+    for (const std::string& spec : a.positional) {
+      const auto eq = spec.find('=');
+      if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
+      const std::string name = spec.substr(0, eq);
+      const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+      const geo::Georef g = store.manifest().georef();
+      render::RayCaster caster(store, {});
+      for (const View& v : viewsFor(name)) {
+        const geo::Camera cam = geo::makeCamera(g, v.pose, 50, w, h);
+        std::map<render::LodMode, double> timeMs;
+        for (render::LodMode lod : {render::LodMode::Exact, render::LodMode::Paper, render::LodMode::Pixel}) {
+          render::RenderOptions ro;
+          ro.lod = lod;
+          ro.heightScale = v.heightScale;
+          caster.setOptions(ro);
+          const render::Frame f = caster.render(cam);  // warm-up + counts
+          std::vector<double> gpu, wall;
+          for (const auto& [gm, wm] : caster.timeDispatches(cam, repeats)) {
+            gpu.push_back(gm);
+            wall.push_back(wm);
+          }
+          const size_t n = size_t(w) * size_t(h);
+          std::vector<float> steps(n);
+          double sumSteps = 0, fetches = 0, hits = 0, levels = 0;
+          for (size_t i = 0; i < n; ++i) {
+            steps[i] = f.info[4 * i + 1];
+            sumSteps += steps[i];
+            const bool hit = f.info[4 * i + 2] > 0.5f;
+            // Per step one height texel; per box hit one tile-map texel; 5 height texels to
+            // shade a hit (centre and four neighbours).
+            fetches += double(steps[i]) + double(f.info[4 * i + 3]) + (hit ? 5 : 0);
+            hits += hit ? 1 : 0;
+            levels += hit ? double(f.info[4 * i]) : 0;
+          }
+          std::nth_element(steps.begin(), steps.begin() + long(n * 99 / 100), steps.end());
+          const double gm = median(gpu), wm = median(wall);
+          const double t = gm > 0 ? gm : wm;
+          timeMs[lod] = t;
+          const double ratio = timeMs[render::LodMode::Exact] / t;
+          std::printf("| %s | %s | %s | %.3f | %.2f | %.2fx | %.2f | %.0f | %.2f | %.1f | %.2f |\n", name.c_str(),
+                      v.name.c_str(), render::toString(lod), gm, wm, ratio, sumSteps / double(n),
+                      double(steps[n * 99 / 100]), fetches / double(n), 100.0 * hits / double(n),
+                      hits > 0 ? levels / hits : 0.0);
+          std::fflush(stdout);
+          if (csv)
+            csv << name << "," << v.name << "," << render::toString(lod) << "," << w << "," << h << "," << gm
+                << "," << wm << "," << ratio << "," << sumSteps / double(n) << "," << steps[n * 99 / 100] << ","
+                << fetches / double(n) << "," << hits / double(n) << "," << (hits > 0 ? levels / hits : 0.0)
+                << ",\"" << ctx.renderer() << "\"\n";
+        }
+      }
+    }
+    std::printf("\nvs exact = exact-mode time / this row's time (gpu ms where the driver measures compute, else wall ms)\n");
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tc-bench: %s\n", e.what());
+    return 1;
+  }
+}

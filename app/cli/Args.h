@@ -1,0 +1,30 @@
+#pragma once
+// Minimal command-line parsing for the terracast subcommands: positionals, "--name value",
+// "--name=value" and flags. Unknown options are errors (tc::Error).
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tc::cli {
+
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> values;
+  std::set<std::string> flags;
+
+  bool has(const std::string& k) const { return values.count(k) || flags.count(k); }
+  std::optional<std::string> get(const std::string& k) const;
+  double number(const std::string& k, double fallback) const;
+  int integer(const std::string& k, int fallback) const;
+};
+
+Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>& valued,
+               const std::set<std::string>& flags);
+
+/// "WxH" -> (W, H); throws tc::Error.
+std::pair<int, int> parseSize(const std::string& s);
+
+}  // namespace tc::cli

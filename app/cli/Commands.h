@@ -1,0 +1,9 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace tc::cli {
+int runBuild(const std::vector<std::string>& args);
+int runInfo(const std::vector<std::string>& args);
+int runRender(const std::vector<std::string>& args);
+}  // namespace tc::cli

@@ -1,0 +1,63 @@
+// terracast info STORE: levels, grids, tiles, extent, heights, bytes.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "app/cli/Args.h"
+#include "app/cli/Commands.h"
+#include "clipmap/Store.h"
+#include "geo/Error.h"
+
+namespace tc::cli {
+
+int runInfo(const std::vector<std::string>& argv) {
+  const Args a = parseArgs(argv, {}, {});
+  if (a.positional.size() != 1) throw Error("usage: terracast info STORE");
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const clipmap::Manifest& m = store.manifest();
+  const geo::Georef g = m.georef();
+  std::printf("store         %s (format %d)\n", store.path().c_str(), m.version);
+  std::printf("source        %s\n", m.source.c_str());
+  std::printf("crs           %s  [%s%s]\n", m.crs.describe().c_str(), m.crs.name.c_str(),
+              m.crs.epsg ? (", EPSG:" + std::to_string(m.crs.epsg)).c_str() : "");
+  std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width,
+              (long long)m.height, m.tileW, m.tileH, m.levelCount());
+  const glm::dvec2 nw = g.gridToNative({0, 0}), se = g.gridToNative({double(m.width), double(m.height)});
+  std::printf("extent native x %.10g .. %.10g, y %.10g .. %.10g\n", nw.x, se.x, se.y, nw.y);
+  double latMin = 90, latMax = -90, lonMin = 180, lonMax = -180;
+  for (int i = 0; i <= 16; ++i)
+    for (int j = 0; j <= 16; ++j) {
+      if (i != 0 && i != 16 && j != 0 && j != 16) continue;  // the border is enough
+      const geo::LatLon ll = g.gridToGeo({double(m.width) * i / 16.0, double(m.height) * j / 16.0});
+      latMin = std::min(latMin, ll.latDeg);
+      latMax = std::max(latMax, ll.latDeg);
+      lonMin = std::min(lonMin, ll.lonDeg);
+      lonMax = std::max(lonMax, ll.lonDeg);
+    }
+  if (g.wrapsLongitude()) {
+    lonMin = -180;
+    lonMax = 180;
+  }
+  std::printf("extent geo    lat %.6f .. %.6f, lon %.6f .. %.6f%s\n", latMin, latMax, lonMin, lonMax,
+              g.wrapsLongitude() ? " (wraps in longitude)" : "");
+  std::printf("local frame   %.6g m x %.6g m per sample (reference latitude %.4f), %.1f km x %.1f km\n",
+              g.metresPerColumn(), g.metresPerRow(), g.referenceLatitudeDeg(),
+              g.metresPerColumn() * double(m.width) / 1000.0, g.metresPerRow() * double(m.height) / 1000.0);
+  std::printf("heights       %.6g .. %.6g m\n", m.hMinM, m.hMaxM);
+  std::printf("level  grid              tiles      empty\n");
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const clipmap::LevelInfo& li = m.levels[size_t(l)];
+    int empty = 0;
+    for (const auto& t : m.tiles[size_t(l)]) empty += std::isnan(t.maxM) ? 1 : 0;
+    char grid[48], tiles[48];
+    std::snprintf(grid, sizeof grid, "%lld x %lld", (long long)li.width, (long long)li.height);
+    std::snprintf(tiles, sizeof tiles, "%d x %d = %d", li.tilesX, li.tilesY, li.tilesX * li.tilesY);
+    std::printf("%-6d %-17s %-10s %d\n", l, grid, tiles, empty);
+  }
+  std::printf("bytes on disk %llu (%.1f MiB)\n", (unsigned long long)store.bytesOnDisk(),
+              double(store.bytesOnDisk()) / 1048576.0);
+  return 0;
+}
+
+}  // namespace tc::cli

@@ -1,0 +1,74 @@
+// terracast render STORE: headless (EGL) ray cast of one camera -> PNG and/or EXR.
+#include <cstdio>
+
+#include "app/cli/Args.h"
+#include "app/cli/Commands.h"
+#include "app/render/EglContext.h"
+#include "app/render/ImageFiles.h"
+#include "app/render/RayCaster.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+#include "geo/Error.h"
+
+namespace tc::cli {
+
+int runRender(const std::vector<std::string>& argv) {
+  const Args a = parseArgs(argv,
+                           {"--camera", "--fov", "--size", "--lod", "--lod-bias", "--height-scale",
+                            "--step-cap", "--active", "-o", "--exr"},
+                           {"--quiet"});
+  if (a.positional.size() != 1 || !a.get("--camera"))
+    throw Error("usage: terracast render STORE --camera LAT,LON,ALT,HEADING,PITCH[,ROLL] [-o out.png] [--exr out.exr]");
+  if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
+  auto endsWith = [](const std::string& s, const std::string& e) {
+    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+  };
+  if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
+  if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
+  geo::CameraPose pose;
+  try {
+    pose = geo::parseCameraPose(*a.get("--camera"));
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("--camera: ") + e.what());
+  }
+  const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
+  render::RenderOptions ro;
+  ro.lod = render::parseLodMode(a.get("--lod").value_or("paper"));
+  ro.lodBias = a.number("--lod-bias", 0);
+  ro.heightScale = a.number("--height-scale", 1);
+  ro.stepCap = a.integer("--step-cap", 0);
+  ro.activeTiles = a.integer("--active", 0);
+  if (!(ro.heightScale > 0)) throw Error("--height-scale must be positive");
+  if (ro.stepCap < 0 || ro.activeTiles < 0) throw Error("--step-cap and --active must be >= 0");
+  const double fov = a.number("--fov", 50);
+
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const geo::Georef georef = store.manifest().georef();
+  geo::Camera cam;
+  try {
+    cam = geo::makeCamera(georef, pose, fov, w, h);
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+  render::EglContext ctx;
+  render::RayCaster caster(store, ro);
+  const render::Frame f = caster.render(cam);
+  if (auto o = a.get("-o")) render::writePng(*o, f);
+  if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
+  if (!a.has("--quiet")) {
+    size_t hits = 0;
+    double steps = 0;
+    const size_t n = size_t(w) * size_t(h);
+    for (size_t i = 0; i < n; ++i) {
+      hits += f.info[4 * i + 2] > 0.5f ? 1 : 0;
+      steps += double(f.info[4 * i + 1]);
+    }
+    std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %.2f ms gpu, %.2f ms wall [%s]\n",
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), w, h, render::toString(ro.lod),
+                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs,
+                ctx.renderer().c_str());
+  }
+  return 0;
+}
+
+}  // namespace tc::cli

@@ -1,0 +1,85 @@
+#include "app/render/ImageFiles.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <OpenImageIO/imageio.h>
+
+#include "geo/Error.h"
+
+namespace tc::render {
+
+namespace {
+
+std::string tempNameFor(const std::string& path) {
+  // Same directory (so the rename is atomic), same extension (OIIO picks the writer by it).
+  const std::filesystem::path p(path);
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+void writeImage(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                const void* data) {
+  const std::string tmp = tempNameFor(path);
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw fileError(path, "no image writer for this file type (" + OIIO::geterror() + ")");
+  bool ok = out->open(tmp, spec) && out->write_image(type, data);
+  std::string err = ok ? "" : out->geterror();
+  ok = out->close() && ok;
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw fileError(path, "cannot write image: " + (err.empty() ? out->geterror() : err));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw fileError(path, "cannot write image: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void writePng(const std::string& path, const Frame& f) {
+  OIIO::ImageSpec spec(f.width, f.height, 4, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  writeImage(path, spec, OIIO::TypeDesc::UINT8, f.rgba.data());
+}
+
+void writeExr(const std::string& path, const Frame& f, const geo::Georef& georef) {
+  const int nc = 8;
+  OIIO::ImageSpec spec(f.width, f.height, nc, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"lat", "lon", "height", "col", "row", "distance", "level", "steps"};
+  spec.attribute("compression", "zip");
+  const size_t n = size_t(f.width) * size_t(f.height);
+  std::vector<float> px(n * nc);
+  const float nan = std::nanf("");
+  for (size_t i = 0; i < n; ++i) {
+    float* o = &px[i * nc];
+    const float* h = &f.hit[4 * i];
+    const float* in = &f.info[4 * i];
+    if (in[2] > 0.5f) {
+      const geo::LatLon ll = georef.gridToGeo({double(h[0]), double(h[1])});
+      o[0] = float(ll.latDeg);
+      o[1] = float(ll.lonDeg);
+      o[2] = h[2];
+      o[3] = h[0];
+      o[4] = h[1];
+      o[5] = h[3];
+      o[6] = in[0];
+    } else {
+      for (int c = 0; c < 7; ++c) o[c] = nan;
+    }
+    o[7] = in[1];
+  }
+  writeImage(path, spec, OIIO::TypeDesc::FLOAT, px.data());
+}
+
+}  // namespace tc::render

@@ -1,0 +1,239 @@
+#include "app/render/RayCaster.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "app/render/ShaderProgram.h"
+#include "geo/Error.h"
+#include "layers/Colormap.h"
+
+namespace tc::render {
+
+LodMode parseLodMode(const std::string& s) {
+  if (s == "paper") return LodMode::Paper;
+  if (s == "pixel") return LodMode::Pixel;
+  if (s == "exact") return LodMode::Exact;
+  throw Error("--lod: '" + s + "' is not one of paper, pixel, exact");
+}
+
+const char* toString(LodMode m) {
+  switch (m) {
+    case LodMode::Paper: return "paper";
+    case LodMode::Pixel: return "pixel";
+    case LodMode::Exact: return "exact";
+  }
+  return "?";
+}
+
+namespace {
+constexpr int kMaxLevels = 32;
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, name); }
+}  // namespace
+
+RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options)
+    : store_(store), opt_(options) {
+  const clipmap::Manifest& m = store.manifest();
+  if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
+  program_ = buildComputeProgram("raycast.comp");
+  GLuint q = 0;
+  glCreateQueries(GL_TIME_ELAPSED, 1, &q);
+  timer_ = GlQuery(q);
+  tileMap_ = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(tileMap_.get(), 1, GL_R8UI, m.levels[0].tilesX, m.levels[0].tilesY);
+}
+
+int RayCaster::stepCap() const {
+  const clipmap::Manifest& m = store_.manifest();
+  return opt_.stepCap > 0 ? opt_.stepCap : 2 * std::max(m.tileW, m.tileH);
+}
+
+void RayCaster::makeResident(const geo::Camera& cam) {
+  const clipmap::Manifest& m = store_.manifest();
+  // Clip centre (§3.3): the scene point under the viewport centre, here the centre ray's
+  // crossing of the box's mid height (the camera's own position if it looks up).
+  double cc = cam.posGrid.x, cr = cam.posGrid.y;
+  const glm::dvec3 d = cam.localToGridDir(cam.forward);
+  const double midZ = 0.5 * (m.hMinM + m.hMaxM) * opt_.heightScale;
+  if (d.z < 0 && cam.posGrid.z > midZ) {
+    const double t = (midZ - cam.posGrid.z) / d.z;
+    cc = cam.posGrid.x + t * d.x;
+    cr = cam.posGrid.y + t * d.y;
+  }
+  for (;;) {
+    clipmap::ResidencyPlan plan = clipmap::planResidency(m, opt_.activeTiles, cc, cr, failed_);
+    GLint maxLayers = 0;
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+    if (plan.slotCount > maxLayers)
+      throw Error(store_.path() + ": " + std::to_string(plan.slotCount) +
+                  " resident tiles exceed this GPU's " + std::to_string(maxLayers) +
+                  " array layers; use a smaller --active area");
+    if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
+      heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
+      glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
+      slotKey_.assign(size_t(plan.slotCount), {-1, 0, 0});
+    }
+    std::vector<float> buf(size_t(m.tileW) * size_t(m.tileH));
+    bool newFailure = false;
+    for (int l = 0; l < m.levelCount() && !newFailure; ++l) {
+      const clipmap::LevelWindow& w = plan.levels[size_t(l)];
+      for (int ty = w.y0; ty < w.y0 + w.ay; ++ty)
+        for (int tx = w.x0; tx < w.x0 + w.ax; ++tx) {
+          const clipmap::TileKey key{l, tx, ty};
+          const int slot = w.slot(tx, ty);
+          if (slotKey_[size_t(slot)] == key || failed_.count(key)) continue;
+          const clipmap::TileStatus st = store_.readTile(l, tx, ty, buf.data());
+          if (st != clipmap::TileStatus::Ok) {
+            // Logged once; the tile map sends rays to the coarser level there (never a hole).
+            std::fprintf(stderr, "terracast: %s: tile %d/%d/%d %s; using a coarser level there\n",
+                         store_.path().c_str(), l, tx, ty, clipmap::toString(st));
+            if (l == m.levelCount() - 1)
+              throw Error(store_.path() + ": the top tile is damaged; nothing to render");
+            failed_.insert(key);
+            newFailure = true;
+            continue;
+          }
+          glTextureSubImage3D(heights_.get(), 0, 0, 0, slot, m.tileW, m.tileH, 1, GL_RED, GL_FLOAT,
+                              buf.data());
+          slotKey_[size_t(slot)] = key;
+          bytesUploaded_ += m.tileBytes();
+        }
+    }
+    if (newFailure) continue;  // re-plan with the failure known
+    plan_ = std::move(plan);
+    break;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(tileMap_.get(), 0, 0, 0, plan_.tileMapW, plan_.tileMapH, GL_RED_INTEGER,
+                      GL_UNSIGNED_BYTE, plan_.lLow.data());
+}
+
+void RayCaster::ensureImages(int w, int h) {
+  if (w == imgW_ && h == imgH_) return;
+  hitImg_ = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(hitImg_.get(), 1, GL_RGBA32F, w, h);
+  infoImg_ = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(infoImg_.get(), 1, GL_RGBA32F, w, h);
+  colorImg_ = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(colorImg_.get(), 1, GL_RGBA8, w, h);
+  imgW_ = w;
+  imgH_ = h;
+}
+
+void RayCaster::setUniforms(const geo::Camera& cam) {
+  const GLuint p = program_.get();
+  const clipmap::Manifest& m = store_.manifest();
+  const int L = m.levelCount();
+  glProgramUniform2i(p, loc(p, "u_gridSize"), GLint(m.width), GLint(m.height));
+  glProgramUniform2i(p, loc(p, "u_tileSize"), m.tileW, m.tileH);
+  glProgramUniform1i(p, loc(p, "u_levels"), L);
+  std::vector<GLint> size, base, active;
+  for (int l = 0; l < L; ++l) {
+    size.push_back(GLint(m.levels[size_t(l)].width));
+    size.push_back(GLint(m.levels[size_t(l)].height));
+    base.push_back(plan_.levels[size_t(l)].slotBase);
+    active.push_back(plan_.levels[size_t(l)].ax);
+    active.push_back(plan_.levels[size_t(l)].ay);
+  }
+  glProgramUniform2iv(p, loc(p, "u_levelSize"), L, size.data());
+  glProgramUniform1iv(p, loc(p, "u_levelBase"), L, base.data());
+  glProgramUniform2iv(p, loc(p, "u_levelActive"), L, active.data());
+  glProgramUniform1i(p, loc(p, "u_allResident"), plan_.allResident ? 1 : 0);
+  glProgramUniform1f(p, loc(p, "u_heightScale"), float(opt_.heightScale));
+  glProgramUniform2f(p, loc(p, "u_boxZ"), float(m.hMinM * opt_.heightScale),
+                     float(m.hMaxM * opt_.heightScale));
+  // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  glProgramUniform2i(p, loc(p, "u_camBase"), GLint(bx), GLint(by));
+  glProgramUniform3f(p, loc(p, "u_camFrac"), float(cam.posGrid.x - bx), float(cam.posGrid.y - by),
+                     float(cam.posGrid.z));
+  glProgramUniform3f(p, loc(p, "u_right"), float(cam.right.x), float(cam.right.y), float(cam.right.z));
+  glProgramUniform3f(p, loc(p, "u_up"), float(cam.up.x), float(cam.up.y), float(cam.up.z));
+  glProgramUniform3f(p, loc(p, "u_fwd"), float(cam.forward.x), float(cam.forward.y),
+                     float(cam.forward.z));
+  glProgramUniform2f(p, loc(p, "u_tanHalf"), float(cam.tanHalfFovY() * cam.aspect()),
+                     float(cam.tanHalfFovY()));
+  glProgramUniform2f(p, loc(p, "u_metresPerCell"), float(cam.metresPerColumn),
+                     float(cam.metresPerRow));
+  glProgramUniform2i(p, loc(p, "u_imageSize"), cam.width, cam.height);
+  glProgramUniform1i(p, loc(p, "u_lodMode"), int(opt_.lod));
+  glProgramUniform1f(p, loc(p, "u_lodBias"), float(opt_.lodBias));
+  glProgramUniform1i(p, loc(p, "u_stepCap"), stepCap());
+  const std::vector<layers::ColorStop> cmap = layers::defaultTopoColormap(m.hMaxM);
+  std::vector<float> ch, cc;
+  for (const auto& s : cmap) {
+    ch.push_back(s.heightM);
+    cc.insert(cc.end(), {s.r, s.g, s.b});
+  }
+  glProgramUniform1i(p, loc(p, "u_cmapCount"), GLint(cmap.size()));
+  glProgramUniform1fv(p, loc(p, "u_cmapHeight"), GLsizei(ch.size()), ch.data());
+  glProgramUniform3fv(p, loc(p, "u_cmapColor"), GLsizei(cmap.size()), cc.data());
+  const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
+  glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)),
+                     float(std::cos(az) * std::cos(el)), float(std::sin(el)));
+  glProgramUniform1f(p, loc(p, "u_ambient"), float(opt_.ambient));
+}
+
+void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) {
+  glUseProgram(program_.get());
+  glBindTextureUnit(0, heights_.get());
+  glBindTextureUnit(1, tileMap_.get());
+  glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  glBindImageTexture(2, colorImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
+  glFinish();
+  const auto t0 = std::chrono::steady_clock::now();
+  glBeginQuery(GL_TIME_ELAPSED, timer_.get());
+  glDispatchCompute(GLuint((cam.width + 7) / 8), GLuint((cam.height + 7) / 8), 1);
+  glEndQuery(GL_TIME_ELAPSED);
+  glFinish();
+  const auto t1 = std::chrono::steady_clock::now();
+  GLuint64 ns = 0;
+  glGetQueryObjectui64v(timer_.get(), GL_QUERY_RESULT, &ns);
+  gpuMs = double(ns) * 1e-6;
+  wallMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+}
+
+Frame RayCaster::render(const geo::Camera& cam) {
+  makeResident(cam);
+  ensureImages(cam.width, cam.height);
+  setUniforms(cam);
+  Frame f;
+  f.width = cam.width;
+  f.height = cam.height;
+  dispatch(cam, f.gpuMs, f.wallMs);
+  const size_t n = size_t(cam.width) * size_t(cam.height);
+  f.hit.resize(n * 4);
+  f.info.resize(n * 4);
+  f.rgba.resize(n * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(hitImg_.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(f.hit.size() * 4), f.hit.data());
+  glGetTextureImage(infoImg_.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(f.info.size() * 4), f.info.data());
+  glGetTextureImage(colorImg_.get(), 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(f.rgba.size()), f.rgba.data());
+  // The shader wrote positions relative to the camera's integer cell; add it back in double.
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  for (size_t i = 0; i < n; ++i) {
+    f.hit[4 * i + 0] = float(double(f.hit[4 * i + 0]) + bx);
+    f.hit[4 * i + 1] = float(double(f.hit[4 * i + 1]) + by);
+  }
+  return f;
+}
+
+std::vector<std::pair<double, double>> RayCaster::timeDispatches(const geo::Camera& cam, int repeats) {
+  makeResident(cam);
+  ensureImages(cam.width, cam.height);
+  setUniforms(cam);
+  std::vector<std::pair<double, double>> out;
+  for (int i = 0; i < repeats; ++i) {
+    double g = 0, w = 0;
+    dispatch(cam, g, w);
+    out.emplace_back(g, w);
+  }
+  return out;
+}
+
+}  // namespace tc::render

@@ -1,0 +1,78 @@
+#pragma once
+// GPU single-pass ray caster (compute shader) over a store's tiles. Owns the texture array with
+// toroidal slots, the tile map and the output images. Needs a current GL 4.5 context; every
+// method runs on the GL thread.
+
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "app/render/GlObjects.h"
+#include "clipmap/Residency.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+
+namespace tc::render {
+
+enum class LodMode { Paper = 0, Pixel = 1, Exact = 2 };
+LodMode parseLodMode(const std::string& s);  ///< "paper" | "pixel" | "exact"; throws tc::Error
+const char* toString(LodMode m);
+
+struct RenderOptions {
+  LodMode lod = LodMode::Paper;
+  double lodBias = 0;
+  double heightScale = 1;
+  int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
+  int activeTiles = 0;  ///< 0 = every tile resident; else an N x N active area per level
+  double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
+};
+
+/// One rendered frame read back to the host. Row 0 is the top of the image.
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<float> hit;     ///< 4 per pixel: col, row (level-0 grid), height m, distance m; NaN = miss
+  std::vector<float> info;    ///< 4 per pixel: level (NaN = miss), steps, 1 = hit, tile-map reads
+  std::vector<uint8_t> rgba;  ///< sRGB 8-bit
+  double gpuMs = 0;           ///< GL_TIME_ELAPSED of the dispatch (0 where the driver gives none)
+  double wallMs = 0;          ///< wall clock around dispatch + glFinish
+};
+
+class RayCaster {
+ public:
+  RayCaster(const clipmap::Store& store, const RenderOptions& options);
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  /// Makes the tiles this camera needs resident (synchronously, for now), casts and reads back.
+  Frame render(const geo::Camera& cam);
+  /// Casts `repeats` times without reading back; returns per-dispatch times (gpu ms, wall ms).
+  std::vector<std::pair<double, double>> timeDispatches(const geo::Camera& cam, int repeats);
+
+  void setOptions(const RenderOptions& o) { opt_ = o; }
+  const RenderOptions& options() const { return opt_; }
+  const clipmap::ResidencyPlan& plan() const { return plan_; }
+  /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.
+  const std::set<clipmap::TileKey>& failedTiles() const { return failed_; }
+  uint64_t bytesUploaded() const { return bytesUploaded_; }
+  int stepCap() const;
+
+ private:
+  void makeResident(const geo::Camera& cam);
+  void ensureImages(int w, int h);
+  void setUniforms(const geo::Camera& cam);
+  void dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs);
+
+  const clipmap::Store& store_;
+  RenderOptions opt_;
+  GlProgram program_;
+  GlTexture heights_, tileMap_, hitImg_, infoImg_, colorImg_;
+  GlQuery timer_;
+  int imgW_ = 0, imgH_ = 0;
+  clipmap::ResidencyPlan plan_;
+  std::vector<clipmap::TileKey> slotKey_;  ///< what each array slot holds; level -1 = empty
+  std::set<clipmap::TileKey> failed_;
+  uint64_t bytesUploaded_ = 0;
+};
+
+}  // namespace tc::render

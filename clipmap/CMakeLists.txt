@@ -1,0 +1,3 @@
+add_library(tc_clipmap STATIC Crc32.cpp Manifest.cpp Store.cpp PyramidBuilder.cpp Residency.cpp)
+tc_target_defaults(tc_clipmap)
+target_link_libraries(tc_clipmap PUBLIC tc_layers tc_geo)

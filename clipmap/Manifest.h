@@ -1,0 +1,54 @@
+#pragma once
+// The store manifest: what a tile store holds, as a line-based text file (docs/STORE.md).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geo/Georef.h"
+
+namespace tc::clipmap {
+
+constexpr int kStoreFormatVersion = 1;
+constexpr const char* kManifestName = "manifest.txt";
+
+struct LevelInfo {
+  int64_t width = 0, height = 0;  ///< texels: ceil(W / 2^l) x ceil(H / 2^l)
+  int tilesX = 0, tilesY = 0;
+};
+
+struct TileInfo {
+  float minM = 0, maxM = 0;  ///< of the tile's valid texels; NaN if it has none
+  uint32_t crc = 0;          ///< CRC-32 of the tile's bytes as stored
+};
+
+/// Smallest L whose top level fits one tile (L >= 1).
+int levelCountFor(int64_t width, int64_t height, int tileW, int tileH);
+LevelInfo levelInfoFor(int64_t width, int64_t height, int tileW, int tileH, int level);
+/// "level_03.f32"
+std::string levelFileName(int level);
+
+struct Manifest {
+  int version = kStoreFormatVersion;
+  std::string source;
+  geo::Crs crs;
+  geo::GeoTransform transform;
+  int64_t width = 0, height = 0;
+  int tileW = 512, tileH = 512;
+  double hMinM = 0, hMaxM = 0;
+  std::vector<LevelInfo> levels;
+  std::vector<std::vector<TileInfo>> tiles;  ///< [level][ty * tilesX + tx]
+
+  int levelCount() const { return int(levels.size()); }
+  geo::Georef georef() const { return geo::Georef(crs, transform, width, height); }
+  size_t tileBytes() const { return size_t(tileW) * size_t(tileH) * sizeof(float); }
+  const TileInfo& tile(int level, int tx, int ty) const {
+    return tiles[size_t(level)][size_t(ty) * size_t(levels[size_t(level)].tilesX) + size_t(tx)];
+  }
+
+  std::string serialize() const;
+  /// Throws tc::Error "PATH: line N: problem" for anything malformed or inconsistent.
+  static Manifest parse(const std::string& path, const std::string& text);
+};
+
+}  // namespace tc::clipmap

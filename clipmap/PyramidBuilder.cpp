@@ -1,0 +1,245 @@
+#include "clipmap/PyramidBuilder.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "clipmap/Crc32.h"
+#include "clipmap/Manifest.h"
+#include "geo/Error.h"
+
+namespace tc::clipmap {
+
+namespace fs = std::filesystem;
+
+void reduceMax2x2(const float* child, int64_t childW, int64_t childRows, float* parent) {
+  const int64_t pw = (childW + 1) / 2, ph = (childRows + 1) / 2;
+  for (int64_t pr = 0; pr < ph; ++pr) {
+    const float* r0 = child + 2 * pr * childW;
+    const float* r1 = 2 * pr + 1 < childRows ? r0 + childW : nullptr;
+    float* out = parent + pr * pw;
+    for (int64_t pc = 0; pc < pw; ++pc) {
+      const int64_t c0 = 2 * pc, c1 = 2 * pc + 1;
+      // fmax returns the other operand when one is NaN, so nodata never wins.
+      float m = r0[c0];
+      if (c1 < childW) m = std::fmax(m, r0[c1]);
+      if (r1) {
+        m = std::fmax(m, r1[c0]);
+        if (c1 < childW) m = std::fmax(m, r1[c1]);
+      }
+      out[pc] = m;
+    }
+  }
+}
+
+namespace {
+
+class ScopedFd {
+ public:
+  explicit ScopedFd(int fd = -1) : fd_(fd) {}
+  ScopedFd(ScopedFd&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  ScopedFd& operator=(ScopedFd&& o) noexcept {
+    if (this != &o) {
+      if (fd_ >= 0) ::close(fd_);
+      fd_ = o.fd_;
+      o.fd_ = -1;
+    }
+    return *this;
+  }
+  ~ScopedFd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
+void writeAll(int fd, const void* data, size_t bytes, off_t off, const std::string& path) {
+  const auto* p = static_cast<const char*>(data);
+  size_t done = 0;
+  while (done < bytes) {
+    const ssize_t w = ::pwrite(fd, p + done, bytes - done, off + off_t(done));
+    if (w <= 0) throw fileError(path, std::string("write failed: ") + std::strerror(errno));
+    done += size_t(w);
+  }
+}
+
+struct Level {
+  LevelInfo info;
+  std::vector<float> band;  ///< info.width x tileH texels of the current tile row
+  int64_t rowsInBand = 0;
+  int nextTileRow = 0;
+  ScopedFd fd;
+  std::string path;
+};
+
+class Builder {
+ public:
+  Builder(layers::RasterSource& src, const std::string& dir, const BuildOptions& opt)
+      : src_(src), dir_(dir), opt_(opt) {
+    const geo::Georef& g = src.georef();
+    m_.source = src.name();
+    m_.crs = g.crs();
+    m_.transform = g.transform();
+    m_.width = g.width();
+    m_.height = g.height();
+    m_.tileW = m_.tileH = opt.tileSize;
+    const int L = levelCountFor(m_.width, m_.height, m_.tileW, m_.tileH);
+    for (int l = 0; l < L; ++l) {
+      Level lv;
+      lv.info = levelInfoFor(m_.width, m_.height, m_.tileW, m_.tileH, l);
+      lv.band.resize(size_t(lv.info.width) * size_t(m_.tileH));
+      lv.path = dir + "/" + levelFileName(l);
+      lv.fd = ScopedFd(::open(lv.path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+      if (lv.fd.get() < 0) throw fileError(lv.path, std::string("cannot create: ") + std::strerror(errno));
+      const off_t size = off_t(uint64_t(lv.info.tilesX) * uint64_t(lv.info.tilesY) * m_.tileBytes());
+      if (::ftruncate(lv.fd.get(), size) != 0)
+        throw fileError(lv.path, std::string("cannot size: ") + std::strerror(errno));
+      m_.levels.push_back(lv.info);
+      m_.tiles.emplace_back(size_t(lv.info.tilesX) * size_t(lv.info.tilesY));
+      levels_.push_back(std::move(lv));
+    }
+    tile_.resize(size_t(m_.tileW) * size_t(m_.tileH));
+  }
+
+  BuildStats run() {
+    Level& l0 = levels_[0];
+    for (int ty = 0; ty < l0.info.tilesY; ++ty) {
+      if (opt_.cancel && opt_.cancel->load()) throw Error(dir_ + ": build interrupted");
+      const int64_t row0 = int64_t(ty) * m_.tileH;
+      const int64_t rows = std::min<int64_t>(m_.tileH, m_.height - row0);
+      src_.readRows(row0, rows, l0.band.data());
+      l0.rowsInBand = rows;
+      emitBand(0);
+      if (opt_.progress) opt_.progress(row0 + rows, m_.height);
+    }
+    // H_min from level 0 (mins of maxes above it are not mins), H_max from the top tile.
+    double hmin = std::numeric_limits<double>::infinity();
+    for (const TileInfo& t : m_.tiles[0])
+      if (!std::isnan(t.minM)) hmin = std::min(hmin, double(t.minM));
+    const TileInfo& top = m_.tiles.back()[0];
+    if (std::isnan(top.maxM)) throw fileError(src_.name(), "contains no valid samples (all nodata)");
+    m_.hMinM = hmin;
+    m_.hMaxM = top.maxM;
+    for (Level& lv : levels_)
+      if (::fsync(lv.fd.get()) != 0) throw fileError(lv.path, "fsync failed");
+    const std::string mpath = dir_ + "/" + kManifestName;
+    const std::string text = m_.serialize();
+    ScopedFd mf(::open(mpath.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    if (mf.get() < 0) throw fileError(mpath, "cannot create");
+    writeAll(mf.get(), text.data(), text.size(), 0, mpath);
+    if (::fsync(mf.get()) != 0) throw fileError(mpath, "fsync failed");
+    BuildStats st;
+    st.levels = m_.levelCount();
+    for (const auto& t : m_.tiles) st.tiles += int64_t(t.size());
+    st.bytes = uint64_t(st.tiles) * m_.tileBytes() + text.size();
+    st.hMinM = m_.hMinM;
+    st.hMaxM = m_.hMaxM;
+    return st;
+  }
+
+ private:
+  void emitBand(int l) {
+    Level& lv = levels_[size_t(l)];
+    const int ty = lv.nextTileRow;
+    const int64_t rows = lv.rowsInBand;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int tx = 0; tx < lv.info.tilesX; ++tx) {
+      const int64_t col0 = int64_t(tx) * m_.tileW;
+      const int64_t cols = std::min<int64_t>(m_.tileW, lv.info.width - col0);
+      float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+      for (int64_t r = 0; r < m_.tileH; ++r) {
+        float* dst = tile_.data() + r * m_.tileW;
+        if (r < rows) {
+          const float* srcRow = lv.band.data() + r * lv.info.width + col0;
+          std::copy_n(srcRow, cols, dst);
+          for (int64_t c = 0; c < cols; ++c)
+            if (!std::isnan(dst[c])) {
+              mn = std::min(mn, dst[c]);
+              mx = std::max(mx, dst[c]);
+            }
+          std::fill(dst + cols, dst + m_.tileW, nan);  // padding beyond the grid
+        } else {
+          std::fill(dst, dst + m_.tileW, nan);
+        }
+      }
+      TileInfo& ti = m_.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
+      ti.minM = mn <= mx ? mn : nan;
+      ti.maxM = mn <= mx ? mx : nan;
+      ti.crc = crc32(tile_.data(), m_.tileBytes());
+      const off_t off = off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * m_.tileBytes());
+      writeAll(lv.fd.get(), tile_.data(), m_.tileBytes(), off, lv.path);
+    }
+    if (size_t(l) + 1 < levels_.size()) {
+      Level& up = levels_[size_t(l) + 1];
+      // tileH is even and every band but a level's last has tileH rows, so child band ty lands
+      // in rows [(ty % 2) * tileH/2, ...) of the parent band.
+      reduceMax2x2(lv.band.data(), lv.info.width, rows,
+                   up.band.data() + up.rowsInBand * up.info.width);
+      up.rowsInBand += (rows + 1) / 2;
+      const int64_t upDone = int64_t(up.nextTileRow) * m_.tileH + up.rowsInBand;
+      if (up.rowsInBand == m_.tileH || upDone == up.info.height) emitBand(l + 1);
+    }
+    lv.rowsInBand = 0;
+    lv.nextTileRow++;
+  }
+
+  layers::RasterSource& src_;
+  std::string dir_;
+  const BuildOptions& opt_;
+  Manifest m_;
+  std::vector<Level> levels_;
+  std::vector<float> tile_;
+};
+
+}  // namespace
+
+BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn,
+                      const BuildOptions& opt) {
+  std::string outDir = outDirIn;
+  while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
+  if (opt.tileSize < 16 || opt.tileSize > 8192 || opt.tileSize % 2)
+    throw Error("--tile-size must be even and in 16..8192");
+  std::error_code ec;
+  const bool exists = fs::exists(outDir, ec);
+  if (exists && !opt.force) throw fileError(outDir, "already exists (use --force to replace it)");
+  const std::string tmp = outDir + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) throw fileError(tmp, "cannot create directory: " + ec.message());
+  BuildStats st;
+  try {
+    Builder b(source, tmp, opt);
+    st = b.run();
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  if (exists) {
+    const std::string old = outDir + ".old-" + std::to_string(::getpid());
+    fs::rename(outDir, old, ec);
+    if (ec) {
+      fs::remove_all(tmp, ec);
+      throw fileError(outDir, "cannot replace: " + ec.message());
+    }
+    fs::rename(tmp, outDir, ec);
+    fs::remove_all(old);
+  } else {
+    fs::rename(tmp, outDir, ec);
+  }
+  if (ec) {
+    fs::remove_all(tmp);
+    throw fileError(outDir, "cannot move the finished store into place: " + ec.message());
+  }
+  return st;
+}
+
+}  // namespace tc::clipmap

@@ -1,0 +1,42 @@
+#pragma once
+// Builds a tile store from a height source, out of core: the source is read once in bands of
+// tileH rows and each level keeps one band of tile rows in memory, so peak memory is about
+// 2 * width * tileH * 4 bytes whatever the height of the input (§3.2: parent = max of its 2x2
+// children, nodata never wins). The store appears atomically: it is built in DIR.partial-PID
+// and renamed into place only after every tile and the manifest are on disk.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "layers/RasterSource.h"
+
+namespace tc::clipmap {
+
+struct BuildOptions {
+  int tileSize = 512;  ///< n = m; even, 16..8192
+  bool force = false;  ///< replace an existing store at the destination
+  /// Called after each band of level-0 rows with (rows done, rows total). May be empty.
+  std::function<void(int64_t, int64_t)> progress;
+  /// Polled between bands; when it becomes true the build stops, removes its partial output
+  /// and throws tc::Error("... interrupted").
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct BuildStats {
+  int levels = 0;
+  int64_t tiles = 0;
+  uint64_t bytes = 0;
+  double hMinM = 0, hMaxM = 0;
+};
+
+/// Throws tc::Error naming the file for bad input or I/O failure; leaves nothing at outDir then.
+BuildStats buildStore(layers::RasterSource& source, const std::string& outDir,
+                      const BuildOptions& options = {});
+
+/// One 2x2 max reduction of rows [0, childRows) of a child band (childW wide) into parent rows
+/// (ceil(childRows/2) rows, ceil(childW/2) wide). NaN never wins; four NaNs give NaN.
+void reduceMax2x2(const float* child, int64_t childW, int64_t childRows, float* parent);
+
+}  // namespace tc::clipmap

@@ -1,0 +1,87 @@
+#include "clipmap/Store.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "clipmap/Crc32.h"
+#include "geo/Error.h"
+
+namespace tc::clipmap {
+
+const char* toString(TileStatus s) {
+  switch (s) {
+    case TileStatus::Ok: return "ok";
+    case TileStatus::Unreadable: return "unreadable";
+    case TileStatus::ChecksumMismatch: return "checksum mismatch";
+  }
+  return "?";
+}
+
+Store Store::open(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) throw fileError(dir, "no such store");
+  if (!S_ISDIR(st.st_mode)) throw fileError(dir, "not a terracast store (not a directory)");
+  const std::string mpath = dir + "/" + kManifestName;
+  std::ifstream f(mpath, std::ios::binary);
+  if (!f) throw fileError(dir, std::string("not a terracast store (no ") + kManifestName + ")");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  Store s;
+  s.dir_ = dir;
+  s.manifest_ = Manifest::parse(mpath, ss.str());
+  s.bytesOnDisk_ = uint64_t(ss.str().size());
+  const Manifest& m = s.manifest_;
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const std::string p = dir + "/" + levelFileName(l);
+    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw fileError(p, "missing level file");
+    s.fds_.push_back(fd);
+    struct stat ls {};
+    ::fstat(fd, &ls);
+    const uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) *
+                          uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
+    if (uint64_t(ls.st_size) != want)
+      throw fileError(p, "truncated or wrong size (" + std::to_string(ls.st_size) + " bytes, expected " +
+                             std::to_string(want) + ")");
+    s.bytesOnDisk_ += want;
+  }
+  return s;
+}
+
+Store::Store(Store&& o) noexcept { *this = std::move(o); }
+Store& Store::operator=(Store&& o) noexcept {
+  if (this != &o) {
+    for (int fd : fds_) ::close(fd);
+    dir_ = std::move(o.dir_);
+    manifest_ = std::move(o.manifest_);
+    fds_ = std::move(o.fds_);
+    bytesOnDisk_ = o.bytesOnDisk_;
+    o.fds_.clear();
+  }
+  return *this;
+}
+Store::~Store() {
+  for (int fd : fds_) ::close(fd);
+}
+
+TileStatus Store::readTile(int level, int tx, int ty, float* dst) const {
+  const Manifest& m = manifest_;
+  const LevelInfo& li = m.levels[size_t(level)];
+  const size_t bytes = m.tileBytes();
+  const off_t off = off_t((uint64_t(ty) * uint64_t(li.tilesX) + uint64_t(tx)) * bytes);
+  size_t done = 0;
+  auto* p = reinterpret_cast<char*>(dst);
+  while (done < bytes) {
+    const ssize_t r = ::pread(fds_[size_t(level)], p + done, bytes - done, off + off_t(done));
+    if (r <= 0) return TileStatus::Unreadable;
+    done += size_t(r);
+  }
+  if (crc32(dst, bytes) != m.tile(level, tx, ty).crc) return TileStatus::ChecksumMismatch;
+  return TileStatus::Ok;
+}
+
+}  // namespace tc::clipmap

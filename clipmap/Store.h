@@ -1,0 +1,43 @@
+#pragma once
+// Read access to an on-disk tile store. Any tile is read on its own (pread at a fixed offset) and
+// checked against the manifest's CRC. readTile may be called from several threads at once.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clipmap/Manifest.h"
+
+namespace tc::clipmap {
+
+enum class TileStatus { Ok, Unreadable, ChecksumMismatch };
+const char* toString(TileStatus s);
+
+class Store {
+ public:
+  /// Opens and validates dir (manifest, level files of the expected sizes). Throws tc::Error
+  /// "DIR: problem" if it is not a complete store.
+  static Store open(const std::string& dir);
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  const Manifest& manifest() const { return manifest_; }
+  const std::string& path() const { return dir_; }
+  /// Bytes of the manifest and all level files.
+  uint64_t bytesOnDisk() const { return bytesOnDisk_; }
+
+  /// Reads tile (tx, ty) of level into dst (tileW * tileH floats, row-major, NaN = nodata).
+  TileStatus readTile(int level, int tx, int ty, float* dst) const;
+
+ private:
+  Store() = default;
+  std::string dir_;
+  Manifest manifest_;
+  std::vector<int> fds_;
+  uint64_t bytesOnDisk_ = 0;
+};
+
+}  // namespace tc::clipmap

@@ -1,0 +1,186 @@
+#include "layers/GdalSource.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sys/stat.h>
+#include <vector>
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <gdal.h>
+#include <ogr_spatialref.h>
+
+#include "geo/Error.h"
+
+namespace tc::layers {
+
+namespace {
+
+void initGdalOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    GDALAllRegister();
+    CPLSetErrorHandler(CPLQuietErrorHandler);  // messages are read back with CPLGetLastErrorMsg
+    // Bound GDAL's block cache: the builder reads bands of rows once, caching buys nothing and
+    // the default (5% of RAM) would make peak RSS depend on the machine.
+    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) CPLSetConfigOption("GDAL_CACHEMAX", "64");
+  });
+}
+
+std::string lastGdalMessage() {
+  const char* m = CPLGetLastErrorMsg();
+  return (m && *m) ? std::string(m) : std::string("unknown GDAL error");
+}
+
+bool isWgs84LikeEllipsoid(const OGRSpatialReference& srs) {
+  OGRErr e1 = OGRERR_NONE, e2 = OGRERR_NONE;
+  const double a = srs.GetSemiMajor(&e1), invf = srs.GetInvFlattening(&e2);
+  // WGS84 (298.257223563) and GRS80 (298.257222101) differ by 0.1 mm in the semi-minor axis:
+  // SIRGAS 2000 and ETRS89 are rendered as WGS84.
+  return e1 == OGRERR_NONE && e2 == OGRERR_NONE && std::abs(a - 6378137.0) < 0.5 &&
+         std::abs(invf - 298.257223563) < 1e-5;
+}
+
+geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) {
+  if (!srsIn) throw fileError(path, "has no coordinate reference system");
+  OGRSpatialReference srs(*srsIn);
+  geo::Crs crs;
+  crs.name = srs.GetName() ? srs.GetName() : "unnamed";
+  srs.AutoIdentifyEPSG();
+  const char* code = srs.GetAuthorityCode(nullptr);
+  const char* auth = srs.GetAuthorityName(nullptr);
+  crs.epsg = (code && auth && std::string(auth) == "EPSG") ? std::atoi(code) : 0;
+  const std::string label =
+      "'" + crs.name + "'" + (crs.epsg ? " (EPSG:" + std::to_string(crs.epsg) + ")" : "");
+  const std::string supported =
+      "terracast supports EPSG:4326 and UTM/UPS zones on WGS84 (SIRGAS 2000, ETRS89)";
+  if (!isWgs84LikeEllipsoid(srs))
+    throw fileError(path, "unsupported CRS " + label + ": not on the WGS84/GRS80 ellipsoid; " +
+                              supported);
+  if (srs.IsGeographic()) {
+    if (std::abs(srs.GetAngularUnits() - 0.017453292519943295) > 1e-12)
+      throw fileError(path, "unsupported CRS " + label + ": angular unit is not the degree");
+    crs.kind = geo::CrsKind::Geographic;
+    return crs;
+  }
+  if (srs.IsProjected()) {
+    if (std::abs(srs.GetLinearUnits() - 1.0) > 1e-12)
+      throw fileError(path, "unsupported CRS " + label + ": linear unit is not the metre");
+    int north = 0;
+    const int zone = srs.GetUTMZone(&north);
+    if (zone > 0) {
+      crs.kind = geo::CrsKind::Utm;
+      crs.zone = zone;
+      crs.north = north != 0;
+      return crs;
+    }
+    if (crs.epsg == 32661 || crs.epsg == 5041 || crs.epsg == 32761 || crs.epsg == 5042) {
+      crs.kind = geo::CrsKind::Ups;
+      crs.north = crs.epsg == 32661 || crs.epsg == 5041;
+      return crs;
+    }
+  }
+  throw fileError(path, "unsupported CRS " + label + "; " + supported);
+}
+
+class GdalSource final : public RasterSource {
+ public:
+  GdalSource(const std::string& path, const GdalSourceOptions& opt) : path_(path), opt_(opt) {
+    initGdalOnce();
+    CPLErrorReset();
+    ds_ = GDALOpen(path.c_str(), GA_ReadOnly);
+    if (!ds_) {
+      struct stat st {};
+      const bool subdataset = path.find(':') != std::string::npos;
+      if (!subdataset && ::stat(path.c_str(), &st) != 0) throw fileError(path, "no such file");
+      if (!subdataset && S_ISDIR(st.st_mode)) throw fileError(path, "is a directory, not a raster");
+      if (!subdataset && st.st_size == 0) throw fileError(path, "is empty (0 bytes)");
+      throw fileError(path, "not a raster GDAL can read (" + lastGdalMessage() + ")");
+    }
+    const int bands = GDALGetRasterCount(ds_);
+    if (bands == 0) throw fileError(path, "has no raster bands");
+    if (opt.band == 0 && bands > 1)
+      throw fileError(path, "has " + std::to_string(bands) + " bands; choose one with --band N");
+    const int bandIndex = opt.band == 0 ? 1 : opt.band;
+    if (bandIndex < 1 || bandIndex > bands)
+      throw fileError(path, "has no band " + std::to_string(bandIndex) + " (it has " +
+                                std::to_string(bands) + ")");
+    band_ = GDALGetRasterBand(ds_, bandIndex);
+    const int64_t w = GDALGetRasterXSize(ds_), h = GDALGetRasterYSize(ds_);
+    if (w <= 0 || h <= 0) throw fileError(path, "is empty (0 samples)");
+    double gt[6];
+    if (GDALGetGeoTransform(ds_, gt) != CE_None)
+      throw fileError(path, "has no geotransform (not georeferenced)");
+    if (gt[2] != 0.0 || gt[4] != 0.0)
+      throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
+    if (gt[1] <= 0.0 || gt[5] == 0.0) throw fileError(path, "has a degenerate pixel size");
+    const geo::Crs crs =
+        identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
+    flipped_ = gt[5] > 0;  // south-up rows (e.g. some NetCDF): served north row first
+    geo::GeoTransform t{gt[0], gt[1], gt[3], gt[5]};
+    if (flipped_) t = {gt[0], gt[1], gt[3] + gt[5] * double(h), -gt[5]};
+    int has = 0;
+    const double nd = GDALGetRasterNoDataValue(band_, &has);
+    hasNodata_ = has != 0;
+    nodata_ = float(nd);
+    nodataIsNan_ = hasNodata_ && std::isnan(nd);
+    try {
+      georef_ = geo::Georef(crs, t, w, h);
+    } catch (const std::exception& e) {
+      throw fileError(path, e.what());
+    }
+  }
+  ~GdalSource() override {
+    if (ds_) GDALClose(ds_);
+  }
+
+  const geo::Georef& georef() const override { return georef_; }
+  const std::string& name() const override { return path_; }
+
+  void readRows(int64_t row0, int64_t count, float* dst) override {
+    const int64_t w = width(), h = height();
+    const int64_t srcRow = flipped_ ? h - row0 - count : row0;
+    CPLErrorReset();
+    if (GDALRasterIO(band_, GF_Read, 0, int(srcRow), int(w), int(count), dst, int(w), int(count),
+                     GDT_Float32, 0, 0) != CE_None)
+      throw fileError(path_, "read failed at rows " + std::to_string(row0) + ".." +
+                                 std::to_string(row0 + count - 1) + ": " + lastGdalMessage());
+    if (flipped_) {
+      std::vector<float> tmp(static_cast<size_t>(w));
+      for (int64_t a = 0, b = count - 1; a < b; ++a, --b) {
+        std::copy_n(dst + a * w, w, tmp.data());
+        std::copy_n(dst + b * w, w, dst + a * w);
+        std::copy_n(tmp.data(), w, dst + b * w);
+      }
+    }
+    const size_t n = size_t(w * count);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (size_t i = 0; i < n; ++i) {
+      float v = dst[i];
+      if (!std::isfinite(v) || (hasNodata_ && !nodataIsNan_ && v == nodata_))
+        dst[i] = nan;
+      else
+        dst[i] = float(double(v) * opt_.zFactor);
+    }
+  }
+
+ private:
+  std::string path_;
+  GdalSourceOptions opt_;
+  GDALDatasetH ds_ = nullptr;
+  GDALRasterBandH band_ = nullptr;
+  geo::Georef georef_;
+  bool flipped_ = false, hasNodata_ = false, nodataIsNan_ = false;
+  float nodata_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<RasterSource> openGdalSource(const std::string& path,
+                                             const GdalSourceOptions& options) {
+  return std::make_unique<GdalSource>(path, options);
+}
+
+}  // namespace tc::layers

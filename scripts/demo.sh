@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The main job (README's first command): installs what is needed, builds terracast, fetches the
+# real data, builds the tile stores and renders views of each into renders/.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+bash scripts/setup.sh
+bash scripts/fetch_data.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$(nproc)" --target terracast
+TC=build/app/terracast
+mkdir -p stores renders
+store() {  # store SRC NAME
+  if [ ! -f "stores/$2.tcs/manifest.txt" ] || [ "stores/$2.tcs/manifest.txt" -ot "$1" ]; then
+    "$TC" build "$1" -o "stores/$2.tcs" --force
+  fi
+}
+store data/etopo5.tif etopo5
+store data/marble_srtm3.tif marble
+store data/N57E011.hgt srtm3
+store data/olinda_dem_utm25s.tif olinda
+render() {  # render STORE NAME CAMERA [options...]
+  local s=$1 n=$2 c=$3
+  shift 3
+  "$TC" render "stores/$s.tcs" --camera "$c" --size 1280x720 -o "renders/$n.png" "$@"
+}
+# ETOPO5 (5', land and sea floor). Heights exaggerated x20 where the view is oblique.
+render etopo5 etopo5_world_down       0,10,30000000,0,-90 --fov 60
+render etopo5 etopo5_india_down       20,80,3500000,0,-90
+render etopo5 etopo5_himalaya_oblique 18,86,900000,0,-22 --height-scale 20
+render etopo5 etopo5_alps_oblique     40,9,500000,10,-25 --height-scale 20
+render etopo5 etopo5_andes_oblique    -22,-90,600000,80,-18 --height-scale 20
+render etopo5 etopo5_atlantic_ridge   10,-60,2500000,60,-35 --height-scale 30
+# Marble SRTM30-derived relief (2').
+render marble marble_himalaya_oblique 18,86,900000,0,-22 --height-scale 20
+render marble marble_mediterranean    28,15,1800000,0,-40 --height-scale 20
+# SRTM3 N57E011 (3", Gothenburg and the Kattegat coast).
+render srtm3  srtm3_gothenburg        57.55,11.70,6000,30,-30 --height-scale 3
+render srtm3  srtm3_down              57.5,11.5,90000,0,-90
+# Olinda / Recife, Brazil (90 m, UTM 25S).
+render olinda olinda_oblique          -8.07,-34.87,2500,0,-35 --height-scale 5
+render olinda olinda_down             -7.995,-34.871,14000,0,-90
+# Exact mode and the pixel LOD rule for comparison with the paper's rule above.
+render etopo5 etopo5_himalaya_exact   18,86,900000,0,-22 --height-scale 20 --lod exact
+render etopo5 etopo5_himalaya_pixel   18,86,900000,0,-22 --height-scale 20 --lod pixel
+echo "renders written to $ROOT/renders/"

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The test command (README's second command; .ci/run runs exactly this): installs what is
+# needed, fetches the real data, builds with warnings as errors, runs every ctest test
+# (labels `unit` and `gpu`; the GPU tests run on Mesa llvmpipe through EGL).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+bash scripts/setup.sh
+bash scripts/fetch_data.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_WERROR=ON
+cmake --build build -j "$(nproc)"
+ctest --test-dir build --output-on-failure -j 2

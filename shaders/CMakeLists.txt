@@ -1,0 +1,21 @@
+# Shaders are embedded into the binary (so a built terracast runs from anywhere, e.g. on the GPU
+# device) and resolved by name; "#include "x.glsl"" lines are expanded by the host.
+set(TC_SHADER_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/raycast.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/common.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/tiles.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/lod.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/traversal.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/colormap.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shade.glsl
+)
+string(REPLACE ";" "|" TC_SHADER_LIST "${TC_SHADER_FILES}")
+set(TC_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedShaders.cpp)
+add_custom_command(
+  OUTPUT ${TC_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${TC_SHADER_CPP} "-DFILES=${TC_SHADER_LIST}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
+  DEPENDS ${TC_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
+  COMMENT "Embedding shaders" VERBATIM)
+add_library(tc_shaders STATIC ${TC_SHADER_CPP})
+target_include_directories(tc_shaders PUBLIC ${PROJECT_SOURCE_DIR})

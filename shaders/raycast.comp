@@ -1,0 +1,34 @@
+#version 450 core
+// terracast: single-pass ray casting of a tile-clipmapped heightfield in a compute shader.
+layout(local_size_x = 8, local_size_y = 8) in;
+
+#include "common.glsl"
+#include "tiles.glsl"
+#include "lod.glsl"
+#include "traversal.glsl"
+#include "colormap.glsl"
+#include "shade.glsl"
+
+layout(rgba32f, binding = 0) writeonly uniform image2D o_hit;   // col, row (rel.), height m, t
+layout(rgba32f, binding = 1) writeonly uniform image2D o_info;  // level, steps, hit, tile-map reads
+layout(rgba8, binding = 2) writeonly uniform image2D o_color;   // sRGB
+
+void main() {
+  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(px, u_imageSize))) return;
+  // Image row 0 is the top of the picture.
+  vec2 s = (2.0 * (vec2(px) + 0.5) / vec2(u_imageSize) - 1.0) * vec2(1.0, -1.0) * u_tanHalf;
+  vec3 dLocal = normalize(u_fwd + s.x * u_right + s.y * u_up);
+  vec3 d = vec3(dLocal.x / u_metresPerCell.x, -dLocal.y / u_metresPerCell.y, dLocal.z);
+  Hit h = traverse(u_camFrac, d);
+  float nan = uintBitsToFloat(0x7fc00000u);
+  if (h.hit) {
+    imageStore(o_hit, px, vec4(h.p.xy, h.p.z / u_heightScale, h.t));
+    imageStore(o_info, px, vec4(float(h.level), float(h.steps), 1.0, float(h.lowFetches)));
+    imageStore(o_color, px, vec4(linearToSrgb(shadeHit(h)), 1.0));
+  } else {
+    imageStore(o_hit, px, vec4(nan));
+    imageStore(o_info, px, vec4(nan, float(h.steps), 0.0, float(h.lowFetches)));
+    imageStore(o_color, px, vec4(linearToSrgb(sky(dLocal)), 1.0));
+  }
+}

@@ -1,0 +1,35 @@
+// Hillshade from the height layer's gradient at the hit level, sky where rays miss.
+uniform vec3 u_sunDir;  // local frame, unit, towards the sun
+uniform float u_ambient;
+
+float neighbourHeight(int l, ivec2 c, float fallback) {
+  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return fallback;
+  if (!u_allResident && lowLevelAt(c << l) > l) return fallback;
+  float h = cellHeight(l, c);
+  return h < -1e37 ? fallback : h;
+}
+
+vec3 shadeHit(Hit h) {
+  float hc = cellHeight(h.level, h.cell);
+  float hw = neighbourHeight(h.level, h.cell - ivec2(1, 0), hc);
+  float he = neighbourHeight(h.level, h.cell + ivec2(1, 0), hc);
+  float hn = neighbourHeight(h.level, h.cell - ivec2(0, 1), hc);  // row - 1 is north
+  float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
+  float s = float(1 << h.level);
+  vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
+  vec3 n = normalize(vec3(-grad, 1.0));
+  float lambert = max(dot(n, u_sunDir), 0.0);
+  vec3 albedo = colormap(hc / u_heightScale);
+  return albedo * (u_ambient + (1.0 - u_ambient) * lambert);
+}
+
+vec3 sky(vec3 dLocal) {
+  float e = clamp(dLocal.z, -1.0, 1.0);
+  vec3 horizon = vec3(0.60, 0.72, 0.85), zenith = vec3(0.10, 0.25, 0.55), ground = vec3(0.05, 0.06, 0.08);
+  return e >= 0.0 ? mix(horizon, zenith, pow(e, 0.6)) : mix(horizon, ground, pow(-e, 0.4));
+}
+
+vec3 linearToSrgb(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
+}

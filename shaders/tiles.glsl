@@ -1,0 +1,21 @@
+// Tile access: every read of the height layer goes through the texture array and the tile map
+// (§3.4), so streaming changes only the host side.
+layout(binding = 0) uniform sampler2DArray u_heights;  // R32F, one layer per resident tile
+layout(binding = 1) uniform usampler2D u_tileMap;      // R8UI, one texel per level-0 tile: l_low
+
+// Max height (scaled metres) of level-l cell c; -BIG for nodata. c must be inside the level
+// grid and its tile resident.
+float cellHeight(int l, ivec2 c) {
+  ivec2 tile = c / u_tileSize;
+  ivec2 texel = c - tile * u_tileSize;
+  ivec2 a = u_levelActive[l];
+  int slot = u_levelBase[l] + (tile.y % a.y) * a.x + (tile.x % a.x);  // toroidal
+  float h = texelFetch(u_heights, ivec3(texel, slot), 0).r;
+  return isnan(h) ? -BIG : h * u_heightScale;
+}
+
+// l_low at level-0 sample a (absolute, clamped into the grid).
+int lowLevelAt(ivec2 a) {
+  a = clamp(a, ivec2(0), u_gridSize - 1);
+  return int(texelFetch(u_tileMap, a / u_tileSize, 0).r);
+}

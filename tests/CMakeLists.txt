@@ -1,0 +1,33 @@
+# ctest labels: `unit` needs no GPU; `gpu` needs an OpenGL 4.5 context through EGL (Mesa
+# llvmpipe in CI). Tests read the real data fetched by scripts/fetch_data.sh and stores the
+# `stores` fixture builds from it.
+set(TC_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+set(TC_STORE_DIR ${CMAKE_BINARY_DIR}/test-stores)
+
+function(tc_test name label)
+  add_executable(${name} ${ARGN})
+  tc_target_defaults(${name})
+  target_compile_definitions(${name} PRIVATE TC_DATA_DIR="${TC_DATA_DIR}" TC_STORE_DIR="${TC_STORE_DIR}"
+                                             TC_TERRACAST="$<TARGET_FILE:terracast>"
+                                             TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} FIXTURES_REQUIRED stores TIMEOUT 900)
+endfunction()
+
+add_test(NAME stores_fixture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_stores.sh $<TARGET_FILE:terracast> ${TC_DATA_DIR}
+                 ${TC_STORE_DIR})
+set_tests_properties(stores_fixture PROPERTIES FIXTURES_SETUP stores LABELS "unit;gpu")
+
+tc_test(test_pyramid unit test_pyramid.cpp)
+target_link_libraries(test_pyramid PRIVATE tc_clipmap)
+tc_test(test_frames unit test_frames.cpp)
+target_link_libraries(test_frames PRIVATE tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)
+tc_test(test_cli unit test_cli.cpp)
+target_link_libraries(test_cli PRIVATE tc_clipmap)
+add_dependencies(test_cli terracast)
+tc_test(test_cpu_reference unit test_cpu_reference.cpp)
+target_link_libraries(test_cpu_reference PRIVATE tc_refcast tc_clipmap)
+tc_test(test_gpu_reference gpu test_gpu_reference.cpp)
+target_link_libraries(test_gpu_reference PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)

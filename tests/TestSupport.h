@@ -1,0 +1,63 @@
+#pragma once
+// Helpers shared by the tests: an in-memory height source and temporary directories.
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geo/Georef.h"
+#include "layers/RasterSource.h"
+
+namespace tc::test {
+
+/// A height grid held in memory, north row first; NaN = nodata.
+class MemorySource final : public layers::RasterSource {
+ public:
+  MemorySource(int64_t w, int64_t h, std::vector<float> data, double pixelM = 10.0)
+      : data_(std::move(data)), name_("memory") {
+    geo::Crs crs;
+    crs.kind = geo::CrsKind::Utm;
+    crs.zone = 32;
+    crs.north = true;
+    crs.epsg = 32632;
+    crs.name = "test grid, UTM 32N";
+    georef_ = geo::Georef(crs, {500000.0, pixelM, 6400000.0, -pixelM}, w, h);
+  }
+  const geo::Georef& georef() const override { return georef_; }
+  const std::string& name() const override { return name_; }
+  void readRows(int64_t row0, int64_t count, float* dst) override {
+    std::copy_n(data_.data() + row0 * width(), count * width(), dst);
+    ++reads;
+  }
+  int reads = 0;
+
+ private:
+  std::vector<float> data_;
+  std::string name_;
+  geo::Georef georef_;
+};
+
+/// A fresh empty directory under the test temp dir, removed at destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "tc-test-XXXXXX").string();
+    path_ = ::mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+/// Root of the fetched real data (scripts/fetch_data.sh) and of the test stores.
+inline std::string dataDir() { return TC_DATA_DIR; }
+inline std::string storeDir() { return TC_STORE_DIR; }
+
+}  // namespace tc::test

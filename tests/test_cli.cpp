@@ -1,0 +1,126 @@
+// Bad input through the real binary: one line on stderr naming the file and the problem, a
+// non-zero exit, and nothing left behind that opens as a store.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "clipmap/Store.h"
+#include "tests/TestSupport.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CmdResult {
+  int rc = -1;
+  std::string err, out;
+};
+
+CmdResult run(const std::string& args, const std::string& cwd) {
+  const std::string errFile = cwd + "/stderr.txt";
+  const std::string cmd = "cd '" + cwd + "' && '" TC_TERRACAST "' " + args + " 2>'" + errFile + "'";
+  CmdResult r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream f(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(f), {});
+  return r;
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+void sh(const std::string& cmd) { ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd; }
+
+/// Expects a failed build of `src`: exit 1, one stderr line containing `file` and `problem`,
+/// and no store (or partial directory) at the destination.
+void expectBuildFails(const tc::test::TempDir& tmp, const std::string& src, const std::string& file,
+                      const std::string& problem, const std::string& extra = "") {
+  const CmdResult r = run("build '" + src + "' -o out.tcs " + extra, tmp.path());
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    EXPECT_EQ(e.path().filename().string().find("out.tcs"), std::string::npos) << e.path();
+}
+
+}  // namespace
+
+TEST(Cli, BuildRejectsBadInputWithOneLine) {
+  tc::test::TempDir tmp;
+  const std::string d = tc::test::dataDir();
+  expectBuildFails(tmp, "nothere.tif", "nothere.tif", "no such file");
+  sh("touch '" + tmp / "empty.tif'");
+  expectBuildFails(tmp, "empty.tif", "empty.tif", "empty");
+  sh("echo 'not a raster' > '" + tmp / "text.tif'");
+  expectBuildFails(tmp, "text.tif", "text.tif", "not a raster");
+  expectBuildFails(tmp, d + "/L7_ETMs.tif", "L7_ETMs.tif", "has 6 bands; choose one with --band");
+  expectBuildFails(tmp, d + "/L7_ETMs.tif", "L7_ETMs.tif", "has no band 9", "--band 9");
+  sh("gdal_translate -q -a_srs EPSG:3857 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "merc.tif'");
+  expectBuildFails(tmp, "merc.tif", "merc.tif", "unsupported CRS 'WGS 84 / Pseudo-Mercator' (EPSG:3857)");
+  sh("gdal_translate -q -a_srs EPSG:27700 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "osgb.tif'");
+  expectBuildFails(tmp, "osgb.tif", "osgb.tif", "unsupported CRS");
+  sh("head -c 5000000 '" + d + "/etopo5.tif' > '" + tmp / "trunc.tif'");
+  expectBuildFails(tmp, "trunc.tif", "trunc.tif", "read failed");
+  sh("printf 'ncols 4\\nnrows 2\\nxllcorner 0\\nyllcorner 0\\ncellsize 1\\nNODATA_value -9999\\n"
+     "-9999 -9999 -9999 -9999\\n-9999 -9999 -9999 -9999\\n' > '" + tmp / "nd.asc'");
+  sh("gdal_translate -q -a_srs EPSG:4326 '" + tmp / "nd.asc' '" + tmp / "nd.tif'");
+  expectBuildFails(tmp, "nd.tif", "nd.tif", "no valid samples");
+  sh("gdal_translate -q '" + tmp / "nd.asc' '" + tmp / "nocrs.tif'");
+  expectBuildFails(tmp, "nocrs.tif", "nocrs.tif", "no coordinate reference system");
+}
+
+TEST(Cli, BuildHonoursBandZFactorAndNodata) {
+  tc::test::TempDir tmp;
+  const std::string d = tc::test::dataDir();
+  // Band 3 of the Landsat scene, feet -> metres style scaling by 0.5.
+  CmdResult r = run("build '" + d + "/L7_ETMs.tif' --band 3 --z-factor 0.5 -o b3.tcs --quiet", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run("build '" + d + "/L7_ETMs.tif' --band 3 -o b3full.tcs --quiet", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto half = tc::clipmap::Store::open(tmp / "b3.tcs"), full = tc::clipmap::Store::open(tmp / "b3full.tcs");
+  EXPECT_DOUBLE_EQ(half.manifest().hMaxM * 2, full.manifest().hMaxM);
+  EXPECT_DOUBLE_EQ(half.manifest().hMinM * 2, full.manifest().hMinM);
+  // Nodata honoured: mark the DEM's minimum (-1 m) as nodata; the minimum must rise.
+  sh("gdal_translate -q -a_nodata -1 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "nd.tif'");
+  r = run("build nd.tif -o nd.tcs --quiet", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_GT(tc::clipmap::Store::open(tmp / "nd.tcs").manifest().hMinM, -1.0);
+}
+
+TEST(Cli, InfoAndRenderRejectBadInput) {
+  tc::test::TempDir tmp;
+  CmdResult r = run("info nostore.tcs", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_NE(r.err.find("nostore.tcs: no such store"), std::string::npos) << r.err;
+  sh("mkdir '" + tmp / "fake.tcs'");
+  r = run("info fake.tcs", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("not a terracast store"), std::string::npos) << r.err;
+  const std::string store = tc::test::storeDir() + "/olinda.tcs";
+  r = run("render '" + store + "' --camera 1,2,3 -o x.png", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_NE(r.err.find("--camera"), std::string::npos) << r.err;
+  r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 --lod fastest -o x.png", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("--lod: 'fastest'"), std::string::npos) << r.err;
+  r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 -o x.nosuchformat", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("x.nosuchformat: -o writes PNG"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.nosuchformat"));
+  r = run("info '" + store + "'", tmp.path());
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_NE(r.out.find("UTM 25S"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("111 x 111 samples"), std::string::npos) << r.out;
+}
