@@ -11,6 +11,9 @@ option(TC_WERROR "Treat warnings as errors" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TcTarget)
+# Executables record only the shared libraries they use (so a binary carried to another machine,
+# e.g. the GPU device, needs only those).
+add_link_options(LINKER:--as-needed)
 
 find_package(glm 0.9.9 CONFIG REQUIRED)
 find_package(GTest REQUIRED)

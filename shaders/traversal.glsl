@@ -101,7 +101,9 @@ Hit traverse(vec3 o, vec3 d) {
     }
     if (!u_allResident) {
       // Streaming: never read a level that is not resident here; coarser levels always are.
-      int low = lowLevelAt(u_camBase + ivec2(floor((o + t * d).xy)));
+      // Test the cell just entered (its corner sample), not the border point, which may round
+      // to the cell being left.
+      int low = lowLevelAt(c << l);
       r.lowFetches += 1;
       while (l < low) {
         l += 1;

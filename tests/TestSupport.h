@@ -57,7 +57,14 @@ class TempDir {
 };
 
 /// Root of the fetched real data (scripts/fetch_data.sh) and of the test stores.
-inline std::string dataDir() { return TC_DATA_DIR; }
-inline std::string storeDir() { return TC_STORE_DIR; }
+/// $TC_DATA_DIR / $TC_STORE_DIR override the build-time paths (e.g. on the GPU device).
+inline std::string dataDir() {
+  const char* e = std::getenv("TC_DATA_DIR");
+  return e ? e : TC_DATA_DIR;
+}
+inline std::string storeDir() {
+  const char* e = std::getenv("TC_STORE_DIR");
+  return e ? e : TC_STORE_DIR;
+}
 
 }  // namespace tc::test

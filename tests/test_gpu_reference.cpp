@@ -220,4 +220,56 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
 
 INSTANTIATE_TEST_SUITE_P(RealStores, GpuVsCpu, ::testing::Values("etopo5", "srtm3", "olinda"));
 
+// Only a 2x2 active area per level resident: the shader reads tiles only through the texture
+// array (toroidal slots) and the tile map, and must stop at l_low where finer tiles are absent.
+// The CPU reference gets the same tile map.
+TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
+  const render::EglContext ctx;
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const clipmap::Manifest& m = store.manifest();
+  const geo::Georef g = m.georef();
+  const reference::HeightPyramid pyr(store);
+  render::RenderOptions ro;
+  ro.activeTiles = 2;
+  render::RayCaster caster(store, ro);
+  int rays = 0, agree = 0, both = 0, within = 0, levelEq = 0, coarser = 0;
+  for (const geo::CameraPose pose : {geo::CameraPose{46, 10, 400000, 0, -35, 0}, geo::CameraPose{-30, 140, 1500000, 300, -50, 0},
+                                     geo::CameraPose{35, 90, 50000, 90, -15, 0}})
+    for (const render::LodMode lod : {render::LodMode::Exact, render::LodMode::Paper}) {
+      ro.lod = lod;
+      caster.setOptions(ro);
+      const geo::Camera cam = geo::makeCamera(g, pose, 50, 96, 64);
+      const render::Frame f = caster.render(cam);
+      const clipmap::ResidencyPlan& plan = caster.plan();
+      ASSERT_FALSE(plan.allResident);
+      ASSERT_EQ(plan.slotCount, 4 + 4 + 4 + 2 + 1);  // 2x2 on levels 0-2, 2x1 (all of it) on 3, the top tile
+      reference::CastOptions co;
+      co.lod = toRule(lod);
+      co.lLow = plan.lLow;
+      for (int py = 0; py < cam.height; ++py)
+        for (int px = 0; px < cam.width; ++px) {
+          const size_t i = size_t(py * cam.width + px);
+          const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
+          const bool gh = f.info[4 * i + 2] > 0.5f;
+          if (std::getenv("TC_DEBUG") && (gh != c.hit || (gh && int(f.info[4 * i]) != c.level)) && px % 8 == 0)
+            std::printf("    differ: lod %s px %d py %d gpu hit %d level %g steps %g | cpu hit %d level %d steps %d\n",
+                        render::toString(lod), px, py, int(gh), f.info[4 * i], f.info[4 * i + 1], int(c.hit), c.level, c.steps);
+          ++rays;
+          agree += gh == c.hit;
+          if (!gh || !c.hit) continue;
+          ++both;
+          const int lvl = std::max(int(f.info[4 * i]), c.level);
+          within += std::abs(f.hit[4 * i] - c.col) <= std::ldexp(1.0, lvl) &&
+                    std::abs(f.hit[4 * i + 1] - c.row) <= std::ldexp(1.0, lvl);
+          levelEq += int(f.info[4 * i]) == c.level;
+          coarser += lod == render::LodMode::Exact && f.info[4 * i] > 0;
+        }
+    }
+  EXPECT_GE(double(agree) / rays, 0.995);
+  EXPECT_GT(both, rays / 3);
+  EXPECT_GE(double(within) / both, 0.995);
+  EXPECT_GE(double(levelEq) / both, 0.99);
+  EXPECT_GT(coarser, both / 100);  // even exact mode had to stop above level 0 outside the area
+}
+
 }  // namespace

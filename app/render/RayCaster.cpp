@@ -44,6 +44,9 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options)
   timer_ = GlQuery(q);
   tileMap_ = createTexture(GL_TEXTURE_2D);
   glTextureStorage2D(tileMap_.get(), 1, GL_R8UI, m.levels[0].tilesX, m.levels[0].tilesY);
+  // An integer texture with a linear filter is incomplete and texelFetch then reads 0.
+  glTextureParameteri(tileMap_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(tileMap_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 }
 
 int RayCaster::stepCap() const {
@@ -74,6 +77,8 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
       heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
       glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
+      glTextureParameteri(heights_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(heights_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       slotKey_.assign(size_t(plan.slotCount), {-1, 0, 0});
     }
     std::vector<float> buf(size_t(m.tileW) * size_t(m.tileH));
