@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Runs the GPU-vs-CPU test and the benchmark on the lent NVIDIA machine (the `device` tool).
+# Expects, carried in the working tree (both git-ignored):
+#   .gl/      glvnd/EGL .debs (Debian's libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
+#   .device/  bin/{tc-bench,test_gpu_reference,zstd}, lib/ (libepoxy, libGeographicLib, liblz4),
+#             stores/{test-stores,stores}.tar.zst   (made by scripts/device_bundle.sh)
+# Writes its results under $OUT.
+set -uo pipefail
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+nv=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
+[ -f "$nv" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
+export LD_LIBRARY_PATH=$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+D=/tmp/tc
+mkdir -p "$D/test-stores" "$D/stores" "$OUT"
+.device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
+.device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
+nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$OUT/gpu.txt"
+git rev-parse HEAD 2>/dev/null | tee -a "$OUT/gpu.txt"
+TC_STORE_DIR=$D/test-stores .device/bin/test_gpu_reference > "$OUT/gpu_reference.txt" 2>&1
+echo "test_gpu_reference exit $?"; tail -4 "$OUT/gpu_reference.txt"
+stores="etopo5=$D/test-stores/etopo5.tcs marble=$D/stores/marble.tcs srtm3=$D/test-stores/srtm3.tcs olinda=$D/stores/olinda.tcs"
+for size in ${SIZES:-1920x1080 1280x1024 1024x768}; do
+  # shellcheck disable=SC2086
+  .device/bin/tc-bench --size "$size" --repeats "${REPEATS:-15}" --csv "$OUT/bench_$size.csv" $stores > "$OUT/bench_$size.md" 2>&1
+  echo "tc-bench $size exit $?"
+done
+cat "$OUT/bench_1920x1080.md"
