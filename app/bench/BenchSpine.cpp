@@ -3,7 +3,7 @@
 // dispatch + glFinish always), steps and texel fetches per ray. Exact mode (level 0 everywhere)
 // is the baseline each LOD rule is compared with, in the same invocation.
 //
-//   tc-bench [--size 1920x1080] [--repeats N] [--csv out.csv] NAME=STORE ...
+//   tc-bench [--size 1920x1080] [--repeats N] [--warmup N] [--csv out.csv] NAME=STORE ...
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -58,13 +58,14 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   try {
-    const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv"}, {});
+    const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv", "--warmup"}, {});
     const auto [w, h] = cli::parseSize(a.get("--size").value_or("1920x1080"));
     const int repeats = a.integer("--repeats", 5);
+    const int warmup = a.integer("--warmup", 200);
     if (a.positional.empty()) throw Error("usage: tc-bench [--size WxH] [--repeats N] [--csv F] NAME=STORE ...");
     render::EglContext ctx;
     std::printf("device: %s | %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str(), ctx.platform().c_str());
-    std::printf("size %dx%d, %d timed dispatches per row (median), all tiles resident\n\n", w, h, repeats);
+    std::printf("size %dx%d, %d warm-up dispatches per view, then %d rounds x 3 dispatches per rule, interleaved (median); all tiles resident\n\n", w, h, warmup, repeats);
     std::printf("| store | view | lod | gpu ms | wall ms | vs exact | steps/ray | p99 steps | fetches/ray | hit %% | mean level |\n");
     std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     std::ofstream csv;
@@ -81,18 +82,37 @@ int main(int argc, char** argv) {
       render::RayCaster caster(store, {});
       for (const View& v : viewsFor(name)) {
         const geo::Camera cam = geo::makeCamera(g, v.pose, 50, w, h);
-        std::map<render::LodMode, double> timeMs;
-        for (render::LodMode lod : {render::LodMode::Exact, render::LodMode::Paper, render::LodMode::Pixel}) {
+        const render::LodMode lods[] = {render::LodMode::Exact, render::LodMode::Paper, render::LodMode::Pixel};
+        auto optionsFor = [&](render::LodMode lod) {
           render::RenderOptions ro;
           ro.lod = lod;
           ro.heightScale = v.heightScale;
-          caster.setOptions(ro);
-          const render::Frame f = caster.render(cam);  // warm-up + counts
-          std::vector<double> gpu, wall;
-          for (const auto& [gm, wm] : caster.timeDispatches(cam, repeats)) {
-            gpu.push_back(gm);
-            wall.push_back(wm);
+          return ro;
+        };
+        // Counts from one read-back frame per rule.
+        std::map<render::LodMode, render::Frame> frames;
+        for (render::LodMode lod : lods) {
+          caster.setOptions(optionsFor(lod));
+          frames[lod] = caster.render(cam);
+        }
+        // Timing: warm the GPU up (clocks ramp from idle), then interleave the rules round by
+        // round so clock drift hits all of them alike; median per rule.
+        caster.setOptions(optionsFor(render::LodMode::Exact));
+        caster.timeDispatches(cam, warmup);
+        std::map<render::LodMode, std::vector<double>> gpu, wall;
+        for (int r = 0; r < repeats; ++r)
+          for (render::LodMode lod : lods) {
+            caster.setOptions(optionsFor(lod));
+            for (const auto& [gm, wm] : caster.timeDispatches(cam, 3)) {
+              gpu[lod].push_back(gm);
+              wall[lod].push_back(wm);
+            }
           }
+        // The GPU clock where the driver times compute work (llvmpipe's reads ~0), else wall.
+        const bool useGpu = median(gpu[render::LodMode::Exact]) > 0.05 * median(wall[render::LodMode::Exact]);
+        const double exactMs = useGpu ? median(gpu[render::LodMode::Exact]) : median(wall[render::LodMode::Exact]);
+        for (render::LodMode lod : lods) {
+          const render::Frame& f = frames[lod];
           const size_t n = size_t(w) * size_t(h);
           std::vector<float> steps(n);
           double sumSteps = 0, fetches = 0, hits = 0, levels = 0;
@@ -107,10 +127,8 @@ int main(int argc, char** argv) {
             levels += hit ? double(f.info[4 * i]) : 0;
           }
           std::nth_element(steps.begin(), steps.begin() + long(n * 99 / 100), steps.end());
-          const double gm = median(gpu), wm = median(wall);
-          const double t = gm > 0 ? gm : wm;
-          timeMs[lod] = t;
-          const double ratio = timeMs[render::LodMode::Exact] / t;
+          const double gm = median(gpu[lod]), wm = median(wall[lod]);
+          const double ratio = exactMs / (useGpu ? gm : wm);
           std::printf("| %s | %s | %s | %.3f | %.2f | %.2fx | %.2f | %.0f | %.2f | %.1f | %.2f |\n", name.c_str(),
                       v.name.c_str(), render::toString(lod), gm, wm, ratio, sumSteps / double(n),
                       double(steps[n * 99 / 100]), fetches / double(n), 100.0 * hits / double(n),
