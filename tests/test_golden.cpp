@@ -1,0 +1,177 @@
+// Golden images rendered on Mesa llvmpipe, compared with tolerances kept beside them
+// (tests/golden/tolerances.txt: name max_channel_diff mean_channel_diff max_differing_fraction).
+// TC_UPDATE_GOLDEN=1 rewrites the goldens. On failure the actual image and a diff image are
+// written to the build tree (golden-out/). Also checks the EXR channels of a render.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "app/render/EglContext.h"
+#include "app/render/ImageFiles.h"
+#include "app/render/RayCaster.h"
+#include "clipmap/Store.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+
+namespace {
+
+struct Golden {
+  std::string name, store;
+  geo::CameraPose pose;
+  double heightScale;
+  render::LodMode lod;
+};
+
+const Golden kGoldens[] = {
+    {"etopo5_india_down", "etopo5", {20, 80, 3500000, 0, -90, 0}, 1, render::LodMode::Paper},
+    {"etopo5_himalaya_oblique", "etopo5", {18, 86, 900000, 0, -22, 0}, 20, render::LodMode::Paper},
+    {"etopo5_alps_exact", "etopo5", {40, 9, 500000, 10, -25, 0}, 20, render::LodMode::Exact},
+    {"srtm3_gothenburg", "srtm3", {57.55, 11.70, 6000, 30, -30, 0}, 3, render::LodMode::Paper},
+    {"olinda_oblique", "olinda", {-8.07, -34.87, 2500, 0, -35, 0}, 5, render::LodMode::Pixel},
+};
+
+struct Tolerance {
+  double maxDiff = 0, meanDiff = 0, maxFraction = 0;
+};
+
+std::map<std::string, Tolerance> readTolerances() {
+  std::map<std::string, Tolerance> t;
+  std::ifstream f(std::string(TC_SOURCE_DIR) + "/tests/golden/tolerances.txt");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string name;
+    Tolerance tol;
+    ls >> name >> tol.maxDiff >> tol.meanDiff >> tol.maxFraction;
+    t[name] = tol;
+  }
+  return t;
+}
+
+class Goldens : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ctx_ = std::make_unique<render::EglContext>(); }
+  static void TearDownTestSuite() { ctx_.reset(); }
+  static std::unique_ptr<render::EglContext> ctx_;
+};
+std::unique_ptr<render::EglContext> Goldens::ctx_;
+
+}  // namespace
+
+TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
+  const auto tolerances = readTolerances();
+  const bool update = std::getenv("TC_UPDATE_GOLDEN") != nullptr;
+  const std::string outDir = std::filesystem::current_path().string() + "/golden-out";
+  std::filesystem::create_directories(outDir);
+  for (const Golden& gd : kGoldens) {
+    SCOPED_TRACE(gd.name);
+    const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/" + gd.store + ".tcs");
+    render::RenderOptions ro;
+    ro.lod = gd.lod;
+    ro.heightScale = gd.heightScale;
+    render::RayCaster caster(store, ro);
+    const geo::Camera cam = geo::makeCamera(store.manifest().georef(), gd.pose, 50, 240, 135);
+    const render::Frame f = caster.render(cam);
+    const std::string goldenPath = std::string(TC_SOURCE_DIR) + "/tests/golden/" + gd.name + ".png";
+    if (update) {
+      render::writePng(goldenPath, f);
+      continue;
+    }
+    ASSERT_TRUE(tolerances.count(gd.name)) << "no tolerance for " << gd.name;
+    const Tolerance tol = tolerances.at(gd.name);
+    OIIO::ImageBuf golden(goldenPath);
+    ASSERT_TRUE(golden.read(0, 0, true, OIIO::TypeDesc::UINT8)) << golden.geterror();
+    ASSERT_EQ(golden.spec().width, f.width);
+    ASSERT_EQ(golden.spec().height, f.height);
+    std::vector<unsigned char> g(size_t(f.width) * size_t(f.height) * 4);
+    golden.get_pixels(golden.roi(), OIIO::TypeDesc::UINT8, g.data());
+    double maxDiff = 0, sum = 0;
+    size_t differing = 0;
+    std::vector<unsigned char> diff(g.size(), 255);
+    for (size_t i = 0; i < g.size(); i += 4) {
+      int px = 0;
+      for (int c = 0; c < 3; ++c) {
+        const int d = std::abs(int(g[i + size_t(c)]) - int(f.rgba[i + size_t(c)]));
+        maxDiff = std::max(maxDiff, double(d));
+        sum += d;
+        px = std::max(px, d);
+        diff[i + size_t(c)] = (unsigned char)std::min(255, d * 8);
+      }
+      differing += px > 2 ? 1 : 0;
+    }
+    const double mean = sum / double(g.size() / 4 * 3), frac = double(differing) / double(g.size() / 4);
+    const bool ok = maxDiff <= tol.maxDiff && mean <= tol.meanDiff && frac <= tol.maxFraction;
+    if (!ok) {
+      render::writePng(outDir + "/" + gd.name + ".actual.png", f);
+      render::Frame d = f;
+      d.rgba = diff;
+      render::writePng(outDir + "/" + gd.name + ".diff.png", d);
+    }
+    EXPECT_TRUE(ok) << "max " << maxDiff << " (<= " << tol.maxDiff << "), mean " << mean << " (<= "
+                    << tol.meanDiff << "), differing " << frac << " (<= " << tol.maxFraction << "); see "
+                    << outDir;
+  }
+}
+
+TEST_F(Goldens, ExrChannelsAreConsistent) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const geo::Georef g = store.manifest().georef();
+  render::RenderOptions ro;
+  ro.heightScale = 20;
+  render::RayCaster caster(store, ro);
+  // Looking over the Himalaya towards the horizon: ground and sky in one frame.
+  const geo::Camera cam = geo::makeCamera(g, {18, 86, 900000, 0, -22, 0}, 50, 64, 48);
+  const render::Frame f = caster.render(cam);
+  test::TempDir tmp;
+  render::writeExr(tmp / "hit.exr", f, g);
+  auto in = OIIO::ImageInput::open(tmp / "hit.exr");
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& s = in->spec();
+  const std::vector<std::string> want = {"lat", "lon", "height", "col", "row", "distance", "level", "steps"};
+  ASSERT_EQ(s.nchannels, 8);
+  // OpenEXR keeps channels sorted by name: find each by name.
+  std::vector<int> at;
+  for (const std::string& n : want) {
+    const auto it = std::find(s.channelnames.begin(), s.channelnames.end(), n);
+    ASSERT_NE(it, s.channelnames.end()) << "no channel " << n;
+    at.push_back(int(it - s.channelnames.begin()));
+  }
+  std::vector<float> raw(size_t(s.width) * size_t(s.height) * 8);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 8, OIIO::TypeDesc::FLOAT, raw.data()));
+  int hits = 0, misses = 0;
+  for (int i = 0; i < s.width * s.height; ++i) {
+    float p[8];
+    for (int c = 0; c < 8; ++c) p[c] = raw[size_t(i) * 8 + size_t(at[size_t(c)])];
+    EXPECT_GE(p[7], 0);  // steps always written
+    if (std::isnan(p[0])) {
+      ++misses;
+      for (int c = 0; c < 7; ++c) EXPECT_TRUE(std::isnan(p[c]));
+      continue;
+    }
+    ++hits;
+    const geo::LatLon ll = g.gridToGeo({double(p[3]), double(p[4])});
+    EXPECT_NEAR(p[0], ll.latDeg, 1e-4);
+    EXPECT_NEAR(p[1], ll.lonDeg, 1e-4);
+    // distance = |hit - camera| in the local frame (metres).
+    const double dx = (double(p[3]) - cam.posGrid.x) * cam.metresPerColumn;
+    const double dy = (double(p[4]) - cam.posGrid.y) * cam.metresPerRow;
+    const double dz = double(p[2]) * ro.heightScale - cam.posGrid.z;
+    EXPECT_NEAR(p[5], std::sqrt(dx * dx + dy * dy + dz * dz), 1e-4 * p[5] + 1);
+    EXPECT_GE(p[2], store.manifest().hMinM - 1);
+    EXPECT_LE(p[2], store.manifest().hMaxM + 1);
+    EXPECT_GE(p[6], 0);
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 100);  // the sky above the horizon
+}
