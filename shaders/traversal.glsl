@@ -72,9 +72,19 @@ Hit traverse(vec3 o, vec3 d) {
     if (min(zEn, zEx) <= h) {
       if (zEn > h) t += (h - zEn) / d.z;  // enters through the top face (d.z < 0 here)
       vec3 p = o + t * d;
-      int lMin = max(lowLevelAt(u_camBase + ivec2(floor(p.xy))), lodOptimal(p));
-      r.lowFetches += 1;
-      if (l > lMin) {
+      // l_min = max(l_low, l_opt) (§3.4); descend while l > l_min. Evaluated lazily: nothing at
+      // level 0, no tile-map read when every tile is resident (l_low = 0), l_opt only if l_low
+      // allows a descent.
+      bool descend = false;
+      if (l > 0) {
+        int low = 0;
+        if (!u_allResident) {
+          low = lowLevelAt(u_camBase + ivec2(floor(p.xy)));
+          r.lowFetches += 1;
+        }
+        descend = l > low && l > lodOptimal(p);
+      }
+      if (descend) {
         ivec2 parent = c;
         l -= 1;
         c = clamp(cellAt(p, l, signs), parent * 2, parent * 2 + 1);
