@@ -25,4 +25,15 @@ for size in ${SIZES:-1920x1080 1280x1024 1024x768}; do
   .device/bin/tc-bench --size "$size" --repeats "${REPEATS:-15}" --csv "$OUT/bench_$size.csv" $stores > "$OUT/bench_$size.md" 2>&1
   echo "tc-bench $size exit $?"
 done
+# A/B: a baseline build of tc-bench carried as bin/tc-bench-base runs in the same call, on the
+# same warm GPU, interleaved with the current one (base, current, base, current).
+if [ -x .device/bin/tc-bench-base ]; then
+  for run in 1 2; do
+    # shellcheck disable=SC2086
+    .device/bin/tc-bench-base --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$OUT/ab_base_$run.csv" $stores > "$OUT/ab_base_$run.md" 2>&1
+    # shellcheck disable=SC2086
+    .device/bin/tc-bench --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$OUT/ab_new_$run.csv" $stores > "$OUT/ab_new_$run.md" 2>&1
+  done
+  echo "A/B: base $(cat .device/bin/tc-bench-base.commit 2>/dev/null) vs current $(cat .device/bin/tc-bench.commit 2>/dev/null)"
+fi
 cat "$OUT/bench_1920x1080.md"
