@@ -4,7 +4,7 @@
 #   .gl/      glvnd/EGL .debs (Debian's libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
 #   .device/  bin/{tc-bench,test_gpu_reference,zstd}, lib/ (libepoxy, libGeographicLib, liblz4),
 #             stores/{test-stores,stores}.tar.zst   (made by scripts/device_bundle.sh)
-# Writes its results under $OUT.
+# Writes its results to $OUT/results.tar.gz.
 set -uo pipefail
 for f in .gl/*.deb; do dpkg -x "$f" /; done
 ldconfig
@@ -12,17 +12,18 @@ nv=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
 [ -f "$nv" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
 export LD_LIBRARY_PATH=$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 D=/tmp/tc
-mkdir -p "$D/test-stores" "$D/stores" "$OUT"
+R=/tmp/tc-results  # everything lands here, then one archive under $OUT (8 files at most come back)
+mkdir -p "$D/test-stores" "$D/stores" "$OUT" "$R"
 .device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
 .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
-nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$OUT/gpu.txt"
-git rev-parse HEAD 2>/dev/null | tee -a "$OUT/gpu.txt"
-TC_STORE_DIR=$D/test-stores .device/bin/test_gpu_reference > "$OUT/gpu_reference.txt" 2>&1
-echo "test_gpu_reference exit $?"; tail -4 "$OUT/gpu_reference.txt"
+nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$R/gpu.txt"
+git rev-parse HEAD 2>/dev/null | tee -a "$R/gpu.txt"
+TC_STORE_DIR=$D/test-stores .device/bin/test_gpu_reference > "$R/gpu_reference.txt" 2>&1
+echo "test_gpu_reference exit $?"; tail -4 "$R/gpu_reference.txt"
 stores="etopo5=$D/test-stores/etopo5.tcs marble=$D/stores/marble.tcs srtm3=$D/test-stores/srtm3.tcs olinda=$D/stores/olinda.tcs"
 for size in ${SIZES:-1920x1080 1280x1024 1024x768}; do
   # shellcheck disable=SC2086
-  .device/bin/tc-bench --size "$size" --repeats "${REPEATS:-15}" --csv "$OUT/bench_$size.csv" $stores > "$OUT/bench_$size.md" 2>&1
+  .device/bin/tc-bench --size "$size" --repeats "${REPEATS:-15}" --csv "$R/bench_$size.csv" $stores > "$R/bench_$size.md" 2>&1
   echo "tc-bench $size exit $?"
 done
 # A/B: a baseline build of tc-bench carried as bin/tc-bench-base runs in the same call, on the
@@ -30,10 +31,11 @@ done
 if [ -x .device/bin/tc-bench-base ]; then
   for run in 1 2; do
     # shellcheck disable=SC2086
-    .device/bin/tc-bench-base --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$OUT/ab_base_$run.csv" $stores > "$OUT/ab_base_$run.md" 2>&1
+    .device/bin/tc-bench-base --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_base_$run.csv" $stores > "$R/ab_base_$run.md" 2>&1
     # shellcheck disable=SC2086
-    .device/bin/tc-bench --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$OUT/ab_new_$run.csv" $stores > "$OUT/ab_new_$run.md" 2>&1
+    .device/bin/tc-bench --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_new_$run.csv" $stores > "$R/ab_new_$run.md" 2>&1
   done
   echo "A/B: base $(cat .device/bin/tc-bench-base.commit 2>/dev/null) vs current $(cat .device/bin/tc-bench.commit 2>/dev/null)"
 fi
-cat "$OUT/bench_1920x1080.md"
+cat "$R/bench_1920x1080.md"
+tar czf "$OUT/results.tar.gz" -C "$R" .
