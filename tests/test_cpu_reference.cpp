@@ -26,6 +26,7 @@
 #include "geo/Camera.h"
 #include "geo/Error.h"
 #include "layers/RasterSource.h"
+#include "tests/TestSupport.h"
 
 namespace {
 
@@ -41,32 +42,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kNoCap = 1 << 30;
 
-tc::geo::Crs utm32n() {
-  tc::geo::Crs c;
-  c.kind = tc::geo::CrsKind::Utm;
-  c.zone = 32;
-  c.north = true;
-  c.epsg = 32632;
-  c.name = "WGS 84 / UTM zone 32N";
-  return c;
-}
-
-/// A height raster held in memory, row 0 = north.
-class MemorySource : public tc::layers::RasterSource {
- public:
-  MemorySource(int64_t w, int64_t h, std::vector<float> data, double pixelM)
-      : georef_(utm32n(), {500000.0, pixelM, 5000000.0, -pixelM}, w, h), data_(std::move(data)) {}
-  const tc::geo::Georef& georef() const override { return georef_; }
-  const std::string& name() const override { return name_; }
-  void readRows(int64_t row0, int64_t count, float* dst) override {
-    std::copy_n(data_.data() + row0 * width(), count * width(), dst);
-  }
-
- private:
-  tc::geo::Georef georef_;
-  std::string name_ = "memory";
-  std::vector<float> data_;
-};
+using tc::test::MemorySource;
 
 /// A built store in its own temporary directory (removed afterwards) and its pyramid. The
 /// Store lives on the heap because the pyramid keeps a pointer to its manifest.
