@@ -28,3 +28,26 @@ int lodOptimal(vec3 p) {
                              : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
   return clamp(int(floor(raw + u_lodBias)), 0, u_levels - 1);
 }
+
+// The descent test of §3.4 without the logarithm: l > l_opt  <=>  raw + bias < l  <=>  A > T_l,
+// with T_l = 2^(bias - l) / (n m) (paper) or 2^(2 (bias - l)) / (W H) (pixel) precomputed per
+// level on the host (u_lodThreshold). The three neighbours' camera-space positions are the
+// corner's plus a constant per axis (u_camStepX/Y/Z), so one full projection is enough.
+uniform float u_lodThreshold[MAX_LEVELS];
+uniform vec3 u_camStepX, u_camStepY, u_camStepZ;  // (right, up, forward) . one cell / unit along x, y, z
+
+bool lodAllowsDescent(vec3 p, int l) {
+  if (u_lodMode == 2) return true;
+  vec3 k = vec3(floor(p.xy), p.z);
+  vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
+                  k.z - u_camFrac.z);
+  vec3 ca = vec3(dot(rel, u_right), dot(rel, u_up), dot(rel, u_fwd));
+  vec3 cb = ca + u_camStepX, cc = ca + u_camStepY, cf = ca + u_camStepZ;
+  if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;  // l_opt = 0 (behind the camera)
+  vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
+  vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
+  // Screen [0,1]^2 is half of these normalised-device units per axis: areas scale by 1/4.
+  vec2 pp = b - a, q = c - a, r = f - a;
+  float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
+  return A > u_lodThreshold[l];
+}

@@ -82,7 +82,7 @@ Hit traverse(vec3 o, vec3 d) {
           low = lowLevelAt(u_camBase + ivec2(floor(p.xy)));
           r.lowFetches += 1;
         }
-        descend = l > low && l > lodOptimal(p);
+        descend = l > low && lodAllowsDescent(p, l);
       }
       if (descend) {
         ivec2 parent = c;

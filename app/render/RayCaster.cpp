@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <glm/geometric.hpp>
+
 #include "app/render/ShaderProgram.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
@@ -167,6 +169,25 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform1i(p, loc(p, "u_lodMode"), int(opt_.lod));
   glProgramUniform1f(p, loc(p, "u_lodBias"), float(opt_.lodBias));
   glProgramUniform1i(p, loc(p, "u_stepCap"), stepCap());
+  // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
+  // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
+  // A > 4^(bias - l) / (W H) for the pixel rule.
+  std::vector<float> thr;
+  for (int l = 0; l < L; ++l) {
+    const double e = opt_.lodBias - double(l);
+    thr.push_back(opt_.lod == LodMode::Pixel
+                      ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
+                      : float(std::exp2(e) / (double(m.tileW) * double(m.tileH))));
+  }
+  glProgramUniform1fv(p, loc(p, "u_lodThreshold"), L, thr.data());
+  auto camStep = [&](glm::dvec3 v) {  // a local-frame step expressed in (right, up, forward)
+    return glm::vec3(float(glm::dot(v, cam.right)), float(glm::dot(v, cam.up)), float(glm::dot(v, cam.forward)));
+  };
+  const glm::vec3 sx = camStep({cam.metresPerColumn, 0, 0}), sy = camStep({0, -cam.metresPerRow, 0}),
+                  sz = camStep({0, 0, 1});
+  glProgramUniform3f(p, loc(p, "u_camStepX"), sx.x, sx.y, sx.z);
+  glProgramUniform3f(p, loc(p, "u_camStepY"), sy.x, sy.y, sy.z);
+  glProgramUniform3f(p, loc(p, "u_camStepZ"), sz.x, sz.y, sz.z);
   const std::vector<layers::ColorStop> cmap = layers::defaultTopoColormap(m.hMaxM);
   std::vector<float> ch, cc;
   for (const auto& s : cmap) {
