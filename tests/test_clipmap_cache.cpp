@@ -1,0 +1,279 @@
+// The residency state machine without a GPU: a counting fake upload sink drives transitions,
+// cancellation when the clip centre moves on, stale results, budgets, eviction order, failures
+// and slot accounting. Also built with ThreadSanitizer (TC_SANITIZE=thread).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <thread>
+
+#include "clipmap/ClipmapCache.h"
+#include "clipmap/PyramidBuilder.h"
+#include "geo/Error.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+using clipmap::TileKey;
+using clipmap::TileState;
+
+namespace {
+
+/// Counts what the cache asks of the GPU and checks the slot protocol: a slot is uploaded only
+/// when free, released only when used, and every upload has the tile's own texels.
+class FakeSink final : public clipmap::UploadSink {
+ public:
+  explicit FakeSink(const clipmap::Store* store) : store_(store) {}
+  void uploadTile(int slot, const TileKey& key, const float* texels) override {
+    EXPECT_EQ(live_.count(slot), 0u) << "slot " << slot << " uploaded while in use";
+    const auto [pl, px, py] = key;
+    bool parentLive = pl == store_->manifest().levelCount() - 1;
+    for (const auto& [s, k] : live_) parentLive = parentLive || k == TileKey{pl + 1, px >> 1, py >> 1};
+    orphanUploads += parentLive ? 0 : 1;
+    live_[slot] = key;
+    ++uploads;
+    const auto [l, tx, ty] = key;
+    const clipmap::Manifest& m = store_->manifest();
+    std::vector<float> want(size_t(m.tileW) * size_t(m.tileH));
+    ASSERT_EQ(store_->readTile(l, tx, ty, want.data()), clipmap::TileStatus::Ok);
+    EXPECT_EQ(std::memcmp(want.data(), texels, m.tileBytes()), 0) << "wrong texels for tile";
+    order.push_back(key);
+  }
+  void releaseSlot(int slot) override {
+    EXPECT_EQ(live_.count(slot), 1u) << "slot " << slot << " released while free";
+    live_.erase(slot);
+    ++releases;
+  }
+  void updateTileMap(const std::vector<uint8_t>& l) override {
+    lLow = l;
+    ++tileMapUpdates;
+  }
+  size_t liveSlots() const { return live_.size(); }
+  bool holds(int slot, const TileKey& k) const {
+    auto it = live_.find(slot);
+    return it != live_.end() && it->second == k;
+  }
+
+  int uploads = 0, releases = 0, tileMapUpdates = 0, orphanUploads = 0;
+  std::vector<uint8_t> lLow;
+  std::vector<TileKey> order;
+
+ private:
+  const clipmap::Store* store_;
+  std::map<int, TileKey> live_;
+};
+
+/// A 1024 x 640 grid in 32-texel tiles: 32 x 20 level-0 tiles, 6 levels.
+struct Fixture {
+  test::TempDir tmp;
+  std::unique_ptr<clipmap::Store> store;
+  Fixture() {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0, 100);
+    std::vector<float> g(1024 * 640);
+    for (auto& v : g) v = u(rng);
+    test::MemorySource src(1024, 640, g);
+    clipmap::BuildOptions bo;
+    bo.tileSize = 32;
+    clipmap::buildStore(src, tmp / "s.tcs", bo);
+    store = std::make_unique<clipmap::Store>(clipmap::Store::open(tmp / "s.tcs"));
+  }
+};
+
+/// Runs frames at a fixed centre until nothing is pending and nothing changes.
+void settle(clipmap::ClipmapCache& c, double col, double row, int maxFrames = 2000) {
+  for (int i = 0; i < maxFrames; ++i) {
+    const clipmap::FrameStats fs = c.update(col, row);
+    if (fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  FAIL() << "did not settle";
+}
+
+}  // namespace
+
+TEST(ClipmapCache, TopTileIsResidentBeforeTheFirstFrame) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  const int top = f.store->manifest().levelCount() - 1;
+  EXPECT_EQ(c.state({top, 0, 0}), TileState::Resident);
+  EXPECT_EQ(sink.uploads, 1);
+  ASSERT_FALSE(sink.lLow.empty());
+  for (uint8_t v : sink.lLow) EXPECT_EQ(v, top);
+}
+
+TEST(ClipmapCache, SettlesToActiveAreaResidentAndClipAreaInRam) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  const double col = 500, row = 300;  // level-0 tile (15, 9)
+  settle(c, col, row);
+  const clipmap::Manifest& m = f.store->manifest();
+  size_t wantResident = 0, wantRam = 0;
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const auto& li = m.levels[size_t(l)];
+    wantResident += size_t(std::min(3, li.tilesX) * std::min(3, li.tilesY));
+    wantRam += size_t(std::min(5, li.tilesX) * std::min(5, li.tilesY));
+  }
+  EXPECT_EQ(c.tilesResident(), wantResident);
+  EXPECT_EQ(c.tilesInRam(), wantRam);
+  EXPECT_EQ(sink.liveSlots(), wantResident);
+  EXPECT_EQ(c.lowLevelAt(col, row), 0);  // full detail under the centre
+  EXPECT_EQ(c.state({0, 15, 9}), TileState::Resident);
+  EXPECT_EQ(c.state({0, 17, 9}), TileState::InRam);  // clip area, outside the active area
+  EXPECT_EQ(c.state({0, 18, 9}), TileState::Absent);  // outside the clip area
+  EXPECT_EQ(c.lowLevelAt(17 * 32 + 1, row), 1);      // level 1's active area covers it
+  // Uploads went top-down: every tile's parent was on the GPU before it.
+  EXPECT_EQ(sink.orphanUploads, 0);
+}
+
+TEST(ClipmapCache, ByteBudgetLimitsUploadsPerFrame) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 3;
+  cfg.uploadBytesPerFrame = 2 * f.store->manifest().tileBytes();
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  int frames = 0;
+  for (; frames < 3000; ++frames) {
+    const clipmap::FrameStats fs = c.update(500, 300);
+    EXPECT_LE(fs.tilesUploaded, 2);
+    EXPECT_LE(fs.bytesUploaded, cfg.uploadBytesPerFrame);
+    if (fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  EXPECT_GE(sink.uploads, 20);  // 3x3 on 4 levels, 3x2, 1 + the top: it took many frames
+}
+
+TEST(ClipmapCache, MovingOnCancelsEvictsAndReusesToroidalSlots) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  cfg.workers = 1;
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  settle(c, 100, 100);  // tile (3, 3)
+  ASSERT_EQ(c.state({0, 3, 3}), TileState::Resident);
+  const int slot = c.plan().levels[0].slot(3, 3);
+  // One tile east: column 2 leaves the active area, column 5 enters it in column 2's slot.
+  settle(c, 100 + 32, 100);
+  EXPECT_EQ(c.state({0, 2, 3}), TileState::InRam);     // still in the clip area, no longer resident
+  EXPECT_EQ(c.state({0, 5, 3}), TileState::Resident);
+  EXPECT_TRUE(sink.holds(c.plan().levels[0].slot(5, 3), TileKey{0, 5, 3}));
+  EXPECT_EQ(c.plan().levels[0].slot(5, 3), c.plan().levels[0].slot(2, 3));  // toroidal reuse
+  EXPECT_TRUE(sink.holds(slot, TileKey{0, 3, 3}));
+  // Far away in one jump: queued reads for the old area are cancelled or come back stale.
+  int cancelled = 0, stale = 0, evicted = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double col = i % 2 ? 100 : 900, row = i % 2 ? 100 : 560;
+    const clipmap::FrameStats fs = c.update(col, row);
+    cancelled += fs.cancelled;
+    stale += fs.staleDropped;
+    evicted += fs.evicted;
+  }
+  EXPECT_GT(evicted, 0);
+  EXPECT_GT(cancelled + stale, 0);
+  settle(c, 900, 560);
+  EXPECT_EQ(c.state({0, 3, 3}), TileState::Absent);  // evicted
+  EXPECT_EQ(c.lowLevelAt(900, 560), 0);
+  EXPECT_EQ(c.lowLevelAt(100, 100), c.plan().lLow[3 * 32 + 3]);
+  EXPECT_GT(c.lowLevelAt(100, 100), 0);  // only coarse levels there now
+}
+
+TEST(ClipmapCache, BudgetsAreCheckedWithAClearMessage) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 5;
+  cfg.clipTiles = 7;
+  cfg.ramBudgetBytes = 10 * f.store->manifest().tileBytes();
+  try {
+    clipmap::ClipmapCache c(*f.store, cfg, sink);
+    FAIL() << "expected a budget error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--ram-budget"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7x7 clip area"), std::string::npos) << e.what();
+  }
+  cfg.ramBudgetBytes = 0;
+  cfg.vramBudgetBytes = 1;
+  EXPECT_THROW(clipmap::ClipmapCache(*f.store, cfg, sink), Error);
+  cfg.vramBudgetBytes = 0;
+  cfg.clipTiles = 3;  // smaller than the active area
+  EXPECT_THROW(clipmap::ClipmapCache(*f.store, cfg, sink), Error);
+  EXPECT_EQ(sink.uploads, 0);
+}
+
+TEST(ClipmapCache, DamagedTileIsFailedOnceAndTheCoarserLevelServesThere) {
+  Fixture f;
+  // Damage level-0 tile (15, 9) on disk before it is read.
+  const clipmap::Manifest& m = f.store->manifest();
+  {
+    std::fstream s(f.tmp / "s.tcs/level_00.f32", std::ios::in | std::ios::out | std::ios::binary);
+    s.seekp(std::streamoff((9 * m.levels[0].tilesX + 15) * m.tileBytes() + 40));
+    s.write("garbage!", 8);
+  }
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  settle(c, 500, 300);
+  EXPECT_EQ(c.state({0, 15, 9}), TileState::Failed);
+  EXPECT_EQ(c.failedTiles().size(), 1u);
+  EXPECT_EQ(c.lowLevelAt(500, 300), 1);   // the coarser level, never a hole
+  EXPECT_EQ(c.lowLevelAt(500 + 32, 300), 0);  // the neighbours are fine
+  // Moving away and back does not retry it (logged once).
+  settle(c, 100, 100);
+  settle(c, 500, 300);
+  EXPECT_EQ(c.failedTiles().size(), 1u);
+  EXPECT_EQ(c.lowLevelAt(500, 300), 1);
+}
+
+TEST(ClipmapCache, NoSlotLeakedAtTeardownUnderRandomFlights) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  {
+    clipmap::ClipmapConfig cfg;
+    cfg.activeTiles = 3;
+    cfg.clipTiles = 5;
+    cfg.workers = 3;
+    cfg.uploadBytesPerFrame = 3 * f.store->manifest().tileBytes();
+    clipmap::ClipmapCache c(*f.store, cfg, sink);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ux(0, 1024), uy(0, 640);
+    double col = 500, row = 300;
+    for (int i = 0; i < 600; ++i) {
+      if (i % 50 == 0) {  // a jump
+        col = ux(rng);
+        row = uy(rng);
+      } else {  // a glide
+        col = std::clamp(col + 7, 0.0, 1023.0);
+        row = std::clamp(row + 3, 0.0, 639.0);
+      }
+      c.update(col, row);
+      // Invariant: the tile map only claims what the sink holds.
+      const clipmap::ResidencyPlan& p = c.plan();
+      for (int ty = 0; ty < p.tileMapH; ty += 3)
+        for (int tx = 0; tx < p.tileMapW; tx += 3) {
+          const int low = p.lLow[size_t(ty * p.tileMapW + tx)];
+          for (int l = low; l < int(p.levels.size()); ++l)
+            ASSERT_TRUE(sink.holds(p.levels[size_t(l)].slot(tx >> l, ty >> l), TileKey{l, tx >> l, ty >> l}))
+                << "tile map points at a tile the GPU does not hold";
+        }
+      EXPECT_LE(c.tilesResident(), size_t(c.slotCount()));
+    }
+  }
+  EXPECT_EQ(sink.liveSlots(), 0u);
+  EXPECT_EQ(sink.uploads, sink.releases);
+}
