@@ -1,4 +1,4 @@
-add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp
+add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/GlTileSink.cpp
                              render/ImageFiles.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
@@ -7,9 +7,9 @@ target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EP
 add_subdirectory(reference)
 
 add_executable(terracast cli/main.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp cli/RenderCommand.cpp
-                         cli/Args.cpp)
+                         cli/Args.cpp cli/RenderArgs.cpp cli/FlightCommands.cpp)
 tc_target_defaults(terracast)
-target_link_libraries(terracast PRIVATE tc_render tc_clipmap tc_layers tc_geo)
+target_link_libraries(terracast PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo)
 
 add_executable(tc-bench bench/BenchSpine.cpp cli/Args.cpp)
 tc_target_defaults(tc-bench)

@@ -3,6 +3,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
+#include "app/cli/RenderArgs.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -13,10 +14,10 @@
 namespace tc::cli {
 
 int runRender(const std::vector<std::string>& argv) {
-  const Args a = parseArgs(argv,
-                           {"--camera", "--fov", "--size", "--lod", "--lod-bias", "--height-scale",
-                            "--step-cap", "--active", "-o", "--exr"},
-                           {"--quiet"});
+  std::set<std::string> valued = renderOptionNames();
+  valued.insert({"--camera", "--flight", "--step", "-o", "--exr"});
+  const Args a = parseArgs(argv, valued, {"--quiet", "--stream"});
+  if (a.get("--flight")) return runRenderFlight(a);
   if (a.positional.size() != 1 || !a.get("--camera"))
     throw Error("usage: terracast render STORE --camera LAT,LON,ALT,HEADING,PITCH[,ROLL] [-o out.png] [--exr out.exr]");
   if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
@@ -32,14 +33,8 @@ int runRender(const std::vector<std::string>& argv) {
     throw Error(std::string("--camera: ") + e.what());
   }
   const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
-  render::RenderOptions ro;
-  ro.lod = render::parseLodMode(a.get("--lod").value_or("paper"));
-  ro.lodBias = a.number("--lod-bias", 0);
-  ro.heightScale = a.number("--height-scale", 1);
-  ro.stepCap = a.integer("--step-cap", 0);
-  ro.activeTiles = a.integer("--active", 0);
-  if (!(ro.heightScale > 0)) throw Error("--height-scale must be positive");
-  if (ro.stepCap < 0 || ro.activeTiles < 0) throw Error("--step-cap and --active must be >= 0");
+  render::RenderOptions ro = renderOptionsFrom(a);
+  ro.streaming = a.has("--stream");
   const double fov = a.number("--fov", 50);
 
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
@@ -52,6 +47,14 @@ int runRender(const std::vector<std::string>& argv) {
   }
   render::EglContext ctx;
   render::RayCaster caster(store, ro);
+  if (ro.streaming) {
+    // A still over a store too large to keep resident: stream until the clipmap has settled
+    // around this view (the frames in between are not written).
+    for (int i = 0; i < 100000; ++i) {
+      const render::FrameTiming ft = caster.step(cam);
+      if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
+    }
+  }
   const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);

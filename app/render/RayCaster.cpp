@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/render/GlTileSink.h"
 #include "app/render/ShaderProgram.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
@@ -49,6 +50,63 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options)
   // An integer texture with a linear filter is incomplete and texelFetch then reads 0.
   glTextureParameteri(tileMap_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(tileMap_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  if (opt_.streaming) {
+    // The active areas' slots are fixed for the session; allocate them, then let the cache fill them.
+    const int slots = clipmap::planResidency(m, opt_.clip.activeTiles, 0, 0).slotCount;
+    GLint maxLayers = 0;
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+    if (slots > maxLayers)
+      throw Error(store.path() + ": the active areas need " + std::to_string(slots) + " array layers, this GPU has " +
+                  std::to_string(maxLayers) + "; use a smaller --active-area");
+    heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, slots);
+    glTextureParameteri(heights_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(heights_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    const uint64_t perFrame = std::max<uint64_t>(opt_.clip.uploadBytesPerFrame, m.tileBytes());
+    const int ring = int(std::max<uint64_t>(16, 3 * perFrame / m.tileBytes()));
+    sink_ = std::make_unique<GlTileSink>(heights_.get(), tileMap_.get(), m.tileW, m.tileH, m.levels[0].tilesX,
+                                         m.levels[0].tilesY, ring);
+    cache_ = std::make_unique<clipmap::ClipmapCache>(store, opt_.clip, *sink_);
+    plan_ = cache_->plan();
+    glCreateBuffers(1, &centrePbo_);
+    glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
+  }
+}
+
+RayCaster::~RayCaster() {
+  cache_.reset();  // joins the loader; releases slots through the sink
+  sink_.reset();
+  if (centreFence_) glDeleteSync(centreFence_);
+  if (centrePbo_) glDeleteBuffers(1, &centrePbo_);
+}
+
+void RayCaster::requestCentre(const geo::Camera& cam) {
+  if (!cache_) return;
+  if (centreFence_) glDeleteSync(centreFence_);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, centrePbo_);
+  glGetTextureSubImage(hitImg_.get(), 0, cam.width / 2, cam.height / 2, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, 16, nullptr);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  centreFence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  centreBaseCol_ = std::floor(cam.posGrid.x);
+  centreBaseRow_ = std::floor(cam.posGrid.y);
+}
+
+void RayCaster::pollCentre() {
+  // §3.3 clip centre: the scene point under the viewport centre, from an earlier frame's centre
+  // hit; read only once the GPU has written it (never a stall).
+  if (!centreFence_ || glClientWaitSync(centreFence_, 0, 0) == GL_TIMEOUT_EXPIRED) return;
+  glDeleteSync(centreFence_);
+  centreFence_ = nullptr;
+  float v[4];
+  glGetNamedBufferSubData(centrePbo_, 0, 16, v);
+  if (std::isnan(v[0])) {
+    haveCentre_ = false;  // the centre looks at the sky: fall back to the coarse estimate
+    return;
+  }
+  haveCentre_ = true;
+  centreCol_ = centreBaseCol_ + double(v[0]);
+  centreRow_ = centreBaseRow_ + double(v[1]);
+  centreZ_ = double(v[2]) * opt_.heightScale;
 }
 
 int RayCaster::stepCap() const {
@@ -67,6 +125,21 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     const double t = (midZ - cam.posGrid.z) / d.z;
     cc = cam.posGrid.x + t * d.x;
     cr = cam.posGrid.y + t * d.y;
+  }
+  if (cache_) {
+    pollCentre();
+    if (haveCentre_) {
+      cc = centreCol_;
+      cr = centreRow_;
+    } else {
+      centreZ_ = midZ;
+    }
+    lastStats_ = cache_->update(cc, cr);
+    centreCol_ = cc;
+    centreRow_ = cr;
+    plan_ = cache_->plan();
+    bytesUploaded_ += lastStats_.bytesUploaded;
+    return;
   }
   for (;;) {
     clipmap::ResidencyPlan plan = clipmap::planResidency(m, opt_.activeTiles, cc, cr, failed_);
@@ -232,6 +305,7 @@ Frame RayCaster::render(const geo::Camera& cam) {
   f.width = cam.width;
   f.height = cam.height;
   dispatch(cam, f.gpuMs, f.wallMs);
+  requestCentre(cam);
   const size_t n = size_t(cam.width) * size_t(cam.height);
   f.hit.resize(n * 4);
   f.info.resize(n * 4);
@@ -260,6 +334,28 @@ std::vector<std::pair<double, double>> RayCaster::timeDispatches(const geo::Came
     out.emplace_back(g, w);
   }
   return out;
+}
+
+}  // namespace tc::render
+
+namespace tc::render {
+
+FrameTiming RayCaster::step(const geo::Camera& cam) {
+  const auto t0 = std::chrono::steady_clock::now();
+  makeResident(cam);
+  ensureImages(cam.width, cam.height);
+  setUniforms(cam);
+  FrameTiming ft;
+  double wall = 0;
+  dispatch(cam, ft.gpuMs, wall);  // ends with glFinish
+  requestCentre(cam);
+  ft.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ft.residency = lastStats_;
+  ft.centreCol = centreCol_;
+  ft.centreRow = centreRow_;
+  ft.centreZ = centreZ_;
+  ft.lowAtCentre = cache_ ? cache_->lowLevelAt(centreCol_, centreRow_) : 0;
+  return ft;
 }
 
 }  // namespace tc::render

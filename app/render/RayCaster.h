@@ -4,11 +4,13 @@
 // method runs on the GL thread.
 
 #include <cstdint>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "app/render/GlObjects.h"
+#include "clipmap/ClipmapCache.h"
 #include "clipmap/Residency.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
@@ -26,6 +28,18 @@ struct RenderOptions {
   int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
   int activeTiles = 0;  ///< 0 = every tile resident; else an N x N active area per level
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
+  /// Stream through the clipmap (active/clip areas, worker threads, per-frame upload budget)
+  /// instead of making every tile resident. Fixed at construction.
+  bool streaming = false;
+  clipmap::ClipmapConfig clip;
+};
+
+/// What one streamed frame cost and moved.
+struct FrameTiming {
+  double gpuMs = 0, wallMs = 0;  ///< dispatch (timer query), whole frame incl. residency update
+  clipmap::FrameStats residency;
+  int lowAtCentre = 0;           ///< l_low at the clip centre after the update
+  double centreCol = 0, centreRow = 0, centreZ = 0;  ///< clip centre (grid, scaled metres)
 };
 
 /// One rendered frame read back to the host. Row 0 is the top of the image.
@@ -41,6 +55,7 @@ struct Frame {
 class RayCaster {
  public:
   RayCaster(const clipmap::Store& store, const RenderOptions& options);
+  ~RayCaster();
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
@@ -48,6 +63,11 @@ class RayCaster {
   Frame render(const geo::Camera& cam);
   /// Casts `repeats` times without reading back; returns per-dispatch times (gpu ms, wall ms).
   std::vector<std::pair<double, double>> timeDispatches(const geo::Camera& cam, int repeats);
+  /// One frame of a flight: residency update, cast, no read-back but the centre pixel
+  /// (asynchronously, for the next frame's clip centre). Ends with glFinish.
+  FrameTiming step(const geo::Camera& cam);
+  /// The residency cache when streaming (else null).
+  const clipmap::ClipmapCache* cache() const { return cache_.get(); }
 
   void setOptions(const RenderOptions& o) { opt_ = o; }
   const RenderOptions& options() const { return opt_; }
@@ -62,6 +82,8 @@ class RayCaster {
   void ensureImages(int w, int h);
   void setUniforms(const geo::Camera& cam);
   void dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs);
+  void requestCentre(const geo::Camera& cam);
+  void pollCentre();
 
   const clipmap::Store& store_;
   RenderOptions opt_;
@@ -73,6 +95,15 @@ class RayCaster {
   std::vector<clipmap::TileKey> slotKey_;  ///< what each array slot holds; level -1 = empty
   std::set<clipmap::TileKey> failed_;
   uint64_t bytesUploaded_ = 0;
+  // Streaming.
+  std::unique_ptr<clipmap::UploadSink> sink_;
+  std::unique_ptr<clipmap::ClipmapCache> cache_;
+  clipmap::FrameStats lastStats_;
+  GLuint centrePbo_ = 0;
+  GLsync centreFence_ = nullptr;
+  double centreBaseCol_ = 0, centreBaseRow_ = 0;
+  bool haveCentre_ = false;
+  double centreCol_ = 0, centreRow_ = 0, centreZ_ = 0;
 };
 
 }  // namespace tc::render
