@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "geo/Error.h"
+#include "layers/SyntheticCity.h"
 
 namespace tc::layers {
 
@@ -65,6 +66,24 @@ class FractalSource final : public RasterSource {
 bool isSyntheticSpec(const std::string& spec) { return spec.rfind("synthetic:", 0) == 0; }
 
 std::unique_ptr<RasterSource> openSyntheticSource(const std::string& spec) {
+  if (spec.rfind("synthetic:city", 0) == 0) {
+    // synthetic:city[:WxH[:CELL_M[:SEED]]], default the paper's City 2 at 0.25 m.
+    CityParams p;
+    long long w = 0, h = 0;
+    double cell = 0.25;
+    unsigned seed = 1;
+    char tail = 0;
+    const int n = std::sscanf(spec.c_str(), "synthetic:city:%lldx%lld:%lf:%u%c", &w, &h, &cell, &seed, &tail);
+    if (spec != "synthetic:city" && (n < 2 || n > 4 || w <= 0 || h <= 0 || !(cell >= 0.05 && cell <= 10)))
+      throw fileError(spec, "malformed synthetic source; expected synthetic:city[:WxH[:CELL_M[:SEED]]]");
+    if (n >= 2) {
+      p.width = w;
+      p.height = h;
+    }
+    p.cellM = cell;
+    p.seed = seed;
+    return makeSyntheticCity(p);
+  }
   long long w = 0, h = 0;
   unsigned seed = 1;
   char tail = 0;

@@ -14,7 +14,9 @@ namespace tc::layers {
 bool isSyntheticSpec(const std::string& spec);
 
 /// "synthetic:fractal:WxH[:SEED]" — fractal value-noise terrain, 0..~3000 m, on a 1 m UTM 32N
-/// grid. Throws tc::Error for a malformed spec.
+/// grid; "synthetic:city[:WxH[:CELL_M[:SEED]]]" — a procedural city (layers/SyntheticCity.h),
+/// by default the paper's City 2 size, 83,600 x 105,200 at 0.25 m. Throws tc::Error for a
+/// malformed spec.
 std::unique_ptr<RasterSource> openSyntheticSource(const std::string& spec);
 
 }  // namespace tc::layers

@@ -4,7 +4,10 @@
 // is the baseline each LOD rule is compared with, in the same invocation.
 //
 //   tc-bench [--size 1920x1080] [--repeats N] [--warmup N] [--csv out.csv] NAME=STORE ...
+//   tc-bench build synthetic:... -o STORE        (the builder, for machines without GDAL)
+//   tc-bench flight STORE --flight F ...         (= terracast bench)
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +16,9 @@
 #include <vector>
 
 #include "app/cli/Args.h"
+#include "app/cli/Commands.h"
+#include "clipmap/PyramidBuilder.h"
+#include "layers/SyntheticSource.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
@@ -56,8 +62,35 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+/// `tc-bench build SYNTHETIC_SPEC -o STORE`: the builder without GDAL (the GPU device has none).
+int buildSynthetic(const std::vector<std::string>& argv) {
+  const cli::Args a = cli::parseArgs(argv, {"-o", "--tile-size"}, {"--force"});
+  if (a.positional.size() != 1 || !a.get("-o") || !layers::isSyntheticSpec(a.positional[0]))
+    throw Error("usage: tc-bench build synthetic:... -o STORE [--tile-size N] [--force]");
+  auto src = layers::openSyntheticSource(a.positional[0]);
+  clipmap::BuildOptions bo;
+  bo.tileSize = a.integer("--tile-size", 512);
+  bo.force = a.has("--force");
+  const auto t0 = std::chrono::steady_clock::now();
+  int64_t last = -1;
+  bo.progress = [&](int64_t done, int64_t total) {
+    const int64_t pct = 100 * done / total;
+    if (pct / 10 != last / 10) std::fprintf(stderr, "  %lld%% %.0f s\n", (long long)pct,
+                                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    last = pct;
+  };
+  const clipmap::BuildStats st = clipmap::buildStore(*src, *a.get("-o"), bo);
+  std::printf("%s (SYNTHETIC): %lld x %lld, %d levels, %lld tiles, %.1f GiB, %.1f s\n", a.get("-o")->c_str(),
+              (long long)src->width(), (long long)src->height(), st.levels, (long long)st.tiles,
+              double(st.bytes) / 1073741824.0,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string(argv[1]) == "build") return buildSynthetic({argv + 2, argv + argc});
+    if (argc > 1 && std::string(argv[1]) == "flight") return cli::runBench({argv + 2, argv + argc});
     const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv", "--warmup"}, {});
     const auto [w, h] = cli::parseSize(a.get("--size").value_or("1920x1080"));
     const int repeats = a.integer("--repeats", 5);

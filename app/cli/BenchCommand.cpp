@@ -1,0 +1,120 @@
+// `terracast bench STORE --flight F --sizes WxH,...`: a streamed flight per resolution, the
+// paper's table 2 columns (frames, min fps, avg fps) plus p50/p99 frame time, tiles loaded,
+// bytes uploaded and stall frames; CSV and JSON on request. No GDAL, no image files: this file
+// also builds into tc-bench for the GPU device.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "app/cli/Args.h"
+#include "app/cli/Commands.h"
+#include "app/cli/RenderArgs.h"
+#include "app/reference/CpuRayCaster.h"
+#include "app/render/EglContext.h"
+#include "app/render/RayCaster.h"
+#include "clipmap/Store.h"
+#include "geo/Error.h"
+#include "geo/Flight.h"
+
+namespace tc::cli {
+
+namespace {
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
+}
+}  // namespace
+
+int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }
+
+int runBench(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = renderOptionNames();
+  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json"});
+  const Args a = parseArgs(argv, valued, {"--quiet"});
+  if (a.positional.size() != 1 || !a.get("--flight"))
+    throw Error("usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] [--json F]");
+  const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
+  const double step = a.number("--step", 1.0 / 60.0);
+  if (!(step > 0)) throw Error("--step must be positive (seconds)");
+  render::RenderOptions ro = renderOptionsFrom(a);
+  ro.streaming = true;
+  const double fov = a.number("--fov", 50);
+  std::vector<std::pair<int, int>> sizes;
+  {
+    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
+    std::string item;
+    while (std::getline(ss, item, ',')) sizes.push_back(parseSize(item));
+  }
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const clipmap::Manifest& m = store.manifest();
+  const geo::Georef g = m.georef();
+  render::EglContext ctx;
+  reference::CastOptions lodOpt;
+  lodOpt.lod = ro.lod == render::LodMode::Paper ? reference::LodRule::Paper
+               : ro.lod == render::LodMode::Pixel ? reference::LodRule::Pixel
+                                                  : reference::LodRule::Exact;
+  lodOpt.lodBias = ro.lodBias;
+  lodOpt.heightScale = ro.heightScale;
+  std::ofstream csv, json;
+  if (auto c = a.get("--csv")) csv.open(*c);
+  if (auto j = a.get("--json")) json.open(*j);
+  if (csv) csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,mib_uploaded,stall_frames,stall_pct,failed_tiles,renderer\n";
+  if (json) json << "[\n";
+  std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
+  std::printf("store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame\n\n",
+              store.path().c_str(), a.get("--flight")->c_str(), flight.duration(), step, render::toString(ro.lod),
+              ro.clip.activeTiles, ro.clip.activeTiles, ro.clip.clipTiles, ro.clip.clipTiles,
+              double(ro.clip.uploadBytesPerFrame) / 1048576.0);
+  std::printf("| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | tiles loaded | MiB uploaded | stall frames |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  bool first = true;
+  for (const auto& [w, h] : sizes) {
+    render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
+    const int n = flightFrameCount(flight, step);
+    std::vector<double> wall, gpu;
+    long tilesLoaded = 0, stalls = 0;
+    uint64_t bytes = 0;
+    for (int i = 0; i < n; ++i) {
+      const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);
+      const render::FrameTiming ft = caster.step(cam);
+      wall.push_back(ft.wallMs);
+      gpu.push_back(ft.gpuMs);
+      tilesLoaded += ft.residency.tilesLoaded;
+      bytes += ft.residency.bytesUploaded;
+      // A stall frame: the level wanted at the clip centre (l_opt there) was not resident.
+      const glm::dvec3 p{ft.centreCol, ft.centreRow, ft.centreZ};
+      const int want = reference::lodOptimal(cam, p, m, lodOpt);
+      stalls += ft.lowAtCentre > want ? 1 : 0;
+    }
+    double total = 0;
+    for (double x : wall) total += x;
+    const double maxMs = *std::max_element(wall.begin(), wall.end());
+    const double avgFps = 1000.0 * double(n) / total, minFps = 1000.0 / maxMs;
+    const size_t failed = caster.cache() ? caster.cache()->failedTiles().size() : 0;
+    std::printf("| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %ld | %.1f | %ld (%.2f%%) |\n", w, h, n, minFps, avgFps,
+                percentile(wall, 0.5), percentile(wall, 0.99), maxMs, tilesLoaded, double(bytes) / 1048576.0, stalls,
+                100.0 * double(stalls) / double(n));
+    std::fflush(stdout);
+    if (csv)
+      csv << store.path() << "," << *a.get("--flight") << "," << w << "," << h << "," << n << "," << minFps << "," << avgFps
+          << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << "," << percentile(gpu, 0.5)
+          << "," << percentile(gpu, 0.99) << "," << tilesLoaded << "," << double(bytes) / 1048576.0 << "," << stalls << ","
+          << 100.0 * double(stalls) / double(n) << "," << failed << ",\"" << ctx.renderer() << "\"\n";
+    if (json) {
+      json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w << ", \"height\": " << h
+           << ", \"frames\": " << n << ", \"min_fps\": " << minFps << ", \"avg_fps\": " << avgFps
+           << ", \"p50_ms\": " << percentile(wall, 0.5) << ", \"p99_ms\": " << percentile(wall, 0.99)
+           << ", \"tiles_loaded\": " << tilesLoaded << ", \"bytes_uploaded\": " << bytes << ", \"stall_frames\": " << stalls
+           << ", \"failed_tiles\": " << failed << ", \"renderer\": \"" << ctx.renderer() << "\"}";
+      first = false;
+    }
+  }
+  if (json) json << "\n]\n";
+  std::printf("\nframe time = residency update + uploads + cast, ending with glFinish (wall clock)\n");
+  return 0;
+}
+
+}  // namespace tc::cli
