@@ -18,6 +18,7 @@
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "clipmap/PyramidBuilder.h"
+#include "clipmap/SyntheticGlobal.h"
 #include "layers/SyntheticSource.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
@@ -67,7 +68,8 @@ int buildSynthetic(const std::vector<std::string>& argv) {
   const cli::Args a = cli::parseArgs(argv, {"-o", "--tile-size"}, {"--force"});
   if (a.positional.size() != 1 || !a.get("-o") || !layers::isSyntheticSpec(a.positional[0]))
     throw Error("usage: tc-bench build synthetic:... -o STORE [--tile-size N] [--force]");
-  auto src = layers::openSyntheticSource(a.positional[0]);
+  auto src = a.positional[0].rfind("synthetic:global:", 0) == 0 ? clipmap::openSyntheticGlobal(a.positional[0])
+                                                                 : layers::openSyntheticSource(a.positional[0]);
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512);
   bo.force = a.has("--force");

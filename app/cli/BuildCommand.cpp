@@ -9,6 +9,7 @@
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "clipmap/PyramidBuilder.h"
+#include "clipmap/SyntheticGlobal.h"
 #include "geo/Error.h"
 #include "layers/GdalSource.h"
 #include "layers/SyntheticSource.h"
@@ -32,7 +33,9 @@ int runBuild(const std::vector<std::string>& argv) {
   if (a.has("--band") && so.band < 1) throw Error("--band must be >= 1");
   if (!(so.zFactor > 0)) throw Error("--z-factor must be positive");
   std::unique_ptr<layers::RasterSource> source =
-      layers::isSyntheticSpec(src) ? layers::openSyntheticSource(src) : layers::openGdalSource(src, so);
+      src.rfind("synthetic:global:", 0) == 0 ? clipmap::openSyntheticGlobal(src)
+      : layers::isSyntheticSpec(src)        ? layers::openSyntheticSource(src)
+                                            : layers::openGdalSource(src, so);
 
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512);
