@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Streaming flights on the GPU device (issue 3): the real stores, and a SYNTHETIC City-2-size
-# store built on the device's own disk (CITY=1). Needs the same carried .gl/ and .device/ as
+# store built on the device's own disk (CITY=1), and a SYNTHETIC Blue-Marble-size global grid
+# (GLOBAL=1). Needs the same carried .gl/ and .device/ as
 # device_bench.sh. Results: $OUT/stream.tar.gz.
 set -uo pipefail
 for f in .gl/*.deb; do dpkg -x "$f" /; done
@@ -20,6 +21,13 @@ if [ "${REAL:-1}" = 1 ]; then
   run $B flight "$D/test-stores/etopo5.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/etopo5.csv" --json "$R/etopo5.json"
   run $B flight "$D/stores/marble.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/marble.csv"
   run $B flight "$D/test-stores/srtm3.tcs" --flight $F/srtm3_coast.csv --sizes "$SIZES" --height-scale 3 --csv "$R/srtm3.csv"
+fi
+if [ "${GLOBAL:-0}" = 1 ]; then
+  # SYNTHETIC Blue-Marble-size global grid from the ETOPO5 store; removed afterwards (disk).
+  run /usr/bin/time -v $B build "synthetic:global:$D/test-stores/etopo5.tcs" -o "$D/global.tcs" --force
+  du -sh "$D/global.tcs" | tee -a "$R/log.txt"
+  run $B flight "$D/global.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/global.csv" --json "$R/global.json"
+  rm -rf "$D/global.tcs"
 fi
 if [ "${CITY:-0}" = 1 ]; then
   df -h /tmp | tee -a "$R/log.txt"
