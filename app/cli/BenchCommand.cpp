@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/RenderArgs.h"
@@ -71,6 +73,7 @@ int runBench(const std::vector<std::string>& argv) {
   std::printf("| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | tiles loaded | MiB uploaded | stall frames |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   bool first = true;
+  std::vector<std::string> memoryLines;
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
     const int n = flightFrameCount(flight, step);
@@ -94,6 +97,20 @@ int runBench(const std::vector<std::string>& argv) {
     const double maxMs = *std::max_element(wall.begin(), wall.end());
     const double avgFps = 1000.0 * double(n) / total, minFps = 1000.0 / maxMs;
     const size_t failed = caster.cache() ? caster.cache()->failedTiles().size() : 0;
+    // Memory: what the clipmap holds (RAM tiles, VRAM slots + tile map) and the output images
+    // (two RGBA32F + one RGBA8 per pixel), next to the process's peak RSS.
+    struct rusage ru {};
+    ::getrusage(RUSAGE_SELF, &ru);
+    const double ramTilesMiB = caster.cache() ? double(caster.cache()->tilesInRam() * m.tileBytes()) / 1048576.0 : 0;
+    const double vramMiB = (caster.cache() ? double(caster.cache()->vramBytesNeeded()) : 0) / 1048576.0 +
+                           double(size_t(w) * size_t(h) * 36) / 1048576.0;
+    char mem[256];
+    std::snprintf(mem, sizeof mem,
+                  "%dx%d: peak RSS %.0f MiB, clip-area tiles in RAM %.1f MiB (needs at most %.1f), VRAM %.1f MiB "
+                  "(tiles + tile map + images)",
+                  w, h, double(ru.ru_maxrss) / 1024.0, ramTilesMiB,
+                  double(caster.cache() ? caster.cache()->ramBytesNeeded() : 0) / 1048576.0, vramMiB);
+    memoryLines.push_back(mem);
     std::printf("| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %ld | %.1f | %ld (%.2f%%) |\n", w, h, n, minFps, avgFps,
                 percentile(wall, 0.5), percentile(wall, 0.99), maxMs, tilesLoaded, double(bytes) / 1048576.0, stalls,
                 100.0 * double(stalls) / double(n));
@@ -114,6 +131,7 @@ int runBench(const std::vector<std::string>& argv) {
   }
   if (json) json << "\n]\n";
   std::printf("\nframe time = residency update + uploads + cast, ending with glFinish (wall clock)\n");
+  for (const std::string& l : memoryLines) std::printf("memory %s\n", l.c_str());
   return 0;
 }
 
