@@ -37,3 +37,6 @@ tc_test(test_clipmap_cache unit test_clipmap_cache.cpp)
 target_link_libraries(test_clipmap_cache PRIVATE tc_clipmap)
 tc_test(test_streaming gpu test_streaming.cpp)
 target_link_libraries(test_streaming PRIVATE tc_render tc_refcast tc_clipmap)
+# These build their own stores: no need for the real-data fixture (and the TSan build has no
+# terracast binary to make it).
+set_tests_properties(test_pyramid test_cpu_reference test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
