@@ -70,6 +70,7 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
   sink_.uploadTile(slot, topKey, texels->data());
   slotOwner_[size_t(slot)] = topKey;
   entries_[pack(topKey)] = {TileState::Resident, 0, texels};
+  top_ = texels;
   loader_ = std::make_unique<TileLoader>(store, cfg_.workers);
   rebuildTileMap();
   sink_.updateTileMap(plan_.lLow);
@@ -233,6 +234,49 @@ void ClipmapCache::rebuildTileMap() {
       }
       plan_.lLow[size_t(ty) * size_t(plan_.tileMapW) + size_t(tx)] = uint8_t(low);
     }
+}
+
+bool ClipmapCache::coarseCast(const double o[3], const double d[3], double S, double& col, double& row) const {
+  const Manifest& m = store_.manifest();
+  const int top = m.levelCount() - 1;
+  const LevelInfo& li = m.levels[size_t(top)];
+  const double s = std::ldexp(1.0, top);
+  const double lo[3] = {0, 0, m.hMinM * S}, hi[3] = {double(m.width), double(m.height), m.hMaxM * S};
+  double tIn = 0, tOut = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0) {
+      if (o[i] < lo[i] || o[i] > hi[i]) return false;
+      continue;
+    }
+    const double a = (lo[i] - o[i]) / d[i], b = (hi[i] - o[i]) / d[i];
+    tIn = std::max(tIn, std::min(a, b));
+    tOut = std::min(tOut, std::max(a, b));
+  }
+  if (tIn > tOut) return false;
+  int64_t cx = std::clamp<int64_t>(int64_t(std::floor((o[0] + tIn * d[0]) / s)), 0, li.width - 1);
+  int64_t cy = std::clamp<int64_t>(int64_t(std::floor((o[1] + tIn * d[1]) / s)), 0, li.height - 1);
+  double t = tIn;
+  for (int step = 0; step < 4 * (m.tileW + m.tileH); ++step) {
+    const double tx = d[0] > 0 ? ((double(cx) + 1) * s - o[0]) / d[0] : d[0] < 0 ? (double(cx) * s - o[0]) / d[0] : 1e300;
+    const double ty = d[1] > 0 ? ((double(cy) + 1) * s - o[1]) / d[1] : d[1] < 0 ? (double(cy) * s - o[1]) / d[1] : 1e300;
+    const double te = std::min({tx, ty, tOut});
+    const float hv = (*top_)[size_t(cy) * size_t(m.tileW) + size_t(cx)];
+    if (!std::isnan(hv)) {
+      const double h = double(hv) * S, zen = o[2] + t * d[2], zex = o[2] + te * d[2];
+      if (std::min(zen, zex) <= h) {
+        const double th = zen > h ? t + (h - zen) / d[2] : t;
+        col = o[0] + th * d[0];
+        row = o[1] + th * d[1];
+        return true;
+      }
+    }
+    t = te;
+    if (t >= tOut) return false;
+    if (tx <= ty) cx += d[0] > 0 ? 1 : -1;
+    if (ty <= tx) cy += d[1] > 0 ? 1 : -1;
+    if (cx < 0 || cy < 0 || cx >= li.width || cy >= li.height) return false;
+  }
+  return false;
 }
 
 int ClipmapCache::lowLevelAt(double col, double row) const {

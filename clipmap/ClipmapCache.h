@@ -75,6 +75,10 @@ class ClipmapCache {
   /// Windows (x0, y0 = the active area), slot bases, and the current l_low tile map.
   const ResidencyPlan& plan() const { return plan_; }
   int slotCount() const { return plan_.slotCount; }
+  /// The first frame's clip centre (§3.3) when no centre hit exists yet: a coarse CPU cast of
+  /// ray o + t d (grid units, z in scaled metres) against the top level's boxes, which are always
+  /// in RAM. Returns false if the ray misses them.
+  bool coarseCast(const double o[3], const double d[3], double heightScale, double& col, double& row) const;
   /// l_low at level-0 sample (col, row).
   int lowLevelAt(double col, double row) const;
   TileState state(const TileKey& key) const;
@@ -108,6 +112,7 @@ class ClipmapCache {
   std::unordered_map<uint64_t, Entry> entries_;
   std::vector<TileKey> slotOwner_;  ///< level -1 = free
   std::set<TileKey> failed_;
+  std::shared_ptr<std::vector<float>> top_;  ///< the top tile's texels
   uint64_t nextGeneration_ = 1;
   uint64_t ramNeeded_ = 0, vramNeeded_ = 0;
 };

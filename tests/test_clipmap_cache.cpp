@@ -277,3 +277,26 @@ TEST(ClipmapCache, NoSlotLeakedAtTeardownUnderRandomFlights) {
   EXPECT_EQ(sink.liveSlots(), 0u);
   EXPECT_EQ(sink.uploads, sink.releases);
 }
+
+TEST(ClipmapCache, CoarseCastFindsTheTopLevelBoxUnderTheRay) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapCache c(*f.store, {}, sink);
+  const clipmap::Manifest& m = f.store->manifest();
+  double col = 0, row = 0;
+  // Straight down onto (300.5, 200.5): the top box there is hit right below.
+  const double o[3] = {300.5, 200.5, 1000}, down[3] = {0, 0, -1};
+  ASSERT_TRUE(c.coarseCast(o, down, 1.0, col, row));
+  EXPECT_DOUBLE_EQ(col, 300.5);
+  EXPECT_DOUBLE_EQ(row, 200.5);
+  // A level ray above every box misses; one aimed down across the grid lands inside it.
+  const double level[3] = {1, 0, 0};
+  const double high[3] = {-10, 100, m.hMaxM + 5};
+  EXPECT_FALSE(c.coarseCast(high, level, 1.0, col, row));
+  const double slant[3] = {0.7071, 0.0, -0.7071};
+  const double from[3] = {-50, 320, 150};
+  ASSERT_TRUE(c.coarseCast(from, slant, 1.0, col, row));
+  EXPECT_GT(col, 0);
+  EXPECT_LT(col, 1024);
+  EXPECT_NEAR(row, 320, 1e-9);
+}

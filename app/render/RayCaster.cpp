@@ -132,6 +132,14 @@ void RayCaster::makeResident(const geo::Camera& cam) {
       cc = centreCol_;
       cr = centreRow_;
     } else {
+      // No centre hit yet (first frame, or the centre looked at the sky): cast the centre ray
+      // against the top level on the CPU; fall back to the box's mid height.
+      const double o[3] = {cam.posGrid.x, cam.posGrid.y, cam.posGrid.z}, dd[3] = {d.x, d.y, d.z};
+      double c0 = 0, r0 = 0;
+      if (cache_->coarseCast(o, dd, opt_.heightScale, c0, r0)) {
+        cc = c0;
+        cr = r0;
+      }
       centreZ_ = midZ;
     }
     lastStats_ = cache_->update(cc, cr);
