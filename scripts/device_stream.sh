@@ -14,13 +14,24 @@ mkdir -p "$D/test-stores" "$D/stores" "$R" "$OUT"
 B=.device/bin/tc-bench
 F=assets/flights
 SIZES=${SIZES:-1024x768,1280x1024,1920x1080}
-run() { echo "== $*" | tee -a "$R/log.txt"; "$@" 2>&1 | tee -a "$R/log.txt" | tail -6; }
+# Results are re-packed after every step, so a call cut short still brings back what it finished.
+pack() { tar czf "$OUT/stream.tar.gz" -C "$R" .; }
+run() { echo "== $*" | tee -a "$R/log.txt"; "$@" 2>&1 | tee -a "$R/log.txt" | tail -6; pack; }
 if [ "${REAL:-1}" = 1 ]; then
   [ -d "$D/test-stores/etopo5.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
   [ -d "$D/stores/olinda.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
   run $B flight "$D/test-stores/etopo5.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/etopo5.csv" --json "$R/etopo5.json"
   run $B flight "$D/stores/marble.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/marble.csv"
   run $B flight "$D/test-stores/srtm3.tcs" --flight $F/srtm3_coast.csv --sizes "$SIZES" --height-scale 3 --csv "$R/srtm3.csv"
+fi
+if [ "${AB:-0}" = 1 ] && [ -x .device/bin/tc-bench-base ]; then
+  # The spine benchmark, baseline build vs current, same warm GPU, back to back.
+  stores="etopo5=$D/test-stores/etopo5.tcs marble=$D/stores/marble.tcs srtm3=$D/test-stores/srtm3.tcs olinda=$D/stores/olinda.tcs"
+  # shellcheck disable=SC2086
+  run .device/bin/tc-bench-base --size 1920x1080 --repeats 5 --warmup 100 --csv "$R/ab_base.csv" $stores
+  # shellcheck disable=SC2086
+  run .device/bin/tc-bench --size 1920x1080 --repeats 5 --warmup 100 --csv "$R/ab_new.csv" $stores
+  echo "A/B base $(cat .device/bin/tc-bench-base.commit) vs $(cat .device/bin/tc-bench.commit)" | tee -a "$R/log.txt"
 fi
 if [ "${GLOBAL:-0}" = 1 ]; then
   # SYNTHETIC Blue-Marble-size global grid from the ETOPO5 store; removed afterwards (disk).
