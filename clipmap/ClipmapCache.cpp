@@ -10,11 +10,16 @@ namespace tc::clipmap {
 
 const char* toString(TileState s) {
   switch (s) {
-    case TileState::Absent: return "absent";
-    case TileState::Loading: return "loading";
-    case TileState::InRam: return "in RAM";
-    case TileState::Resident: return "resident";
-    case TileState::Failed: return "failed";
+    case TileState::Absent:
+      return "absent";
+    case TileState::Loading:
+      return "loading";
+    case TileState::InRam:
+      return "in RAM";
+    case TileState::Resident:
+      return "resident";
+    case TileState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -37,8 +42,8 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
     : store_(store), cfg_(config), sink_(sink) {
   const Manifest& m = store.manifest();
   if (cfg_.activeTiles < 1 || cfg_.clipTiles < cfg_.activeTiles)
-    throw Error("clipmap: need 1 <= active area <= clip area (got " + std::to_string(cfg_.activeTiles) +
-                " and " + std::to_string(cfg_.clipTiles) + ")");
+    throw Error("clipmap: need 1 <= active area <= clip area (got " + std::to_string(cfg_.activeTiles) + " and " +
+                std::to_string(cfg_.clipTiles) + ")");
   // The active areas' slots are fixed for the session: toroidal addressing keeps each tile in
   // slot base + (ty mod ay) * ax + (tx mod ax) as the areas move.
   plan_ = planResidency(m, cfg_.activeTiles, 0, 0);
@@ -46,7 +51,8 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
   slotOwner_.assign(size_t(plan_.slotCount), kNoTile);
   for (int l = 0; l < m.levelCount(); ++l) {
     const LevelInfo& li = m.levels[size_t(l)];
-    const uint64_t clipTiles = uint64_t(std::min(cfg_.clipTiles, li.tilesX)) * uint64_t(std::min(cfg_.clipTiles, li.tilesY));
+    const uint64_t clipTiles =
+        uint64_t(std::min(cfg_.clipTiles, li.tilesX)) * uint64_t(std::min(cfg_.clipTiles, li.tilesY));
     ramNeeded_ += clipTiles * m.tileBytes();
   }
   vramNeeded_ = uint64_t(plan_.slotCount) * m.tileBytes() + plan_.lLow.size();
@@ -82,24 +88,11 @@ ClipmapCache::~ClipmapCache() {
     if (std::get<0>(slotOwner_[s]) >= 0) sink_.releaseSlot(int(s));
 }
 
-ClipmapCache::Window ClipmapCache::windowFor(int level, int size, double col, double row) const {
-  const Manifest& m = store_.manifest();
-  const LevelInfo& li = m.levels[size_t(level)];
-  Window w;
-  w.w = std::min(size, li.tilesX);
-  w.h = std::min(size, li.tilesY);
-  const double s = std::ldexp(1.0, level);
-  const int ctx = int(std::floor(col / s / m.tileW)), cty = int(std::floor(row / s / m.tileH));
-  w.x0 = std::clamp(ctx - (w.w - 1) / 2, 0, li.tilesX - w.w);
-  w.y0 = std::clamp(cty - (w.h - 1) / 2, 0, li.tilesY - w.h);
-  return w;
-}
-
 void ClipmapCache::markFailed(const TileKey& key, TileStatus st, FrameStats& fs) {
   if (failed_.insert(key).second) {
     const auto [l, tx, ty] = key;
-    std::fprintf(stderr, "terracast: %s: tile %d/%d/%d %s; using a coarser level there\n", store_.path().c_str(), l,
-                 tx, ty, toString(st));
+    std::fprintf(stderr, "terracast: %s: tile %d/%d/%d %s; using a coarser level there\n", store_.path().c_str(), l, tx,
+                 ty, toString(st));
     ++fs.failedNew;
   }
   entries_[pack(key)] = {TileState::Failed, 0, nullptr};
@@ -113,8 +106,8 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
 
   // 1. Move the areas.
   for (int l = 0; l < L; ++l) {
-    clip_[size_t(l)] = windowFor(l, cfg_.clipTiles, centreCol, centreRow);
-    const Window a = windowFor(l, cfg_.activeTiles, centreCol, centreRow);
+    clip_[size_t(l)] = centredWindow(m, l, cfg_.clipTiles, centreCol, centreRow);
+    const LevelWindow a = centredWindow(m, l, cfg_.activeTiles, centreCol, centreRow);
     plan_.levels[size_t(l)].x0 = a.x0;
     plan_.levels[size_t(l)].y0 = a.y0;
   }
@@ -160,10 +153,10 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
   }
   // 4. Queue reads for the clip area: coarse levels first, then by distance to the centre.
   for (int l = L - 1; l >= 0; --l) {
-    const Window& c = clip_[size_t(l)];
+    const LevelWindow& c = clip_[size_t(l)];
     const double s = std::ldexp(1.0, l);
-    for (int ty = c.y0; ty < c.y0 + c.h; ++ty)
-      for (int tx = c.x0; tx < c.x0 + c.w; ++tx) {
+    for (int ty = c.y0; ty < c.y0 + c.ay; ++ty)
+      for (int tx = c.x0; tx < c.x0 + c.ax; ++tx) {
         const TileKey key{l, tx, ty};
         Entry& e = entries_[pack(key)];
         if (e.state != TileState::Absent) continue;
@@ -220,20 +213,9 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
 }
 
 void ClipmapCache::rebuildTileMap() {
-  const Manifest& m = store_.manifest();
-  const int top = m.levelCount() - 1;
-  for (int ty = 0; ty < plan_.tileMapH; ++ty)
-    for (int tx = 0; tx < plan_.tileMapW; ++tx) {
-      // Lowest level with it and every coarser level resident here (the top tile always is).
-      int low = top;
-      for (int l = top - 1; l >= 0; --l) {
-        const int ltx = tx >> l, lty = ty >> l;
-        const LevelWindow& w = plan_.levels[size_t(l)];
-        if (!w.contains(ltx, lty) || slotOwner_[size_t(w.slot(ltx, lty))] != TileKey{l, ltx, lty}) break;
-        low = l;
-      }
-      plan_.lLow[size_t(ty) * size_t(plan_.tileMapW) + size_t(tx)] = uint8_t(low);
-    }
+  computeLowLevels(plan_, [&](int l, int tx, int ty) {
+    return slotOwner_[size_t(plan_.levels[size_t(l)].slot(tx, ty))] == TileKey{l, tx, ty};
+  });
 }
 
 bool ClipmapCache::coarseCast(const double o[3], const double d[3], double S, double& col, double& row) const {
@@ -257,8 +239,12 @@ bool ClipmapCache::coarseCast(const double o[3], const double d[3], double S, do
   int64_t cy = std::clamp<int64_t>(int64_t(std::floor((o[1] + tIn * d[1]) / s)), 0, li.height - 1);
   double t = tIn;
   for (int step = 0; step < 4 * (m.tileW + m.tileH); ++step) {
-    const double tx = d[0] > 0 ? ((double(cx) + 1) * s - o[0]) / d[0] : d[0] < 0 ? (double(cx) * s - o[0]) / d[0] : 1e300;
-    const double ty = d[1] > 0 ? ((double(cy) + 1) * s - o[1]) / d[1] : d[1] < 0 ? (double(cy) * s - o[1]) / d[1] : 1e300;
+    const double tx = d[0] > 0   ? ((double(cx) + 1) * s - o[0]) / d[0]
+                      : d[0] < 0 ? (double(cx) * s - o[0]) / d[0]
+                                 : 1e300;
+    const double ty = d[1] > 0   ? ((double(cy) + 1) * s - o[1]) / d[1]
+                      : d[1] < 0 ? (double(cy) * s - o[1]) / d[1]
+                                 : 1e300;
     const double te = std::min({tx, ty, tOut});
     const float hv = (*top_)[size_t(cy) * size_t(m.tileW) + size_t(cx)];
     if (!std::isnan(hv)) {

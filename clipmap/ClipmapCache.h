@@ -48,15 +48,15 @@ struct ClipmapConfig {
 };
 
 struct FrameStats {
-  int tilesLoaded = 0;    ///< results accepted into RAM this frame
+  int tilesLoaded = 0;  ///< results accepted into RAM this frame
   int tilesUploaded = 0;
   uint64_t bytesUploaded = 0;
-  int staleDropped = 0;   ///< results for tiles no longer wanted
-  int cancelled = 0;      ///< queued requests withdrawn because the clip area moved on
-  int evicted = 0;        ///< tiles dropped from RAM (left the clip area)
+  int staleDropped = 0;  ///< results for tiles no longer wanted
+  int cancelled = 0;     ///< queued requests withdrawn because the clip area moved on
+  int evicted = 0;       ///< tiles dropped from RAM (left the clip area)
   int failedNew = 0;
   bool tileMapChanged = false;
-  size_t pending = 0;     ///< loads queued or in flight after this frame
+  size_t pending = 0;  ///< loads queued or in flight after this frame
 };
 
 class ClipmapCache {
@@ -94,12 +94,7 @@ class ClipmapCache {
     uint64_t generation = 0;
     std::shared_ptr<std::vector<float>> texels;
   };
-  struct Window {
-    int x0 = 0, y0 = 0, w = 0, h = 0;
-    bool contains(int tx, int ty) const { return tx >= x0 && tx < x0 + w && ty >= y0 && ty < y0 + h; }
-  };
   static uint64_t pack(const TileKey& k);
-  Window windowFor(int level, int size, double col, double row) const;
   void markFailed(const TileKey& key, TileStatus st, FrameStats& fs);
   void rebuildTileMap();
 
@@ -108,7 +103,7 @@ class ClipmapCache {
   UploadSink& sink_;
   std::unique_ptr<TileLoader> loader_;
   ResidencyPlan plan_;
-  std::vector<Window> clip_;
+  std::vector<LevelWindow> clip_;  ///< clip areas (slotBase unused)
   std::unordered_map<uint64_t, Entry> entries_;
   std::vector<TileKey> slotOwner_;  ///< level -1 = free
   std::set<TileKey> failed_;

@@ -25,8 +25,8 @@ uint32_t crc32(const void* data, size_t bytes, uint32_t crc) {
   crc = ~crc;
   while (bytes >= 4) {
     crc ^= uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-    crc = kTables[3][crc & 0xFF] ^ kTables[2][(crc >> 8) & 0xFF] ^ kTables[1][(crc >> 16) & 0xFF] ^
-          kTables[0][crc >> 24];
+    crc =
+        kTables[3][crc & 0xFF] ^ kTables[2][(crc >> 8) & 0xFF] ^ kTables[1][(crc >> 16) & 0xFF] ^ kTables[0][crc >> 24];
     p += 4;
     bytes -= 4;
   }

@@ -44,9 +44,12 @@ std::string fmt(double v) {
 
 std::string crsToken(const geo::Crs& c) {
   switch (c.kind) {
-    case geo::CrsKind::Geographic: return "geographic";
-    case geo::CrsKind::Utm: return "utm " + std::to_string(c.zone) + (c.north ? " N" : " S");
-    case geo::CrsKind::Ups: return std::string("ups ") + (c.north ? "N" : "S");
+    case geo::CrsKind::Geographic:
+      return "geographic";
+    case geo::CrsKind::Utm:
+      return "utm " + std::to_string(c.zone) + (c.north ? " N" : " S");
+    case geo::CrsKind::Ups:
+      return std::string("ups ") + (c.north ? "N" : "S");
   }
   return "?";
 }
@@ -60,23 +63,22 @@ std::string Manifest::serialize() const {
   o << "crs " << crsToken(crs) << "\n";
   o << "epsg " << crs.epsg << "\n";
   o << "crs-name " << crs.name << "\n";
-  o << "geotransform " << fmt(transform.x0) << " " << fmt(transform.dx) << " " << fmt(transform.y0)
-    << " " << fmt(transform.dy) << "\n";
+  o << "geotransform " << fmt(transform.x0) << " " << fmt(transform.dx) << " " << fmt(transform.y0) << " "
+    << fmt(transform.dy) << "\n";
   o << "size " << width << " " << height << "\n";
   o << "tile-size " << tileW << " " << tileH << "\n";
   o << "levels " << levels.size() << "\n";
   o << "height-range " << fmt(hMinM) << " " << fmt(hMaxM) << "\n";
   for (size_t l = 0; l < levels.size(); ++l) {
     const LevelInfo& li = levels[l];
-    o << "level " << l << " " << li.width << " " << li.height << " " << li.tilesX << " "
-      << li.tilesY << " " << levelFileName(int(l)) << "\n";
+    o << "level " << l << " " << li.width << " " << li.height << " " << li.tilesX << " " << li.tilesY << " "
+      << levelFileName(int(l)) << "\n";
     for (int ty = 0; ty < li.tilesY; ++ty)
       for (int tx = 0; tx < li.tilesX; ++tx) {
         const TileInfo& t = tile(int(l), tx, ty);
         char crcs[16];
         std::snprintf(crcs, sizeof crcs, "%08" PRIx32, t.crc);
-        o << "t " << tx << " " << ty << " " << fmt(t.minM) << " " << fmt(t.maxM) << " " << crcs
-          << "\n";
+        o << "t " << tx << " " << ty << " " << fmt(t.minM) << " " << fmt(t.maxM) << " " << crcs << "\n";
       }
   }
   o << "end\n";

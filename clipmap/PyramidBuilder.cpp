@@ -183,8 +183,7 @@ class Builder {
       Level& up = levels_[size_t(l) + 1];
       // tileH is even and every band but a level's last has tileH rows, so child band ty lands
       // in rows [(ty % 2) * tileH/2, ...) of the parent band.
-      reduceMax2x2(lv.band.data(), lv.info.width, rows,
-                   up.band.data() + up.rowsInBand * up.info.width);
+      reduceMax2x2(lv.band.data(), lv.info.width, rows, up.band.data() + up.rowsInBand * up.info.width);
       up.rowsInBand += (rows + 1) / 2;
       const int64_t upDone = int64_t(up.nextTileRow) * m_.tileH + up.rowsInBand;
       if (up.rowsInBand == m_.tileH || upDone == up.info.height) emitBand(l + 1);
@@ -203,8 +202,7 @@ class Builder {
 
 }  // namespace
 
-BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn,
-                      const BuildOptions& opt) {
+BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn, const BuildOptions& opt) {
   std::string outDir = outDirIn;
   while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
   if (opt.tileSize < 16 || opt.tileSize > 8192 || opt.tileSize % 2)

@@ -32,8 +32,7 @@ struct BuildStats {
 };
 
 /// Throws tc::Error naming the file for bad input or I/O failure; leaves nothing at outDir then.
-BuildStats buildStore(layers::RasterSource& source, const std::string& outDir,
-                      const BuildOptions& options = {});
+BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, const BuildOptions& options = {});
 
 /// One 2x2 max reduction of rows [0, childRows) of a child band (childW wide) into parent rows
 /// (ceil(childRows/2) rows, ceil(childW/2) wide). NaN never wins; four NaNs give NaN.

@@ -14,9 +14,12 @@ namespace tc::clipmap {
 
 const char* toString(TileStatus s) {
   switch (s) {
-    case TileStatus::Ok: return "ok";
-    case TileStatus::Unreadable: return "unreadable";
-    case TileStatus::ChecksumMismatch: return "checksum mismatch";
+    case TileStatus::Ok:
+      return "ok";
+    case TileStatus::Unreadable:
+      return "unreadable";
+    case TileStatus::ChecksumMismatch:
+      return "checksum mismatch";
   }
   return "?";
 }
@@ -42,8 +45,7 @@ Store Store::open(const std::string& dir) {
     s.fds_.push_back(fd);
     struct stat ls {};
     ::fstat(fd, &ls);
-    const uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) *
-                          uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
+    const uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) * uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
     if (uint64_t(ls.st_size) != want)
       throw fileError(p, "truncated or wrong size (" + std::to_string(ls.st_size) + " bytes, expected " +
                              std::to_string(want) + ")");

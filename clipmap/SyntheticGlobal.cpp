@@ -8,18 +8,13 @@
 
 #include "clipmap/Store.h"
 #include "geo/Error.h"
+#include "layers/SyntheticNoise.h"
 
 namespace tc::clipmap {
 
 namespace {
 
-uint32_t hash3(int64_t a, int64_t b, uint32_t c) {
-  uint64_t h = uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(c) * 0x165667B19E3779F9ull;
-  h ^= h >> 31;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 29;
-  return uint32_t(h);
-}
+using layers::synth::hash3;
 
 /// Value noise in [-0.5, 0.5] on a lattice of `cell` samples (wrapping in x at `period`).
 double noise(int64_t x, int64_t y, int64_t cell, int64_t period, uint32_t seed) {
@@ -65,25 +60,19 @@ class GlobalSource final : public layers::RasterSource {
 
   void readRows(int64_t row0, int64_t count, float* dst) override {
     const int64_t w = width();
-    auto work = [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r) {
-        const double lat = 90.0 - (double(row0 + r) + 0.5) * 180.0 / double(height());
-        for (int64_t c = 0; c < w; ++c) {
-          const double lon = -180.0 + (double(c) + 0.5) * 360.0 / double(w);
-          const double b = baseAt(lat, lon);
-          // Detail at 1/2 .. 1/16 of an ETOPO5 cell: zero mean over a cell, so ETOPO5's shape stays.
-          double d = 0, amp = 1;
-          for (int64_t cell = std::max<int64_t>(2, ratio_ / 2); cell >= 2; cell /= 2, amp *= 0.55)
-            d += amp * noise(c, row0 + r, cell, w, seed_ + uint32_t(cell));
-          const double relief = b > 0 ? 120 + 0.10 * b : 60;
-          dst[r * w + c] = float(b + relief * d);
-        }
+    layers::synth::parallelRows(count, [&](int64_t r) {
+      const double lat = 90.0 - (double(row0 + r) + 0.5) * 180.0 / double(height());
+      for (int64_t c = 0; c < w; ++c) {
+        const double lon = -180.0 + (double(c) + 0.5) * 360.0 / double(w);
+        const double b = baseAt(lat, lon);
+        // Detail at 1/2 .. 1/16 of an ETOPO5 cell: zero mean over a cell, so ETOPO5's shape stays.
+        double d = 0, amp = 1;
+        for (int64_t cell = std::max<int64_t>(2, ratio_ / 2); cell >= 2; cell /= 2, amp *= 0.55)
+          d += amp * noise(c, row0 + r, cell, w, seed_ + uint32_t(cell));
+        const double relief = b > 0 ? 120 + 0.10 * b : 60;
+        dst[r * w + c] = float(b + relief * d);
       }
-    };
-    const int n = int(std::min<int64_t>(std::max(1u, std::thread::hardware_concurrency()), count));
-    std::vector<std::thread> pool;
-    for (int i = 0; i < n; ++i) pool.emplace_back(work, count * i / n, count * (i + 1) / n);
-    for (auto& t : pool) t.join();
+    });
   }
 
  private:

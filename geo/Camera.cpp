@@ -30,12 +30,9 @@ CameraPose parseCameraPose(const std::string& text) {
     v.push_back(x);
   }
   if (v.size() != 5 && v.size() != 6)
-    throw std::invalid_argument("camera '" + text +
-                                "': expected LAT,LON,ALT,HEADING,PITCH[,ROLL] (5 or 6 numbers)");
-  if (v[0] < -90 || v[0] > 90)
-    throw std::invalid_argument("camera '" + text + "': latitude outside [-90, 90]");
-  if (v[4] < -90 || v[4] > 90)
-    throw std::invalid_argument("camera '" + text + "': pitch outside [-90, 90]");
+    throw std::invalid_argument("camera '" + text + "': expected LAT,LON,ALT,HEADING,PITCH[,ROLL] (5 or 6 numbers)");
+  if (v[0] < -90 || v[0] > 90) throw std::invalid_argument("camera '" + text + "': latitude outside [-90, 90]");
+  if (v[4] < -90 || v[4] > 90) throw std::invalid_argument("camera '" + text + "': pitch outside [-90, 90]");
   return {v[0], v[1], v[2], v[3], v[4], v.size() > 5 ? v[5] : 0.0};
 }
 
@@ -48,13 +45,10 @@ glm::dvec3 Camera::rayLocal(double px, double py) const {
   return glm::normalize(forward + sx * right + sy * up);
 }
 
-glm::dvec3 Camera::localToGridDir(glm::dvec3 d) const {
-  return {d.x / metresPerColumn, -d.y / metresPerRow, d.z};
-}
+glm::dvec3 Camera::localToGridDir(glm::dvec3 d) const { return {d.x / metresPerColumn, -d.y / metresPerRow, d.z}; }
 
 bool Camera::projectGrid(glm::dvec3 p, glm::dvec2& screen) const {
-  const glm::dvec3 rel{(p.x - posGrid.x) * metresPerColumn, -(p.y - posGrid.y) * metresPerRow,
-                       p.z - posGrid.z};
+  const glm::dvec3 rel{(p.x - posGrid.x) * metresPerColumn, -(p.y - posGrid.y) * metresPerRow, p.z - posGrid.z};
   const double zc = glm::dot(rel, forward);
   if (!(zc > 1e-9)) return false;
   const double ty = tanHalfFovY(), tx = ty * aspect();
@@ -63,8 +57,7 @@ bool Camera::projectGrid(glm::dvec3 p, glm::dvec2& screen) const {
   return true;
 }
 
-Camera makeCamera(const Georef& georef, const CameraPose& pose, double fovYDeg, int width,
-                  int height) {
+Camera makeCamera(const Georef& georef, const CameraPose& pose, double fovYDeg, int width, int height) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("image size must be positive");
   if (!(fovYDeg > 0 && fovYDeg < 179)) throw std::invalid_argument("fov must be in (0, 179)");
   Camera c;

@@ -45,7 +45,6 @@ struct Camera {
 
 /// Places a pose in the frame of georef. Grid north differs from true north in UTM; the heading
 /// is corrected by the meridian convergence.
-Camera makeCamera(const Georef& georef, const CameraPose& pose, double fovYDeg, int width,
-                  int height);
+Camera makeCamera(const Georef& georef, const CameraPose& pose, double fovYDeg, int width, int height);
 
 }  // namespace tc::geo

@@ -13,8 +13,6 @@ class Error : public std::runtime_error {
 };
 
 /// "FILE: problem" — every user-facing message names the file it is about.
-inline Error fileError(const std::string& file, const std::string& problem) {
-  return Error(file + ": " + problem);
-}
+inline Error fileError(const std::string& file, const std::string& problem) { return Error(file + ": " + problem); }
 
 }  // namespace tc

@@ -52,7 +52,8 @@ Flight Flight::load(const std::string& path) {
       v.push_back(x);
     }
     if (v.size() != 7)
-      throw fileError(path, "line " + std::to_string(lineNo) + ": expected t,lat,lon,alt,heading,pitch,roll (7 numbers), got " +
+      throw fileError(path, "line " + std::to_string(lineNo) +
+                                ": expected t,lat,lon,alt,heading,pitch,roll (7 numbers), got " +
                                 std::to_string(v.size()));
     if (std::abs(v[1]) > 90 || std::abs(v[5]) > 90)
       throw fileError(path, "line " + std::to_string(lineNo) + ": latitude or pitch outside [-90, 90]");

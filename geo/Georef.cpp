@@ -13,9 +13,12 @@ namespace tc::geo {
 
 std::string Crs::describe() const {
   switch (kind) {
-    case CrsKind::Geographic: return "EPSG:4326 (WGS 84 geographic)";
-    case CrsKind::Utm: return "UTM " + std::to_string(zone) + (north ? "N" : "S");
-    case CrsKind::Ups: return std::string("UPS ") + (north ? "N" : "S");
+    case CrsKind::Geographic:
+      return "EPSG:4326 (WGS 84 geographic)";
+    case CrsKind::Utm:
+      return "UTM " + std::to_string(zone) + (north ? "N" : "S");
+    case CrsKind::Ups:
+      return std::string("UPS ") + (north ? "N" : "S");
   }
   return "?";
 }
@@ -50,21 +53,16 @@ Georef::Georef(Crs crs, GeoTransform gt, int64_t width, int64_t height)
   }
 }
 
-glm::dvec2 Georef::gridToNative(glm::dvec2 g) const {
-  return {gt_.x0 + g.x * gt_.dx, gt_.y0 + g.y * gt_.dy};
-}
+glm::dvec2 Georef::gridToNative(glm::dvec2 g) const { return {gt_.x0 + g.x * gt_.dx, gt_.y0 + g.y * gt_.dy}; }
 
-glm::dvec2 Georef::nativeToGrid(glm::dvec2 xy) const {
-  return {(xy.x - gt_.x0) / gt_.dx, (xy.y - gt_.y0) / gt_.dy};
-}
+glm::dvec2 Georef::nativeToGrid(glm::dvec2 xy) const { return {(xy.x - gt_.x0) / gt_.dx, (xy.y - gt_.y0) / gt_.dy}; }
 
 LatLon Georef::gridToGeo(glm::dvec2 g) const {
   glm::dvec2 n = gridToNative(g);
-  if (crs_.kind == CrsKind::Geographic)
-    return {std::clamp(n.y, -90.0, 90.0), GeographicLib::Math::AngNormalize(n.x)};
+  if (crs_.kind == CrsKind::Geographic) return {std::clamp(n.y, -90.0, 90.0), GeographicLib::Math::AngNormalize(n.x)};
   double lat = 0, lon = 0;
-  GeographicLib::UTMUPS::Reverse(crs_.kind == CrsKind::Ups ? 0 : crs_.zone, crs_.north, n.x, n.y,
-                                 lat, lon, /*mgrslimits=*/false);
+  GeographicLib::UTMUPS::Reverse(crs_.kind == CrsKind::Ups ? 0 : crs_.zone, crs_.north, n.x, n.y, lat, lon,
+                                 /*mgrslimits=*/false);
   return {lat, lon};
 }
 
@@ -78,8 +76,7 @@ glm::dvec2 Georef::geoToGrid(LatLon p) const {
   int zone = 0;
   bool north = true;
   double x = 0, y = 0;
-  GeographicLib::UTMUPS::Forward(p.latDeg, p.lonDeg, zone, north, x, y,
-                                 crs_.kind == CrsKind::Ups ? 0 : crs_.zone);
+  GeographicLib::UTMUPS::Forward(p.latDeg, p.lonDeg, zone, north, x, y, crs_.kind == CrsKind::Ups ? 0 : crs_.zone);
   if (north != crs_.north) {
     // Same zone, other hemisphere: UTM's false northing differs by 10,000 km.
     y += north ? 10'000'000.0 : -10'000'000.0;
@@ -97,12 +94,8 @@ double Georef::gridConvergenceDeg(LatLon p) const {
   return gamma;
 }
 
-glm::dvec2 Georef::gridToLocal(glm::dvec2 g) const {
-  return {g.x * rx_, (double(height_) - g.y) * ry_};
-}
+glm::dvec2 Georef::gridToLocal(glm::dvec2 g) const { return {g.x * rx_, (double(height_) - g.y) * ry_}; }
 
-glm::dvec2 Georef::localToGrid(glm::dvec2 xy) const {
-  return {xy.x / rx_, double(height_) - xy.y / ry_};
-}
+glm::dvec2 Georef::localToGrid(glm::dvec2 xy) const { return {xy.x / rx_, double(height_) - xy.y / ry_}; }
 
 }  // namespace tc::geo

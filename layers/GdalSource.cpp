@@ -52,13 +52,10 @@ geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) 
   const char* code = srs.GetAuthorityCode(nullptr);
   const char* auth = srs.GetAuthorityName(nullptr);
   crs.epsg = (code && auth && std::string(auth) == "EPSG") ? std::atoi(code) : 0;
-  const std::string label =
-      "'" + crs.name + "'" + (crs.epsg ? " (EPSG:" + std::to_string(crs.epsg) + ")" : "");
-  const std::string supported =
-      "terracast supports EPSG:4326 and UTM/UPS zones on WGS84 (SIRGAS 2000, ETRS89)";
+  const std::string label = "'" + crs.name + "'" + (crs.epsg ? " (EPSG:" + std::to_string(crs.epsg) + ")" : "");
+  const std::string supported = "terracast supports EPSG:4326 and UTM/UPS zones on WGS84 (SIRGAS 2000, ETRS89)";
   if (!isWgs84LikeEllipsoid(srs))
-    throw fileError(path, "unsupported CRS " + label + ": not on the WGS84/GRS80 ellipsoid; " +
-                              supported);
+    throw fileError(path, "unsupported CRS " + label + ": not on the WGS84/GRS80 ellipsoid; " + supported);
   if (srs.IsGeographic()) {
     if (std::abs(srs.GetAngularUnits() - 0.017453292519943295) > 1e-12)
       throw fileError(path, "unsupported CRS " + label + ": angular unit is not the degree");
@@ -105,19 +102,16 @@ class GdalSource final : public RasterSource {
       throw fileError(path, "has " + std::to_string(bands) + " bands; choose one with --band N");
     const int bandIndex = opt.band == 0 ? 1 : opt.band;
     if (bandIndex < 1 || bandIndex > bands)
-      throw fileError(path, "has no band " + std::to_string(bandIndex) + " (it has " +
-                                std::to_string(bands) + ")");
+      throw fileError(path, "has no band " + std::to_string(bandIndex) + " (it has " + std::to_string(bands) + ")");
     band_ = GDALGetRasterBand(ds_, bandIndex);
     const int64_t w = GDALGetRasterXSize(ds_), h = GDALGetRasterYSize(ds_);
     if (w <= 0 || h <= 0) throw fileError(path, "is empty (0 samples)");
     double gt[6];
-    if (GDALGetGeoTransform(ds_, gt) != CE_None)
-      throw fileError(path, "has no geotransform (not georeferenced)");
+    if (GDALGetGeoTransform(ds_, gt) != CE_None) throw fileError(path, "has no geotransform (not georeferenced)");
     if (gt[2] != 0.0 || gt[4] != 0.0)
       throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
     if (gt[1] <= 0.0 || gt[5] == 0.0) throw fileError(path, "has a degenerate pixel size");
-    const geo::Crs crs =
-        identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
+    const geo::Crs crs = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
     flipped_ = gt[5] > 0;  // south-up rows (e.g. some NetCDF): served north row first
     geo::GeoTransform t{gt[0], gt[1], gt[3], gt[5]};
     if (flipped_) t = {gt[0], gt[1], gt[3] + gt[5] * double(h), -gt[5]};
@@ -143,10 +137,10 @@ class GdalSource final : public RasterSource {
     const int64_t w = width(), h = height();
     const int64_t srcRow = flipped_ ? h - row0 - count : row0;
     CPLErrorReset();
-    if (GDALRasterIO(band_, GF_Read, 0, int(srcRow), int(w), int(count), dst, int(w), int(count),
-                     GDT_Float32, 0, 0) != CE_None)
-      throw fileError(path_, "read failed at rows " + std::to_string(row0) + ".." +
-                                 std::to_string(row0 + count - 1) + ": " + lastGdalMessage());
+    if (GDALRasterIO(band_, GF_Read, 0, int(srcRow), int(w), int(count), dst, int(w), int(count), GDT_Float32, 0, 0) !=
+        CE_None)
+      throw fileError(path_, "read failed at rows " + std::to_string(row0) + ".." + std::to_string(row0 + count - 1) +
+                                 ": " + lastGdalMessage());
     if (flipped_) {
       std::vector<float> tmp(static_cast<size_t>(w));
       for (int64_t a = 0, b = count - 1; a < b; ++a, --b) {
@@ -178,8 +172,7 @@ class GdalSource final : public RasterSource {
 
 }  // namespace
 
-std::unique_ptr<RasterSource> openGdalSource(const std::string& path,
-                                             const GdalSourceOptions& options) {
+std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const GdalSourceOptions& options) {
   return std::make_unique<GdalSource>(path, options);
 }
 

@@ -14,7 +14,6 @@ struct GdalSourceOptions {
 
 /// Opens path; throws tc::Error "PATH: problem" for a missing file, a non-raster, several bands
 /// and no band chosen, an unsupported CRS, a rotated or empty grid.
-std::unique_ptr<RasterSource> openGdalSource(const std::string& path,
-                                             const GdalSourceOptions& options = {});
+std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const GdalSourceOptions& options = {});
 
 }  // namespace tc::layers

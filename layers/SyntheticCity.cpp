@@ -1,5 +1,7 @@
 #include "layers/SyntheticCity.h"
 
+#include "layers/SyntheticNoise.h"
+
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -9,14 +11,8 @@ namespace tc::layers {
 
 namespace {
 
-uint32_t hash3(int64_t a, int64_t b, uint32_t c) {
-  uint64_t h = uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(c) * 0x165667B19E3779F9ull;
-  h ^= h >> 31;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 29;
-  return uint32_t(h);
-}
-double unit(uint32_t h) { return double(h) / 4294967295.0; }
+using synth::hash3;
+using synth::unit;
 /// An independent uniform [0,1] from hash h and a salt (shifting h would lose its range).
 double u01(uint32_t h, uint32_t salt) { return unit(hash3(int64_t(h), int64_t(salt), 0x51EDu)); }
 
@@ -100,15 +96,14 @@ class CitySource final : public RasterSource {
   const std::string& name() const override { return name_; }
   void readRows(int64_t row0, int64_t count, float* dst) override {
     const int64_t w = width();
-    auto work = [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r)
-        for (int64_t c = 0; c < w; ++c)
-          dst[r * w + c] = float(syntheticCityHeight((double(c) + 0.5) * p_.cellM, (double(row0 + r) + 0.5) * p_.cellM, p_.seed));
-    };
-    const int n = int(std::min<int64_t>(threads_, count));
-    std::vector<std::thread> pool;
-    for (int i = 0; i < n; ++i) pool.emplace_back(work, count * i / n, count * (i + 1) / n);
-    for (auto& t : pool) t.join();
+    synth::parallelRows(
+        count,
+        [&](int64_t r) {
+          for (int64_t c = 0; c < w; ++c)
+            dst[r * w + c] =
+                float(syntheticCityHeight((double(c) + 0.5) * p_.cellM, (double(row0 + r) + 0.5) * p_.cellM, p_.seed));
+        },
+        threads_);
   }
 
  private:

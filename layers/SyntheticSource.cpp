@@ -5,25 +5,17 @@
 
 #include "geo/Error.h"
 #include "layers/SyntheticCity.h"
+#include "layers/SyntheticNoise.h"
 
 namespace tc::layers {
 
 namespace {
 
-uint32_t hash2(int64_t x, int64_t y, uint32_t seed) {
-  uint64_t h = uint64_t(x) * 0x9E3779B97F4A7C15ull ^ (uint64_t(y) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
-  h ^= seed * 0x165667B19E3779F9ull;
-  h ^= h >> 29;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 32;
-  return uint32_t(h);
-}
-
 /// Bilinear value noise at lattice spacing `cell`, in [0, 1].
 double valueNoise(int64_t col, int64_t row, int64_t cell, uint32_t seed) {
   const int64_t cx = col / cell, cy = row / cell;
   const double fx = double(col % cell) / double(cell), fy = double(row % cell) / double(cell);
-  auto v = [&](int64_t x, int64_t y) { return double(hash2(x, y, seed)) / 4294967295.0; };
+  auto v = [&](int64_t x, int64_t y) { return double(synth::hash3(x, y, seed)) / 4294967295.0; };
   const double sx = fx * fx * (3 - 2 * fx), sy = fy * fy * (3 - 2 * fy);
   const double a = v(cx, cy) + (v(cx + 1, cy) - v(cx, cy)) * sx;
   const double b = v(cx, cy + 1) + (v(cx + 1, cy + 1) - v(cx, cy + 1)) * sx;
@@ -32,8 +24,7 @@ double valueNoise(int64_t col, int64_t row, int64_t cell, uint32_t seed) {
 
 class FractalSource final : public RasterSource {
  public:
-  FractalSource(std::string spec, int64_t w, int64_t h, uint32_t seed)
-      : spec_(std::move(spec)), seed_(seed) {
+  FractalSource(std::string spec, int64_t w, int64_t h, uint32_t seed) : spec_(std::move(spec)), seed_(seed) {
     geo::Crs crs;
     crs.kind = geo::CrsKind::Utm;
     crs.zone = 32;

@@ -72,7 +72,8 @@ TEST(Cli, BuildRejectsBadInputWithOneLine) {
   sh("head -c 5000000 '" + d + "/etopo5.tif' > '" + tmp / "trunc.tif'");
   expectBuildFails(tmp, "trunc.tif", "trunc.tif", "read failed");
   sh("printf 'ncols 4\\nnrows 2\\nxllcorner 0\\nyllcorner 0\\ncellsize 1\\nNODATA_value -9999\\n"
-     "-9999 -9999 -9999 -9999\\n-9999 -9999 -9999 -9999\\n' > '" + tmp / "nd.asc'");
+     "-9999 -9999 -9999 -9999\\n-9999 -9999 -9999 -9999\\n' > '" +
+     tmp / "nd.asc'");
   sh("gdal_translate -q -a_srs EPSG:4326 '" + tmp / "nd.asc' '" + tmp / "nd.tif'");
   expectBuildFails(tmp, "nd.tif", "nd.tif", "no valid samples");
   sh("gdal_translate -q '" + tmp / "nd.asc' '" + tmp / "nocrs.tif'");

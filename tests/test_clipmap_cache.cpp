@@ -129,9 +129,9 @@ TEST(ClipmapCache, SettlesToActiveAreaResidentAndClipAreaInRam) {
   EXPECT_EQ(sink.liveSlots(), wantResident);
   EXPECT_EQ(c.lowLevelAt(col, row), 0);  // full detail under the centre
   EXPECT_EQ(c.state({0, 15, 9}), TileState::Resident);
-  EXPECT_EQ(c.state({0, 17, 9}), TileState::InRam);  // clip area, outside the active area
+  EXPECT_EQ(c.state({0, 17, 9}), TileState::InRam);   // clip area, outside the active area
   EXPECT_EQ(c.state({0, 18, 9}), TileState::Absent);  // outside the clip area
-  EXPECT_EQ(c.lowLevelAt(17 * 32 + 1, row), 1);      // level 1's active area covers it
+  EXPECT_EQ(c.lowLevelAt(17 * 32 + 1, row), 1);       // level 1's active area covers it
   // Uploads went top-down: every tile's parent was on the GPU before it.
   EXPECT_EQ(sink.orphanUploads, 0);
 }
@@ -168,7 +168,7 @@ TEST(ClipmapCache, MovingOnCancelsEvictsAndReusesToroidalSlots) {
   const int slot = c.plan().levels[0].slot(3, 3);
   // One tile east: column 2 leaves the active area, column 5 enters it in column 2's slot.
   settle(c, 100 + 32, 100);
-  EXPECT_EQ(c.state({0, 2, 3}), TileState::InRam);     // still in the clip area, no longer resident
+  EXPECT_EQ(c.state({0, 2, 3}), TileState::InRam);  // still in the clip area, no longer resident
   EXPECT_EQ(c.state({0, 5, 3}), TileState::Resident);
   EXPECT_TRUE(sink.holds(c.plan().levels[0].slot(5, 3), TileKey{0, 5, 3}));
   EXPECT_EQ(c.plan().levels[0].slot(5, 3), c.plan().levels[0].slot(2, 3));  // toroidal reuse
@@ -231,7 +231,7 @@ TEST(ClipmapCache, DamagedTileIsFailedOnceAndTheCoarserLevelServesThere) {
   settle(c, 500, 300);
   EXPECT_EQ(c.state({0, 15, 9}), TileState::Failed);
   EXPECT_EQ(c.failedTiles().size(), 1u);
-  EXPECT_EQ(c.lowLevelAt(500, 300), 1);   // the coarser level, never a hole
+  EXPECT_EQ(c.lowLevelAt(500, 300), 1);       // the coarser level, never a hole
   EXPECT_EQ(c.lowLevelAt(500 + 32, 300), 0);  // the neighbours are fine
   // Moving away and back does not retry it (logged once).
   settle(c, 100, 100);

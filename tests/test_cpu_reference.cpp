@@ -74,8 +74,8 @@ std::string makeTempDir() {
   return d;
 }
 
-std::unique_ptr<TestStore> makeStore(int64_t w, int64_t h, std::vector<float> data, int tileSize,
-                                     double pixelM = 1, bool loadPyramid = true) {
+std::unique_ptr<TestStore> makeStore(int64_t w, int64_t h, std::vector<float> data, int tileSize, double pixelM = 1,
+                                     bool loadPyramid = true) {
   auto ts = std::make_unique<TestStore>();
   ts->dir = makeTempDir();
   ts->path = ts->dir + "/store";
@@ -99,8 +99,8 @@ std::vector<float> filled(int64_t w, int64_t h, const std::function<float(int64_
 }
 
 /// Camera at posGrid looking along forwardLocal (local frame: x east, y north, z up).
-Camera lookCam(glm::dvec3 posGrid, glm::dvec3 forwardLocal, int w, int h, double fovYDeg = 45,
-               double rx = 1, double ry = 1) {
+Camera lookCam(glm::dvec3 posGrid, glm::dvec3 forwardLocal, int w, int h, double fovYDeg = 45, double rx = 1,
+               double ry = 1) {
   Camera c;
   c.posGrid = posGrid;
   c.forward = glm::normalize(forwardLocal);
@@ -144,23 +144,21 @@ Range slab(double o, double d, double lo, double hi) {
 }
 
 Range boxHit(glm::dvec3 o, glm::dvec3 d, glm::dvec3 lo, glm::dvec3 hi) {
-  const Range x = slab(o.x, d.x, lo.x, hi.x), y = slab(o.y, d.y, lo.y, hi.y),
-              z = slab(o.z, d.z, lo.z, hi.z);
+  const Range x = slab(o.x, d.x, lo.x, hi.x), y = slab(o.y, d.y, lo.y, hi.y), z = slab(o.z, d.z, lo.z, hi.z);
   return {std::max({x.a, y.a, z.a}), std::min({x.b, y.b, z.b})};
 }
 
 std::string describe(glm::dvec3 o, glm::dvec3 d) {
   std::ostringstream s;
-  s << std::setprecision(17) << "o = (" << o.x << ", " << o.y << ", " << o.z << "), d = (" << d.x
-    << ", " << d.y << ", " << d.z << ")";
+  s << std::setprecision(17) << "o = (" << o.x << ", " << o.y << ", " << o.z << "), d = (" << d.x << ", " << d.y << ", "
+    << d.z << ")";
   return s.str();
 }
 
 /// Smallest t at which the ray is inside a level-0 box, within the DSM box; +inf for none.
 double bruteForceT(const TestStore& ts, glm::dvec3 o, glm::dvec3 d, double scale) {
   const auto& m = ts.manifest();
-  const Range dsm =
-      boxHit(o, d, {0, 0, m.hMinM * scale}, {double(ts.width), double(ts.height), m.hMaxM * scale});
+  const Range dsm = boxHit(o, d, {0, 0, m.hMinM * scale}, {double(ts.width), double(ts.height), m.hMaxM * scale});
   const double tIn = std::max(dsm.a, 0.0), tOut = dsm.b;
   if (!(tIn < tOut) || !(tOut > 0)) return kInf;
   double best = kInf;
@@ -168,8 +166,8 @@ double bruteForceT(const TestStore& ts, glm::dvec3 o, glm::dvec3 d, double scale
     for (int64_t c = 0; c < ts.width; ++c) {
       const float h = ts.sample(c, r);
       if (std::isnan(h)) continue;
-      const Range b = boxHit(o, d, {double(c), double(r), m.hMinM * scale},
-                             {double(c + 1), double(r + 1), double(h) * scale});
+      const Range b =
+          boxHit(o, d, {double(c), double(r), m.hMinM * scale}, {double(c + 1), double(r + 1), double(h) * scale});
       const double a = std::max(b.a, tIn), e = std::min(b.b, tOut);
       if (a <= e) best = std::min(best, a);
     }
@@ -181,9 +179,7 @@ double bruteForceT(const TestStore& ts, glm::dvec3 o, glm::dvec3 d, double scale
 // A plane at 100 m with one sample at 0 m in a far corner (a DSM whose H_min == H_max has a box
 // of no thickness, which the contract treats as a miss).
 std::unique_ptr<TestStore> planeStore() {
-  return makeStore(
-      64, 64, filled(64, 64, [](int64_t c, int64_t r) { return c == 0 && r == 0 ? 0.f : 100.f; }),
-      16);
+  return makeStore(64, 64, filled(64, 64, [](int64_t c, int64_t r) { return c == 0 && r == 0 ? 0.f : 100.f; }), 16);
 }
 
 TEST(CpuReference, FlatPlaneStraightDownExact) {
@@ -234,9 +230,7 @@ TEST(CpuReference, FlatPlaneThroughMakeCamera) {
 // --- 2: one tall column ------------------------------------------------------------------------
 
 std::unique_ptr<TestStore> columnStore() {
-  return makeStore(
-      32, 32, filled(32, 32, [](int64_t c, int64_t r) { return c == 16 && r == 16 ? 500.f : 0.f; }),
-      16);
+  return makeStore(32, 32, filled(32, 32, [](int64_t c, int64_t r) { return c == 16 && r == 16 ? 500.f : 0.f; }), 16);
 }
 
 TEST(CpuReference, TallColumnFromTheSide) {
@@ -265,12 +259,11 @@ TEST(CpuReference, TallColumnImageHitsLieOnBoxFaces) {
       if (!h.hit) continue;
       EXPECT_EQ(h.level, 0);
       const double e = 1e-9;
-      const bool inColumn = h.col >= 16 - e && h.col <= 17 + e && h.row >= 16 - e &&
-                            h.row <= 17 + e && h.heightM <= 500 + e && h.heightM >= -e;
+      const bool inColumn = h.col >= 16 - e && h.col <= 17 + e && h.row >= 16 - e && h.row <= 17 + e &&
+                            h.heightM <= 500 + e && h.heightM >= -e;
       if (inColumn) {
-        const double face =
-            std::min({std::abs(h.col - 16), std::abs(h.col - 17), std::abs(h.row - 16),
-                      std::abs(h.row - 17), std::abs(h.heightM - 500)});
+        const double face = std::min({std::abs(h.col - 16), std::abs(h.col - 17), std::abs(h.row - 16),
+                                      std::abs(h.row - 17), std::abs(h.heightM - 500)});
         EXPECT_LT(face, 1e-9) << "pixel " << px << "," << py << " inside the column box";
         ++onColumn;
       } else {
@@ -288,17 +281,13 @@ TEST(CpuReference, ZeroDirectionOnBorderBelongsToCellAhead) {
   auto ts = columnStore();  // column at cell (16, 16)
   const CastOptions o = opts(LodRule::Exact, kNoCap);
   // Looking east, local d.y = +0 becomes grid d.y = -0: row 16.0 is in row 16, row 17.0 in 17.
-  const CastHit h16 =
-      castPixel(*ts->pyramid, lookCam({-20, 16.0, 250}, {1, 0, 0}, 65, 65), 32, 32, o);
+  const CastHit h16 = castPixel(*ts->pyramid, lookCam({-20, 16.0, 250}, {1, 0, 0}, 65, 65), 32, 32, o);
   ASSERT_TRUE(h16.hit);
   EXPECT_EQ(h16.t, 36.0);
-  EXPECT_FALSE(
-      castPixel(*ts->pyramid, lookCam({-20, 17.0, 250}, {1, 0, 0}, 65, 65), 32, 32, o).hit);
-  EXPECT_TRUE(
-      castPixel(*ts->pyramid, lookCam({-20, 16.999999, 250}, {1, 0, 0}, 65, 65), 32, 32, o).hit);
+  EXPECT_FALSE(castPixel(*ts->pyramid, lookCam({-20, 17.0, 250}, {1, 0, 0}, 65, 65), 32, 32, o).hit);
+  EXPECT_TRUE(castPixel(*ts->pyramid, lookCam({-20, 16.999999, 250}, {1, 0, 0}, 65, 65), 32, 32, o).hit);
   // Looking north (grid d = (0, -1, 0)): column 16.0 is in column 16, 17.0 in 17.
-  const CastHit n16 =
-      castPixel(*ts->pyramid, lookCam({16.0, 50, 250}, {0, 1, 0}, 65, 65), 32, 32, o);
+  const CastHit n16 = castPixel(*ts->pyramid, lookCam({16.0, 50, 250}, {0, 1, 0}, 65, 65), 32, 32, o);
   ASSERT_TRUE(n16.hit);
   EXPECT_EQ(n16.t, 33.0);
   EXPECT_EQ(n16.row, 17.0);
@@ -314,10 +303,7 @@ TEST(CpuReference, CornerTouchIsNotAHit) {
   };
   for (const Case k : {Case{16, 16, true}, Case{16, 15, false}, Case{15, 16, false}}) {
     auto ts = makeStore(
-        32, 32,
-        filled(32, 32,
-               [&](int64_t c, int64_t r) { return c == k.col && r == k.row ? 500.f : 0.f; }),
-        16);
+        32, 32, filled(32, 32, [&](int64_t c, int64_t r) { return c == k.col && r == k.row ? 500.f : 0.f; }), 16);
     // Local (1, -1, 0) is grid (1, 1, 0) exactly.
     const Camera cam = lookCam({-4, -4, 250}, {1, -1, 0}, 65, 65);
     const CastHit h = castPixel(*ts->pyramid, cam, 32, 32, opts(LodRule::Exact, kNoCap));
@@ -388,8 +374,8 @@ void bruteForceCompare(const GridCase& gc, uint32_t seed, bool checkCounts = tru
     const glm::dvec3 d = cam.localToGridDir(cam.rayLocal(0.5, 0.5));
     const double want = bruteForceT(*ts, pos, d, S);
     const CastHit got = castPixel(*ts->pyramid, cam, 0, 0, o);
-    ASSERT_EQ(got.hit, want < kInf) << "ray " << i << " seed " << seed << " want t " << want
-                                    << " got t " << got.t << ": " << describe(pos, d);
+    ASSERT_EQ(got.hit, want < kInf) << "ray " << i << " seed " << seed << " want t " << want << " got t " << got.t
+                                    << ": " << describe(pos, d);
     if (!got.hit) {
       ++misses;
       if (grazing) ++grazingMisses;
@@ -422,9 +408,7 @@ void bruteForceCompare(const GridCase& gc, uint32_t seed, bool checkCounts = tru
 }
 
 TEST(CpuReference, ExactModeMatchesBruteForce40x30) { bruteForceCompare({40, 30, 16, 1.0}, 1); }
-TEST(CpuReference, ExactModeMatchesBruteForceOddSizeScaled) {
-  bruteForceCompare({37, 23, 16, 1.5}, 2);
-}
+TEST(CpuReference, ExactModeMatchesBruteForceOddSizeScaled) { bruteForceCompare({37, 23, 16, 1.5}, 2); }
 TEST(CpuReference, ExactModeMatchesBruteForceWideTopLevel) {
   // 64 x 32 with 32-texel tiles: two levels, the top one 32 x 16 cells (walked by the DDA).
   bruteForceCompare({64, 32, 32, 1.0}, 3);
@@ -433,14 +417,13 @@ TEST(CpuReference, ExactModeMatchesBruteForceWideTopLevel) {
 // --- 4: LOD ------------------------------------------------------------------------------------
 
 std::unique_ptr<TestStore> hillsStore() {
-  return makeStore(
-      256, 256,
-      filled(256, 256,
-             [](int64_t c, int64_t r) {
-               return float(6 + 4 * std::sin(double(c) / 9.0) * std::cos(double(r) / 13.0) +
-                            double((c * 7 + r * 13) % 5) * 0.3);
-             }),
-      16);
+  return makeStore(256, 256,
+                   filled(256, 256,
+                          [](int64_t c, int64_t r) {
+                            return float(6 + 4 * std::sin(double(c) / 9.0) * std::cos(double(r) / 13.0) +
+                                         double((c * 7 + r * 13) % 5) * 0.3);
+                          }),
+                   16);
 }
 
 TEST(CpuReference, LodOptimalClosedForm) {
@@ -449,9 +432,7 @@ TEST(CpuReference, LodOptimalClosedForm) {
   ASSERT_EQ(m.levelCount(), 5);
   // Straight down, fov 90, square image: a level-0 top face at depth D spans 1/(2D) of the
   // screen each way, A = 1/(4 D^2).
-  auto camAt = [](double depth) {
-    return lookCam({100.5, 100.5, depth}, {0, 0, -1}, 256, 256, 90);
-  };
+  auto camAt = [](double depth) { return lookCam({100.5, 100.5, depth}, {0, 0, -1}, 256, 256, 90); };
   const glm::dvec3 p{100.5, 100.5, 0};
   // Paper: l = -log2(A n m) = 2 log2(D) - 6; D = 2^4.25 gives 2.5.
   const Camera c1 = camAt(std::pow(2.0, 4.25));
@@ -513,13 +494,11 @@ TEST(CpuReference, PaperLodLevelsFollowLodOptimal) {
         ++biasedHits;
         sumBiased += b.level;
       }
-      const CastHit top =
-          castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, 100));
+      const CastHit top = castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, 100));
       if (top.hit) {
         EXPECT_EQ(top.level, 4);
       }
-      const CastHit fine =
-          castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, -100));
+      const CastHit fine = castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, -100));
       const CastHit e = castPixel(*ts->pyramid, cam, px, py, exact);
       ASSERT_EQ(fine.hit, e.hit);
       if (e.hit) {
@@ -601,8 +580,7 @@ TEST(CpuReference, NodataIsNeverHit) {
       bool valid = false;
       for (double dx : {-1e-9, 1e-9})
         for (double dy : {-1e-9, 1e-9}) {
-          const float v =
-              pyr.at(0, int64_t(std::floor(h.col + dx)), int64_t(std::floor(h.row + dy)));
+          const float v = pyr.at(0, int64_t(std::floor(h.col + dx)), int64_t(std::floor(h.row + dy)));
           if (!std::isnan(v) && h.heightM <= double(v) + 1e-9) valid = true;
         }
       EXPECT_TRUE(valid) << px << "," << py << " hit at " << h.col << "," << h.row;
@@ -616,9 +594,7 @@ TEST(CpuReference, NodataIsNeverHit) {
 TEST(CpuReference, StepCapTurnsGrazingRayIntoMiss) {
   // Row 0 is flat at 0, but every 2x2 block holds a 1 m sample (odd col, odd row): every box
   // above level 0 along row 0 reaches 1 m, the level-0 boxes of row 0 only 0 m.
-  auto ts = makeStore(
-      256, 16, filled(256, 16, [](int64_t c, int64_t r) { return c % 2 && r % 2 ? 1.f : 0.f; }),
-      16);
+  auto ts = makeStore(256, 16, filled(256, 16, [](int64_t c, int64_t r) { return c % 2 && r % 2 ? 1.f : 0.f; }), 16);
   ASSERT_EQ(ts->manifest().levelCount(), 5);
   // From (-1, 0.5, 0.6) east, descending to the ground at col 250.
   const double e = std::atan(0.6 / 251.0);
@@ -644,9 +620,7 @@ TEST(CpuReference, PyramidHoldsMaxOfLevelZero) {
   std::uniform_real_distribution<double> u01(0, 1);
   const int64_t w = 40, h = 30;
   auto ts = makeStore(
-      w, h,
-      filled(w, h, [&](int64_t, int64_t) { return u01(rng) < 0.2 ? kNaN : float(100 * u01(rng)); }),
-      16);
+      w, h, filled(w, h, [&](int64_t, int64_t) { return u01(rng) < 0.2 ? kNaN : float(100 * u01(rng)); }), 16);
   const auto& m = ts->manifest();
   const HeightPyramid& pyr = *ts->pyramid;
   for (int l = 0; l < m.levelCount(); ++l) {
@@ -656,8 +630,7 @@ TEST(CpuReference, PyramidHoldsMaxOfLevelZero) {
       for (int64_t cx = 0; cx < m.levels[size_t(l)].width; ++cx) {
         float mx = kNaN;
         for (int64_t r = cy * s; r < std::min(h, (cy + 1) * s); ++r)
-          for (int64_t c = cx * s; c < std::min(w, (cx + 1) * s); ++c)
-            mx = std::fmax(mx, ts->sample(c, r));
+          for (int64_t c = cx * s; c < std::min(w, (cx + 1) * s); ++c) mx = std::fmax(mx, ts->sample(c, r));
         const float got = pyr.at(l, cx, cy);
         if (std::isnan(mx)) {
           EXPECT_TRUE(std::isnan(got)) << l << "/" << cx << "/" << cy;
@@ -673,8 +646,8 @@ TEST(CpuReference, PyramidHoldsMaxOfLevelZero) {
 }
 
 TEST(CpuReference, DamagedTileThrowsNamingIt) {
-  auto ts = makeStore(40, 30, filled(40, 30, [](int64_t c, int64_t r) { return float(c + r); }), 16,
-                      1, /*loadPyramid=*/false);
+  auto ts = makeStore(40, 30, filled(40, 30, [](int64_t c, int64_t r) { return float(c + r); }), 16, 1,
+                      /*loadPyramid=*/false);
   const auto& m = ts->manifest();
   {
     // Flip a byte inside tile (1, 0) of level 0.
@@ -687,8 +660,7 @@ TEST(CpuReference, DamagedTileThrowsNamingIt) {
     HeightPyramid pyr(*ts->store);
     FAIL() << "no exception";
   } catch (const tc::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("tile 0/1/0: checksum mismatch"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("tile 0/1/0: checksum mismatch"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).rfind(ts->path, 0), 0u) << e.what();
   }
 }

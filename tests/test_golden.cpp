@@ -118,9 +118,8 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
       d.rgba = diff;
       render::writePng(outDir + "/" + gd.name + ".diff.png", d);
     }
-    EXPECT_TRUE(ok) << "max " << maxDiff << " (<= " << tol.maxDiff << "), mean " << mean << " (<= "
-                    << tol.meanDiff << "), differing " << frac << " (<= " << tol.maxFraction << "); see "
-                    << outDir;
+    EXPECT_TRUE(ok) << "max " << maxDiff << " (<= " << tol.maxDiff << "), mean " << mean << " (<= " << tol.meanDiff
+                    << "), differing " << frac << " (<= " << tol.maxFraction << "); see " << outDir;
   }
 }
 

@@ -65,15 +65,15 @@ class GpuVsCpu : public ::testing::TestWithParam<std::string> {
 std::unique_ptr<render::EglContext> GpuVsCpu::ctx_;
 
 reference::LodRule toRule(render::LodMode m) {
-  return m == render::LodMode::Paper ? reference::LodRule::Paper
+  return m == render::LodMode::Paper   ? reference::LodRule::Paper
          : m == render::LodMode::Pixel ? reference::LodRule::Pixel
                                        : reference::LodRule::Exact;
 }
 
 /// True if grid point (col, row, z scaled) lies on the surface of some level-0 box (within eps)
 /// — its top face or a side face — and inside no box by more than eps.
-bool onLevelZeroBoxFace(const reference::HeightPyramid& pyr, double col, double row, double z, double S,
-                        double epsXY, double epsZ) {
+bool onLevelZeroBoxFace(const reference::HeightPyramid& pyr, double col, double row, double z, double S, double epsXY,
+                        double epsZ) {
   bool onFace = false;
   for (int64_t cy = int64_t(std::floor(row - epsXY)); cy <= int64_t(std::floor(row + epsXY)); ++cy)
     for (int64_t cx = int64_t(std::floor(col - epsXY)); cx <= int64_t(std::floor(col + epsXY)); ++cx) {
@@ -92,8 +92,8 @@ bool onLevelZeroBoxFace(const reference::HeightPyramid& pyr, double col, double 
 /// Walks the level-0 cells the ray crosses before tHit and returns false if it passes through
 /// any box there. The GPU's t carries float error (~1e-7 relative): the last epsT metres before
 /// its hit are not held against it, so a side-face hit reported a hair late still counts.
-bool clearBeforeHit(const reference::HeightPyramid& pyr, glm::dvec3 o, glm::dvec3 d, double tIn,
-                    double tHitGpu, double S, double epsZ) {
+bool clearBeforeHit(const reference::HeightPyramid& pyr, glm::dvec3 o, glm::dvec3 d, double tIn, double tHitGpu,
+                    double S, double epsZ) {
   const double tHit = tHitGpu - (1e-6 * tHitGpu + 1e-3);
   const clipmap::Manifest& m = pyr.manifest();
   double t = tIn;
@@ -106,8 +106,7 @@ bool clearBeforeHit(const reference::HeightPyramid& pyr, glm::dvec3 o, glm::dvec
     const double by = d.y != 0 ? ((double(cy) + (sy > 0 ? 1 : 0)) - o.y) / d.y : INFINITY;
     const double te = std::min({bx, by, tHit});
     const float h = pyr.at(0, cx, cy);
-    if (!std::isnan(h) && std::min(o.z + t * d.z, o.z + te * d.z) < double(h) * S - epsZ && te - t > 1e-9)
-      return false;
+    if (!std::isnan(h) && std::min(o.z + t * d.z, o.z + te * d.z) < double(h) * S - epsZ && te - t > 1e-9) return false;
     t = te;
     if (bx <= by) cx += sx;
     if (by <= bx) cy += sy;
@@ -200,12 +199,11 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
       st.posWithinCell += local.posWithinCell;
       st.levelEqual += local.levelEqual;
       st.stepsEqual += local.stepsEqual;
-      std::printf("  %-8s %-36s %-5s hits %4d/%d mask %.4f pos %.4f level %.4f steps %.4f\n", name.c_str(),
-                  shot.what.c_str(), exactMode ? "exact" : render::toString(shot.lod), local.bothHit,
-                  local.rays, double(local.maskAgree) / local.rays,
-                  local.bothHit ? double(local.posWithinCell) / local.bothHit : 1.0,
-                  local.bothHit ? double(local.levelEqual) / local.bothHit : 1.0,
-                  double(local.stepsEqual) / local.rays);
+      std::printf(
+          "  %-8s %-36s %-5s hits %4d/%d mask %.4f pos %.4f level %.4f steps %.4f\n", name.c_str(), shot.what.c_str(),
+          exactMode ? "exact" : render::toString(shot.lod), local.bothHit, local.rays,
+          double(local.maskAgree) / local.rays, local.bothHit ? double(local.posWithinCell) / local.bothHit : 1.0,
+          local.bothHit ? double(local.levelEqual) / local.bothHit : 1.0, double(local.stepsEqual) / local.rays);
     }
   for (const Stats* st : {&paper, &exact}) {
     EXPECT_GE(double(st->maskAgree) / st->rays, 0.995);
@@ -233,8 +231,9 @@ TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
   ro.activeTiles = 2;
   render::RayCaster caster(store, ro);
   int rays = 0, agree = 0, both = 0, within = 0, levelEq = 0, coarser = 0;
-  for (const geo::CameraPose pose : {geo::CameraPose{46, 10, 400000, 0, -35, 0}, geo::CameraPose{-30, 140, 1500000, 300, -50, 0},
-                                     geo::CameraPose{35, 90, 50000, 90, -15, 0}})
+  for (const geo::CameraPose pose :
+       {geo::CameraPose{46, 10, 400000, 0, -35, 0}, geo::CameraPose{-30, 140, 1500000, 300, -50, 0},
+        geo::CameraPose{35, 90, 50000, 90, -15, 0}})
     for (const render::LodMode lod : {render::LodMode::Exact, render::LodMode::Paper}) {
       ro.lod = lod;
       caster.setOptions(ro);
@@ -253,7 +252,8 @@ TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
           const bool gh = f.info[4 * i + 2] > 0.5f;
           if (std::getenv("TC_DEBUG") && (gh != c.hit || (gh && int(f.info[4 * i]) != c.level)) && px % 8 == 0)
             std::printf("    differ: lod %s px %d py %d gpu hit %d level %g steps %g | cpu hit %d level %d steps %d\n",
-                        render::toString(lod), px, py, int(gh), f.info[4 * i], f.info[4 * i + 1], int(c.hit), c.level, c.steps);
+                        render::toString(lod), px, py, int(gh), f.info[4 * i], f.info[4 * i + 1], int(c.hit), c.level,
+                        c.steps);
           ++rays;
           agree += gh == c.hit;
           if (!gh || !c.hit) continue;

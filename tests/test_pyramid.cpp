@@ -80,7 +80,7 @@ std::vector<float> randomGrid(int64_t w, int64_t h, unsigned seed, double nodata
 TEST(Pyramid, LevelCountAndSizes) {
   EXPECT_EQ(clipmap::levelCountFor(512, 512, 512, 512), 1);
   EXPECT_EQ(clipmap::levelCountFor(513, 512, 512, 512), 2);
-  EXPECT_EQ(clipmap::levelCountFor(4320, 2161, 512, 512), 5);   // ETOPO5
+  EXPECT_EQ(clipmap::levelCountFor(4320, 2161, 512, 512), 5);     // ETOPO5
   EXPECT_EQ(clipmap::levelCountFor(83600, 105200, 512, 512), 9);  // the paper's City 2: L = 9
   EXPECT_EQ(clipmap::levelCountFor(86400, 43200, 512, 512), 9);   // Blue Marble: L = 9
   EXPECT_EQ(clipmap::levelCountFor(21600, 10800, 512, 512), 7);   // ETOPO1: L = 7
@@ -93,8 +93,8 @@ TEST(Pyramid, LevelCountAndSizes) {
 
 TEST(Pyramid, ReduceMaxExactSmallGrid) {
   // 3x3 -> 2x2 with an odd edge and a nodata that must not win.
-  const std::vector<float> child = {1, 5, 2,  //
-                                    3, kNan, 9,  //
+  const std::vector<float> child = {1,    5,    2,  //
+                                    3,    kNan, 9,  //
                                     kNan, kNan, -4};
   std::vector<float> parent(4);
   clipmap::reduceMax2x2(child.data(), 3, 3, parent.data());

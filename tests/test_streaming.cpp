@@ -69,7 +69,7 @@ TEST(Streaming, SettledViewMatchesTheReferenceWithTheCachesTileMap) {
   EXPECT_GE(double(within) / both, 0.995);
   EXPECT_LT(caster.cache()->tilesResident(), size_t(caster.cache()->slotCount()) + 1);
   EXPECT_EQ(caster.cache()->lowLevelAt(caster.cache()->plan().levels[0].x0 * 512 + 1.0,
-                                      caster.cache()->plan().levels[0].y0 * 512 + 1.0),
+                                       caster.cache()->plan().levels[0].y0 * 512 + 1.0),
             0);
   (void)coarse;
 }
@@ -86,8 +86,8 @@ TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {
   allOpt.streaming = false;
   render::RayCaster reference(store, allOpt);  // every tile resident: what the view must show
   // West to east along 30 N: the clip area sweeps over every level-0 tile column.
-  const geo::Flight flight = geo::Flight::fromKeyframes(
-      {{0, {30, -170, 2000000, 90, -40, 0}}, {10, {30, 170, 2000000, 90, -40, 0}}});
+  const geo::Flight flight =
+      geo::Flight::fromKeyframes({{0, {30, -170, 2000000, 90, -40, 0}}, {10, {30, 170, 2000000, 90, -40, 0}}});
   int frames = 0, holes = 0, hitsRef = 0;
   bool damaged = false;
   for (double t = 0; t <= 10.0; t += 0.05, ++frames) {

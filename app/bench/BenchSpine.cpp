@@ -69,7 +69,7 @@ int buildSynthetic(const std::vector<std::string>& argv) {
   if (a.positional.size() != 1 || !a.get("-o") || !layers::isSyntheticSpec(a.positional[0]))
     throw Error("usage: tc-bench build synthetic:... -o STORE [--tile-size N] [--force]");
   auto src = a.positional[0].rfind("synthetic:global:", 0) == 0 ? clipmap::openSyntheticGlobal(a.positional[0])
-                                                                 : layers::openSyntheticSource(a.positional[0]);
+                                                                : layers::openSyntheticSource(a.positional[0]);
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512);
   bo.force = a.has("--force");
@@ -77,8 +77,9 @@ int buildSynthetic(const std::vector<std::string>& argv) {
   int64_t last = -1;
   bo.progress = [&](int64_t done, int64_t total) {
     const int64_t pct = 100 * done / total;
-    if (pct / 10 != last / 10) std::fprintf(stderr, "  %lld%% %.0f s\n", (long long)pct,
-                                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (pct / 10 != last / 10)
+      std::fprintf(stderr, "  %lld%% %.0f s\n", (long long)pct,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     last = pct;
   };
   const clipmap::BuildStats st = clipmap::buildStore(*src, *a.get("-o"), bo);
@@ -100,13 +101,19 @@ int main(int argc, char** argv) {
     if (a.positional.empty()) throw Error("usage: tc-bench [--size WxH] [--repeats N] [--csv F] NAME=STORE ...");
     render::EglContext ctx;
     std::printf("device: %s | %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str(), ctx.platform().c_str());
-    std::printf("size %dx%d, %d warm-up dispatches per view, then %d rounds x 3 dispatches per rule, interleaved (median); all tiles resident\n\n", w, h, warmup, repeats);
-    std::printf("| store | view | lod | gpu ms | wall ms | vs exact | steps/ray | p99 steps | fetches/ray | hit %% | mean level |\n");
+    std::printf(
+        "size %dx%d, %d warm-up dispatches per view, then %d rounds x 3 dispatches per rule, interleaved (median); all "
+        "tiles resident\n\n",
+        w, h, warmup, repeats);
+    std::printf(
+        "| store | view | lod | gpu ms | wall ms | vs exact | steps/ray | p99 steps | fetches/ray | hit %% | mean "
+        "level |\n");
     std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     std::ofstream csv;
     if (auto c = a.get("--csv")) {
       csv.open(*c);
-      csv << "store,view,lod,width,height,gpu_ms,wall_ms,ratio_vs_exact,steps_per_ray,p99_steps,fetches_per_ray,hit_fraction,mean_level,renderer\n";
+      csv << "store,view,lod,width,height,gpu_ms,wall_ms,ratio_vs_exact,steps_per_ray,p99_steps,fetches_per_ray,hit_"
+             "fraction,mean_level,renderer\n";
     }
     for (const std::string& spec : a.positional) {
       const auto eq = spec.find('=');
@@ -170,14 +177,15 @@ int main(int argc, char** argv) {
                       hits > 0 ? levels / hits : 0.0);
           std::fflush(stdout);
           if (csv)
-            csv << name << "," << v.name << "," << render::toString(lod) << "," << w << "," << h << "," << gm
-                << "," << wm << "," << ratio << "," << sumSteps / double(n) << "," << steps[n * 99 / 100] << ","
-                << fetches / double(n) << "," << hits / double(n) << "," << (hits > 0 ? levels / hits : 0.0)
-                << ",\"" << ctx.renderer() << "\"\n";
+            csv << name << "," << v.name << "," << render::toString(lod) << "," << w << "," << h << "," << gm << ","
+                << wm << "," << ratio << "," << sumSteps / double(n) << "," << steps[n * 99 / 100] << ","
+                << fetches / double(n) << "," << hits / double(n) << "," << (hits > 0 ? levels / hits : 0.0) << ",\""
+                << ctx.renderer() << "\"\n";
         }
       }
     }
-    std::printf("\nvs exact = exact-mode time / this row's time (gpu ms where the driver measures compute, else wall ms)\n");
+    std::printf(
+        "\nvs exact = exact-mode time / this row's time (gpu ms where the driver measures compute, else wall ms)\n");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tc-bench: %s\n", e.what());

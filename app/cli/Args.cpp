@@ -67,8 +67,7 @@ Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>
 std::pair<int, int> parseSize(const std::string& s) {
   int w = 0, h = 0;
   char tail = 0;
-  if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0 || w > 16384 ||
-      h > 16384)
+  if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0 || w > 16384 || h > 16384)
     throw Error("--size: '" + s + "' is not WIDTHxHEIGHT (1..16384)");
   return {w, h};
 }

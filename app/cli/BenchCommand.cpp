@@ -37,7 +37,9 @@ int runBench(const std::vector<std::string>& argv) {
   valued.insert({"--flight", "--sizes", "--step", "--csv", "--json"});
   const Args a = parseArgs(argv, valued, {"--quiet"});
   if (a.positional.size() != 1 || !a.get("--flight"))
-    throw Error("usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] [--json F]");
+    throw Error(
+        "usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] "
+        "[--json F]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
   const double step = a.number("--step", 1.0 / 60.0);
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
@@ -55,7 +57,7 @@ int runBench(const std::vector<std::string>& argv) {
   const geo::Georef g = m.georef();
   render::EglContext ctx;
   reference::CastOptions lodOpt;
-  lodOpt.lod = ro.lod == render::LodMode::Paper ? reference::LodRule::Paper
+  lodOpt.lod = ro.lod == render::LodMode::Paper   ? reference::LodRule::Paper
                : ro.lod == render::LodMode::Pixel ? reference::LodRule::Pixel
                                                   : reference::LodRule::Exact;
   lodOpt.lodBias = ro.lodBias;
@@ -63,14 +65,19 @@ int runBench(const std::vector<std::string>& argv) {
   std::ofstream csv, json;
   if (auto c = a.get("--csv")) csv.open(*c);
   if (auto j = a.get("--json")) json.open(*j);
-  if (csv) csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,mib_uploaded,stall_frames,stall_pct,failed_tiles,renderer\n";
+  if (csv)
+    csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
+           "mib_uploaded,stall_frames,stall_pct,failed_tiles,renderer\n";
   if (json) json << "[\n";
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
-  std::printf("store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame\n\n",
-              store.path().c_str(), a.get("--flight")->c_str(), flight.duration(), step, render::toString(ro.lod),
-              ro.clip.activeTiles, ro.clip.activeTiles, ro.clip.clipTiles, ro.clip.clipTiles,
-              double(ro.clip.uploadBytesPerFrame) / 1048576.0);
-  std::printf("| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | tiles loaded | MiB uploaded | stall frames |\n");
+  std::printf(
+      "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame\n\n",
+      store.path().c_str(), a.get("--flight")->c_str(), flight.duration(), step, render::toString(ro.lod),
+      ro.clip.activeTiles, ro.clip.activeTiles, ro.clip.clipTiles, ro.clip.clipTiles,
+      double(ro.clip.uploadBytesPerFrame) / 1048576.0);
+  std::printf(
+      "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | tiles loaded | MiB uploaded | stall "
+      "frames |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   bool first = true;
   std::vector<std::string> memoryLines;
@@ -111,21 +118,23 @@ int runBench(const std::vector<std::string>& argv) {
                   w, h, double(ru.ru_maxrss) / 1024.0, ramTilesMiB,
                   double(caster.cache() ? caster.cache()->ramBytesNeeded() : 0) / 1048576.0, vramMiB);
     memoryLines.push_back(mem);
-    std::printf("| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %ld | %.1f | %ld (%.2f%%) |\n", w, h, n, minFps, avgFps,
-                percentile(wall, 0.5), percentile(wall, 0.99), maxMs, tilesLoaded, double(bytes) / 1048576.0, stalls,
-                100.0 * double(stalls) / double(n));
+    std::printf("| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %ld | %.1f | %ld (%.2f%%) |\n", w, h, n, minFps,
+                avgFps, percentile(wall, 0.5), percentile(wall, 0.99), maxMs, tilesLoaded, double(bytes) / 1048576.0,
+                stalls, 100.0 * double(stalls) / double(n));
     std::fflush(stdout);
     if (csv)
-      csv << store.path() << "," << *a.get("--flight") << "," << w << "," << h << "," << n << "," << minFps << "," << avgFps
-          << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << "," << percentile(gpu, 0.5)
-          << "," << percentile(gpu, 0.99) << "," << tilesLoaded << "," << double(bytes) / 1048576.0 << "," << stalls << ","
-          << 100.0 * double(stalls) / double(n) << "," << failed << ",\"" << ctx.renderer() << "\"\n";
+      csv << store.path() << "," << *a.get("--flight") << "," << w << "," << h << "," << n << "," << minFps << ","
+          << avgFps << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << ","
+          << percentile(gpu, 0.5) << "," << percentile(gpu, 0.99) << "," << tilesLoaded << ","
+          << double(bytes) / 1048576.0 << "," << stalls << "," << 100.0 * double(stalls) / double(n) << "," << failed
+          << ",\"" << ctx.renderer() << "\"\n";
     if (json) {
-      json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w << ", \"height\": " << h
-           << ", \"frames\": " << n << ", \"min_fps\": " << minFps << ", \"avg_fps\": " << avgFps
-           << ", \"p50_ms\": " << percentile(wall, 0.5) << ", \"p99_ms\": " << percentile(wall, 0.99)
-           << ", \"tiles_loaded\": " << tilesLoaded << ", \"bytes_uploaded\": " << bytes << ", \"stall_frames\": " << stalls
-           << ", \"failed_tiles\": " << failed << ", \"renderer\": \"" << ctx.renderer() << "\"}";
+      json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w
+           << ", \"height\": " << h << ", \"frames\": " << n << ", \"min_fps\": " << minFps
+           << ", \"avg_fps\": " << avgFps << ", \"p50_ms\": " << percentile(wall, 0.5)
+           << ", \"p99_ms\": " << percentile(wall, 0.99) << ", \"tiles_loaded\": " << tilesLoaded
+           << ", \"bytes_uploaded\": " << bytes << ", \"stall_frames\": " << stalls << ", \"failed_tiles\": " << failed
+           << ", \"renderer\": \"" << ctx.renderer() << "\"}";
       first = false;
     }
   }

@@ -22,8 +22,7 @@ extern "C" void onSignal(int) { gCancel.store(true); }
 }  // namespace
 
 int runBuild(const std::vector<std::string>& argv) {
-  const Args a = parseArgs(argv, {"-o", "--band", "--z-factor", "--tile-size"},
-                           {"--force", "--quiet"});
+  const Args a = parseArgs(argv, {"-o", "--band", "--z-factor", "--tile-size"}, {"--force", "--quiet"});
   if (a.positional.size() != 1 || !a.get("-o"))
     throw Error("usage: terracast build SRC -o STORE [--band N] [--z-factor F] [--tile-size N] [--force]");
   const std::string src = a.positional[0], out = *a.get("-o");
@@ -32,10 +31,10 @@ int runBuild(const std::vector<std::string>& argv) {
   so.zFactor = a.number("--z-factor", 1.0);
   if (a.has("--band") && so.band < 1) throw Error("--band must be >= 1");
   if (!(so.zFactor > 0)) throw Error("--z-factor must be positive");
-  std::unique_ptr<layers::RasterSource> source =
-      src.rfind("synthetic:global:", 0) == 0 ? clipmap::openSyntheticGlobal(src)
-      : layers::isSyntheticSpec(src)        ? layers::openSyntheticSource(src)
-                                            : layers::openGdalSource(src, so);
+  std::unique_ptr<layers::RasterSource> source = src.rfind("synthetic:global:", 0) == 0
+                                                     ? clipmap::openSyntheticGlobal(src)
+                                                 : layers::isSyntheticSpec(src) ? layers::openSyntheticSource(src)
+                                                                                : layers::openGdalSource(src, so);
 
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512);
@@ -59,8 +58,8 @@ int runBuild(const std::vector<std::string>& argv) {
   if (!a.has("--quiet")) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %lld x %lld samples, %d levels, %lld tiles, %.1f MiB, heights %.6g .. %.6g m, %.1f s\n",
-                out.c_str(), (long long)source->width(), (long long)source->height(), st.levels,
-                (long long)st.tiles, double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
+                out.c_str(), (long long)source->width(), (long long)source->height(), st.levels, (long long)st.tiles,
+                double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
   }
   return 0;
 }

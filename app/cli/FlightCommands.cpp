@@ -30,7 +30,6 @@ std::string framePath(const std::string& pattern, int i) {
   return buf;
 }
 
-
 }  // namespace
 
 int runRenderFlight(const Args& a) {

@@ -21,8 +21,8 @@ int runInfo(const std::vector<std::string>& argv) {
   std::printf("source        %s\n", m.source.c_str());
   std::printf("crs           %s  [%s%s]\n", m.crs.describe().c_str(), m.crs.name.c_str(),
               m.crs.epsg ? (", EPSG:" + std::to_string(m.crs.epsg)).c_str() : "");
-  std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width,
-              (long long)m.height, m.tileW, m.tileH, m.levelCount());
+  std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width, (long long)m.height,
+              m.tileW, m.tileH, m.levelCount());
   const glm::dvec2 nw = g.gridToNative({0, 0}), se = g.gridToNative({double(m.width), double(m.height)});
   std::printf("extent native x %.10g .. %.10g, y %.10g .. %.10g\n", nw.x, se.x, se.y, nw.y);
   double latMin = 90, latMax = -90, lonMin = 180, lonMax = -180;

@@ -6,7 +6,7 @@ namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
   static const std::set<std::string> names = {
-      "--fov", "--size", "--lod", "--lod-bias", "--height-scale", "--step-cap", "--active",
+      "--fov",         "--size",      "--lod",        "--lod-bias",    "--height-scale",  "--step-cap", "--active",
       "--active-area", "--clip-area", "--ram-budget", "--vram-budget", "--upload-budget", "--workers"};
   return names;
 }

@@ -68,8 +68,7 @@ int runRender(const std::vector<std::string>& argv) {
     }
     std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %.2f ms gpu, %.2f ms wall [%s]\n",
                 a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), w, h, render::toString(ro.lod),
-                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs,
-                ctx.renderer().c_str());
+                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs, ctx.renderer().c_str());
   }
   return 0;
 }

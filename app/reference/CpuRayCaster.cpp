@@ -47,8 +47,7 @@ Interval slab(double o, double d, double lo, double hi, bool mine) {
 
 class Caster {
  public:
-  Caster(const HeightPyramid& pyr, const geo::Camera& cam, const CastOptions& opt, glm::dvec3 o,
-         glm::dvec3 d)
+  Caster(const HeightPyramid& pyr, const geo::Camera& cam, const CastOptions& opt, glm::dvec3 o, glm::dvec3 d)
       : pyr_(pyr), m_(pyr.manifest()), cam_(cam), opt_(opt), o_(o), d_(d) {
     cap_ = opt.stepCap > 0 ? opt.stepCap : 2 * std::max(m_.tileW, m_.tileH);
     L_ = m_.levelCount();
@@ -117,14 +116,10 @@ class Caster {
     return std::clamp(o_.z + t * d_.z, zLo_, zHi_);
   }
 
-  Interval axisBox(double o, double d, double lo, double hi) const {
-    return slab(o, d, lo, hi, o >= lo && o <= hi);
-  }
+  Interval axisBox(double o, double d, double lo, double hi) const { return slab(o, d, lo, hi, o >= lo && o <= hi); }
 
   /// x (or y) of the left border of cell c at level l, clipped to the grid extent.
-  static double border(int l, int64_t c, double extent) {
-    return std::min(std::ldexp(double(c), l), extent);
-  }
+  static double border(int l, int64_t c, double extent) { return std::min(std::ldexp(double(c), l), extent); }
 
   /// Parameter interval where the ray is inside the 2D footprint of cell (cx, cy) at level l,
   /// intersected with [lo, hi]. May be empty (a >= b).
@@ -191,9 +186,7 @@ class Caster {
     // The clipped intervals overlap at most in an end point: order by start (then by end,
     // for a single-point interval at t_out next to a longer one).
     // Insertion sort of <= 4: std::sort on part of a std::array trips GCC's -Warray-bounds.
-    auto before = [](const Interval& x, const Interval& y) {
-      return x.a < y.a || (x.a == y.a && x.b < y.b);
-    };
+    auto before = [](const Interval& x, const Interval& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); };
     for (int k = 1; k < n; ++k)
       for (int j = k; j > 0 && before(kids[size_t(j)].first, kids[size_t(j - 1)].first); --j)
         std::swap(kids[size_t(j)], kids[size_t(j - 1)]);
@@ -207,10 +200,8 @@ class Caster {
 
   int lowLevel(glm::dvec3 p) const {
     if (opt_.lLow.empty()) return 0;
-    const int64_t col =
-        std::clamp<int64_t>(int64_t(std::floor(std::clamp(p.x, 0.0, W_))), 0, m_.width - 1);
-    const int64_t row =
-        std::clamp<int64_t>(int64_t(std::floor(std::clamp(p.y, 0.0, H_))), 0, m_.height - 1);
+    const int64_t col = std::clamp<int64_t>(int64_t(std::floor(std::clamp(p.x, 0.0, W_))), 0, m_.width - 1);
+    const int64_t row = std::clamp<int64_t>(int64_t(std::floor(std::clamp(p.y, 0.0, H_))), 0, m_.height - 1);
     const size_t tilesX0 = size_t(m_.levels[0].tilesX);
     return opt_.lLow[size_t(row / m_.tileH) * tilesX0 + size_t(col / m_.tileW)];
   }
@@ -246,8 +237,8 @@ HeightPyramid::HeightPyramid(const clipmap::Store& store) : m_(store.manifest())
       for (int tx = 0; tx < li.tilesX; ++tx) {
         const clipmap::TileStatus st = store.readTile(l, tx, ty, tile.data());
         if (st != clipmap::TileStatus::Ok)
-          throw fileError(store.path(), "tile " + std::to_string(l) + "/" + std::to_string(tx) +
-                                            "/" + std::to_string(ty) + ": " + toString(st));
+          throw fileError(store.path(), "tile " + std::to_string(l) + "/" + std::to_string(tx) + "/" +
+                                            std::to_string(ty) + ": " + toString(st));
         // Copy the part inside the level grid; the rest of the tile is NaN padding.
         const int64_t c0 = int64_t(tx) * m.tileW, r0 = int64_t(ty) * m.tileH;
         const int64_t cols = std::min<int64_t>(m.tileW, li.width - c0);
@@ -265,11 +256,9 @@ float HeightPyramid::at(int level, int64_t cx, int64_t cy) const {
   return levels_[size_t(level)][size_t(cy * li.width + cx)];
 }
 
-CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py,
-                  const CastOptions& options) {
+CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py, const CastOptions& options) {
   const clipmap::Manifest& m = pyramid.manifest();
-  if (!options.lLow.empty() &&
-      options.lLow.size() != size_t(m.levels[0].tilesX) * size_t(m.levels[0].tilesY))
+  if (!options.lLow.empty() && options.lLow.size() != size_t(m.levels[0].tilesX) * size_t(m.levels[0].tilesY))
     throw std::invalid_argument("CastOptions::lLow must have one entry per level-0 tile");
   if (!(options.heightScale > 0)) throw std::invalid_argument("heightScale must be positive");
   const glm::dvec3 o = cam.posGrid;
@@ -277,16 +266,14 @@ CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, 
   return Caster(pyramid, cam, options, o, d).run();
 }
 
-int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m,
-               const CastOptions& options) {
+int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options) {
   // §3.4 l_opt: the largest screen-space face of the level-0 box at the point.
   if (options.lod == LodRule::Exact) return 0;
   const int top = m.levelCount() - 1;
   const glm::dvec3 kappa{std::floor(pGrid.x), std::floor(pGrid.y), pGrid.z};
   glm::dvec2 a, b, c, f;
   if (!cam.projectGrid(kappa, a) || !cam.projectGrid(kappa + glm::dvec3(1, 0, 0), b) ||
-      !cam.projectGrid(kappa + glm::dvec3(0, 1, 0), c) ||
-      !cam.projectGrid(kappa + glm::dvec3(0, 0, 1), f))
+      !cam.projectGrid(kappa + glm::dvec3(0, 1, 0), c) || !cam.projectGrid(kappa + glm::dvec3(0, 0, 1), f))
     return 0;
   const glm::dvec2 p = b - a, q = c - a, r = f - a;
   const double a1 = std::abs(p.x * q.y - p.y * q.x);
@@ -294,9 +281,8 @@ int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest
   const double a3 = std::abs(q.x * r.y - q.y * r.x);
   const double area = std::max({a1, a2, a3});
   if (!(area > 0)) return top;  // a face of no size: raw = +inf
-  double raw = options.lod == LodRule::Paper
-                   ? -std::log2(area * double(m.tileW) * double(m.tileH))
-                   : 0.5 * std::log2(1.0 / (area * double(cam.width) * double(cam.height)));
+  double raw = options.lod == LodRule::Paper ? -std::log2(area * double(m.tileW) * double(m.tileH))
+                                             : 0.5 * std::log2(1.0 / (area * double(cam.width) * double(cam.height)));
   raw += options.lodBias;
   if (std::isnan(raw)) return 0;
   const double l = std::floor(raw);

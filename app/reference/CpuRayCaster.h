@@ -16,9 +16,9 @@ enum class LodRule { Paper, Pixel, Exact };
 
 struct CastOptions {
   LodRule lod = LodRule::Paper;
-  double lodBias = 0;       ///< added to l_opt before flooring
-  double heightScale = 1;   ///< z of a box = height * heightScale
-  int stepCap = 0;          ///< 0 = the paper's 2 * max(n, m)
+  double lodBias = 0;      ///< added to l_opt before flooring
+  double heightScale = 1;  ///< z of a box = height * heightScale
+  int stepCap = 0;         ///< 0 = the paper's 2 * max(n, m)
   /// Optional residency: lLow[ty0 * tilesX0 + tx0] = lowest level with it and every coarser level
   /// resident over level-0 tile (tx0, ty0). Empty = everything resident (l_low = 0).
   std::vector<uint8_t> lLow;
@@ -26,11 +26,11 @@ struct CastOptions {
 
 struct CastHit {
   bool hit = false;
-  double t = 0;                  ///< metres along the unit ray from the camera
-  double col = 0, row = 0;       ///< level-0 grid coordinates of the hit (pixel-is-area)
-  double heightM = 0;            ///< z of the hit / heightScale (metres)
-  int level = -1;                ///< level of the box that was hit
-  int steps = 0;                 ///< boxes visited (the shader's loop iterations)
+  double t = 0;             ///< metres along the unit ray from the camera
+  double col = 0, row = 0;  ///< level-0 grid coordinates of the hit (pixel-is-area)
+  double heightM = 0;       ///< z of the hit / heightScale (metres)
+  int level = -1;           ///< level of the box that was hit
+  int steps = 0;            ///< boxes visited (the shader's loop iterations)
 };
 
 /// All levels of a store in memory (tiles decoded once). Throws tc::Error for a damaged tile.
@@ -42,20 +42,18 @@ class HeightPyramid {
   float at(int level, int64_t cx, int64_t cy) const;
 
  private:
-  clipmap::Manifest m_;  // a copy: the pyramid outlives moves of the Store
+  clipmap::Manifest m_;                     // a copy: the pyramid outlives moves of the Store
   std::vector<std::vector<float>> levels_;  ///< [level][row * width + col]
 };
 
 /// Casts the ray through pixel (px + 0.5, py + 0.5) of cam (py = 0 is the top row).
-CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py,
-                  const CastOptions& options);
+CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py, const CastOptions& options);
 
 /// l_opt at a grid point p (col, row, z in scaled metres) for cam, as the shader computes it:
 /// the largest projected face of the level-0 box corner at floor(col), floor(row), z (one cell
 /// along x, along y, one unit of z up), in normalised screen units [0,1]^2.
 /// Paper: -log2(A * n * m); Pixel: 0.5 * log2(1 / (A * width * height)); then + bias, floored,
 /// clamped to [0, L-1]. A corner at or behind the camera plane gives 0.
-int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m,
-               const CastOptions& options);
+int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
 
 }  // namespace tc::reference

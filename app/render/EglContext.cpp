@@ -13,9 +13,9 @@ namespace {
 
 EGLContext tryContext(EGLDisplay dpy) {
   if (!eglBindAPI(EGL_OPENGL_API)) return EGL_NO_CONTEXT;
-  const EGLint attr[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                         EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                         EGL_NONE};
+  const EGLint attr[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext ctx = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attr);
   if (ctx == EGL_NO_CONTEXT) return ctx;
   if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
@@ -46,8 +46,7 @@ EglContext::EglContext() {
   candidates.push_back({eglGetDisplay(EGL_DEFAULT_DISPLAY), "EGL default display"});
   if (epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless"))
     candidates.push_back(
-        {eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
-         "Mesa surfaceless"});
+        {eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), "Mesa surfaceless"});
   for (const Candidate& c : candidates) {
     if (c.dpy == EGL_NO_DISPLAY) continue;
     EGLint major = 0, minor = 0;
@@ -64,8 +63,8 @@ EglContext::EglContext() {
     version_ = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     return;
   }
-  throw Error("EGL: no platform gives an OpenGL 4.5 core context (tried " +
-              std::to_string(candidates.size()) + " displays)");
+  throw Error("EGL: no platform gives an OpenGL 4.5 core context (tried " + std::to_string(candidates.size()) +
+              " displays)");
 }
 
 EglContext::~EglContext() {

@@ -7,8 +7,14 @@
 namespace tc::render {
 
 GlTileSink::GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int tileMapW, int tileMapH, int ringTiles)
-    : heights_(heights), tileMap_(tileMap), tileW_(tileW), tileH_(tileH), mapW_(tileMapW), mapH_(tileMapH),
-      chunkBytes_(size_t(tileW) * size_t(tileH) * sizeof(float)), fences_(size_t(std::max(ringTiles, 2)), nullptr) {
+    : heights_(heights),
+      tileMap_(tileMap),
+      tileW_(tileW),
+      tileH_(tileH),
+      mapW_(tileMapW),
+      mapH_(tileMapH),
+      chunkBytes_(size_t(tileW) * size_t(tileH) * sizeof(float)),
+      fences_(size_t(std::max(ringTiles, 2)), nullptr) {
   glCreateBuffers(1, &pbo_);
   const GLbitfield flags = GL_MAP_WRITE_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
   glNamedBufferStorage(pbo_, GLsizeiptr(chunkBytes_ * fences_.size()), nullptr, flags);

@@ -25,8 +25,7 @@ std::string tempNameFor(const std::string& path) {
   return (p.parent_path() / name).string();
 }
 
-void writeImage(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-                const void* data) {
+void writeImage(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
   const std::string tmp = tempNameFor(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw fileError(path, "no image writer for this file type (" + OIIO::geterror() + ")");

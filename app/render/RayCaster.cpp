@@ -23,9 +23,12 @@ LodMode parseLodMode(const std::string& s) {
 
 const char* toString(LodMode m) {
   switch (m) {
-    case LodMode::Paper: return "paper";
-    case LodMode::Pixel: return "pixel";
-    case LodMode::Exact: return "exact";
+    case LodMode::Paper:
+      return "paper";
+    case LodMode::Pixel:
+      return "pixel";
+    case LodMode::Exact:
+      return "exact";
   }
   return "?";
 }
@@ -37,8 +40,7 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, name); }
 }  // namespace
 
-RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options)
-    : store_(store), opt_(options) {
+RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
   const clipmap::Manifest& m = store.manifest();
   if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
   program_ = buildComputeProgram("raycast.comp");
@@ -154,9 +156,8 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     GLint maxLayers = 0;
     glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
     if (plan.slotCount > maxLayers)
-      throw Error(store_.path() + ": " + std::to_string(plan.slotCount) +
-                  " resident tiles exceed this GPU's " + std::to_string(maxLayers) +
-                  " array layers; use a smaller --active area");
+      throw Error(store_.path() + ": " + std::to_string(plan.slotCount) + " resident tiles exceed this GPU's " +
+                  std::to_string(maxLayers) + " array layers; use a smaller --active area");
     if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
       heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
       glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
@@ -178,14 +179,12 @@ void RayCaster::makeResident(const geo::Camera& cam) {
             // Logged once; the tile map sends rays to the coarser level there (never a hole).
             std::fprintf(stderr, "terracast: %s: tile %d/%d/%d %s; using a coarser level there\n",
                          store_.path().c_str(), l, tx, ty, clipmap::toString(st));
-            if (l == m.levelCount() - 1)
-              throw Error(store_.path() + ": the top tile is damaged; nothing to render");
+            if (l == m.levelCount() - 1) throw Error(store_.path() + ": the top tile is damaged; nothing to render");
             failed_.insert(key);
             newFailure = true;
             continue;
           }
-          glTextureSubImage3D(heights_.get(), 0, 0, 0, slot, m.tileW, m.tileH, 1, GL_RED, GL_FLOAT,
-                              buf.data());
+          glTextureSubImage3D(heights_.get(), 0, 0, 0, slot, m.tileW, m.tileH, 1, GL_RED, GL_FLOAT, buf.data());
           slotKey_[size_t(slot)] = key;
           bytesUploaded_ += m.tileBytes();
         }
@@ -195,8 +194,8 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     break;
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(tileMap_.get(), 0, 0, 0, plan_.tileMapW, plan_.tileMapH, GL_RED_INTEGER,
-                      GL_UNSIGNED_BYTE, plan_.lLow.data());
+  glTextureSubImage2D(tileMap_.get(), 0, 0, 0, plan_.tileMapW, plan_.tileMapH, GL_RED_INTEGER, GL_UNSIGNED_BYTE,
+                      plan_.lLow.data());
 }
 
 void RayCaster::ensureImages(int w, int h) {
@@ -231,8 +230,7 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform2iv(p, loc(p, "u_levelActive"), L, active.data());
   glProgramUniform1i(p, loc(p, "u_allResident"), plan_.allResident ? 1 : 0);
   glProgramUniform1f(p, loc(p, "u_heightScale"), float(opt_.heightScale));
-  glProgramUniform2f(p, loc(p, "u_boxZ"), float(m.hMinM * opt_.heightScale),
-                     float(m.hMaxM * opt_.heightScale));
+  glProgramUniform2f(p, loc(p, "u_boxZ"), float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale));
   // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
   const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
   glProgramUniform2i(p, loc(p, "u_camBase"), GLint(bx), GLint(by));
@@ -240,12 +238,9 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
                      float(cam.posGrid.z));
   glProgramUniform3f(p, loc(p, "u_right"), float(cam.right.x), float(cam.right.y), float(cam.right.z));
   glProgramUniform3f(p, loc(p, "u_up"), float(cam.up.x), float(cam.up.y), float(cam.up.z));
-  glProgramUniform3f(p, loc(p, "u_fwd"), float(cam.forward.x), float(cam.forward.y),
-                     float(cam.forward.z));
-  glProgramUniform2f(p, loc(p, "u_tanHalf"), float(cam.tanHalfFovY() * cam.aspect()),
-                     float(cam.tanHalfFovY()));
-  glProgramUniform2f(p, loc(p, "u_metresPerCell"), float(cam.metresPerColumn),
-                     float(cam.metresPerRow));
+  glProgramUniform3f(p, loc(p, "u_fwd"), float(cam.forward.x), float(cam.forward.y), float(cam.forward.z));
+  glProgramUniform2f(p, loc(p, "u_tanHalf"), float(cam.tanHalfFovY() * cam.aspect()), float(cam.tanHalfFovY()));
+  glProgramUniform2f(p, loc(p, "u_metresPerCell"), float(cam.metresPerColumn), float(cam.metresPerRow));
   glProgramUniform2i(p, loc(p, "u_imageSize"), cam.width, cam.height);
   glProgramUniform1i(p, loc(p, "u_lodMode"), int(opt_.lod));
   glProgramUniform1f(p, loc(p, "u_lodBias"), float(opt_.lodBias));
@@ -256,9 +251,8 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   std::vector<float> thr;
   for (int l = 0; l < L; ++l) {
     const double e = opt_.lodBias - double(l);
-    thr.push_back(opt_.lod == LodMode::Pixel
-                      ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
-                      : float(std::exp2(e) / (double(m.tileW) * double(m.tileH))));
+    thr.push_back(opt_.lod == LodMode::Pixel ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
+                                             : float(std::exp2(e) / (double(m.tileW) * double(m.tileH))));
   }
   glProgramUniform1fv(p, loc(p, "u_lodThreshold"), L, thr.data());
   auto camStep = [&](glm::dvec3 v) {  // a local-frame step expressed in (right, up, forward)
@@ -279,8 +273,8 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform1fv(p, loc(p, "u_cmapHeight"), GLsizei(ch.size()), ch.data());
   glProgramUniform3fv(p, loc(p, "u_cmapColor"), GLsizei(cmap.size()), cc.data());
   const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
-  glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)),
-                     float(std::cos(az) * std::cos(el)), float(std::sin(el)));
+  glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)),
+                     float(std::sin(el)));
   glProgramUniform1f(p, loc(p, "u_ambient"), float(opt_.ambient));
 }
 

@@ -38,7 +38,7 @@ struct RenderOptions {
 struct FrameTiming {
   double gpuMs = 0, wallMs = 0;  ///< dispatch (timer query), whole frame incl. residency update
   clipmap::FrameStats residency;
-  int lowAtCentre = 0;           ///< l_low at the clip centre after the update
+  int lowAtCentre = 0;                               ///< l_low at the clip centre after the update
   double centreCol = 0, centreRow = 0, centreZ = 0;  ///< clip centre (grid, scaled metres)
 };
 
