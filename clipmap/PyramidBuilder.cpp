@@ -5,6 +5,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -73,6 +78,83 @@ void writeAll(int fd, const void* data, size_t bytes, off_t off, const std::stri
   }
 }
 
+/// Checksums and writes finished tiles on worker threads, so the disk and the CRC overlap the
+/// source read and the 2x2 reduction. Bounded queue (back-pressure); the first worker error is
+/// rethrown to the builder's thread at the next submit() or at finish().
+class TileWriter {
+ public:
+  TileWriter(int threads, size_t maxQueued) : max_(maxQueued) {
+    for (int i = 0; i < threads; ++i) pool_.emplace_back([this] { work(); });
+  }
+  ~TileWriter() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+      jobs_.clear();  // an aborted build: what is queued no longer matters
+    }
+    cv_.notify_all();
+    for (auto& t : pool_) t.join();
+  }
+  void submit(int fd, off_t off, std::vector<float> texels, uint32_t* crcOut, const std::string* path) {
+    std::unique_lock<std::mutex> lock(mu_);
+    space_.wait(lock, [&] { return jobs_.size() < max_ || !error_.empty(); });
+    if (!error_.empty()) throw Error(error_);
+    jobs_.push_back({fd, off, std::move(texels), crcOut, path});
+    lock.unlock();
+    cv_.notify_one();
+  }
+  void finish() {
+    std::unique_lock<std::mutex> lock(mu_);
+    space_.wait(lock, [&] { return (jobs_.empty() && busy_ == 0) || !error_.empty(); });
+    if (!error_.empty()) throw Error(error_);
+  }
+
+ private:
+  struct Job {
+    int fd;
+    off_t off;
+    std::vector<float> texels;
+    uint32_t* crcOut;
+    const std::string* path;
+  };
+  void work() {
+    for (;;) {
+      Job j;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
+        if (stop_) return;
+        j = std::move(jobs_.front());
+        jobs_.pop_front();
+        ++busy_;
+      }
+      space_.notify_all();
+      std::string err;
+      try {
+        const size_t bytes = j.texels.size() * sizeof(float);
+        *j.crcOut = crc32(j.texels.data(), bytes);  // each job owns its own TileInfo entry
+        writeAll(j.fd, j.texels.data(), bytes, j.off, *j.path);
+      } catch (const std::exception& e) {
+        err = e.what();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        --busy_;
+        if (!err.empty() && error_.empty()) error_ = err;
+      }
+      space_.notify_all();
+    }
+  }
+  size_t max_;
+  std::mutex mu_;
+  std::condition_variable cv_, space_;
+  std::deque<Job> jobs_;
+  int busy_ = 0;
+  bool stop_ = false;
+  std::string error_;
+  std::vector<std::thread> pool_;
+};
+
 struct Level {
   LevelInfo info;
   std::vector<float> band;  ///< info.width x tileH texels of the current tile row
@@ -108,7 +190,7 @@ class Builder {
       m_.tiles.emplace_back(size_t(lv.info.tilesX) * size_t(lv.info.tilesY));
       levels_.push_back(std::move(lv));
     }
-    tile_.resize(size_t(m_.tileW) * size_t(m_.tileH));
+    writer_ = std::make_unique<TileWriter>(2, 32);
   }
 
   BuildStats run() {
@@ -122,6 +204,7 @@ class Builder {
       emitBand(0);
       if (opt_.progress) opt_.progress(row0 + rows, m_.height);
     }
+    writer_->finish();  // every tile written and its CRC known before the manifest
     // H_min from level 0 (mins of maxes above it are not mins), H_max from the top tile.
     double hmin = std::numeric_limits<double>::infinity();
     for (const TileInfo& t : m_.tiles[0])
@@ -154,11 +237,12 @@ class Builder {
     const int64_t rows = lv.rowsInBand;
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int tx = 0; tx < lv.info.tilesX; ++tx) {
+      std::vector<float> tile(size_t(m_.tileW) * size_t(m_.tileH));
       const int64_t col0 = int64_t(tx) * m_.tileW;
       const int64_t cols = std::min<int64_t>(m_.tileW, lv.info.width - col0);
       float mn = std::numeric_limits<float>::infinity(), mx = -mn;
       for (int64_t r = 0; r < m_.tileH; ++r) {
-        float* dst = tile_.data() + r * m_.tileW;
+        float* dst = tile.data() + r * m_.tileW;
         if (r < rows) {
           const float* srcRow = lv.band.data() + r * lv.info.width + col0;
           std::copy_n(srcRow, cols, dst);
@@ -175,9 +259,8 @@ class Builder {
       TileInfo& ti = m_.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
       ti.minM = mn <= mx ? mn : nan;
       ti.maxM = mn <= mx ? mx : nan;
-      ti.crc = crc32(tile_.data(), m_.tileBytes());
       const off_t off = off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * m_.tileBytes());
-      writeAll(lv.fd.get(), tile_.data(), m_.tileBytes(), off, lv.path);
+      writer_->submit(lv.fd.get(), off, std::move(tile), &ti.crc, &lv.path);
     }
     if (size_t(l) + 1 < levels_.size()) {
       Level& up = levels_[size_t(l) + 1];
@@ -197,7 +280,7 @@ class Builder {
   const BuildOptions& opt_;
   Manifest m_;
   std::vector<Level> levels_;
-  std::vector<float> tile_;
+  std::unique_ptr<TileWriter> writer_;  // declared last: joined before the level files close
 };
 
 }  // namespace
