@@ -10,8 +10,8 @@ bash scripts/fetch_data.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_WERROR=ON
 cmake --build build -j "$(nproc)"
 ctest --test-dir build --output-on-failure -j 2
-# The threaded residency code under ThreadSanitizer (no GPU needed).
+# The threaded code (residency, tile loader, builder writers) under ThreadSanitizer (no GPU).
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_SANITIZE=thread -DTC_WERROR=ON
-cmake --build build-tsan -j "$(nproc)" --target test_clipmap_cache
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-tsan --output-on-failure -R '^test_clipmap_cache$'
+cmake --build build-tsan -j "$(nproc)" --target test_clipmap_cache test_pyramid
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-tsan --output-on-failure -R '^(test_clipmap_cache|test_pyramid)$'
 
