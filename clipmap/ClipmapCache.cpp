@@ -151,10 +151,13 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
     it->second.texels = std::move(r.texels);
     ++fs.tilesLoaded;
   }
-  // 4. Queue reads for the clip area: coarse levels first, then by distance to the centre.
+  // 4. Queue reads for the clip area, ring by ring around the centre tile of each level, and
+  //    within a ring coarse levels first: the chain of tiles under the centre, top to level 0,
+  //    comes first (what a frame after a jump needs), then the rings around it.
   for (int l = L - 1; l >= 0; --l) {
     const LevelWindow& c = clip_[size_t(l)];
     const double s = std::ldexp(1.0, l);
+    const int ctx = int(std::floor(centreCol / s / m.tileW)), cty = int(std::floor(centreRow / s / m.tileH));
     for (int ty = c.y0; ty < c.y0 + c.ay; ++ty)
       for (int tx = c.x0; tx < c.x0 + c.ax; ++tx) {
         const TileKey key{l, tx, ty};
@@ -162,8 +165,9 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
         if (e.state != TileState::Absent) continue;
         e.state = TileState::Loading;
         e.generation = nextGeneration_++;
+        const int ring = std::max(std::abs(tx - ctx), std::abs(ty - cty));
         const double dx = (tx + 0.5) * m.tileW * s - centreCol, dy = (ty + 0.5) * m.tileH * s - centreRow;
-        loader_->submit({key, e.generation, double(L - 1 - l) * 1e12 + std::hypot(dx, dy)});
+        loader_->submit({key, e.generation, double(ring) * 1e15 + double(L - 1 - l) * 1e12 + std::hypot(dx, dy)});
       }
   }
   // 5. Upload into the active areas, top-down and nearest first, within the byte budget.
