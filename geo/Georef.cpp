@@ -23,6 +23,16 @@ std::string Crs::describe() const {
   return "?";
 }
 
+Crs Crs::utm(int zone, bool north, std::string name) {
+  Crs c;
+  c.kind = CrsKind::Utm;
+  c.zone = zone;
+  c.north = north;
+  c.epsg = (north ? 32600 : 32700) + zone;
+  c.name = std::move(name);
+  return c;
+}
+
 Georef::Georef(Crs crs, GeoTransform gt, int64_t width, int64_t height)
     : crs_(std::move(crs)), gt_(gt), width_(width), height_(height) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("empty grid");

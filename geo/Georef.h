@@ -26,6 +26,8 @@ struct Crs {
 
   /// "EPSG:4326", "UTM 25S", "UPS N".
   std::string describe() const;
+  /// A WGS84 UTM zone (EPSG 326zz / 327zz) with a display name.
+  static Crs utm(int zone, bool north, std::string name);
 };
 
 /// GDAL-style north-up geotransform without rotation: x = x0 + col*dx, y = y0 + row*dy, with

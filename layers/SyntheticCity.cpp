@@ -82,12 +82,7 @@ namespace {
 class CitySource final : public RasterSource {
  public:
   explicit CitySource(const CityParams& p) : p_(p) {
-    geo::Crs crs;
-    crs.kind = geo::CrsKind::Utm;
-    crs.zone = 32;
-    crs.north = true;
-    crs.epsg = 32632;
-    crs.name = "SYNTHETIC city on WGS 84 / UTM zone 32N";
+    const geo::Crs crs = geo::Crs::utm(32, true, "SYNTHETIC city on WGS 84 / UTM zone 32N");
     georef_ = geo::Georef(crs, {400000.0, p.cellM, 5720000.0, -p.cellM}, p.width, p.height);
     name_ = "synthetic:city:" + std::to_string(p.width) + "x" + std::to_string(p.height);
     threads_ = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));

@@ -25,12 +25,7 @@ double valueNoise(int64_t col, int64_t row, int64_t cell, uint32_t seed) {
 class FractalSource final : public RasterSource {
  public:
   FractalSource(std::string spec, int64_t w, int64_t h, uint32_t seed) : spec_(std::move(spec)), seed_(seed) {
-    geo::Crs crs;
-    crs.kind = geo::CrsKind::Utm;
-    crs.zone = 32;
-    crs.north = true;
-    crs.epsg = 32632;
-    crs.name = "SYNTHETIC on WGS 84 / UTM zone 32N";
+    const geo::Crs crs = geo::Crs::utm(32, true, "SYNTHETIC on WGS 84 / UTM zone 32N");
     georef_ = geo::Georef(crs, {400000.0, 1.0, 5200000.0, -1.0}, w, h);
   }
   const geo::Georef& georef() const override { return georef_; }

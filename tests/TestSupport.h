@@ -16,12 +16,7 @@ class MemorySource final : public layers::RasterSource {
  public:
   MemorySource(int64_t w, int64_t h, std::vector<float> data, double pixelM = 10.0)
       : data_(std::move(data)), name_("memory") {
-    geo::Crs crs;
-    crs.kind = geo::CrsKind::Utm;
-    crs.zone = 32;
-    crs.north = true;
-    crs.epsg = 32632;
-    crs.name = "test grid, UTM 32N";
+    const geo::Crs crs = geo::Crs::utm(32, true, "test grid, UTM 32N");
     georef_ = geo::Georef(crs, {500000.0, pixelM, 6400000.0, -pixelM}, w, h);
   }
   const geo::Georef& georef() const override { return georef_; }
