@@ -157,7 +157,7 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
     if (plan.slotCount > maxLayers)
       throw Error(store_.path() + ": " + std::to_string(plan.slotCount) + " resident tiles exceed this GPU's " +
-                  std::to_string(maxLayers) + " array layers; use a smaller --active area");
+                  std::to_string(maxLayers) + " array layers; render it with --stream, or keep an --active N area resident");
     if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
       heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
       glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
