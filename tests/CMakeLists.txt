@@ -40,3 +40,6 @@ target_link_libraries(test_streaming PRIVATE tc_render tc_refcast tc_clipmap)
 # These build their own stores: no need for the real-data fixture (and the TSan build has no
 # terracast binary to make it).
 set_tests_properties(test_pyramid test_cpu_reference test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
+tc_test(test_flight gpu test_flight.cpp)  # the budget case opens an EGL context
+target_link_libraries(test_flight PRIVATE tc_geo)
+add_dependencies(test_flight terracast)

@@ -1,0 +1,95 @@
+// Flights: CSV parsing with clear errors, interpolation (antimeridian, heading wrap), and the
+// flight commands' bad input through the real binary.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "geo/Error.h"
+#include "geo/Flight.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+
+namespace {
+
+std::string write(const test::TempDir& d, const std::string& name, const std::string& text) {
+  std::ofstream(d / name) << text;
+  return d / name;
+}
+
+std::string errorOf(const std::string& path) {
+  try {
+    geo::Flight::load(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Flight, ParsesHeaderCommentsAndInterpolates) {
+  test::TempDir d;
+  const auto f = geo::Flight::load(write(d, "f.csv",
+                                         "# a comment\n"
+                                         "t,lat,lon,alt,heading,pitch,roll\n"
+                                         "0, 10, 179, 1000, 350, -10, 0\n"
+                                         "\n"
+                                         "10, 20, -179, 3000, 10, -30, 20  # trailing comment\n"));
+  EXPECT_DOUBLE_EQ(f.duration(), 10);
+  const geo::CameraPose mid = f.at(5);
+  EXPECT_DOUBLE_EQ(mid.latDeg, 15);
+  EXPECT_NEAR(std::abs(mid.lonDeg), 180, 1e-9);  // the short way across the antimeridian
+  EXPECT_DOUBLE_EQ(mid.altM, 2000);
+  EXPECT_NEAR(std::remainder(mid.headingDeg, 360.0), 0, 1e-9);  // 350 -> 10 through north
+  EXPECT_DOUBLE_EQ(mid.pitchDeg, -20);
+  EXPECT_DOUBLE_EQ(mid.rollDeg, 10);
+  EXPECT_DOUBLE_EQ(f.at(-5).latDeg, 10);  // clamped to the ends
+  EXPECT_DOUBLE_EQ(f.at(50).altM, 3000);
+  const geo::CameraPose q = f.at(2.5);
+  EXPECT_NEAR(q.lonDeg, 179.5, 1e-9);
+}
+
+TEST(Flight, BadFilesGiveOneClearError) {
+  test::TempDir d;
+  EXPECT_NE(errorOf(d / "missing.csv").find("missing.csv: no such flight file"), std::string::npos);
+  EXPECT_NE(errorOf(write(d, "a.csv", "0,1,2,3,4,5,6\n1,1,2,x,4,5,6\n")).find("a.csv: line 2: 'x' is not a number"),
+            std::string::npos);
+  EXPECT_NE(errorOf(write(d, "b.csv", "0,1,2,3,4,5\n")).find("line 1: expected t,lat,lon,alt,heading,pitch,roll"),
+            std::string::npos);
+  EXPECT_NE(errorOf(write(d, "c.csv", "0,1,2,3,4,5,6\n0,1,2,3,4,5,6\n")).find("line 2: time"), std::string::npos);
+  EXPECT_NE(errorOf(write(d, "e.csv", "0,1,2,3,4,5,6\n")).find("at least two keyframes"), std::string::npos);
+  EXPECT_NE(errorOf(write(d, "g.csv", "0,95,2,3,4,5,6\n1,1,2,3,4,5,6\n")).find("line 1: latitude or pitch"),
+            std::string::npos);
+}
+
+TEST(Flight, CommandsRejectBadInput) {
+  test::TempDir d;
+  const std::string store = test::storeDir() + "/olinda.tcs";
+  const std::string cmd = std::string("'") + TC_TERRACAST + "' ";
+  auto run = [&](const std::string& args) {
+    const std::string err = d / "err.txt";
+    const int st = std::system((cmd + args + " > /dev/null 2> '" + err + "'").c_str());
+    std::ifstream f(err);
+    std::string text((std::istreambuf_iterator<char>(f)), {});
+    return std::make_pair(WEXITSTATUS(st), text);
+  };
+  auto [rc, err] = run("bench '" + store + "' --flight '" + d / "nope.csv" + "'");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("nope.csv: no such flight file"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
+  write(d, "ok.csv", "0,-8.07,-34.9,600,20,-12,0\n1,-8.0,-34.87,300,45,-8,0\n");
+  std::tie(rc, err) = run("bench '" + store + "' --flight '" + d / "ok.csv" + "' --sizes 64x48,0x3");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("--size"), std::string::npos) << err;
+  std::tie(rc, err) = run("bench '" + store + "' --flight '" + d / "ok.csv" + "' --ram-budget 0.001");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("--ram-budget"), std::string::npos) << err;
+  std::tie(rc, err) = run("render '" + store + "' --flight '" + d / "ok.csv" + "' --step 0");
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("--step"), std::string::npos) << err;
+}
