@@ -6,16 +6,11 @@
 #             stores/{test-stores,stores}.tar.zst   (made by scripts/device_bundle.sh)
 # Writes its results to $OUT/results.tar.gz.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-nv=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
-[ -f "$nv" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
-export LD_LIBRARY_PATH=$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-D=/tmp/tc
+# shellcheck source=scripts/device_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/device_env.sh"
 R=/tmp/tc-results  # everything lands here, then one archive under $OUT (8 files at most come back)
-mkdir -p "$D/test-stores" "$D/stores" "$OUT" "$R"
-.device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
-.device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
+mkdir -p "$R"
+unpack_stores
 nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$R/gpu.txt"
 git rev-parse HEAD 2>/dev/null | tee -a "$R/gpu.txt"
 TC_STORE_DIR=$D/test-stores .device/bin/test_gpu_reference > "$R/gpu_reference.txt" 2>&1

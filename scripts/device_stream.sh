@@ -4,13 +4,11 @@
 # (GLOBAL=1). Needs the same carried .gl/ and .device/ as
 # device_bench.sh. Results: $OUT/stream.tar.gz.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-nv=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
-[ -f "$nv" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
-export LD_LIBRARY_PATH=$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-D=/tmp/tc R=/tmp/tc-stream
-mkdir -p "$D/test-stores" "$D/stores" "$R" "$OUT"
+# shellcheck source=scripts/device_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/device_env.sh"
+unpack_stores
+R=/tmp/tc-stream
+mkdir -p "$R"
 B=.device/bin/tc-bench
 F=assets/flights
 SIZES=${SIZES:-1024x768,1280x1024,1920x1080}
@@ -18,8 +16,6 @@ SIZES=${SIZES:-1024x768,1280x1024,1920x1080}
 pack() { tar czf "$OUT/stream.tar.gz" -C "$R" .; }
 run() { echo "== $*" | tee -a "$R/log.txt"; "$@" 2>&1 | tee -a "$R/log.txt" | tail -6; pack; }
 if [ "${REAL:-1}" = 1 ]; then
-  [ -d "$D/test-stores/etopo5.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
-  [ -d "$D/stores/olinda.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
   run $B flight "$D/test-stores/etopo5.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/etopo5.csv" --json "$R/etopo5.json"
   run $B flight "$D/stores/marble.tcs" --flight $F/etopo5_globe.csv --sizes "$SIZES" --height-scale 20 --csv "$R/marble.csv"
   run $B flight "$D/test-stores/srtm3.tcs" --flight $F/srtm3_coast.csv --sizes "$SIZES" --height-scale 3 --csv "$R/srtm3.csv"

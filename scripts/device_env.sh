@@ -1,0 +1,13 @@
+# Sourced by the device_*.sh scripts on the GPU device: OpenGL through glvnd/EGL with the NVIDIA
+# driver, the carried shared libraries, and the real stores unpacked once into $D.
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+nv=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
+[ -f "$nv" ] && export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
+export LD_LIBRARY_PATH=$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+D=/tmp/tc
+mkdir -p "$D/test-stores" "$D/stores" "$OUT"
+unpack_stores() {
+  [ -d "$D/test-stores/etopo5.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
+  [ -d "$D/stores/olinda.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
+}
