@@ -1,6 +1,7 @@
 #include "clipmap/ClipmapCache.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 
@@ -65,7 +66,10 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
     throw Error("--vram-budget " + mib(cfg_.vramBudgetBytes) + " is too small: a " + std::to_string(cfg_.activeTiles) +
                 "x" + std::to_string(cfg_.activeTiles) + " active area over " + std::to_string(m.levelCount()) +
                 " levels needs " + mib(vramNeeded_) + " of tiles (use a smaller --active-area or a larger budget)");
+  if (!(cfg_.hysteresisTiles >= 0 && cfg_.hysteresisTiles < 1))
+    throw Error("clipmap: the hysteresis must be in [0, 1) tiles");
   clip_.resize(size_t(m.levelCount()));
+  centreTile_.assign(size_t(m.levelCount()), {INT32_MIN, INT32_MIN});
   // Before the first frame: the top tile, synchronously (§3.4: a place always has a level).
   const int top = m.levelCount() - 1;
   auto texels = std::make_shared<std::vector<float>>(size_t(m.tileW) * size_t(m.tileH));
@@ -106,8 +110,14 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
 
   // 1. Move the areas.
   for (int l = 0; l < L; ++l) {
-    clip_[size_t(l)] = centredWindow(m, l, cfg_.clipTiles, centreCol, centreRow);
-    const LevelWindow a = centredWindow(m, l, cfg_.activeTiles, centreCol, centreRow);
+    // The centre tile follows the centre once it is more than the hysteresis beyond its border.
+    const double s = std::ldexp(1.0, l);
+    const double u = centreCol / s / m.tileW, v = centreRow / s / m.tileH;
+    auto& [ctx, cty] = centreTile_[size_t(l)];
+    if (ctx == INT32_MIN || std::abs(u - (ctx + 0.5)) > 0.5 + cfg_.hysteresisTiles) ctx = int(std::floor(u));
+    if (cty == INT32_MIN || std::abs(v - (cty + 0.5)) > 0.5 + cfg_.hysteresisTiles) cty = int(std::floor(v));
+    clip_[size_t(l)] = windowAround(m, l, cfg_.clipTiles, ctx, cty);
+    const LevelWindow a = windowAround(m, l, cfg_.activeTiles, ctx, cty);
     plan_.levels[size_t(l)].x0 = a.x0;
     plan_.levels[size_t(l)].y0 = a.y0;
   }

@@ -45,6 +45,10 @@ struct ClipmapConfig {
   uint64_t vramBudgetBytes = 0;             ///< 0 = unchecked (tiles and tile map only)
   uint64_t uploadBytesPerFrame = 8u << 20;  ///< at least one tile per frame is always allowed
   int workers = 2;
+  /// How far (in tiles) the clip centre may leave its level's centre tile before the areas
+  /// move: hysteresis, so a centre that wavers on a tile border does not evict and reload a
+  /// row of tiles each frame. 0 = the areas always follow the centre tile.
+  double hysteresisTiles = 0.25;
 };
 
 struct FrameStats {
@@ -103,7 +107,8 @@ class ClipmapCache {
   UploadSink& sink_;
   std::unique_ptr<TileLoader> loader_;
   ResidencyPlan plan_;
-  std::vector<LevelWindow> clip_;  ///< clip areas (slotBase unused)
+  std::vector<LevelWindow> clip_;                ///< clip areas (slotBase unused)
+  std::vector<std::pair<int, int>> centreTile_;  ///< per level, the areas' centre tile (with hysteresis)
   std::unordered_map<uint64_t, Entry> entries_;
   std::vector<TileKey> slotOwner_;  ///< level -1 = free
   std::set<TileKey> failed_;

@@ -6,30 +6,41 @@
 namespace tc::clipmap {
 
 LevelWindow centredWindow(const Manifest& m, int level, int size, double col, double row) {
+  const double s = std::ldexp(1.0, level);
+  return windowAround(m, level, size, int(std::floor(col / s / m.tileW)), int(std::floor(row / s / m.tileH)));
+}
+
+LevelWindow windowAround(const Manifest& m, int level, int size, int ctx, int cty) {
   const LevelInfo& li = m.levels[size_t(level)];
   LevelWindow w;
   w.ax = std::min(size, li.tilesX);
   w.ay = std::min(size, li.tilesY);
-  const double s = std::ldexp(1.0, level);
-  const int ctx = int(std::floor(col / s / m.tileW)), cty = int(std::floor(row / s / m.tileH));
   w.x0 = std::clamp(ctx - (w.ax - 1) / 2, 0, li.tilesX - w.ax);
   w.y0 = std::clamp(cty - (w.ay - 1) / 2, 0, li.tilesY - w.ay);
   return w;
 }
 
 void computeLowLevels(ResidencyPlan& plan, const std::function<bool(int, int, int)>& resident) {
+  // Top-down over the windows, not per level-0 tile: after the levels above l are done, l_low
+  // is uniform over each level-l tile's block of level-0 tiles, so a resident level-l tile whose
+  // block still reads l + 1 lowers the whole block to l. Cost: the windows plus the blocks they
+  // cover (a City-2 tile map has 134k entries; the per-entry walk took milliseconds a frame).
   const int top = int(plan.levels.size()) - 1;
-  plan.lLow.assign(size_t(plan.tileMapW) * size_t(plan.tileMapH), 0);
-  for (int ty = 0; ty < plan.tileMapH; ++ty)
-    for (int tx = 0; tx < plan.tileMapW; ++tx) {
-      int low = top;
-      for (int l = top - 1; l >= 0; --l) {
-        const int ltx = tx >> l, lty = ty >> l;
-        if (!plan.levels[size_t(l)].contains(ltx, lty) || !resident(l, ltx, lty)) break;
-        low = l;
+  const int W = plan.tileMapW, H = plan.tileMapH;
+  plan.lLow.assign(size_t(W) * size_t(H), uint8_t(std::max(top, 0)));
+  for (int l = top - 1; l >= 0; --l) {
+    const LevelWindow& w = plan.levels[size_t(l)];
+    for (int ty = w.y0; ty < w.y0 + w.ay; ++ty)
+      for (int tx = w.x0; tx < w.x0 + w.ax; ++tx) {
+        const int bx0 = tx << l, by0 = ty << l;
+        if (bx0 >= W || by0 >= H) continue;
+        uint8_t* first = plan.lLow.data() + size_t(by0) * size_t(W) + size_t(bx0);
+        if (*first != uint8_t(l + 1) || !resident(l, tx, ty)) continue;
+        const int bx1 = std::min((tx + 1) << l, W), by1 = std::min((ty + 1) << l, H);
+        for (int y = by0; y < by1; ++y)
+          std::fill_n(plan.lLow.data() + size_t(y) * size_t(W) + size_t(bx0), size_t(bx1 - bx0), uint8_t(l));
       }
-      plan.lLow[size_t(ty) * size_t(plan.tileMapW) + size_t(tx)] = uint8_t(low);
-    }
+  }
 }
 
 ResidencyPlan planResidency(const Manifest& m, int activeTiles, double centreCol, double centreRow,

@@ -35,6 +35,9 @@ using TileKey = std::tuple<int, int, int>;  // level, tx, ty
 /// An area of at most size x size tiles of `level` centred on level-0 sample (col, row), clamped
 /// into the level (slotBase 0).
 LevelWindow centredWindow(const Manifest& m, int level, int size, double col, double row);
+/// An area of at most size x size tiles of `level` around centre tile (ctx, cty), clamped into
+/// the level (slotBase 0). centredWindow = windowAround the tile under (col, row).
+LevelWindow windowAround(const Manifest& m, int level, int size, int ctx, int cty);
 
 /// Fills plan.lLow: per level-0 tile the lowest level l whose covering tile, and that of every
 /// coarser level, is inside plan.levels' windows and `resident(l, tx, ty)` (the top level always

@@ -166,8 +166,9 @@ TEST(ClipmapCache, MovingOnCancelsEvictsAndReusesToroidalSlots) {
   settle(c, 100, 100);  // tile (3, 3)
   ASSERT_EQ(c.state({0, 3, 3}), TileState::Resident);
   const int slot = c.plan().levels[0].slot(3, 3);
-  // One tile east: column 2 leaves the active area, column 5 enters it in column 2's slot.
-  settle(c, 100 + 32, 100);
+  // Into the next tile east, past the hysteresis: column 2 leaves the active area, column 5
+  // enters it in column 2's slot.
+  settle(c, 100 + 48, 100);
   EXPECT_EQ(c.state({0, 2, 3}), TileState::InRam);  // still in the clip area, no longer resident
   EXPECT_EQ(c.state({0, 5, 3}), TileState::Resident);
   EXPECT_TRUE(sink.holds(c.plan().levels[0].slot(5, 3), TileKey{0, 5, 3}));
@@ -189,6 +190,38 @@ TEST(ClipmapCache, MovingOnCancelsEvictsAndReusesToroidalSlots) {
   EXPECT_EQ(c.lowLevelAt(900, 560), 0);
   EXPECT_EQ(c.lowLevelAt(100, 100), c.plan().lLow[3 * 32 + 3]);
   EXPECT_GT(c.lowLevelAt(100, 100), 0);  // only coarse levels there now
+}
+
+TEST(ClipmapCache, CentreWaveringOnATileBorderMovesNothing) {
+  Fixture f;
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  cfg.workers = 1;
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  settle(c, 127, 100);  // level-0 tile (3, 3), one texel from its east border
+  const int uploads = sink.uploads;
+  // Back and forth across the border by up to 6 texels (0.19 tile, inside the 0.25 hysteresis).
+  int evicted = 0, loaded = 0;
+  for (int i = 0; i < 200; ++i) {
+    const clipmap::FrameStats fs = c.update(i % 2 ? 122 : 134, 100);
+    evicted += fs.evicted;
+    loaded += fs.tilesLoaded;
+  }
+  EXPECT_EQ(evicted, 0);
+  EXPECT_EQ(loaded, 0);
+  EXPECT_EQ(sink.uploads, uploads);
+  // Without hysteresis the same wavering moves the areas back and forth.
+  FakeSink sink0(f.store.get());
+  cfg.hysteresisTiles = 0;
+  clipmap::ClipmapCache c0(*f.store, cfg, sink0);
+  settle(c0, 127, 100);
+  for (int i = 0; i < 200; ++i) evicted += c0.update(i % 2 ? 122 : 134, 100).evicted;
+  EXPECT_GT(evicted, 0);
+  // Past it, the areas follow.
+  settle(c, 150, 100);
+  EXPECT_EQ(c.plan().levels[0].x0, 3);  // centred on tile 4 of a 3-wide area
 }
 
 TEST(ClipmapCache, BudgetsAreCheckedWithAClearMessage) {
@@ -299,4 +332,44 @@ TEST(ClipmapCache, CoarseCastFindsTheTopLevelBoxUnderTheRay) {
   EXPECT_GT(col, 0);
   EXPECT_LT(col, 1024);
   EXPECT_NEAR(row, 320, 1e-9);
+}
+
+// The tile map's definition, per level-0 tile: the lowest level whose covering tile and every
+// coarser one are inside their windows and resident. The fast block fill must match it exactly.
+TEST(Residency, LowLevelsMatchThePerTileDefinition) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int W = 1 + int(rng() % 90), H = 1 + int(rng() % 70);
+    clipmap::ResidencyPlan plan;
+    plan.tileMapW = W;
+    plan.tileMapH = H;
+    int tw = W, th = H;
+    for (int l = 0;; ++l) {
+      clipmap::LevelWindow w;
+      w.ax = std::min(tw, 1 + int(rng() % 6));
+      w.ay = std::min(th, 1 + int(rng() % 6));
+      w.x0 = int(rng() % unsigned(tw - w.ax + 1));
+      w.y0 = int(rng() % unsigned(th - w.ay + 1));
+      plan.levels.push_back(w);
+      if (tw == 1 && th == 1) break;
+      tw = (tw + 1) / 2;
+      th = (th + 1) / 2;
+    }
+    const unsigned salt = unsigned(rng());
+    auto resident = [&](int l, int tx, int ty) {
+      return (unsigned(l * 73856093 ^ tx * 19349663 ^ ty * 83492791) ^ salt) % 5 != 0;
+    };
+    clipmap::computeLowLevels(plan, resident);
+    const int top = int(plan.levels.size()) - 1;
+    for (int ty = 0; ty < H; ++ty)
+      for (int tx = 0; tx < W; ++tx) {
+        int low = top;
+        for (int l = top - 1; l >= 0; --l) {
+          if (!plan.levels[size_t(l)].contains(tx >> l, ty >> l) || !resident(l, tx >> l, ty >> l)) break;
+          low = l;
+        }
+        ASSERT_EQ(int(plan.lLow[size_t(ty) * size_t(W) + size_t(tx)]), low)
+            << "trial " << trial << " tile " << tx << "," << ty;
+      }
+  }
 }

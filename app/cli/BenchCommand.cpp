@@ -34,12 +34,12 @@ int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(
 
 int runBench(const std::vector<std::string>& argv) {
   std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json"});
+  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json", "--frames-csv"});
   const Args a = parseArgs(argv, valued, {"--quiet"});
   if (a.positional.size() != 1 || !a.get("--flight"))
     throw Error(
         "usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] "
-        "[--json F]");
+        "[--json F] [--frames-csv F]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
   const double step = a.number("--step", 1.0 / 60.0);
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
@@ -65,26 +65,34 @@ int runBench(const std::vector<std::string>& argv) {
   std::ofstream csv, json;
   if (auto c = a.get("--csv")) csv.open(*c);
   if (auto j = a.get("--json")) json.open(*j);
+  std::ofstream frames;  // one row per frame: where the time went, what moved, the stall test
+  if (auto fc = a.get("--frames-csv")) {
+    frames.open(*fc);
+    if (!frames) throw Error(*fc + ": cannot write");
+    frames << "width,height,frame,wall_ms,host_ms,gpu_ms,tiles_loaded,tiles_uploaded,pending,l_low_centre,l_want,stall\n";
+  }
   if (csv)
     csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
-           "mib_uploaded,stall_frames,stall_pct,failed_tiles,renderer\n";
+           "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,renderer\n";
   if (json) json << "[\n";
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   std::printf(
-      "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame\n\n",
+      "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame, "
+      "%d readers\n\n",
       store.path().c_str(), a.get("--flight")->c_str(), flight.duration(), step, render::toString(ro.lod),
       ro.clip.activeTiles, ro.clip.activeTiles, ro.clip.clipTiles, ro.clip.clipTiles,
-      double(ro.clip.uploadBytesPerFrame) / 1048576.0);
+      double(ro.clip.uploadBytesPerFrame) / 1048576.0, ro.clip.workers);
   std::printf(
-      "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | tiles loaded | MiB uploaded | stall "
-      "frames |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | host p99 / max ms | GPU p99 / max ms | "
+      "tiles loaded | MiB uploaded | stall frames |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   bool first = true;
-  std::vector<std::string> memoryLines;
+  std::vector<std::string> memoryLines, worstLines;
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
     const int n = flightFrameCount(flight, step);
-    std::vector<double> wall, gpu;
+    std::vector<double> wall, gpu, host;
+    std::vector<int> uploadsPerFrame;
     long tilesLoaded = 0, stalls = 0;
     uint64_t bytes = 0;
     for (int i = 0; i < n; ++i) {
@@ -92,16 +100,31 @@ int runBench(const std::vector<std::string>& argv) {
       const render::FrameTiming ft = caster.step(cam);
       wall.push_back(ft.wallMs);
       gpu.push_back(ft.gpuMs);
+      host.push_back(ft.hostMs);
+      uploadsPerFrame.push_back(ft.residency.tilesUploaded);
       tilesLoaded += ft.residency.tilesLoaded;
       bytes += ft.residency.bytesUploaded;
       // A stall frame: the level wanted at the clip centre (l_opt there) was not resident.
       const glm::dvec3 p{ft.centreCol, ft.centreRow, ft.centreZ};
       const int want = reference::lodOptimal(cam, p, m, lodOpt);
       stalls += ft.lowAtCentre > want ? 1 : 0;
+      if (frames)
+        frames << w << "," << h << "," << i << "," << ft.wallMs << "," << ft.hostMs << "," << ft.gpuMs << ","
+               << ft.residency.tilesLoaded << "," << ft.residency.tilesUploaded << "," << ft.residency.pending << ","
+               << ft.lowAtCentre << "," << want << "," << (ft.lowAtCentre > want ? 1 : 0) << "\n";
     }
     double total = 0;
     for (double x : wall) total += x;
-    const double maxMs = *std::max_element(wall.begin(), wall.end());
+    const size_t worst = size_t(std::max_element(wall.begin(), wall.end()) - wall.begin());
+    const double maxMs = wall[worst];
+    char wl[256];
+    std::snprintf(
+        wl, sizeof wl,
+        "%dx%d: frame %zu, %.3f ms = host %.3f (residency + uploads) + GPU %.3f + rest %.3f; %d tiles uploaded", w, h,
+        worst, maxMs, host[worst], gpu[worst], maxMs - host[worst] - gpu[worst], uploadsPerFrame[worst]);
+    worstLines.push_back(wl);
+    const double hostMax = *std::max_element(host.begin(), host.end()),
+                 gpuMax = *std::max_element(gpu.begin(), gpu.end());
     const double avgFps = 1000.0 * double(n) / total, minFps = 1000.0 / maxMs;
     const size_t failed = caster.cache() ? caster.cache()->failedTiles().size() : 0;
     // Memory: what the clipmap holds (RAM tiles, VRAM slots + tile map) and the output images
@@ -118,16 +141,19 @@ int runBench(const std::vector<std::string>& argv) {
                   w, h, double(ru.ru_maxrss) / 1024.0, ramTilesMiB,
                   double(caster.cache() ? caster.cache()->ramBytesNeeded() : 0) / 1048576.0, vramMiB);
     memoryLines.push_back(mem);
-    std::printf("| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %ld | %.1f | %ld (%.2f%%) |\n", w, h, n, minFps,
-                avgFps, percentile(wall, 0.5), percentile(wall, 0.99), maxMs, tilesLoaded, double(bytes) / 1048576.0,
-                stalls, 100.0 * double(stalls) / double(n));
+    std::printf(
+        "| %dx%d | %d | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f / %.3f | %.3f / %.3f | %ld | %.1f | %ld (%.2f%%) |\n",
+        w, h, n, minFps, avgFps, percentile(wall, 0.5), percentile(wall, 0.99), maxMs, percentile(host, 0.99), hostMax,
+        percentile(gpu, 0.99), gpuMax, tilesLoaded, double(bytes) / 1048576.0, stalls,
+        100.0 * double(stalls) / double(n));
     std::fflush(stdout);
     if (csv)
       csv << store.path() << "," << *a.get("--flight") << "," << w << "," << h << "," << n << "," << minFps << ","
           << avgFps << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << ","
           << percentile(gpu, 0.5) << "," << percentile(gpu, 0.99) << "," << tilesLoaded << ","
           << double(bytes) / 1048576.0 << "," << stalls << "," << 100.0 * double(stalls) / double(n) << "," << failed
-          << ",\"" << ctx.renderer() << "\"\n";
+          << "," << percentile(host, 0.99) << "," << hostMax << "," << gpuMax << "," << caster.jumps() << ",\""
+          << ctx.renderer() << "\"\n";
     if (json) {
       json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w
            << ", \"height\": " << h << ", \"frames\": " << n << ", \"min_fps\": " << minFps
@@ -140,6 +166,7 @@ int runBench(const std::vector<std::string>& argv) {
   }
   if (json) json << "\n]\n";
   std::printf("\nframe time = residency update + uploads + cast, ending with glFinish (wall clock)\n");
+  for (const std::string& l : worstLines) std::printf("worst %s\n", l.c_str());
   for (const std::string& l : memoryLines) std::printf("memory %s\n", l.c_str());
   return 0;
 }

@@ -1,5 +1,8 @@
 #include "app/cli/RenderArgs.h"
 
+#include <algorithm>
+#include <thread>
+
 #include "geo/Error.h"
 
 namespace tc::cli {
@@ -27,7 +30,8 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   ro.clip.ramBudgetBytes = uint64_t(a.number("--ram-budget", 0) * mib);
   ro.clip.vramBudgetBytes = uint64_t(a.number("--vram-budget", 0) * mib);
   ro.clip.uploadBytesPerFrame = uint64_t(a.number("--upload-budget", 8) * mib);
-  ro.clip.workers = a.integer("--workers", 2);
+  // Reader threads: a quarter of the cores, 2 to 4 (reads are short; more only contend).
+  ro.clip.workers = a.integer("--workers", std::clamp(int(std::thread::hardware_concurrency()) / 4, 2, 4));
   if (ro.clip.activeTiles < 1 || ro.clip.clipTiles < 1 || ro.clip.workers < 1)
     throw Error("--active-area, --clip-area and --workers must be >= 1");
   if (a.number("--ram-budget", 0) < 0 || a.number("--vram-budget", 0) < 0 || a.number("--upload-budget", 8) <= 0)

@@ -130,6 +130,22 @@ void RayCaster::makeResident(const geo::Camera& cam) {
   }
   if (cache_) {
     pollCentre();
+    // After a jump (a teleport, a goto, a sharp turn) the previous frame's centre hit belongs to
+    // another view: this frame's centre comes from the coarse cast, so its loads start now.
+    const glm::dvec3 pos = cam.posGrid, fwd = glm::normalize(d);
+    if (haveCentre_ && haveLastCam_) {
+      const double moved = std::hypot(pos.x - lastCamPos_.x, pos.y - lastCamPos_.y);
+      const double reach = std::hypot(centreCol_ - lastCamPos_.x, centreRow_ - lastCamPos_.y);
+      const bool jumped = moved > std::max(0.5 * reach, double(std::max(m.tileW, m.tileH))) ||
+                          glm::dot(fwd, lastForward_) < std::cos(20.0 * kDegToRad);
+      if (jumped) {
+        haveCentre_ = false;
+        ++jumps_;
+      }
+    }
+    lastCamPos_ = pos;
+    lastForward_ = fwd;
+    haveLastCam_ = true;
     if (haveCentre_) {
       cc = centreCol_;
       cr = centreRow_;
@@ -157,7 +173,8 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
     if (plan.slotCount > maxLayers)
       throw Error(store_.path() + ": " + std::to_string(plan.slotCount) + " resident tiles exceed this GPU's " +
-                  std::to_string(maxLayers) + " array layers; render it with --stream, or keep an --active N area resident");
+                  std::to_string(maxLayers) +
+                  " array layers; render it with --stream, or keep an --active N area resident");
     if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
       heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
       glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
@@ -348,6 +365,7 @@ FrameTiming RayCaster::step(const geo::Camera& cam) {
   ensureImages(cam.width, cam.height);
   setUniforms(cam);
   FrameTiming ft;
+  ft.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   double wall = 0;
   dispatch(cam, ft.gpuMs, wall);  // ends with glFinish
   requestCentre(cam);

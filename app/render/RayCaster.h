@@ -37,6 +37,7 @@ struct RenderOptions {
 /// What one streamed frame cost and moved.
 struct FrameTiming {
   double gpuMs = 0, wallMs = 0;  ///< dispatch (timer query), whole frame incl. residency update
+  double hostMs = 0;             ///< residency update and uploads (CPU side, before the dispatch)
   clipmap::FrameStats residency;
   int lowAtCentre = 0;                               ///< l_low at the clip centre after the update
   double centreCol = 0, centreRow = 0, centreZ = 0;  ///< clip centre (grid, scaled metres)
@@ -75,6 +76,8 @@ class RayCaster {
   /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.
   const std::set<clipmap::TileKey>& failedTiles() const { return failed_; }
   uint64_t bytesUploaded() const { return bytesUploaded_; }
+  /// Streamed frames whose clip centre came from the coarse cast because the camera jumped.
+  int jumps() const { return jumps_; }
   int stepCap() const;
 
  private:
@@ -104,6 +107,9 @@ class RayCaster {
   double centreBaseCol_ = 0, centreBaseRow_ = 0;
   bool haveCentre_ = false;
   double centreCol_ = 0, centreRow_ = 0, centreZ_ = 0;
+  glm::dvec3 lastCamPos_{0}, lastForward_{0};
+  bool haveLastCam_ = false;
+  int jumps_ = 0;
 };
 
 }  // namespace tc::render
