@@ -78,6 +78,7 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
   const TileKey topKey{top, 0, 0};
   const int slot = plan_.levels[size_t(top)].slot(0, 0);
   sink_.uploadTile(slot, topKey, texels->data());
+  sink_.flush();
   slotOwner_[size_t(slot)] = topKey;
   entries_[pack(topKey)] = {TileState::Resident, 0, texels};
   top_ = texels;
@@ -217,6 +218,7 @@ FrameStats ClipmapCache::update(double centreCol, double centreRow) {
       changed = true;
     }
   }
+  if (fs.tilesUploaded > 0) sink_.flush();
   if (changed) {
     rebuildTileMap();
     sink_.updateTileMap(plan_.lLow);

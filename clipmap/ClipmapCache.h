@@ -36,6 +36,9 @@ class UploadSink {
   virtual void releaseSlot(int slot) = 0;
   /// l_low per level-0 tile changed (row-major, tilesX0 x tilesY0).
   virtual void updateTileMap(const std::vector<uint8_t>& lLow) = 0;
+  /// The frame's uploads are all issued: a sink that batched them (texels stay valid until this
+  /// returns) must complete them now, before updateTileMap and before anything is drawn.
+  virtual void flush() {}
 };
 
 struct ClipmapConfig {

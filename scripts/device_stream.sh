@@ -60,6 +60,8 @@ if [ "${CITY:-0}" = 1 ]; then
   [ -f "$D/city.tcs/manifest.txt" ] || run /usr/bin/time -v $B build "$spec" -o "$D/city.tcs" --force
   du -sh "$D/city.tcs" | tee -a "$R/log.txt"
   run /usr/bin/time -v $B flight "$D/city.tcs" --flight $F/city_low_fast.csv --sizes "$SIZES" --lod pixel --csv "$R/city.csv" --json "$R/city.json" --frames-csv "$R/city_frames.csv"
+  # The upload copy on the render thread alone, for comparison (same store, same call).
+  run $B flight "$D/city.tcs" --flight $F/city_low_fast.csv --sizes 1920x1080 --lod pixel --upload-threads 1 --csv "$R/city_1thread.csv"
   [ "${CITY_KEEP:-0}" = 1 ] || rm -rf "$D/city.tcs"
 fi
 nvidia-smi --query-gpu=name,driver_version,memory.used --format=csv | tee -a "$R/log.txt"

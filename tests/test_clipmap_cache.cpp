@@ -34,12 +34,18 @@ class FakeSink final : public clipmap::UploadSink {
     orphanUploads += parentLive ? 0 : 1;
     live_[slot] = key;
     ++uploads;
-    const auto [l, tx, ty] = key;
+    pending_.push_back({key, texels});  // checked at flush: the texels must stay valid until then
+    order.push_back(key);
+  }
+  void flush() override {
     const clipmap::Manifest& m = store_->manifest();
     std::vector<float> want(size_t(m.tileW) * size_t(m.tileH));
-    ASSERT_EQ(store_->readTile(l, tx, ty, want.data()), clipmap::TileStatus::Ok);
-    EXPECT_EQ(std::memcmp(want.data(), texels, m.tileBytes()), 0) << "wrong texels for tile";
-    order.push_back(key);
+    for (const auto& [key, texels] : pending_) {
+      const auto [l, tx, ty] = key;
+      ASSERT_EQ(store_->readTile(l, tx, ty, want.data()), clipmap::TileStatus::Ok);
+      EXPECT_EQ(std::memcmp(want.data(), texels, m.tileBytes()), 0) << "wrong texels for tile";
+    }
+    pending_.clear();
   }
   void releaseSlot(int slot) override {
     EXPECT_EQ(live_.count(slot), 1u) << "slot " << slot << " released while free";
@@ -47,6 +53,7 @@ class FakeSink final : public clipmap::UploadSink {
     ++releases;
   }
   void updateTileMap(const std::vector<uint8_t>& l) override {
+    EXPECT_TRUE(pending_.empty()) << "tile map changed before the frame's uploads were flushed";
     lLow = l;
     ++tileMapUpdates;
   }
@@ -63,6 +70,7 @@ class FakeSink final : public clipmap::UploadSink {
  private:
   const clipmap::Store* store_;
   std::map<int, TileKey> live_;
+  std::vector<std::pair<TileKey, const float*>> pending_;
 };
 
 /// A 1024 x 640 grid in 32-texel tiles: 32 x 20 level-0 tiles, 6 levels.

@@ -42,36 +42,41 @@ TEST(Streaming, SettledViewMatchesTheReferenceWithTheCachesTileMap) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
   const geo::Georef g = store.manifest().georef();
   const reference::HeightPyramid pyr(store);
-  render::RenderOptions ro = streamingOptions();
-  render::RayCaster caster(store, ro);
-  const geo::Camera cam = geo::makeCamera(g, {40, 20, 1500000, 90, -35, 0}, 50, 96, 64);
-  settle(caster, cam);
-  const render::Frame f = caster.render(cam);
-  reference::CastOptions co;
-  co.heightScale = ro.heightScale;
-  co.lLow = caster.cache()->plan().lLow;
-  int rays = 0, agree = 0, both = 0, within = 0, coarse = 0;
-  for (int py = 0; py < cam.height; ++py)
-    for (int px = 0; px < cam.width; ++px) {
-      const size_t i = size_t(py * cam.width + px);
-      const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
-      const bool gh = f.info[4 * i + 2] > 0.5f;
-      ++rays;
-      agree += gh == c.hit;
-      if (!gh || !c.hit) continue;
-      ++both;
-      const double cell = std::ldexp(1.0, std::max(int(f.info[4 * i]), c.level));
-      within += std::abs(f.hit[4 * i] - c.col) <= cell && std::abs(f.hit[4 * i + 1] - c.row) <= cell;
-      coarse += f.info[4 * i] > 0;
-    }
-  EXPECT_GE(double(agree) / rays, 0.995);
-  EXPECT_GT(both, rays / 3);
-  EXPECT_GE(double(within) / both, 0.995);
-  EXPECT_LT(caster.cache()->tilesResident(), size_t(caster.cache()->slotCount()) + 1);
-  EXPECT_EQ(caster.cache()->lowLevelAt(caster.cache()->plan().levels[0].x0 * 512 + 1.0,
-                                       caster.cache()->plan().levels[0].y0 * 512 + 1.0),
-            0);
-  (void)coarse;
+  // The upload ring filled by the GL thread alone, and by a pool of copy threads.
+  for (const int copyThreads : {1, 3}) {
+    SCOPED_TRACE("upload threads " + std::to_string(copyThreads));
+    render::RenderOptions ro = streamingOptions();
+    ro.uploadThreads = copyThreads;
+    render::RayCaster caster(store, ro);
+    const geo::Camera cam = geo::makeCamera(g, {40, 20, 1500000, 90, -35, 0}, 50, 96, 64);
+    settle(caster, cam);
+    const render::Frame f = caster.render(cam);
+    reference::CastOptions co;
+    co.heightScale = ro.heightScale;
+    co.lLow = caster.cache()->plan().lLow;
+    int rays = 0, agree = 0, both = 0, within = 0, coarse = 0;
+    for (int py = 0; py < cam.height; ++py)
+      for (int px = 0; px < cam.width; ++px) {
+        const size_t i = size_t(py * cam.width + px);
+        const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
+        const bool gh = f.info[4 * i + 2] > 0.5f;
+        ++rays;
+        agree += gh == c.hit;
+        if (!gh || !c.hit) continue;
+        ++both;
+        const double cell = std::ldexp(1.0, std::max(int(f.info[4 * i]), c.level));
+        within += std::abs(f.hit[4 * i] - c.col) <= cell && std::abs(f.hit[4 * i + 1] - c.row) <= cell;
+        coarse += f.info[4 * i] > 0;
+      }
+    EXPECT_GE(double(agree) / rays, 0.995);
+    EXPECT_GT(both, rays / 3);
+    EXPECT_GE(double(within) / both, 0.995);
+    EXPECT_LT(caster.cache()->tilesResident(), size_t(caster.cache()->slotCount()) + 1);
+    EXPECT_EQ(caster.cache()->lowLevelAt(caster.cache()->plan().levels[0].x0 * 512 + 1.0,
+                                         caster.cache()->plan().levels[0].y0 * 512 + 1.0),
+              0);
+    (void)coarse;
+  }
 }
 
 TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {

@@ -69,19 +69,21 @@ int runBench(const std::vector<std::string>& argv) {
   if (auto fc = a.get("--frames-csv")) {
     frames.open(*fc);
     if (!frames) throw Error(*fc + ": cannot write");
-    frames << "width,height,frame,wall_ms,host_ms,gpu_ms,tiles_loaded,tiles_uploaded,pending,l_low_centre,l_want,stall\n";
+    frames << "width,height,frame,wall_ms,host_ms,gpu_ms,tiles_loaded,tiles_uploaded,pending,l_low_centre,l_want,stall,"
+              "centre_col,centre_row,centre_from_hit\n";
   }
   if (csv)
     csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
-           "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,renderer\n";
+           "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,centre_from_hit,"
+           "renderer\n";
   if (json) json << "[\n";
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   std::printf(
       "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame, "
-      "%d readers\n\n",
+      "%d readers, %d upload threads\n\n",
       store.path().c_str(), a.get("--flight")->c_str(), flight.duration(), step, render::toString(ro.lod),
       ro.clip.activeTiles, ro.clip.activeTiles, ro.clip.clipTiles, ro.clip.clipTiles,
-      double(ro.clip.uploadBytesPerFrame) / 1048576.0, ro.clip.workers);
+      double(ro.clip.uploadBytesPerFrame) / 1048576.0, ro.clip.workers, ro.uploadThreads);
   std::printf(
       "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | host p99 / max ms | GPU p99 / max ms | "
       "tiles loaded | MiB uploaded | stall frames |\n");
@@ -91,6 +93,7 @@ int runBench(const std::vector<std::string>& argv) {
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
     const int n = flightFrameCount(flight, step);
+    caster.warmUp(geo::makeCamera(g, flight.at(flight.startTime()), fov, w, h));  // not a measured frame
     std::vector<double> wall, gpu, host;
     std::vector<int> uploadsPerFrame;
     long tilesLoaded = 0, stalls = 0;
@@ -111,7 +114,8 @@ int runBench(const std::vector<std::string>& argv) {
       if (frames)
         frames << w << "," << h << "," << i << "," << ft.wallMs << "," << ft.hostMs << "," << ft.gpuMs << ","
                << ft.residency.tilesLoaded << "," << ft.residency.tilesUploaded << "," << ft.residency.pending << ","
-               << ft.lowAtCentre << "," << want << "," << (ft.lowAtCentre > want ? 1 : 0) << "\n";
+               << ft.lowAtCentre << "," << want << "," << (ft.lowAtCentre > want ? 1 : 0) << "," << ft.centreCol << ","
+               << ft.centreRow << "," << (ft.centreFromHit ? 1 : 0) << "\n";
     }
     double total = 0;
     for (double x : wall) total += x;
@@ -152,8 +156,8 @@ int runBench(const std::vector<std::string>& argv) {
           << avgFps << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << ","
           << percentile(gpu, 0.5) << "," << percentile(gpu, 0.99) << "," << tilesLoaded << ","
           << double(bytes) / 1048576.0 << "," << stalls << "," << 100.0 * double(stalls) / double(n) << "," << failed
-          << "," << percentile(host, 0.99) << "," << hostMax << "," << gpuMax << "," << caster.jumps() << ",\""
-          << ctx.renderer() << "\"\n";
+          << "," << percentile(host, 0.99) << "," << hostMax << "," << gpuMax << "," << caster.jumps() << ","
+          << caster.centreFromHit() << ",\"" << ctx.renderer() << "\"\n";
     if (json) {
       json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w
            << ", \"height\": " << h << ", \"frames\": " << n << ", \"min_fps\": " << minFps
@@ -165,7 +169,10 @@ int runBench(const std::vector<std::string>& argv) {
     }
   }
   if (json) json << "\n]\n";
-  std::printf("\nframe time = residency update + uploads + cast, ending with glFinish (wall clock)\n");
+  std::printf(
+      "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); one unmeasured warm-up "
+      "cast "
+      "first\n");
   for (const std::string& l : worstLines) std::printf("worst %s\n", l.c_str());
   for (const std::string& l : memoryLines) std::printf("memory %s\n", l.c_str());
   return 0;

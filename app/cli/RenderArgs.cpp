@@ -8,9 +8,10 @@
 namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
-  static const std::set<std::string> names = {
-      "--fov",         "--size",      "--lod",        "--lod-bias",    "--height-scale",  "--step-cap", "--active",
-      "--active-area", "--clip-area", "--ram-budget", "--vram-budget", "--upload-budget", "--workers"};
+  static const std::set<std::string> names = {"--fov",          "--size",          "--lod",         "--lod-bias",
+                                              "--height-scale", "--step-cap",      "--active",      "--active-area",
+                                              "--clip-area",    "--ram-budget",    "--vram-budget", "--upload-budget",
+                                              "--workers",      "--upload-threads"};
   return names;
 }
 
@@ -32,8 +33,9 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   ro.clip.uploadBytesPerFrame = uint64_t(a.number("--upload-budget", 8) * mib);
   // Reader threads: a quarter of the cores, 2 to 4 (reads are short; more only contend).
   ro.clip.workers = a.integer("--workers", std::clamp(int(std::thread::hardware_concurrency()) / 4, 2, 4));
-  if (ro.clip.activeTiles < 1 || ro.clip.clipTiles < 1 || ro.clip.workers < 1)
-    throw Error("--active-area, --clip-area and --workers must be >= 1");
+  ro.uploadThreads = a.integer("--upload-threads", std::clamp(int(std::thread::hardware_concurrency()) / 4, 1, 4));
+  if (ro.clip.activeTiles < 1 || ro.clip.clipTiles < 1 || ro.clip.workers < 1 || ro.uploadThreads < 1)
+    throw Error("--active-area, --clip-area, --workers and --upload-threads must be >= 1");
   if (a.number("--ram-budget", 0) < 0 || a.number("--vram-budget", 0) < 0 || a.number("--upload-budget", 8) <= 0)
     throw Error("budgets must be positive (MiB)");
   return ro;

@@ -1,12 +1,18 @@
 #include "app/render/GlTileSink.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "geo/Error.h"
 
 namespace tc::render {
 
-GlTileSink::GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int tileMapW, int tileMapH, int ringTiles)
+namespace {
+constexpr size_t kPieceBytes = 256 * 1024;  // a tile is cut into pieces this large for the copy pool
+}
+
+GlTileSink::GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int tileMapW, int tileMapH, int ringTiles,
+                       int copyThreads)
     : heights_(heights),
       tileMap_(tileMap),
       tileW_(tileW),
@@ -20,9 +26,30 @@ GlTileSink::GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int
   glNamedBufferStorage(pbo_, GLsizeiptr(chunkBytes_ * fences_.size()), nullptr, flags);
   mapped_ = static_cast<char*>(glMapNamedBufferRange(pbo_, 0, GLsizeiptr(chunkBytes_ * fences_.size()), flags));
   if (!mapped_) throw Error("GL: cannot map the tile upload buffer");
+  for (int i = 1; i < copyThreads; ++i)
+    helpers_.emplace_back([this] {
+      uint64_t seen = 0;
+      for (;;) {
+        {
+          std::unique_lock<std::mutex> lk(mu_);
+          wake_.wait(lk, [&] { return stop_ || batch_ != seen; });
+          if (stop_) return;
+          seen = batch_;
+        }
+        copyPieces();
+        std::lock_guard<std::mutex> lk(mu_);
+        if (--busy_ == 0) done_.notify_one();
+      }
+    });
 }
 
 GlTileSink::~GlTileSink() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  for (std::thread& t : helpers_) t.join();
   for (GLsync f : fences_)
     if (f) glDeleteSync(f);
   glUnmapNamedBuffer(pbo_);
@@ -41,13 +68,47 @@ void GlTileSink::uploadTile(int slot, const clipmap::TileKey&, const float* texe
     glDeleteSync(f);
     f = nullptr;
   }
-  std::memcpy(mapped_ + chunk * chunkBytes_, texels, chunkBytes_);
+  if (pending_.size() + 1 >= fences_.size()) flush();  // never lap the ring within one batch
+  pending_.push_back({slot, chunk, texels});
+}
+
+void GlTileSink::copyPieces() {
+  const size_t perTile = (chunkBytes_ + kPieceBytes - 1) / kPieceBytes;
+  for (size_t i; (i = nextPiece_.fetch_add(1)) < pieceCount_;) {
+    const Pending& p = pending_[i / perTile];
+    const size_t off = (i % perTile) * kPieceBytes, n = std::min(kPieceBytes, chunkBytes_ - off);
+    std::memcpy(mapped_ + p.chunk * chunkBytes_ + off, reinterpret_cast<const char*>(p.texels) + off, n);
+  }
+}
+
+void GlTileSink::flush() {
+  if (pending_.empty()) return;
+  const size_t perTile = (chunkBytes_ + kPieceBytes - 1) / kPieceBytes;
+  pieceCount_ = pending_.size() * perTile;
+  nextPiece_ = 0;
+  if (!helpers_.empty() && pieceCount_ > 1) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      busy_ = int(helpers_.size());
+      ++batch_;
+    }
+    wake_.notify_all();
+    copyPieces();
+    std::unique_lock<std::mutex> lk(mu_);
+    done_.wait(lk, [&] { return busy_ == 0; });
+  } else {
+    copyPieces();
+  }
+  // The writes are complete (and coherent) before the commands that read them are issued.
   glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage3D(heights_, 0, 0, 0, slot, tileW_, tileH_, 1, GL_RED, GL_FLOAT,
-                      reinterpret_cast<const void*>(chunk * chunkBytes_));
+  for (const Pending& p : pending_) {
+    glTextureSubImage3D(heights_, 0, 0, 0, p.slot, tileW_, tileH_, 1, GL_RED, GL_FLOAT,
+                        reinterpret_cast<const void*>(p.chunk * chunkBytes_));
+    fences_[p.chunk] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  }
   glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
-  fences_[chunk] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  pending_.clear();
 }
 
 void GlTileSink::releaseSlot(int) {}  // the slot's texels stay until overwritten; nothing refers to them

@@ -67,7 +67,7 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
     const uint64_t perFrame = std::max<uint64_t>(opt_.clip.uploadBytesPerFrame, m.tileBytes());
     const int ring = int(std::max<uint64_t>(16, 3 * perFrame / m.tileBytes()));
     sink_ = std::make_unique<GlTileSink>(heights_.get(), tileMap_.get(), m.tileW, m.tileH, m.levels[0].tilesX,
-                                         m.levels[0].tilesY, ring);
+                                         m.levels[0].tilesY, ring, std::max(1, opt_.uploadThreads));
     cache_ = std::make_unique<clipmap::ClipmapCache>(store, opt_.clip, *sink_);
     plan_ = cache_->plan();
     glCreateBuffers(1, &centrePbo_);
@@ -89,6 +89,7 @@ void RayCaster::requestCentre(const geo::Camera& cam) {
   glGetTextureSubImage(hitImg_.get(), 0, cam.width / 2, cam.height / 2, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, 16, nullptr);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   centreFence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  glFlush();  // else the fence need not signal before the next frame's poll (it did not on NVIDIA)
   centreBaseCol_ = std::floor(cam.posGrid.x);
   centreBaseRow_ = std::floor(cam.posGrid.y);
 }
@@ -146,7 +147,9 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     lastCamPos_ = pos;
     lastForward_ = fwd;
     haveLastCam_ = true;
+    lastFromHit_ = haveCentre_;
     if (haveCentre_) {
+      ++centreFromHit_;
       cc = centreCol_;
       cr = centreRow_;
     } else {
@@ -375,7 +378,15 @@ FrameTiming RayCaster::step(const geo::Camera& cam) {
   ft.centreRow = centreRow_;
   ft.centreZ = centreZ_;
   ft.lowAtCentre = cache_ ? cache_->lowLevelAt(centreCol_, centreRow_) : 0;
+  ft.centreFromHit = lastFromHit_;
   return ft;
+}
+
+void RayCaster::warmUp(const geo::Camera& cam) {
+  ensureImages(cam.width, cam.height);
+  setUniforms(cam);
+  double g = 0, w = 0;
+  dispatch(cam, g, w);
 }
 
 }  // namespace tc::render

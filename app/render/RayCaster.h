@@ -32,6 +32,7 @@ struct RenderOptions {
   /// instead of making every tile resident. Fixed at construction.
   bool streaming = false;
   clipmap::ClipmapConfig clip;
+  int uploadThreads = 1;  ///< threads copying a frame's tiles into the upload ring (GL thread included)
 };
 
 /// What one streamed frame cost and moved.
@@ -41,6 +42,7 @@ struct FrameTiming {
   clipmap::FrameStats residency;
   int lowAtCentre = 0;                               ///< l_low at the clip centre after the update
   double centreCol = 0, centreRow = 0, centreZ = 0;  ///< clip centre (grid, scaled metres)
+  bool centreFromHit = false;                        ///< the centre came from the previous frame's hit
 };
 
 /// One rendered frame read back to the host. Row 0 is the top of the image.
@@ -67,6 +69,11 @@ class RayCaster {
   /// One frame of a flight: residency update, cast, no read-back but the centre pixel
   /// (asynchronously, for the next frame's clip centre). Ends with glFinish.
   FrameTiming step(const geo::Camera& cam);
+  /// One cast of what is resident now, no residency update: the driver's first-use costs
+  /// (shader upload, image allocation) land here rather than in a measured frame.
+  void warmUp(const geo::Camera& cam);
+  /// Streamed frames whose clip centre was the previous frame's centre hit (else a coarse cast).
+  int centreFromHit() const { return centreFromHit_; }
   /// The residency cache when streaming (else null).
   const clipmap::ClipmapCache* cache() const { return cache_.get(); }
 
@@ -109,7 +116,8 @@ class RayCaster {
   double centreCol_ = 0, centreRow_ = 0, centreZ_ = 0;
   glm::dvec3 lastCamPos_{0}, lastForward_{0};
   bool haveLastCam_ = false;
-  int jumps_ = 0;
+  int jumps_ = 0, centreFromHit_ = 0;
+  bool lastFromHit_ = false;
 };
 
 }  // namespace tc::render
