@@ -8,6 +8,8 @@
 #   data/olinda_dem_utm25s.tif 90 m DEM, UTM 25S (deb r-cran-stars), copied as is
 #   data/L7_ETMs.tif           Landsat 7, 6 bands (deb r-cran-stars), copied as is
 #   data/earth-blue-marble.jpg 4096x2048 RGB texture (npm three-globe), copied as is
+#   data/marble_bluemarble.jpg 2700x1350 RGB texture (deb marble-qt-data), copied as is
+#   data/cpt/                  GMT colour tables (deb gmt-common), copied as is
 #
 # Idempotent: every output is built only if missing; downloads are kept in data/cache/.
 # Every output is written under data/.tmp.*/ first, checked, then mv'd into place, so an
@@ -292,6 +294,32 @@ if [ ! -f "$DATA/earth-blue-marble.jpg" ]; then
   echo "bluemarble: copied data/earth-blue-marble.jpg"
 else
   echo "bluemarble: present"
+fi
+
+# ---------------------------------------------------------------- GMT colour tables
+# Source: deb gmt-common, /usr/share/gmt/cpt/ (GMT 6.4 master tables: globe, etopo1, relief,
+# topo, ... and the cpt-city, cmocean, matplotlib collections). `--colormap NAME` finds them here.
+if [ ! -f "$DATA/cpt/gmt/globe.cpt" ]; then
+  d="$(deb_dir gmt-common)"
+  [ -f "$d/usr/share/gmt/cpt/gmt/globe.cpt" ] || die "gmt-common: no cpt/gmt/globe.cpt"
+  cp -r "$d/usr/share/gmt/cpt" "$TMP/cpt"
+  rm -rf "$DATA/cpt" && mv "$TMP/cpt" "$DATA/cpt"
+  echo "cpt: copied $(find "$DATA/cpt" -name '*.cpt' | wc -l) GMT colour tables to data/cpt/"
+else
+  echo "cpt: present"
+fi
+
+# ---------------------------------------------------------------- Blue Marble for the Marble relief
+# Source: deb marble-qt-data, .../maps/earth/bluemarble/bluemarble.jpg (2700 x 1350 RGB, plate
+# carree -180..180 x 90..-90), the imagery for data/marble_srtm3.tif (10800 x 5400).
+if [ ! -f "$DATA/marble_bluemarble.jpg" ]; then
+  d="$(deb_dir marble-qt-data)"
+  copy_as_is "$d/usr/share/marble/data/maps/earth/bluemarble/bluemarble.jpg" marble_bluemarble.jpg
+  gdalinfo "$TMP/marble_bluemarble.jpg" | grep -q 'Size is 2700, 1350' || die "marble bluemarble.jpg: unexpected size"
+  publish marble_bluemarble.jpg
+  echo "marble bluemarble: copied data/marble_bluemarble.jpg"
+else
+  echo "marble bluemarble: present"
 fi
 
 # ================================================================ summary

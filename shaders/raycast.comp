@@ -25,10 +25,10 @@ void main() {
   if (h.hit) {
     imageStore(o_hit, px, vec4(h.p.xy, h.p.z / u_heightScale, h.t));
     imageStore(o_info, px, vec4(float(h.level), float(h.steps), 1.0, float(h.lowFetches)));
-    imageStore(o_color, px, vec4(linearToSrgb(shadeHit(h)), 1.0));
+    imageStore(o_color, px, vec4(linearToSrgb(u_mode == 6 ? stepsColour(h.steps) : shadeHit(h)), 1.0));
   } else {
     imageStore(o_hit, px, vec4(nan));
     imageStore(o_info, px, vec4(nan, float(h.steps), 0.0, float(h.lowFetches)));
-    imageStore(o_color, px, vec4(linearToSrgb(sky(dLocal)), 1.0));
+    imageStore(o_color, px, vec4(linearToSrgb(u_mode == 6 ? stepsColour(h.steps) : sky(dLocal)), 1.0));
   }
 }

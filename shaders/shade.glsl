@@ -1,6 +1,8 @@
 // Hillshade from the height layer's gradient at the hit level, sky where rays miss.
 uniform vec3 u_sunDir;  // local frame, unit, towards the sun
 uniform float u_ambient;
+uniform bool u_shade;     // hillshade on (else flat albedo)
+uniform int u_mode;       // 0 colour map, 3 l_low, 4 l_opt, 6 steps (app/render/RayCaster.h ViewMode)
 
 float neighbourHeight(int l, ivec2 c, float fallback) {
   if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return fallback;
@@ -19,8 +21,10 @@ vec3 shadeHit(Hit h) {
   vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
   vec3 n = normalize(vec3(-grad, 1.0));
   float lambert = max(dot(n, u_sunDir), 0.0);
-  vec3 albedo = colormap(hc / u_heightScale);
-  return albedo * (u_ambient + (1.0 - u_ambient) * lambert);
+  vec3 albedo = u_mode == 3   ? levelColour(lowLevelAt(h.cell << h.level))
+                : u_mode == 4 ? levelColour(lodOptimal(h.p))
+                              : colormap(hc / u_heightScale);
+  return u_shade ? albedo * (u_ambient + (1.0 - u_ambient) * lambert) : albedo;
 }
 
 vec3 sky(vec3 dLocal) {

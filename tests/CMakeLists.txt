@@ -43,3 +43,6 @@ set_tests_properties(test_pyramid test_cpu_reference test_clipmap_cache PROPERTI
 tc_test(test_flight gpu test_flight.cpp)  # the budget case opens an EGL context
 target_link_libraries(test_flight PRIVATE tc_geo)
 add_dependencies(test_flight terracast)
+tc_test(test_colormap unit test_colormap.cpp)
+target_link_libraries(test_colormap PRIVATE tc_layers)
+set_tests_properties(test_colormap PROPERTIES FIXTURES_REQUIRED "")

@@ -120,6 +120,29 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("x.nosuchformat: -o writes PNG"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.nosuchformat"));
+  // Colour and view options (issue 4): one line naming the option and the problem, no image.
+  sh("printf '0 red 10 nocolour\\n' > '" + tmp / "bad.cpt'");
+  const std::pair<const char*, const char*> bad[] = {
+      {"--mode textured", "needs a colour layer, and this store has none"},
+      {"--mode pretty", "--mode: 'pretty' is not one of"},
+      {"--colormap no-such-table", "--colormap: no colour table 'no-such-table'"},
+      {"--colormap bad.cpt", "bad.cpt: line 1: unknown colour name 'nocolour'"},
+      {"--colormap-range 10/5", "--colormap-range: '10/5' needs LO < HI"},
+      {"--sun 30", "--sun: '30' is not AZIMUTH,ELEVATION"},
+      {"--shade maybe", "--shade: 'maybe' is not on or off"},
+      {"--ambient 2", "--ambient must be in 0..1"},
+  };
+  for (const auto& [opt, want] : bad) {
+    r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 " + opt + " -o x.png", tmp.path());
+    EXPECT_EQ(r.rc, 1) << opt;
+    EXPECT_EQ(lines(r.err), 1) << opt << ": " << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << opt << ": " << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "x.png")) << opt;
+  }
+  r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 --colormap globe --sun 90,30 --shade off -o x.png",
+          tmp.path());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::exists(tmp / "x.png"));
   r = run("info '" + store + "'", tmp.path());
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("UTM 25S"), std::string::npos) << r.out;

@@ -19,6 +19,7 @@
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
+#include "layers/Colormap.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -30,6 +31,10 @@ struct Golden {
   geo::CameraPose pose;
   double heightScale;
   render::LodMode lod;
+  render::ViewMode mode = render::ViewMode::Colormap;
+  std::string colormap = "default";
+  int activeTiles = 0;  // > 0: only an active area resident, so l_low varies
+  bool shade = true;
 };
 
 const Golden kGoldens[] = {
@@ -38,6 +43,43 @@ const Golden kGoldens[] = {
     {"etopo5_alps_exact", "etopo5", {40, 9, 500000, 10, -25, 0}, 20, render::LodMode::Exact},
     {"srtm3_gothenburg", "srtm3", {57.55, 11.70, 6000, 30, -30, 0}, 3, render::LodMode::Paper},
     {"olinda_oblique", "olinda", {-8.07, -34.87, 2500, 0, -35, 0}, 5, render::LodMode::Pixel},
+    // Issue 4: GMT tables (RGB with a hard hinge, HSV, unshaded) and the LOD and steps views.
+    {"etopo5_himalaya_globe_cpt",
+     "etopo5",
+     {18, 86, 900000, 0, -22, 0},
+     20,
+     render::LodMode::Paper,
+     render::ViewMode::Colormap,
+     "globe"},
+    {"srtm3_topo_cpt_flat",
+     "srtm3",
+     {57.55, 11.70, 6000, 30, -30, 0},
+     3,
+     render::LodMode::Paper,
+     render::ViewMode::Colormap,
+     "topo",
+     0,
+     false},
+    {"etopo5_himalaya_l_low",
+     "etopo5",
+     {18, 86, 900000, 0, -22, 0},
+     20,
+     render::LodMode::Paper,
+     render::ViewMode::LLow,
+     "default",
+     2},
+    {"etopo5_himalaya_l_opt",
+     "etopo5",
+     {18, 86, 900000, 0, -22, 0},
+     20,
+     render::LodMode::Paper,
+     render::ViewMode::LOpt},
+    {"etopo5_himalaya_steps",
+     "etopo5",
+     {18, 86, 900000, 0, -22, 0},
+     20,
+     render::LodMode::Paper,
+     render::ViewMode::Steps},
 };
 
 struct Tolerance {
@@ -80,6 +122,10 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
     render::RenderOptions ro;
     ro.lod = gd.lod;
     ro.heightScale = gd.heightScale;
+    ro.mode = gd.mode;
+    ro.colormap = gd.colormap;
+    ro.activeTiles = gd.activeTiles;
+    ro.shade = gd.shade;
     render::RayCaster caster(store, ro);
     const geo::Camera cam = geo::makeCamera(store.manifest().georef(), gd.pose, 50, 240, 135);
     const render::Frame f = caster.render(cam);
@@ -120,6 +166,37 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
     }
     EXPECT_TRUE(ok) << "max " << maxDiff << " (<= " << tol.maxDiff << "), mean " << mean << " (<= " << tol.meanDiff
                     << "), differing " << frac << " (<= " << tol.maxFraction << "); see " << outDir;
+  }
+}
+
+// Unshaded, a hit pixel's colour is the colour map at the hit's height: the shader's slice search
+// and interpolation against layers::Colormap on the CPU, for an RGB and an HSV GMT table.
+TEST_F(Goldens, UnshadedColoursAreTheColourMapAtTheHitHeight) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  for (const char* table : {"etopo1", "topo"}) {
+    SCOPED_TRACE(table);
+    render::RenderOptions ro;
+    ro.colormap = table;
+    ro.shade = false;
+    ro.lod = render::LodMode::Exact;
+    render::RayCaster caster(store, ro);
+    const layers::Colormap cm = layers::resolveColormap(table, store.manifest().hMaxM)
+                                    .fitted(std::nullopt, store.manifest().hMinM, store.manifest().hMaxM);
+    const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {10, 60, 4000000, 0, -90, 0}, 50, 96, 64);
+    const render::Frame f = caster.render(cam);
+    int hits = 0, same = 0;
+    for (size_t i = 0; i < size_t(f.width * f.height); ++i) {
+      if (std::isnan(f.hit[4 * i])) continue;
+      ++hits;
+      const layers::Rgb want = cm.linearAt(f.hit[4 * i + 2]);
+      bool ok = true;
+      for (int c = 0; c < 3; ++c)
+        ok = ok && std::abs(int(f.rgba[4 * i + size_t(c)]) -
+                            int(std::lround(layers::linearToSrgb(want[size_t(c)]) * 255))) <= 1;
+      same += ok;
+    }
+    EXPECT_GT(hits, 96 * 64 / 2);
+    EXPECT_GE(double(same) / hits, 0.99) << same << " of " << hits;
   }
 }
 

@@ -1,17 +1,20 @@
 #include "app/cli/RenderArgs.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 #include "geo/Error.h"
+#include "layers/Colormap.h"
 
 namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
-  static const std::set<std::string> names = {"--fov",          "--size",          "--lod",         "--lod-bias",
-                                              "--height-scale", "--step-cap",      "--active",      "--active-area",
-                                              "--clip-area",    "--ram-budget",    "--vram-budget", "--upload-budget",
-                                              "--workers",      "--upload-threads"};
+  static const std::set<std::string> names = {
+      "--fov",         "--size",           "--lod",         "--lod-bias",       "--height-scale",
+      "--step-cap",    "--active",         "--active-area", "--clip-area",      "--ram-budget",
+      "--vram-budget", "--upload-budget",  "--workers",     "--upload-threads", "--mode",
+      "--colormap",    "--colormap-range", "--sun",         "--ambient",        "--shade"};
   return names;
 }
 
@@ -24,6 +27,25 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   ro.activeTiles = a.integer("--active", 0);
   if (!(ro.heightScale > 0)) throw Error("--height-scale must be positive");
   if (ro.stepCap < 0 || ro.activeTiles < 0) throw Error("--step-cap and --active must be >= 0");
+  // Colour and views (issue 4).
+  ro.mode = render::parseViewMode(a.get("--mode").value_or("colormap"));
+  ro.colormap = a.get("--colormap").value_or("default");
+  if (auto r = a.get("--colormap-range")) ro.colormapRange = layers::parseRange(*r, "--colormap-range");
+  if (auto sun = a.get("--sun")) {
+    const size_t comma = sun->find(',');
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    const std::string az = sun->substr(0, comma), el = comma == std::string::npos ? "" : sun->substr(comma + 1);
+    ro.sunAzimuthDeg = std::strtod(az.c_str(), &e1);
+    ro.sunElevationDeg = std::strtod(el.c_str(), &e2);
+    if (az.empty() || el.empty() || *e1 || *e2 || !(ro.sunElevationDeg >= -90 && ro.sunElevationDeg <= 90))
+      throw Error("--sun: '" + *sun + "' is not AZIMUTH,ELEVATION in degrees (elevation -90..90)");
+  }
+  ro.ambient = a.number("--ambient", ro.ambient);
+  if (!(ro.ambient >= 0 && ro.ambient <= 1)) throw Error("--ambient must be in 0..1");
+  const std::string shade = a.get("--shade").value_or("on");
+  if (shade != "on" && shade != "off") throw Error("--shade: '" + shade + "' is not on or off");
+  ro.shade = shade == "on";
   // Streaming (issue 3): sizes in tiles per side, budgets in MiB.
   ro.clip.activeTiles = a.integer("--active-area", 5);
   ro.clip.clipTiles = a.integer("--clip-area", 7);

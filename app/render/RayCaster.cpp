@@ -33,6 +33,36 @@ const char* toString(LodMode m) {
   return "?";
 }
 
+ViewMode parseViewMode(const std::string& s) {
+  static const std::pair<const char*, ViewMode> names[] = {
+      {"colormap", ViewMode::Colormap}, {"textured", ViewMode::Textured}, {"split", ViewMode::Split},
+      {"l_low", ViewMode::LLow},        {"l_opt", ViewMode::LOpt},        {"l_tex", ViewMode::LTex},
+      {"steps", ViewMode::Steps}};
+  for (const auto& [n, m] : names)
+    if (s == n) return m;
+  throw Error("--mode: '" + s + "' is not one of textured, colormap, split, l_low, l_opt, l_tex, steps");
+}
+
+const char* toString(ViewMode m) {
+  switch (m) {
+    case ViewMode::Colormap:
+      return "colormap";
+    case ViewMode::Textured:
+      return "textured";
+    case ViewMode::Split:
+      return "split";
+    case ViewMode::LLow:
+      return "l_low";
+    case ViewMode::LOpt:
+      return "l_opt";
+    case ViewMode::LTex:
+      return "l_tex";
+    case ViewMode::Steps:
+      return "steps";
+  }
+  return "?";
+}
+
 namespace {
 constexpr int kMaxLevels = 32;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
@@ -43,7 +73,10 @@ GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, nam
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
   const clipmap::Manifest& m = store.manifest();
   if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
+  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex)
+    throw Error(store.path() + ": --mode " + toString(opt_.mode) + " needs a colour layer, and this store has none");
   program_ = buildComputeProgram("raycast.comp");
+  uploadColormap();
   GLuint q = 0;
   glCreateQueries(GL_TIME_ELAPSED, 1, &q);
   timer_ = GlQuery(q);
@@ -75,7 +108,32 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
   }
 }
 
+void RayCaster::uploadColormap() {
+  const clipmap::Manifest& m = store_.manifest();
+  const layers::Colormap cm =
+      layers::resolveColormap(opt_.colormap, m.hMaxM).fitted(opt_.colormapRange, m.hMinM, m.hMaxM);
+  std::vector<float> data;  // std430: vec4 z, vec4 c0, vec4 c1 per slice
+  for (const layers::ColorSlice& sl : cm.slices)
+    data.insert(data.end(),
+                {float(sl.z0), float(sl.z1), 0, 0, sl.c0[0], sl.c0[1], sl.c0[2], 0, sl.c1[0], sl.c1[1], sl.c1[2], 0});
+  if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
+  glCreateBuffers(1, &cmapBuffer_);
+  glNamedBufferStorage(cmapBuffer_, GLsizeiptr(std::max<size_t>(data.size(), 12) * sizeof(float)),
+                       data.empty() ? nullptr : data.data(), 0);
+  cmapCount_ = int(cm.slices.size());
+  cmapModel_ = int(cm.model);
+  cmapBelow_ = cm.below;
+  cmapAbove_ = cm.above;
+}
+
+void RayCaster::setOptions(const RenderOptions& o) {
+  const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
+  opt_ = o;
+  if (cmapChanged) uploadColormap();
+}
+
 RayCaster::~RayCaster() {
+  if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   cache_.reset();  // joins the loader; releases slots through the sink
   sink_.reset();
   if (centreFence_) glDeleteSync(centreFence_);
@@ -283,15 +341,12 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform3f(p, loc(p, "u_camStepX"), sx.x, sx.y, sx.z);
   glProgramUniform3f(p, loc(p, "u_camStepY"), sy.x, sy.y, sy.z);
   glProgramUniform3f(p, loc(p, "u_camStepZ"), sz.x, sz.y, sz.z);
-  const std::vector<layers::ColorStop> cmap = layers::defaultTopoColormap(m.hMaxM);
-  std::vector<float> ch, cc;
-  for (const auto& s : cmap) {
-    ch.push_back(s.heightM);
-    cc.insert(cc.end(), {s.r, s.g, s.b});
-  }
-  glProgramUniform1i(p, loc(p, "u_cmapCount"), GLint(cmap.size()));
-  glProgramUniform1fv(p, loc(p, "u_cmapHeight"), GLsizei(ch.size()), ch.data());
-  glProgramUniform3fv(p, loc(p, "u_cmapColor"), GLsizei(cmap.size()), cc.data());
+  glProgramUniform1i(p, loc(p, "u_cmapCount"), cmapCount_);
+  glProgramUniform1i(p, loc(p, "u_cmapModel"), cmapModel_);
+  glProgramUniform3f(p, loc(p, "u_cmapBelow"), cmapBelow_[0], cmapBelow_[1], cmapBelow_[2]);
+  glProgramUniform3f(p, loc(p, "u_cmapAbove"), cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]);
+  glProgramUniform1i(p, loc(p, "u_shade"), opt_.shade ? 1 : 0);
+  glProgramUniform1i(p, loc(p, "u_mode"), int(opt_.mode));
   const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
   glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)),
                      float(std::sin(el)));
@@ -302,6 +357,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   glUseProgram(program_.get());
   glBindTextureUnit(0, heights_.get());
   glBindTextureUnit(1, tileMap_.get());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(2, colorImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);

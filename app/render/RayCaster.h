@@ -3,8 +3,10 @@
 // toroidal slots, the tile map and the output images. Needs a current GL 4.5 context; every
 // method runs on the GL thread.
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,6 +23,12 @@ enum class LodMode { Paper = 0, Pixel = 1, Exact = 2 };
 LodMode parseLodMode(const std::string& s);  ///< "paper" | "pixel" | "exact"; throws tc::Error
 const char* toString(LodMode m);
 
+/// What a hit pixel shows (issue 4): the colour map, or the paper's Fig. 5 level views, or a
+/// heat map of traversal steps per ray (hits and misses).
+enum class ViewMode { Colormap = 0, Textured = 1, Split = 2, LLow = 3, LOpt = 4, LTex = 5, Steps = 6 };
+ViewMode parseViewMode(const std::string& s);  ///< throws tc::Error naming the choices
+const char* toString(ViewMode m);
+
 struct RenderOptions {
   LodMode lod = LodMode::Paper;
   double lodBias = 0;
@@ -28,6 +36,10 @@ struct RenderOptions {
   int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
   int activeTiles = 0;  ///< 0 = every tile resident; else an N x N active area per level
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
+  bool shade = true;  ///< hillshade; off = flat colours
+  ViewMode mode = ViewMode::Colormap;
+  std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
+  std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
   /// Stream through the clipmap (active/clip areas, worker threads, per-frame upload budget)
   /// instead of making every tile resident. Fixed at construction.
   bool streaming = false;
@@ -77,7 +89,7 @@ class RayCaster {
   /// The residency cache when streaming (else null).
   const clipmap::ClipmapCache* cache() const { return cache_.get(); }
 
-  void setOptions(const RenderOptions& o) { opt_ = o; }
+  void setOptions(const RenderOptions& o);
   const RenderOptions& options() const { return opt_; }
   const clipmap::ResidencyPlan& plan() const { return plan_; }
   /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.
@@ -100,6 +112,10 @@ class RayCaster {
   GlProgram program_;
   GlTexture heights_, tileMap_, hitImg_, infoImg_, colorImg_;
   GlQuery timer_;
+  GLuint cmapBuffer_ = 0;
+  int cmapCount_ = 0, cmapModel_ = 0;
+  std::array<float, 3> cmapBelow_{}, cmapAbove_{};
+  void uploadColormap();
   int imgW_ = 0, imgH_ = 0;
   clipmap::ResidencyPlan plan_;
   std::vector<clipmap::TileKey> slotKey_;  ///< what each array slot holds; level -1 = empty
