@@ -27,9 +27,11 @@ LevelInfo levelInfoFor(int64_t width, int64_t height, int tileW, int tileH, int 
   return li;
 }
 
-std::string levelFileName(int level) {
-  char b[32];
-  std::snprintf(b, sizeof b, "level_%02d.f32", level);
+const char* toString(Texel t) { return t == Texel::F32 ? "f32" : "rgba8-srgb"; }
+
+std::string levelFileName(int level, Texel texel) {
+  char b[40];
+  std::snprintf(b, sizeof b, texel == Texel::F32 ? "level_%02d.f32" : "level_%02d.rgba", level);
   return b;
 }
 
@@ -59,6 +61,7 @@ std::string crsToken(const geo::Crs& c) {
 std::string Manifest::serialize() const {
   std::ostringstream o;
   o << "terracast-store " << version << "\n";
+  if (texel != Texel::F32) o << "texel " << toString(texel) << "\n";
   o << "source " << source << "\n";
   o << "crs " << crsToken(crs) << "\n";
   o << "epsg " << crs.epsg << "\n";
@@ -72,7 +75,7 @@ std::string Manifest::serialize() const {
   for (size_t l = 0; l < levels.size(); ++l) {
     const LevelInfo& li = levels[l];
     o << "level " << l << " " << li.width << " " << li.height << " " << li.tilesX << " " << li.tilesY << " "
-      << levelFileName(int(l)) << "\n";
+      << levelFileName(int(l), texel) << "\n";
     for (int ty = 0; ty < li.tilesY; ++ty)
       for (int tx = 0; tx < li.tilesX; ++tx) {
         const TileInfo& t = tile(int(l), tx, ty);
@@ -122,6 +125,21 @@ Manifest Manifest::parse(const std::string& path, const std::string& text) {
     if (m.version != kStoreFormatVersion)
       throw fail("format version " + std::to_string(m.version) + " is not supported (this build reads " +
                  std::to_string(kStoreFormatVersion) + ")");
+  }
+  {
+    // Optional: "texel rgba8-srgb" (colour layers); absent = float32 heights.
+    const auto pos = in.tellg();
+    std::string peek;
+    if (std::getline(in, peek) && peek.rfind("texel ", 0) == 0) {
+      ++lineNo;
+      const std::string t = peek.substr(6);
+      if (t == "rgba8-srgb") m.texel = Texel::Rgba8Srgb;
+      else if (t == "f32") m.texel = Texel::F32;
+      else throw fail("unknown texel type '" + t + "'");
+    } else {
+      in.clear();
+      in.seekg(pos);
+    }
   }
   {
     auto ls = next("source");

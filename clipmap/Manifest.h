@@ -25,11 +25,17 @@ struct TileInfo {
 /// Smallest L whose top level fits one tile (L >= 1).
 int levelCountFor(int64_t width, int64_t height, int tileW, int tileH);
 LevelInfo levelInfoFor(int64_t width, int64_t height, int tileW, int tileH, int level);
-/// "level_03.f32"
-std::string levelFileName(int level);
+/// What a texel is: a float32 height (max pyramid), or sRGB-encoded RGBA8 colour (colour layers:
+/// parent = the average of its children in linear light, alpha = coverage). Both are 4 bytes.
+enum class Texel { F32 = 0, Rgba8Srgb = 1 };
+const char* toString(Texel t);
+
+/// "level_03.f32" (heights) or "level_03.rgba" (colour)
+std::string levelFileName(int level, Texel texel = Texel::F32);
 
 struct Manifest {
   int version = kStoreFormatVersion;
+  Texel texel = Texel::F32;  ///< a `texel` record only when not F32 (height stores are unchanged)
   std::string source;
   geo::Crs crs;
   geo::GeoTransform transform;
@@ -41,7 +47,7 @@ struct Manifest {
 
   int levelCount() const { return int(levels.size()); }
   geo::Georef georef() const { return geo::Georef(crs, transform, width, height); }
-  size_t tileBytes() const { return size_t(tileW) * size_t(tileH) * sizeof(float); }
+  size_t tileBytes() const { return size_t(tileW) * size_t(tileH) * 4; }
   const TileInfo& tile(int level, int tx, int ty) const {
     return tiles[size_t(level)][size_t(ty) * size_t(levels[size_t(level)].tilesX) + size_t(tx)];
   }

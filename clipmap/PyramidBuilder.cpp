@@ -285,6 +285,26 @@ class Builder {
 
 }  // namespace
 
+void publishDirectory(const std::string& tmp, const std::string& outDir, bool replace) {
+  std::error_code ec;
+  if (replace) {
+    const std::string old = outDir + ".old-" + std::to_string(::getpid());
+    fs::rename(outDir, old, ec);
+    if (ec) {
+      fs::remove_all(tmp, ec);
+      throw fileError(outDir, "cannot replace: " + ec.message());
+    }
+    fs::rename(tmp, outDir, ec);
+    fs::remove_all(old);
+  } else {
+    fs::rename(tmp, outDir, ec);
+  }
+  if (ec) {
+    fs::remove_all(tmp);
+    throw fileError(outDir, "cannot move the finished store into place: " + ec.message());
+  }
+}
+
 BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn, const BuildOptions& opt) {
   std::string outDir = outDirIn;
   while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
@@ -304,22 +324,7 @@ BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn,
     fs::remove_all(tmp, ec);
     throw;
   }
-  if (exists) {
-    const std::string old = outDir + ".old-" + std::to_string(::getpid());
-    fs::rename(outDir, old, ec);
-    if (ec) {
-      fs::remove_all(tmp, ec);
-      throw fileError(outDir, "cannot replace: " + ec.message());
-    }
-    fs::rename(tmp, outDir, ec);
-    fs::remove_all(old);
-  } else {
-    fs::rename(tmp, outDir, ec);
-  }
-  if (ec) {
-    fs::remove_all(tmp);
-    throw fileError(outDir, "cannot move the finished store into place: " + ec.message());
-  }
+  publishDirectory(tmp, outDir, exists);
   return st;
 }
 

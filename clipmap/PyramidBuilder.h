@@ -34,6 +34,10 @@ struct BuildStats {
 /// Throws tc::Error naming the file for bad input or I/O failure; leaves nothing at outDir then.
 BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, const BuildOptions& options = {});
 
+/// Moves a finished directory `tmp` to `outDir` (replacing an existing one when `replace`),
+/// removing `tmp` on failure; tc::Error naming outDir if it cannot.
+void publishDirectory(const std::string& tmp, const std::string& outDir, bool replace);
+
 /// One 2x2 max reduction of rows [0, childRows) of a child band (childW wide) into parent rows
 /// (ceil(childRows/2) rows, ceil(childW/2) wide). NaN never wins; four NaNs give NaN.
 void reduceMax2x2(const float* child, int64_t childW, int64_t childRows, float* parent);

@@ -39,7 +39,7 @@ Store Store::open(const std::string& dir) {
   s.bytesOnDisk_ = uint64_t(ss.str().size());
   const Manifest& m = s.manifest_;
   for (int l = 0; l < m.levelCount(); ++l) {
-    const std::string p = dir + "/" + levelFileName(l);
+    const std::string p = dir + "/" + levelFileName(l, s.manifest_.texel);
     const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw fileError(p, "missing level file");
     s.fds_.push_back(fd);

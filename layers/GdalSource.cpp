@@ -13,6 +13,7 @@
 #include <ogr_spatialref.h>
 
 #include "geo/Error.h"
+#include "layers/ColorImage.h"
 
 namespace tc::layers {
 
@@ -41,6 +42,22 @@ bool isWgs84LikeEllipsoid(const OGRSpatialReference& srs) {
   // SIRGAS 2000 and ETRS89 are rendered as WGS84.
   return e1 == OGRERR_NONE && e2 == OGRERR_NONE && std::abs(a - 6378137.0) < 0.5 &&
          std::abs(invf - 298.257223563) < 1e-5;
+}
+
+/// GDALOpen with one-line errors naming the file; never null.
+GDALDatasetH openRaster(const std::string& path) {
+  initGdalOnce();
+  CPLErrorReset();
+  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  if (!ds) {
+    struct stat st {};
+    const bool subdataset = path.find(':') != std::string::npos;
+    if (!subdataset && ::stat(path.c_str(), &st) != 0) throw fileError(path, "no such file");
+    if (!subdataset && S_ISDIR(st.st_mode)) throw fileError(path, "is a directory, not a raster");
+    if (!subdataset && st.st_size == 0) throw fileError(path, "is empty (0 bytes)");
+    throw fileError(path, "not a raster GDAL can read (" + lastGdalMessage() + ")");
+  }
+  return ds;
 }
 
 geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) {
@@ -85,17 +102,7 @@ geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) 
 class GdalSource final : public RasterSource {
  public:
   GdalSource(const std::string& path, const GdalSourceOptions& opt) : path_(path), opt_(opt) {
-    initGdalOnce();
-    CPLErrorReset();
-    ds_ = GDALOpen(path.c_str(), GA_ReadOnly);
-    if (!ds_) {
-      struct stat st {};
-      const bool subdataset = path.find(':') != std::string::npos;
-      if (!subdataset && ::stat(path.c_str(), &st) != 0) throw fileError(path, "no such file");
-      if (!subdataset && S_ISDIR(st.st_mode)) throw fileError(path, "is a directory, not a raster");
-      if (!subdataset && st.st_size == 0) throw fileError(path, "is empty (0 bytes)");
-      throw fileError(path, "not a raster GDAL can read (" + lastGdalMessage() + ")");
-    }
+    ds_ = openRaster(path);
     const int bands = GDALGetRasterCount(ds_);
     if (bands == 0) throw fileError(path, "has no raster bands");
     if (opt.band == 0 && bands > 1)
@@ -174,6 +181,94 @@ class GdalSource final : public RasterSource {
 
 std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const GdalSourceOptions& options) {
   return std::make_unique<GdalSource>(path, options);
+}
+
+ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt) {
+  GDALDatasetH ds = openRaster(path);
+  struct Closer {
+    GDALDatasetH d;
+    ~Closer() { GDALClose(d); }
+  } closer{ds};
+  const int bandCount = GDALGetRasterCount(ds);
+  if (bandCount == 0) throw fileError(path, "has no raster bands");
+  std::vector<int> bands = opt.bands;
+  if (bands.empty()) bands = bandCount >= 3 ? std::vector<int>{1, 2, 3} : std::vector<int>{1};
+  if (bands.size() != 1 && bands.size() != 3) throw fileError(path, "--color-bands takes one band or three (R,G,B)");
+  for (int b : bands)
+    if (b < 1 || b > bandCount)
+      throw fileError(path, "has no band " + std::to_string(b) + " (it has " + std::to_string(bandCount) + ")");
+  ColorImage img;
+  img.source = path;
+  img.width = GDALGetRasterXSize(ds);
+  img.height = GDALGetRasterYSize(ds);
+  if (img.width <= 0 || img.height <= 0) throw fileError(path, "is empty (0 samples)");
+  if (uint64_t(img.width) * uint64_t(img.height) * 4 > (uint64_t(2) << 30))
+    throw fileError(path,
+                    "is larger than 2 GiB as RGBA8; colour layers that size are not streamed into the builder yet");
+  bool flipped = false;
+  if (opt.extent) {
+    const auto [w, s, e, n] = *opt.extent;
+    if (!(e > w && n > s)) throw fileError(path, "--color-extent needs WEST < EAST and SOUTH < NORTH");
+    img.crs = opt.extentCrs;
+    img.transform = {w, (e - w) / double(img.width), n, -(n - s) / double(img.height)};
+  } else {
+    double gt[6];
+    if (GDALGetGeoTransform(ds, gt) != CE_None || !GDALGetSpatialRef(ds))
+      throw fileError(path, "is not georeferenced; place it with --color-extent WEST,SOUTH,EAST,NORTH");
+    if (gt[2] != 0.0 || gt[4] != 0.0)
+      throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
+    img.crs = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
+    flipped = gt[5] > 0;
+    img.transform = flipped ? geo::GeoTransform{gt[0], gt[1], gt[3] + gt[5] * double(img.height), -gt[5]}
+                            : geo::GeoTransform{gt[0], gt[1], gt[3], gt[5]};
+  }
+  const size_t n = size_t(img.width) * size_t(img.height);
+  img.rgba.assign(n * 4, 255);
+  std::vector<float> v(n);
+  for (size_t c = 0; c < 3; ++c) {
+    const int b = bands[bands.size() == 1 ? 0 : c];
+    GDALRasterBandH band = GDALGetRasterBand(ds, b);
+    CPLErrorReset();
+    if (GDALRasterIO(band, GF_Read, 0, 0, int(img.width), int(img.height), v.data(), int(img.width), int(img.height),
+                     GDT_Float32, 0, 0) != CE_None)
+      throw fileError(path, "read failed (" + lastGdalMessage() + ")");
+    int has = 0;
+    const double nd = GDALGetRasterNoDataValue(band, &has);
+    auto valid = [&](float x) {
+      return std::isfinite(x) && !(has && (x == float(nd) || (std::isnan(nd) && std::isnan(x))));
+    };
+    double lo = opt.lo, hi = opt.hi;
+    if (opt.stretch == ColorReadOptions::Stretch::Auto) {
+      std::vector<float> s;
+      s.reserve(n);
+      for (float x : v)
+        if (valid(x)) s.push_back(x);
+      if (s.empty()) throw fileError(path, "band " + std::to_string(b) + " has no valid samples");
+      const size_t i2 = size_t(0.02 * double(s.size() - 1)), i98 = size_t(0.98 * double(s.size() - 1));
+      std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(i2), s.end());
+      lo = s[i2];
+      std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(i98), s.end());
+      hi = s[i98];
+      if (!(hi > lo)) hi = lo + 1;
+    } else if (opt.stretch == ColorReadOptions::Stretch::None) {
+      lo = 0;
+      hi = 255;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const size_t dst =
+          (flipped ? (size_t(img.height) - 1 - i / size_t(img.width)) * size_t(img.width) + i % size_t(img.width) : i);
+      if (!valid(v[i])) {
+        img.rgba[4 * dst + 3] = 0;
+        img.rgba[4 * dst + c] = 0;
+        continue;
+      }
+      const double t = std::clamp((double(v[i]) - lo) / (hi - lo), 0.0, 1.0);
+      img.rgba[4 * dst + c] = uint8_t(std::lround(t * 255.0));
+    }
+  }
+  for (size_t i = 0; i < n; ++i)  // a texel is covered only where all three bands are
+    if (img.rgba[4 * i + 3] == 0) img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = 0;
+  return img;
 }
 
 }  // namespace tc::layers

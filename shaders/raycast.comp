@@ -7,6 +7,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "lod.glsl"
 #include "traversal.glsl"
 #include "colormap.glsl"
+#include "colorlayer.glsl"
 #include "shade.glsl"
 
 layout(rgba32f, binding = 0) writeonly uniform image2D o_hit;   // col, row (rel.), height m, t
@@ -25,7 +26,10 @@ void main() {
   if (h.hit) {
     imageStore(o_hit, px, vec4(h.p.xy, h.p.z / u_heightScale, h.t));
     imageStore(o_info, px, vec4(float(h.level), float(h.steps), 1.0, float(h.lowFetches)));
-    imageStore(o_color, px, vec4(linearToSrgb(u_mode == 6 ? stepsColour(h.steps) : shadeHit(h)), 1.0));
+    vec3 c = u_mode == 6 ? stepsColour(h.steps) : shadeHit(h, px);
+    // split: a two-pixel divider at the middle column.
+    if (u_mode == 2 && abs(px.x - u_imageSize.x / 2) < 1) c = vec3(1.0);
+    imageStore(o_color, px, vec4(linearToSrgb(c), 1.0));
   } else {
     imageStore(o_hit, px, vec4(nan));
     imageStore(o_info, px, vec4(nan, float(h.steps), 0.0, float(h.lowFetches)));

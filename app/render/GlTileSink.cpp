@@ -12,9 +12,11 @@ constexpr size_t kPieceBytes = 256 * 1024;  // a tile is cut into pieces this la
 }
 
 GlTileSink::GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int tileMapW, int tileMapH, int ringTiles,
-                       int copyThreads)
+                       int copyThreads, GLenum format, GLenum type)
     : heights_(heights),
       tileMap_(tileMap),
+      format_(format),
+      type_(type),
       tileW_(tileW),
       tileH_(tileH),
       mapW_(tileMapW),
@@ -103,7 +105,7 @@ void GlTileSink::flush() {
   glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   for (const Pending& p : pending_) {
-    glTextureSubImage3D(heights_, 0, 0, 0, p.slot, tileW_, tileH_, 1, GL_RED, GL_FLOAT,
+    glTextureSubImage3D(heights_, 0, 0, 0, p.slot, tileW_, tileH_, 1, format_, type_,
                         reinterpret_cast<const void*>(p.chunk * chunkBytes_));
     fences_[p.chunk] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   }

@@ -21,8 +21,10 @@ class GlTileSink final : public clipmap::UploadSink {
   /// heights: R32F array of tileW x tileH layers; tileMap: R8UI tilesX0 x tilesY0. ringTiles:
   /// tiles the ring holds (each chunk is reused only after its fence has passed). copyThreads:
   /// threads copying a frame's tiles into the ring, the GL thread included (1 = it alone).
+  /// format/type: how a tile's 4-byte texels are given (GL_RED/GL_FLOAT heights, GL_RGBA/
+  /// GL_UNSIGNED_BYTE sRGB colour).
   GlTileSink(GLuint heights, GLuint tileMap, int tileW, int tileH, int tileMapW, int tileMapH, int ringTiles,
-             int copyThreads);
+             int copyThreads, GLenum format = GL_RED, GLenum type = GL_FLOAT);
   ~GlTileSink() override;
 
   void uploadTile(int slot, const clipmap::TileKey& key, const float* texels) override;
@@ -42,6 +44,7 @@ class GlTileSink final : public clipmap::UploadSink {
   void copyPieces();  ///< takes pieces of the current batch until none is left
 
   GLuint heights_, tileMap_;
+  GLenum format_, type_;
   int tileW_, tileH_, mapW_, mapH_;
   size_t chunkBytes_;
   GLuint pbo_ = 0;

@@ -4,10 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <thread>
 
 #include <glm/geometric.hpp>
 
 #include "app/render/GlTileSink.h"
+#include "clipmap/ColorLayer.h"
 #include "app/render/ShaderProgram.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
@@ -73,8 +76,6 @@ GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, nam
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
   const clipmap::Manifest& m = store.manifest();
   if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
-  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex)
-    throw Error(store.path() + ": --mode " + toString(opt_.mode) + " needs a colour layer, and this store has none");
   program_ = buildComputeProgram("raycast.comp");
   uploadColormap();
   GLuint q = 0;
@@ -106,6 +107,109 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
     glCreateBuffers(1, &centrePbo_);
     glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
   }
+  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex) openColorLayer();
+}
+
+void RayCaster::openColorLayer() {
+  const clipmap::Manifest& hm = store_.manifest();
+  std::string name = opt_.colorLayer;
+  if (name.empty()) {
+    const std::vector<std::string> layers = clipmap::listColorLayers(store_.path());
+    if (layers.empty())
+      throw Error(store_.path() + ": --mode " + toString(opt_.mode) +
+                  " needs a colour layer, and this store has none (add one: terracast build --color IMG -o STORE)");
+    name = layers.front();
+  }
+  const std::string dir = clipmap::colorLayerDir(store_.path(), name);
+  if (!std::filesystem::exists(dir)) throw Error(store_.path() + ": no colour layer '" + name + "'");
+  colorStore_ = std::make_unique<clipmap::Store>(clipmap::Store::open(dir));
+  const clipmap::Manifest& cm = colorStore_->manifest();
+  if (cm.texel != clipmap::Texel::Rgba8Srgb) throw Error(dir + ": not a colour layer");
+  // Aligned by world coordinates (same CRS): colour texel = a * height cell + b, per axis.
+  colAx_ = hm.transform.dx / cm.transform.dx;
+  colBx_ = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
+  colAy_ = hm.transform.dy / cm.transform.dy;
+  colBy_ = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
+  colorWrap_ = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
+  colorTexelMetres_ = hm.georef().metresPerColumn() / colAx_;
+  // Static renders keep the whole layer resident; streaming ones give it active/clip areas.
+  clipmap::ClipmapConfig cfg = opt_.clip;
+  if (!opt_.streaming) {
+    cfg.activeTiles = cfg.clipTiles = std::max(cm.levels[0].tilesX, cm.levels[0].tilesY);
+    cfg.uploadBytesPerFrame = uint64_t(1) << 40;
+    cfg.ramBudgetBytes = cfg.vramBudgetBytes = 0;
+  }
+  const int slots = clipmap::planResidency(cm, cfg.activeTiles, 0, 0).slotCount;
+  GLint maxLayers = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  if (slots > maxLayers)
+    throw Error(dir + ": the colour layer needs " + std::to_string(slots) + " array layers, this GPU has " +
+                std::to_string(maxLayers) + "; render it with --stream");
+  colorTex_ = createTexture(GL_TEXTURE_2D_ARRAY);
+  glTextureStorage3D(colorTex_.get(), 1, GL_SRGB8_ALPHA8, cm.tileW, cm.tileH, slots);
+  glTextureParameteri(colorTex_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(colorTex_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  colorTileMap_ = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(colorTileMap_.get(), 1, GL_R8UI, cm.levels[0].tilesX, cm.levels[0].tilesY);
+  glTextureParameteri(colorTileMap_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(colorTileMap_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  const uint64_t perFrame =
+      std::min<uint64_t>(std::max<uint64_t>(cfg.uploadBytesPerFrame, cm.tileBytes()), uint64_t(slots) * cm.tileBytes());
+  const int ring = int(std::max<uint64_t>(16, 3 * perFrame / cm.tileBytes()));
+  colorSink_ = std::make_unique<GlTileSink>(colorTex_.get(), colorTileMap_.get(), cm.tileW, cm.tileH,
+                                            cm.levels[0].tilesX, cm.levels[0].tilesY, std::min(ring, 4096),
+                                            std::max(1, opt_.uploadThreads), GL_RGBA, GL_UNSIGNED_BYTE);
+  colorCache_ = std::make_unique<clipmap::ClipmapCache>(*colorStore_, cfg, *colorSink_);
+  if (!opt_.streaming) {
+    // Everything resident before the first frame (a still, or a small layer).
+    for (int i = 0; i < 100000; ++i) {
+      const clipmap::FrameStats fs = colorCache_->update(0, 0);
+      if (fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0 && i > 0) break;
+      if (fs.pending > 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+}
+
+void RayCaster::updateColor(double cc, double cr) {
+  if (!colorCache_ || !opt_.streaming) return;
+  double u = colAx_ * cc + colBx_;
+  const double v = colAy_ * cr + colBy_;
+  const double w = double(colorStore_->manifest().width);
+  if (colorWrap_) u = u - std::floor(u / w) * w;
+  const clipmap::FrameStats fs = colorCache_->update(u, v);
+  lastStats_.tilesLoaded += fs.tilesLoaded;
+  lastStats_.tilesUploaded += fs.tilesUploaded;
+  lastStats_.bytesUploaded += fs.bytesUploaded;
+  lastStats_.pending += fs.pending;
+  bytesUploaded_ += fs.bytesUploaded;
+}
+
+void RayCaster::setColorUniforms(const geo::Camera& cam) {
+  const GLuint p = program_.get();
+  glProgramUniform1i(p, loc(p, "u_hasColor"), colorCache_ ? 1 : 0);
+  if (!colorCache_) return;
+  const clipmap::Manifest& cm = colorStore_->manifest();
+  const clipmap::ResidencyPlan& plan = colorCache_->plan();
+  const int L = cm.levelCount();
+  std::vector<GLint> size, base, active;
+  for (int l = 0; l < L; ++l) {
+    size.insert(size.end(), {GLint(cm.levels[size_t(l)].width), GLint(cm.levels[size_t(l)].height)});
+    base.push_back(plan.levels[size_t(l)].slotBase);
+    active.insert(active.end(), {plan.levels[size_t(l)].ax, plan.levels[size_t(l)].ay});
+  }
+  glProgramUniform1i(p, loc(p, "u_colorLevels"), L);
+  glProgramUniform2i(p, loc(p, "u_colorTile"), cm.tileW, cm.tileH);
+  glProgramUniform2i(p, loc(p, "u_colorGrid"), GLint(cm.width), GLint(cm.height));
+  glProgramUniform2iv(p, loc(p, "u_colorLevelSize"), L, size.data());
+  glProgramUniform1iv(p, loc(p, "u_colorLevelBase"), L, base.data());
+  glProgramUniform2iv(p, loc(p, "u_colorLevelActive"), L, active.data());
+  // Relative to the camera's integer cell, in double on the host (as the heights).
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  glProgramUniform4f(p, loc(p, "u_colorAffine"), float(colAx_), float(colAx_ * bx + colBx_), float(colAy_),
+                     float(colAy_ * by + colBy_));
+  glProgramUniform1i(p, loc(p, "u_colorWrap"), colorWrap_ ? 1 : 0);
+  glProgramUniform1f(p, loc(p, "u_colorTexelMetres"), float(colorTexelMetres_));
+  glProgramUniform1f(p, loc(p, "u_pixelAngle"), float(2.0 * cam.tanHalfFovY() / double(cam.height)));
 }
 
 void RayCaster::uploadColormap() {
@@ -133,6 +237,8 @@ void RayCaster::setOptions(const RenderOptions& o) {
 }
 
 RayCaster::~RayCaster() {
+  colorCache_.reset();
+  colorSink_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   cache_.reset();  // joins the loader; releases slots through the sink
   sink_.reset();
@@ -222,6 +328,7 @@ void RayCaster::makeResident(const geo::Camera& cam) {
       centreZ_ = midZ;
     }
     lastStats_ = cache_->update(cc, cr);
+    updateColor(cc, cr);
     centreCol_ = cc;
     centreRow_ = cr;
     plan_ = cache_->plan();
@@ -347,6 +454,7 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform3f(p, loc(p, "u_cmapAbove"), cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]);
   glProgramUniform1i(p, loc(p, "u_shade"), opt_.shade ? 1 : 0);
   glProgramUniform1i(p, loc(p, "u_mode"), int(opt_.mode));
+  setColorUniforms(cam);
   const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
   glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)),
                      float(std::sin(el)));
@@ -357,6 +465,10 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   glUseProgram(program_.get());
   glBindTextureUnit(0, heights_.get());
   glBindTextureUnit(1, tileMap_.get());
+  if (colorCache_) {
+    glBindTextureUnit(2, colorTex_.get());
+    glBindTextureUnit(3, colorTileMap_.get());
+  }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);

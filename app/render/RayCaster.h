@@ -40,6 +40,7 @@ struct RenderOptions {
   ViewMode mode = ViewMode::Colormap;
   std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
   std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
+  std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
   /// Stream through the clipmap (active/clip areas, worker threads, per-frame upload budget)
   /// instead of making every tile resident. Fixed at construction.
   bool streaming = false;
@@ -116,6 +117,24 @@ class RayCaster {
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
   void uploadColormap();
+  // Colour layer (issue 4): its own store, texture array, tile map and residency cache.
+  void openColorLayer();
+  void updateColor(double centreCol, double centreRow);
+  void setColorUniforms(const geo::Camera& cam);
+  std::unique_ptr<clipmap::Store> colorStore_;
+  GlTexture colorTex_, colorTileMap_;
+  std::unique_ptr<clipmap::UploadSink> colorSink_;
+  std::unique_ptr<clipmap::ClipmapCache> colorCache_;
+  double colAx_ = 1, colBx_ = 0, colAy_ = 1, colBy_ = 0;  ///< colour texel = a * height cell + b
+  bool colorWrap_ = false;
+  double colorTexelMetres_ = 1;
+
+ public:
+  /// The colour layer in use (null when the mode needs none).
+  const clipmap::ClipmapCache* colorCache() const { return colorCache_.get(); }
+  const clipmap::Store* colorStore() const { return colorStore_.get(); }
+
+ private:
   int imgW_ = 0, imgH_ = 0;
   clipmap::ResidencyPlan plan_;
   std::vector<clipmap::TileKey> slotKey_;  ///< what each array slot holds; level -1 = empty

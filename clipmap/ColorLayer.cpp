@@ -1,0 +1,157 @@
+#include "clipmap/ColorLayer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "clipmap/Crc32.h"
+#include "clipmap/Manifest.h"
+#include "geo/Error.h"
+#include "layers/Colormap.h"
+
+namespace fs = std::filesystem;
+
+namespace tc::clipmap {
+
+namespace {
+
+const std::array<float, 256>& decodeLut() {
+  static const std::array<float, 256> lut = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[size_t(i)] = layers::srgbToLinear(float(i) / 255.f);
+    return t;
+  }();
+  return lut;
+}
+
+uint8_t encode(float linear) { return uint8_t(std::lround(layers::linearToSrgb(linear) * 255.f)); }
+
+void writeFile(const std::string& path, const void* data, size_t bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw fileError(path, std::string("cannot create: ") + std::strerror(errno));
+  const auto* p = static_cast<const char*>(data);
+  size_t done = 0;
+  while (done < bytes) {
+    const ssize_t w = ::write(fd, p + done, bytes - done);
+    if (w <= 0) {
+      ::close(fd);
+      throw fileError(path, std::string("write failed: ") + std::strerror(errno));
+    }
+    done += size_t(w);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) throw fileError(path, "fsync failed");
+}
+
+}  // namespace
+
+std::string colorLayerDir(const std::string& storeDir, const std::string& name) {
+  return storeDir + "/color/" + name + ".tcs";
+}
+
+std::vector<std::string> listColorLayers(const std::string& storeDir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(storeDir + "/color", ec))
+    if (e.is_directory() && e.path().extension() == ".tcs" && fs::exists(e.path() / kManifestName))
+      out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void reduceLinear2x2(const uint8_t* child, int64_t cw, int64_t rows, uint8_t* parent) {
+  const auto& lut = decodeLut();
+  const int64_t pw = (cw + 1) / 2, pr = (rows + 1) / 2;
+  for (int64_t y = 0; y < pr; ++y)
+    for (int64_t x = 0; x < pw; ++x) {
+      float sum[3] = {0, 0, 0}, cover = 0;
+      int n = 0;
+      for (int64_t dy = 0; dy < 2; ++dy)
+        for (int64_t dx = 0; dx < 2; ++dx) {
+          const int64_t cx = 2 * x + dx, cy = 2 * y + dy;
+          if (cx >= cw || cy >= rows) continue;
+          const uint8_t* t = child + 4 * (cy * cw + cx);
+          const float a = float(t[3]) / 255.f;
+          for (int c = 0; c < 3; ++c) sum[c] += a * lut[t[c]];
+          cover += a;
+          ++n;
+        }
+      uint8_t* o = parent + 4 * (y * pw + x);
+      for (int c = 0; c < 3; ++c) o[c] = cover > 0 ? encode(sum[c] / cover) : 0;
+      o[3] = uint8_t(std::lround(255.f * cover / float(n)));
+    }
+}
+
+BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDirIn, int tileSize, bool force) {
+  std::string outDir = outDirIn;
+  while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
+  if (tileSize < 16 || tileSize > 8192 || tileSize % 2) throw Error("--tile-size must be even and in 16..8192");
+  std::error_code ec;
+  const bool exists = fs::exists(outDir, ec);
+  if (exists && !force) throw fileError(outDir, "already exists (use --force to replace it)");
+  fs::create_directories(fs::path(outDir).parent_path(), ec);
+  const std::string tmp = outDir + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) throw fileError(tmp, "cannot create directory: " + ec.message());
+  Manifest m;
+  m.texel = Texel::Rgba8Srgb;
+  m.source = img.source;
+  m.crs = img.crs;
+  m.transform = img.transform;
+  m.width = img.width;
+  m.height = img.height;
+  m.tileW = m.tileH = tileSize;
+  m.hMinM = m.hMaxM = 0;  // not heights
+  BuildStats st;
+  try {
+    const int L = levelCountFor(img.width, img.height, tileSize, tileSize);
+    std::vector<uint8_t> level = img.rgba, next;
+    int64_t w = img.width, h = img.height;
+    for (int l = 0; l < L; ++l) {
+      const LevelInfo li = levelInfoFor(img.width, img.height, tileSize, tileSize, l);
+      m.levels.push_back(li);
+      std::vector<TileInfo> infos(size_t(li.tilesX) * size_t(li.tilesY));
+      const size_t tileBytes = m.tileBytes();
+      std::vector<uint8_t> file(tileBytes * infos.size(), 0);  // padding: transparent black
+      for (int ty = 0; ty < li.tilesY; ++ty)
+        for (int tx = 0; tx < li.tilesX; ++tx) {
+          uint8_t* tile = file.data() + (size_t(ty) * size_t(li.tilesX) + size_t(tx)) * tileBytes;
+          for (int r = 0; r < tileSize; ++r) {
+            const int64_t y = int64_t(ty) * tileSize + r;
+            if (y >= h) break;
+            const int64_t x0 = int64_t(tx) * tileSize, n = std::min<int64_t>(tileSize, w - x0);
+            std::memcpy(tile + size_t(r) * size_t(tileSize) * 4, level.data() + size_t(y * w + x0) * 4, size_t(n) * 4);
+          }
+          TileInfo& t = infos[size_t(ty) * size_t(li.tilesX) + size_t(tx)];
+          t.minM = t.maxM = NAN;
+          t.crc = crc32(tile, tileBytes);
+        }
+      writeFile(tmp + "/" + levelFileName(l, m.texel), file.data(), file.size());
+      m.tiles.push_back(std::move(infos));
+      st.tiles += int64_t(li.tilesX) * li.tilesY;
+      st.bytes += file.size();
+      if (l + 1 < L) {
+        next.assign(size_t((w + 1) / 2) * size_t((h + 1) / 2) * 4, 0);
+        reduceLinear2x2(level.data(), w, h, next.data());
+        level.swap(next);
+        w = (w + 1) / 2;
+        h = (h + 1) / 2;
+      }
+    }
+    st.levels = L;
+    const std::string text = m.serialize();
+    writeFile(tmp + "/" + kManifestName, text.data(), text.size());
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  publishDirectory(tmp, outDir, exists);
+  return st;
+}
+
+}  // namespace tc::clipmap

@@ -1,0 +1,28 @@
+#pragma once
+// Colour layers (issue 4): a colour raster becomes its own tile pyramid beside the heights, in
+// STORE/color/NAME.tcs — a store with `texel rgba8-srgb` (docs/STORE.md): its own grid, tile size
+// and level count, aligned with the heights by world coordinates, never by sample index. A parent
+// texel is the average of its children in linear light, weighted by coverage (alpha).
+
+#include <string>
+#include <vector>
+
+#include "clipmap/PyramidBuilder.h"
+#include "layers/ColorImage.h"
+
+namespace tc::clipmap {
+
+/// STORE/color/NAME.tcs
+std::string colorLayerDir(const std::string& storeDir, const std::string& name);
+/// The colour layers of a store, by name, sorted.
+std::vector<std::string> listColorLayers(const std::string& storeDir);
+
+/// Builds the pyramid of `image` at outDir (atomically, as buildStore). In memory: the image and
+/// its levels (4/3 of width * height * 4 bytes).
+BuildStats buildColorLayer(const layers::ColorImage& image, const std::string& outDir, int tileSize, bool force);
+
+/// One 2x2 reduction of sRGB RGBA8 rows: each parent texel is the coverage-weighted mean of its
+/// (up to four) children in linear light, re-encoded to sRGB; its alpha is their mean coverage.
+void reduceLinear2x2(const uint8_t* child, int64_t childW, int64_t childRows, uint8_t* parent);
+
+}  // namespace tc::clipmap
