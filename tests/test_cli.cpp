@@ -55,6 +55,35 @@ void expectBuildFails(const tc::test::TempDir& tmp, const std::string& src, cons
 
 }  // namespace
 
+TEST(Cli, ColourLayersBuildTheirOwnPyramidOrFailWithOneLine) {
+  tc::test::TempDir tmp;
+  const std::string d = tc::test::dataDir();
+  const std::string etopo = d + "/etopo5.tif", bm = d + "/earth-blue-marble.jpg", l7 = d + "/L7_ETMs.tif";
+  // Bad colour input leaves nothing at the destination, heights included.
+  expectBuildFails(tmp, etopo, "earth-blue-marble.jpg", "is not georeferenced; place it with --color-extent",
+                   "--color '" + bm + "'");
+  expectBuildFails(tmp, etopo, "L7_ETMs.tif", "is in UTM 25S, the heights in EPSG:4326", "--color '" + l7 + "'");
+  expectBuildFails(tmp, d + "/olinda_dem_utm25s.tif", "L7_ETMs.tif", "has no band 9",
+                   "--color '" + l7 + "' --color-bands 9,2,1");
+  expectBuildFails(tmp, etopo, "--color-extent", "is not WEST,SOUTH,EAST,NORTH",
+                   "--color '" + bm + "' --color-extent -180,-90,180");
+  expectBuildFails(tmp, etopo, "--color-stretch", "is not LO/HI", "--color '" + bm + "' --color-stretch loud");
+  // A layer added to an existing store, listed by info.
+  CmdResult r = run("build '" + d + "/olinda_dem_utm25s.tif' -o ol.tcs --quiet", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run("build --color '" + l7 + "' --color-bands 3,2,1 --color-stretch auto -o ol.tcs", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("ol.tcs/color/L7_ETMs.tcs: colour layer 349 x 352 texels"), std::string::npos) << r.out;
+  r = run("build --color '" + l7 + "' -o ol.tcs", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("already exists (use --force to replace it)"), std::string::npos) << r.err;
+  r = run("info ol.tcs", tmp.path());
+  EXPECT_NE(
+      r.out.find("colour layer  L7_ETMs: 349 x 352 texels (28.5 x 28.5 per texel, 3.16 x 3.16 texels per sample)"),
+      std::string::npos)
+      << r.out;
+}
+
 TEST(Cli, BuildRejectsBadInputWithOneLine) {
   tc::test::TempDir tmp;
   const std::string d = tc::test::dataDir();
@@ -123,7 +152,7 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   // Colour and view options (issue 4): one line naming the option and the problem, no image.
   sh("printf '0 red 10 nocolour\\n' > '" + tmp / "bad.cpt'");
   const std::pair<const char*, const char*> bad[] = {
-      {"--mode textured", "needs a colour layer, and this store has none"},
+      {"--mode textured --color-layer nope", "no colour layer 'nope'"},
       {"--mode pretty", "--mode: 'pretty' is not one of"},
       {"--colormap no-such-table", "--colormap: no colour table 'no-such-table'"},
       {"--colormap bad.cpt", "bad.cpt: line 1: unknown colour name 'nocolour'"},
@@ -139,6 +168,11 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
     EXPECT_NE(r.err.find(want), std::string::npos) << opt << ": " << r.err;
     EXPECT_FALSE(fs::exists(tmp / "x.png")) << opt;
   }
+  r = run("render '" + tc::test::storeDir() + "/srtm3.tcs' --camera 57.5,11.7,3000,0,-30 --mode split -o x.png",
+          tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("needs a colour layer, and this store has none"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.png"));
   r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 --colormap globe --sun 90,30 --shade off -o x.png",
           tmp.path());
   EXPECT_EQ(r.rc, 0) << r.err;

@@ -80,6 +80,13 @@ const Golden kGoldens[] = {
      20,
      render::LodMode::Paper,
      render::ViewMode::Steps},
+    // Colour layers: Blue Marble on ETOPO5, Landsat 7 on Olinda; split and the l_tex view.
+    // clang-format off
+    {"etopo5_himalaya_textured", "etopo5", {18, 86, 900000, 0, -22, 0}, 20, render::LodMode::Paper, render::ViewMode::Textured},
+    {"etopo5_india_split", "etopo5", {20, 80, 3500000, 0, -90, 0}, 1, render::LodMode::Paper, render::ViewMode::Split},
+    {"olinda_textured", "olinda", {-8.07, -34.87, 2500, 0, -35, 0}, 5, render::LodMode::Pixel, render::ViewMode::Textured},
+    {"olinda_l_tex", "olinda", {-8.07, -34.87, 2500, 0, -35, 0}, 5, render::LodMode::Pixel, render::ViewMode::LTex},
+    // clang-format on
 };
 
 struct Tolerance {

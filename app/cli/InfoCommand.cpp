@@ -6,6 +6,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
+#include "clipmap/ColorLayer.h"
 #include "clipmap/Store.h"
 #include "geo/Error.h"
 
@@ -57,6 +58,16 @@ int runInfo(const std::vector<std::string>& argv) {
   }
   std::printf("bytes on disk %llu (%.1f MiB)\n", (unsigned long long)store.bytesOnDisk(),
               double(store.bytesOnDisk()) / 1048576.0);
+  for (const std::string& name : clipmap::listColorLayers(store.path())) {
+    const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name));
+    const clipmap::Manifest& cm = c.manifest();
+    std::printf(
+        "colour layer  %s: %lld x %lld texels (%.6g x %.6g per texel, %.3g x %.3g texels per sample), %d levels of %d "
+        "x %d tiles, %.1f MiB, from %s\n",
+        name.c_str(), (long long)cm.width, (long long)cm.height, cm.transform.dx, -cm.transform.dy,
+        m.transform.dx / cm.transform.dx, m.transform.dy / cm.transform.dy, cm.levelCount(), cm.tileW, cm.tileH,
+        double(c.bytesOnDisk()) / 1048576.0, cm.source.c_str());
+  }
   return 0;
 }
 

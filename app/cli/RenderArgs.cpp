@@ -11,10 +11,10 @@ namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
   static const std::set<std::string> names = {
-      "--fov",         "--size",           "--lod",         "--lod-bias",       "--height-scale",
-      "--step-cap",    "--active",         "--active-area", "--clip-area",      "--ram-budget",
-      "--vram-budget", "--upload-budget",  "--workers",     "--upload-threads", "--mode",
-      "--colormap",    "--colormap-range", "--sun",         "--ambient",        "--shade"};
+      "--fov",     "--size",           "--lod",        "--lod-bias",   "--height-scale",   "--step-cap",
+      "--active",  "--active-area",    "--clip-area",  "--ram-budget", "--vram-budget",    "--upload-budget",
+      "--workers", "--upload-threads", "--mode",       "--colormap",   "--colormap-range", "--sun",
+      "--ambient", "--shade",          "--color-layer"};
   return names;
 }
 
@@ -30,6 +30,7 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   // Colour and views (issue 4).
   ro.mode = render::parseViewMode(a.get("--mode").value_or("colormap"));
   ro.colormap = a.get("--colormap").value_or("default");
+  ro.colorLayer = a.get("--color-layer").value_or("");
   if (auto r = a.get("--colormap-range")) ro.colormapRange = layers::parseRange(*r, "--colormap-range");
   if (auto sun = a.get("--sun")) {
     const size_t comma = sun->find(',');
