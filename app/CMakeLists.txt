@@ -1,8 +1,8 @@
-add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/GlTileSink.cpp
+add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
                              render/ImageFiles.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
-                                PRIVATE tc_shaders PkgConfig::OIIO)
+                                PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO)
 
 add_subdirectory(reference)
 

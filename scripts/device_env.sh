@@ -9,5 +9,6 @@ D=/tmp/tc
 mkdir -p "$D/test-stores" "$D/stores" "$OUT"
 unpack_stores() {
   [ -d "$D/test-stores/etopo5.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/test-stores.tar.zst | tar xf - -C "$D/test-stores"
-  [ -d "$D/stores/olinda.tcs" ] || .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
+  [ -d "$D/stores/olinda.tcs" ] || [ ! -f .device/stores/stores.tar.zst ] ||
+    .device/bin/zstd -d -q --long=27 -c .device/stores/stores.tar.zst | tar xf - -C "$D/stores"
 }

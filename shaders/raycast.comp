@@ -9,6 +9,9 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "colormap.glsl"
 #include "colorlayer.glsl"
 #include "shade.glsl"
+#include "ocio_display.glsl"  // OCIO's display transform, made at run time (app/render/DisplayTransform)
+
+vec3 display(vec3 linear) { return clamp(OCIODisplay(vec4(linear, 1.0)).rgb, 0.0, 1.0); }
 
 layout(rgba32f, binding = 0) writeonly uniform image2D o_hit;   // col, row (rel.), height m, t
 layout(rgba32f, binding = 1) writeonly uniform image2D o_info;  // level, steps, hit, tile-map reads
@@ -29,10 +32,10 @@ void main() {
     vec3 c = u_mode == 6 ? stepsColour(h.steps) : shadeHit(h, px);
     // split: a two-pixel divider at the middle column.
     if (u_mode == 2 && abs(px.x - u_imageSize.x / 2) < 1) c = vec3(1.0);
-    imageStore(o_color, px, vec4(linearToSrgb(c), 1.0));
+    imageStore(o_color, px, vec4(display(c), 1.0));
   } else {
     imageStore(o_hit, px, vec4(nan));
     imageStore(o_info, px, vec4(nan, float(h.steps), 0.0, float(h.lowFetches)));
-    imageStore(o_color, px, vec4(linearToSrgb(u_mode == 6 ? stepsColour(h.steps) : sky(dLocal)), 1.0));
+    imageStore(o_color, px, vec4(display(u_mode == 6 ? stepsColour(h.steps) : sky(dLocal)), 1.0));
   }
 }

@@ -19,6 +19,7 @@
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
+#include "geo/Error.h"
 #include "layers/Colormap.h"
 #include "tests/TestSupport.h"
 
@@ -204,6 +205,71 @@ TEST_F(Goldens, UnshadedColoursAreTheColourMapAtTheHitHeight) {
     }
     EXPECT_GT(hits, 96 * 64 / 2);
     EXPECT_GE(double(same) / hits, 0.99) << same << " of " << hits;
+  }
+}
+
+// An OCIO config of our own: the shader's display transform (OCIO's GLSL, with a 1D LUT texture
+// for one display, analytic for the other) against OCIO's CPU processor at the hit height.
+TEST_F(Goldens, OcioDisplayTransformsMatchTheCpuProcessor) {
+  test::TempDir tmp;
+  {
+    std::ofstream lut(tmp / "curve.spi1d");
+    lut << "Version 1\nFrom 0.0 1.0\nLength 64\nComponents 1\n{\n";
+    for (int i = 0; i < 64; ++i) lut << std::pow(i / 63.0, 0.35) << "\n";  // a steep film-like curve
+    lut << "}\n";
+    std::ofstream cfg(tmp / "config.ocio");
+    cfg << "ocio_profile_version: 2\nsearch_path: \".\"\nroles:\n  scene_linear: linear\n  default: linear\n"
+           "displays:\n  gamma22:\n    - !<View> {name: Raw, colorspace: g22}\n"
+           "  lut:\n    - !<View> {name: Film, colorspace: lutted}\n"
+           "active_displays: []\nactive_views: []\ncolorspaces:\n"
+           "  - !<ColorSpace>\n    name: linear\n"
+           "  - !<ColorSpace>\n    name: g22\n"
+           "    from_scene_reference: !<ExponentTransform> {value: [2.2, 2.2, 2.2, 1], direction: inverse}\n"
+           "  - !<ColorSpace>\n    name: lutted\n"
+           "    from_scene_reference: !<FileTransform> {src: curve.spi1d, interpolation: linear}\n";
+  }
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  for (const char* display : {"gamma22", "lut"}) {
+    SCOPED_TRACE(display);
+    render::RenderOptions ro;
+    ro.shade = false;
+    ro.lod = render::LodMode::Exact;
+    ro.display.config = tmp / "config.ocio";
+    ro.display.display = display;
+    render::RayCaster caster(store, ro);
+    EXPECT_NE(caster.display().describe().find(std::string(display) + " / "), std::string::npos);
+    const layers::Colormap cm = layers::resolveColormap("default", store.manifest().hMaxM);
+    const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {10, 60, 4000000, 0, -90, 0}, 50, 96, 64);
+    const render::Frame f = caster.render(cam);
+    int hits = 0, same = 0, differsFromSrgb = 0;
+    for (size_t i = 0; i < size_t(f.width * f.height); ++i) {
+      if (std::isnan(f.hit[4 * i])) continue;
+      ++hits;
+      const layers::Rgb lin = cm.linearAt(f.hit[4 * i + 2]);
+      const std::array<float, 3> want = caster.display().applyCpu(lin);
+      bool ok = true;
+      for (int c = 0; c < 3; ++c) {
+        const int w = int(std::lround(std::clamp(want[size_t(c)], 0.f, 1.f) * 255));
+        ok = ok && std::abs(int(f.rgba[4 * i + size_t(c)]) - w) <= 2;
+        differsFromSrgb += std::abs(w - int(std::lround(layers::linearToSrgb(lin[size_t(c)]) * 255))) > 4;
+      }
+      same += ok;
+    }
+    EXPECT_GT(hits, 96 * 64 / 2);
+    EXPECT_GE(double(same) / hits, 0.99) << same << " of " << hits;
+    EXPECT_GT(differsFromSrgb, hits / 10);  // the transform really is not the default sRGB
+  }
+  // A config that does not exist, and a display it lacks: one clear error.
+  render::RenderOptions bad;
+  bad.display.config = tmp / "nope.ocio";
+  EXPECT_THROW(render::RayCaster(store, bad), Error);
+  bad.display.config = tmp / "config.ocio";
+  bad.display.display = "cinema";
+  try {
+    render::RayCaster c(store, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("config.ocio: no display 'cinema'"), std::string::npos) << e.what();
   }
 }
 

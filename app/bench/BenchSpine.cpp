@@ -6,12 +6,14 @@
 //   tc-bench [--size 1920x1080] [--repeats N] [--warmup N] [--csv out.csv] NAME=STORE ...
 //   tc-bench build synthetic:... -o STORE        (the builder, for machines without GDAL)
 //   tc-bench flight STORE --flight F ...         (= terracast bench)
+//   tc-bench shading NAME=STORE ...              (plain / colour-mapped / textured / split, issue 4)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -90,8 +92,90 @@ int buildSynthetic(const std::vector<std::string>& argv) {
   return 0;
 }
 
+/// `tc-bench shading NAME=STORE ... [--sizes ...]`: the cost of what a hit pixel shows (issue 4):
+/// plain (colour map, no hillshade), colour-mapped (hillshaded), textured (the store's first colour
+/// layer, trilinear, hillshaded) and split, interleaved round by round, at each size; the baseline
+/// is the colour-mapped row of the same view and size.
+int benchShading(const std::vector<std::string>& argv) {
+  const cli::Args a = cli::parseArgs(argv, {"--sizes", "--repeats", "--csv", "--warmup"}, {});
+  if (a.positional.empty())
+    throw Error(
+        "usage: tc-bench shading [--sizes 1024x768,1280x1024,1920x1080] [--repeats N] [--csv F] NAME=STORE ...");
+  std::vector<std::pair<int, int>> sizes;
+  {
+    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
+    for (std::string item; std::getline(ss, item, ',');) sizes.push_back(cli::parseSize(item));
+  }
+  const int repeats = a.integer("--repeats", 5), warmup = a.integer("--warmup", 100);
+  render::EglContext ctx;
+  std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
+  std::printf(
+      "%d warm-up dispatches per view and size, then %d rounds x 3 dispatches per mode, interleaved (median), paper "
+      "LOD rule, all tiles resident\n\n",
+      warmup, repeats);
+  std::printf(
+      "| store | view | size | plain ms | colour-mapped ms | textured ms | split ms | plain | textured | split |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::ofstream csv;
+  if (auto c = a.get("--csv")) {
+    csv.open(*c);
+    csv << "store,view,width,height,plain_ms,colormap_ms,textured_ms,split_ms,renderer\n";
+  }
+  struct Mode {
+    render::ViewMode mode;
+    bool shade;
+  };
+  const Mode modes[] = {{render::ViewMode::Colormap, false},
+                        {render::ViewMode::Colormap, true},
+                        {render::ViewMode::Textured, true},
+                        {render::ViewMode::Split, true}};
+  for (const std::string& spec : a.positional) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
+    const std::string name = spec.substr(0, eq);
+    const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+    const geo::Georef g = store.manifest().georef();
+    render::RenderOptions base;
+    base.mode = render::ViewMode::Textured;  // loads the colour layer; the modes switch below
+    render::RayCaster caster(store, base);
+    for (const View& v : viewsFor(name))
+      for (const auto& [w, h] : sizes) {
+        const geo::Camera cam = geo::makeCamera(g, v.pose, 50, w, h);
+        auto optionsFor = [&](const Mode& m) {
+          render::RenderOptions ro = base;
+          ro.mode = m.mode;
+          ro.shade = m.shade;
+          ro.heightScale = v.heightScale;
+          return ro;
+        };
+        caster.setOptions(optionsFor(modes[1]));
+        caster.timeDispatches(cam, warmup);
+        std::vector<std::vector<double>> ms(4);
+        for (int r = 0; r < repeats; ++r)
+          for (size_t k = 0; k < 4; ++k) {
+            caster.setOptions(optionsFor(modes[k]));
+            for (const auto& [gm, wm] : caster.timeDispatches(cam, 3)) ms[k].push_back(gm > 0.05 * wm ? gm : wm);
+          }
+        double med[4];
+        for (size_t k = 0; k < 4; ++k) med[k] = median(ms[k]);
+        std::printf("| %s | %s | %dx%d | %.3f | %.3f | %.3f | %.3f | %.2fx | %.2fx | %.2fx |\n", name.c_str(),
+                    v.name.c_str(), w, h, med[0], med[1], med[2], med[3], med[0] / med[1], med[2] / med[1],
+                    med[3] / med[1]);
+        std::fflush(stdout);
+        if (csv)
+          csv << name << "," << v.name << "," << w << "," << h << "," << med[0] << "," << med[1] << "," << med[2] << ","
+              << med[3] << ",\"" << ctx.renderer() << "\"\n";
+      }
+  }
+  std::printf(
+      "\nratios = this mode's time / the colour-mapped time (> 1: slower); gpu ms where the driver times compute, else "
+      "wall\n");
+  return 0;
+}
+
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string(argv[1]) == "shading") return benchShading({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "build") return buildSynthetic({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "flight") return cli::runBench({argv + 2, argv + argc});
     const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv", "--warmup"}, {});

@@ -11,10 +11,11 @@ namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
   static const std::set<std::string> names = {
-      "--fov",     "--size",           "--lod",        "--lod-bias",   "--height-scale",   "--step-cap",
-      "--active",  "--active-area",    "--clip-area",  "--ram-budget", "--vram-budget",    "--upload-budget",
-      "--workers", "--upload-threads", "--mode",       "--colormap",   "--colormap-range", "--sun",
-      "--ambient", "--shade",          "--color-layer"};
+      "--fov",         "--size",           "--lod",         "--lod-bias",       "--height-scale",
+      "--step-cap",    "--active",         "--active-area", "--clip-area",      "--ram-budget",
+      "--vram-budget", "--upload-budget",  "--workers",     "--upload-threads", "--mode",
+      "--colormap",    "--colormap-range", "--sun",         "--ambient",        "--shade",
+      "--color-layer", "--ocio-config",    "--display",     "--view",           "--ocio-input"};
   return names;
 }
 
@@ -31,6 +32,10 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   ro.mode = render::parseViewMode(a.get("--mode").value_or("colormap"));
   ro.colormap = a.get("--colormap").value_or("default");
   ro.colorLayer = a.get("--color-layer").value_or("");
+  ro.display.config = a.get("--ocio-config").value_or("");
+  ro.display.display = a.get("--display").value_or("");
+  ro.display.view = a.get("--view").value_or("");
+  ro.display.input = a.get("--ocio-input").value_or("");
   if (auto r = a.get("--colormap-range")) ro.colormapRange = layers::parseRange(*r, "--colormap-range");
   if (auto sun = a.get("--sun")) {
     const size_t comma = sun->find(',');

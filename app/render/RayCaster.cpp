@@ -76,7 +76,8 @@ GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, nam
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
   const clipmap::Manifest& m = store.manifest();
   if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
-  program_ = buildComputeProgram("raycast.comp");
+  display_ = std::make_unique<DisplayTransform>(opt_.display);
+  program_ = buildComputeProgram("raycast.comp", {{"ocio_display.glsl", display_->glsl()}});
   uploadColormap();
   GLuint q = 0;
   glCreateQueries(GL_TIME_ELAPSED, 1, &q);
@@ -465,6 +466,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   glUseProgram(program_.get());
   glBindTextureUnit(0, heights_.get());
   glBindTextureUnit(1, tileMap_.get());
+  display_->bind(program_.get(), 4);
   if (colorCache_) {
     glBindTextureUnit(2, colorTex_.get());
     glBindTextureUnit(3, colorTileMap_.get());

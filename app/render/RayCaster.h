@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/render/DisplayTransform.h"
 #include "app/render/GlObjects.h"
 #include "clipmap/ClipmapCache.h"
 #include "clipmap/Residency.h"
@@ -41,6 +42,7 @@ struct RenderOptions {
   std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
   std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
   std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
+  DisplayOptions display;  ///< OCIO display transform (built-in sRGB by default)
   /// Stream through the clipmap (active/clip areas, worker threads, per-frame upload budget)
   /// instead of making every tile resident. Fixed at construction.
   bool streaming = false;
@@ -99,6 +101,7 @@ class RayCaster {
   /// Streamed frames whose clip centre came from the coarse cast because the camera jumped.
   int jumps() const { return jumps_; }
   int stepCap() const;
+  const DisplayTransform& display() const { return *display_; }
 
  private:
   void makeResident(const geo::Camera& cam);
@@ -113,6 +116,7 @@ class RayCaster {
   GlProgram program_;
   GlTexture heights_, tileMap_, hitImg_, infoImg_, colorImg_;
   GlQuery timer_;
+  std::unique_ptr<DisplayTransform> display_;
   GLuint cmapBuffer_ = 0;
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};

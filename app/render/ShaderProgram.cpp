@@ -8,8 +8,9 @@
 
 namespace tc::render {
 
-std::string expandShaderSource(const std::string& name) {
-  const char* src = shaders::embeddedShader(name);
+std::string expandShaderSource(const std::string& name, const ShaderSources& extra) {
+  auto it = extra.find(name);
+  const char* src = it != extra.end() ? it->second.c_str() : shaders::embeddedShader(name);
   if (!src) throw Error("shader '" + name + "' is not embedded in this build");
   std::istringstream in(src);
   std::ostringstream out;
@@ -18,7 +19,7 @@ std::string expandShaderSource(const std::string& name) {
     const auto pos = line.find("#include \"");
     if (pos == 0) {
       const auto end = line.find('"', 10);
-      out << expandShaderSource(line.substr(10, end - 10)) << "\n";
+      out << expandShaderSource(line.substr(10, end - 10), extra) << "\n";
     } else {
       out << line << "\n";
     }
@@ -26,8 +27,8 @@ std::string expandShaderSource(const std::string& name) {
   return out.str();
 }
 
-GlProgram buildComputeProgram(const std::string& name) {
-  const std::string text = expandShaderSource(name);
+GlProgram buildComputeProgram(const std::string& name, const ShaderSources& extra) {
+  const std::string text = expandShaderSource(name, extra);
   const GLuint sh = glCreateShader(GL_COMPUTE_SHADER);
   const char* p = text.c_str();
   glShaderSource(sh, 1, &p, nullptr);
