@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "app/render/EglContext.h"
@@ -119,6 +120,12 @@ Agreement seaAgreement(const std::string& store, const std::vector<geo::CameraPo
   for (const geo::CameraPose& pose : poses) {
     const int g0 = a.ground, a0 = a.agree;
     const render::Frame f = caster.render(geo::makeCamera(s.manifest().georef(), pose, 40, 160, 120));
+    if (const char* dump = std::getenv("TC_DUMP_DIR")) {  // the views as PPM, for a look at a failure
+      std::ofstream ppm(std::string(dump) + "/" + store + "_" + std::to_string(a.ground) + ".ppm", std::ios::binary);
+      ppm << "P6\n" << f.width << " " << f.height << "\n255\n";
+      for (size_t i = 0; i < size_t(f.width * f.height); ++i)
+        ppm.write(reinterpret_cast<const char*>(&f.rgba[4 * i]), 3);
+    }
     for (size_t i = 0; i < size_t(f.width * f.height); ++i) {
       if (std::isnan(f.hit[4 * i])) continue;
       ++a.ground;
@@ -173,7 +180,9 @@ TEST(ColorLayer, LandsatCoastlineAgreesWithTheOlindaDem) {
   // Landsat 7 bands 3,2,1 (auto-stretched): the sea is turquoise, green and blue well above red;
   // the city is grey-violet, the vegetation dark green-brown.
   auto water = [](const uint8_t* c) { return (int(c[1]) + int(c[2])) / 2 > int(c[0]) + 30; };
-  const Agreement a = seaAgreement("olinda", poses, 0.0, water);
+  // The sea is 0 m in this DEM; a hit on its top face reads 0 plus float rounding (which differs
+  // between drivers: NVIDIA gives +1e-4 where llvmpipe gives 0), so the cut is a quarter metre.
+  const Agreement a = seaAgreement("olinda", poses, 0.25, water);
   EXPECT_GT(a.ground, 1000);
   EXPECT_GE(double(a.agree) / a.ground, 0.97) << a.agree << " of " << a.ground;  // 98.5 % measured
   // Registered to within the DEM's 90 m cell (a pixel is 49-73 m here): no shift of up to two
