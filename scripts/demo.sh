@@ -10,15 +10,23 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)" --target terracast
 TC=build/app/terracast
 mkdir -p stores renders
-store() {  # store SRC NAME
-  if [ ! -f "stores/$2.tcs/manifest.txt" ] || [ "stores/$2.tcs/manifest.txt" -ot "$1" ]; then
-    "$TC" build "$1" -o "stores/$2.tcs" --force
+store() {  # store SRC NAME [colour options, --color-name LAYER last]
+  local src=$1 name=$2
+  shift 2
+  local layer=""
+  [ $# -gt 0 ] && layer="stores/$name.tcs/color/${*: -1}.tcs"
+  if [ ! -f "stores/$name.tcs/manifest.txt" ] || [ "stores/$name.tcs/manifest.txt" -ot "$src" ] ||
+     { [ -n "$layer" ] && [ ! -f "$layer/manifest.txt" ]; }; then
+    "$TC" build "$src" -o "stores/$name.tcs" --force "$@"
   fi
 }
-store data/etopo5.tif etopo5
-store data/marble_srtm3.tif marble
+# Colour layers (issue 4), each at its own resolution: Blue Marble 4096x2048 on ETOPO5 4320x2161
+# and Marble's 2700x1350 on its 10800x5400 relief, placed by extent; Landsat 7 (28.5 m, bands
+# 3,2,1, contrast-stretched) on the 90 m Olinda DEM by its own georeference.
+store data/etopo5.tif etopo5 --color data/earth-blue-marble.jpg --color-extent -180,-90,180,90 --color-name bluemarble
+store data/marble_srtm3.tif marble --color data/marble_bluemarble.jpg --color-extent -180,-90,180,90 --color-name bluemarble
 store data/N57E011.hgt srtm3
-store data/olinda_dem_utm25s.tif olinda
+store data/olinda_dem_utm25s.tif olinda --color data/L7_ETMs.tif --color-bands 3,2,1 --color-stretch auto --color-name landsat
 render() {  # render STORE NAME CAMERA [options...]
   local s=$1 n=$2 c=$3
   shift 3
@@ -43,4 +51,17 @@ render olinda olinda_down             -7.995,-34.871,14000,0,-90
 # Exact mode and the pixel LOD rule for comparison with the paper's rule above.
 render etopo5 etopo5_himalaya_exact   18,86,900000,0,-22 --height-scale 20 --lod exact
 render etopo5 etopo5_himalaya_pixel   18,86,900000,0,-22 --height-scale 20 --lod pixel
+# Textured, colour-mapped and split views (issue 4), a GMT colour table, and the LOD views.
+render etopo5 etopo5_himalaya_textured 18,86,900000,0,-22 --height-scale 20 --mode textured
+render etopo5 etopo5_himalaya_split    18,86,900000,0,-22 --height-scale 20 --mode split
+render etopo5 etopo5_india_textured    20,80,3500000,0,-90 --mode textured
+render etopo5 etopo5_india_split       20,80,3500000,0,-90 --mode split
+render etopo5 etopo5_world_etopo1_cpt  0,10,30000000,0,-90 --fov 60 --colormap etopo1
+render marble marble_mediterranean_textured 28,15,1800000,0,-40 --height-scale 20 --mode textured
+render olinda olinda_textured          -8.07,-34.87,2500,0,-35 --height-scale 5 --mode textured
+render olinda olinda_split             -8.07,-34.87,2500,0,-35 --height-scale 5 --mode split
+render olinda olinda_down_textured     -7.995,-34.871,14000,0,-90 --mode textured
+render olinda olinda_l_tex             -8.07,-34.87,2500,0,-35 --height-scale 5 --mode l_tex
+render etopo5 etopo5_himalaya_l_opt    18,86,900000,0,-22 --height-scale 20 --mode l_opt
+render etopo5 etopo5_himalaya_steps    18,86,900000,0,-22 --height-scale 20 --mode steps
 echo "renders written to $ROOT/renders/"
