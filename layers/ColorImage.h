@@ -30,6 +30,9 @@ struct ColorReadOptions {
   /// georeference, e.g. a JPEG) or overrides the raster's own. Its CRS is then `extentCrs`.
   std::optional<std::array<double, 4>> extent;
   geo::Crs extentCrs;
+  /// The heights' CRS: a georeferenced raster in another CRS is reprojected into it with GDAL's
+  /// warper (bilinear, at about its own resolution; alpha marks where the source covers).
+  std::optional<geo::Crs> targetCrs;
 };
 
 /// Reads any GDAL raster (GeoTIFF, JPEG, PNG, ...) as a colour image; tc::Error "PATH: problem"

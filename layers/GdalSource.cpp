@@ -10,6 +10,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <gdal.h>
+#include <gdal_utils.h>
 #include <ogr_spatialref.h>
 
 #include "geo/Error.h"
@@ -183,13 +184,58 @@ std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const Gdal
   return std::make_unique<GdalSource>(path, options);
 }
 
+namespace {
+
+bool sameCrsKind(const geo::Crs& a, const geo::Crs& b) {
+  return a.kind == b.kind && (a.kind == geo::CrsKind::Geographic || (a.zone == b.zone && a.north == b.north));
+}
+
+std::string epsgOf(const geo::Crs& c) {
+  switch (c.kind) {
+    case geo::CrsKind::Geographic:
+      return "EPSG:4326";
+    case geo::CrsKind::Utm:
+      return "EPSG:" + std::to_string((c.north ? 32600 : 32700) + c.zone);
+    case geo::CrsKind::Ups:
+      return c.north ? "EPSG:32661" : "EPSG:32761";
+  }
+  return "EPSG:4326";
+}
+
+/// gdalwarp -of MEM -t_srs TARGET -r bilinear -dstalpha: the raster in the heights' CRS.
+GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& target) {
+  const std::string srs = epsgOf(target);
+  const char* args[] = {"-of", "MEM", "-t_srs", srs.c_str(), "-r", "bilinear", "-dstalpha", nullptr};
+  GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
+  int usageError = 0;
+  CPLErrorReset();
+  GDALDatasetH in[1] = {src};
+  GDALDatasetH out = GDALWarp("", nullptr, 1, in, wo, &usageError);
+  GDALWarpAppOptionsFree(wo);
+  if (!out) throw fileError(path, "cannot be reprojected to " + target.describe() + " (" + lastGdalMessage() + ")");
+  return out;
+}
+
+}  // namespace
+
 ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt) {
   GDALDatasetH ds = openRaster(path);
   struct Closer {
     GDALDatasetH d;
-    ~Closer() { GDALClose(d); }
-  } closer{ds};
-  const int bandCount = GDALGetRasterCount(ds);
+    ~Closer() {
+      if (d) GDALClose(d);
+    }
+  } closer{ds}, warpedCloser{nullptr};
+  int alphaBand = 0;  // a band of coverage made by the warper (0 = none)
+  if (opt.targetCrs && !opt.extent && GDALGetSpatialRef(ds)) {
+    const geo::Crs own = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
+    if (!sameCrsKind(own, *opt.targetCrs)) {
+      const int bands = GDALGetRasterCount(ds);
+      ds = warpedCloser.d = warpTo(path, ds, *opt.targetCrs);
+      alphaBand = bands + 1;
+    }
+  }
+  const int bandCount = GDALGetRasterCount(ds) - (alphaBand ? 1 : 0);
   if (bandCount == 0) throw fileError(path, "has no raster bands");
   std::vector<int> bands = opt.bands;
   if (bands.empty()) bands = bandCount >= 3 ? std::vector<int>{1, 2, 3} : std::vector<int>{1};
@@ -265,6 +311,14 @@ ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt)
       const double t = std::clamp((double(v[i]) - lo) / (hi - lo), 0.0, 1.0);
       img.rgba[4 * dst + c] = uint8_t(std::lround(t * 255.0));
     }
+  }
+  if (alphaBand) {  // the warper's coverage
+    CPLErrorReset();
+    if (GDALRasterIO(GDALGetRasterBand(ds, alphaBand), GF_Read, 0, 0, int(img.width), int(img.height), v.data(),
+                     int(img.width), int(img.height), GDT_Float32, 0, 0) != CE_None)
+      throw fileError(path, "read failed (" + lastGdalMessage() + ")");
+    for (size_t i = 0; i < n; ++i)
+      img.rgba[4 * i + 3] = std::min(img.rgba[4 * i + 3], uint8_t(std::clamp(v[i], 0.f, 255.f)));
   }
   for (size_t i = 0; i < n; ++i)  // a texel is covered only where all three bands are
     if (img.rgba[4 * i + 3] == 0) img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = 0;

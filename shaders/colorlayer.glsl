@@ -22,13 +22,18 @@ int colorLowAt(ivec2 c0) {  // c0: colour level-0 texel
   return int(texelFetch(u_colorTileMap, c0 / u_colorTile, 0).r);
 }
 
-ivec2 colorClamp(int l, ivec2 c) {
+ivec2 colorWrapX(int l, ivec2 c) {
   ivec2 n = u_colorLevelSize[l];
-  if (u_colorWrap) c.x = ((c.x % n.x) + n.x) % n.x;
-  return clamp(c, ivec2(0), n - 1);
+  if (u_colorWrap) c.x = c.x - n.x * int(floor(float(c.x) / float(n.x)));  // (GLSL % of negatives is undefined)
+  return c;
 }
 
+ivec2 colorClamp(int l, ivec2 c) { return clamp(colorWrapX(l, c), ivec2(0), u_colorLevelSize[l] - 1); }
+
+// Beyond the layer's grid (imagery smaller than the heights) nothing is covered: alpha 0.
 vec4 colorTexel(int l, ivec2 c) {
+  c = colorWrapX(l, c);
+  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_colorLevelSize[l]))) return vec4(0.0);
   ivec2 t = c / u_colorTile, a = u_colorLevelActive[l];
   int slot = u_colorLevelBase[l] + (t.y % a.y) * a.x + (t.x % a.x);
   return texelFetch(u_colorTex, ivec3(c - t * u_colorTile, slot), 0);
@@ -47,8 +52,8 @@ vec4 colorBilinear(int l, vec2 uv) {
       continue;
     }
     vec2 f = q - vec2(i0);
-    vec4 a = mix(colorTexel(l, c00), colorTexel(l, c10), f.x);
-    vec4 b = mix(colorTexel(l, c01), colorTexel(l, c11), f.x);
+    vec4 a = mix(colorTexel(l, i0), colorTexel(l, i0 + ivec2(1, 0)), f.x);
+    vec4 b = mix(colorTexel(l, i0 + ivec2(0, 1)), colorTexel(l, i0 + ivec2(1, 1)), f.x);
     return mix(a, b, f.y);
   }
   return vec4(0.0);

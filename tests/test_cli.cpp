@@ -62,7 +62,6 @@ TEST(Cli, ColourLayersBuildTheirOwnPyramidOrFailWithOneLine) {
   // Bad colour input leaves nothing at the destination, heights included.
   expectBuildFails(tmp, etopo, "earth-blue-marble.jpg", "is not georeferenced; place it with --color-extent",
                    "--color '" + bm + "'");
-  expectBuildFails(tmp, etopo, "L7_ETMs.tif", "is in UTM 25S, the heights in EPSG:4326", "--color '" + l7 + "'");
   expectBuildFails(tmp, d + "/olinda_dem_utm25s.tif", "L7_ETMs.tif", "has no band 9",
                    "--color '" + l7 + "' --color-bands 9,2,1");
   expectBuildFails(tmp, etopo, "--color-extent", "is not WEST,SOUTH,EAST,NORTH",
@@ -77,6 +76,19 @@ TEST(Cli, ColourLayersBuildTheirOwnPyramidOrFailWithOneLine) {
   r = run("build --color '" + l7 + "' -o ol.tcs", tmp.path());
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("already exists (use --force to replace it)"), std::string::npos) << r.err;
+  // Imagery in another CRS is reprojected into the heights' (Landsat's UTM 25S onto ETOPO5's
+  // geographic grid), with coverage only where the source was.
+  r = run("build '" + etopo + "' -o e5.tcs --quiet --color '" + l7 + "' --color-bands 3,2,1 --color-stretch auto",
+          tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run("info e5.tcs", tmp.path());
+  EXPECT_NE(r.out.find("colour layer  L7_ETMs: 351 x 353 texels (0.000258"), std::string::npos) << r.out;
+  {
+    const tc::clipmap::Store c = tc::clipmap::Store::open(tmp / "e5.tcs/color/L7_ETMs.tcs");
+    EXPECT_EQ(c.manifest().crs.kind, tc::geo::CrsKind::Geographic);
+    EXPECT_NEAR(c.manifest().transform.x0, -34.90, 0.02);  // the scene's west edge near Olinda
+    EXPECT_NEAR(c.manifest().transform.y0, -7.94, 0.02);
+  }
   r = run("info ol.tcs", tmp.path());
   EXPECT_NE(
       r.out.find("colour layer  L7_ETMs: 349 x 352 texels (28.5 x 28.5 per texel, 3.16 x 3.16 texels per sample)"),

@@ -72,10 +72,11 @@ layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
     co.extent = v;
     co.extentCrs = heightCrs;
   }
+  co.targetCrs = heightCrs;
   layers::ColorImage ci = layers::readColorRaster(img, co);
   if (!sameCrs(ci.crs, heightCrs))
     throw fileError(img, "is in " + ci.crs.describe() + ", the heights in " + heightCrs.describe() +
-                             "; reproject it first (gdalwarp -t_srs) or place it with --color-extent");
+                             "; place it with --color-extent in the heights' CRS");
   return ci;
 }
 
