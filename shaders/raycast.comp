@@ -5,6 +5,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "common.glsl"
 #include "tiles.glsl"
 #include "lod.glsl"
+#include "refine.glsl"
 #include "traversal.glsl"
 #include "colormap.glsl"
 #include "colorlayer.glsl"

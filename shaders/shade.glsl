@@ -19,6 +19,14 @@ vec3 shadeHit(Hit h, ivec2 px) {
   float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
   float s = float(1 << h.level);
   vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
+  if (u_refine != 0) {
+    // A refined surface is smooth: its normal from the bilinear interpolant's gradient at the
+    // hit (per level-0 cell, rows grow southward), its colour from the hit's own height.
+    vec2 g;
+    bilinearRel(h.level, h.cell, h.p.xy, hc, g);
+    grad = vec2(g.x / u_metresPerCell.x, -g.y / u_metresPerCell.y);
+    hc = h.p.z;
+  }
   vec3 n = normalize(vec3(-grad, 1.0));
   float lambert = max(dot(n, u_sunDir), 0.0);
   // textured (1), split (2: textured on the left), l_tex (5) read the colour layer.

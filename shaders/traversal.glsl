@@ -90,12 +90,18 @@ Hit traverse(vec3 o, vec3 d) {
         c = clamp(cellAt(p, l, signs), parent * 2, parent * 2 + 1);
         continue;
       }
-      r.hit = true;
-      r.t = t;
-      r.p = p;
-      r.level = l;
-      r.cell = c;
-      return r;
+      // §3.6: refine the box hit; no crossing of the refined surface here = on to the next box.
+      float tr = t;
+      bool refined = u_refine == 0 || (u_refine == 1 ? refineLinear(o, d, l, c, h, t, tr)
+                                                     : refineBicubic(o, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+      if (refined) {
+        r.hit = true;
+        r.t = tr;
+        r.p = tr == t ? p : o + tr * d;
+        r.level = l;
+        r.cell = c;
+        return r;
+      }
     }
     t = tExit;
     if (t >= tOut) return r;

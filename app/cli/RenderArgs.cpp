@@ -11,11 +11,11 @@ namespace tc::cli {
 
 const std::set<std::string>& renderOptionNames() {
   static const std::set<std::string> names = {
-      "--fov",         "--size",           "--lod",         "--lod-bias",       "--height-scale",
-      "--step-cap",    "--active",         "--active-area", "--clip-area",      "--ram-budget",
-      "--vram-budget", "--upload-budget",  "--workers",     "--upload-threads", "--mode",
-      "--colormap",    "--colormap-range", "--sun",         "--ambient",        "--shade",
-      "--color-layer", "--ocio-config",    "--display",     "--view",           "--ocio-input"};
+      "--fov",        "--size",           "--lod",         "--lod-bias",    "--height-scale",   "--step-cap",
+      "--active",     "--active-area",    "--clip-area",   "--ram-budget",  "--vram-budget",    "--upload-budget",
+      "--workers",    "--upload-threads", "--mode",        "--colormap",    "--colormap-range", "--sun",
+      "--ambient",    "--shade",          "--color-layer", "--ocio-config", "--display",        "--view",
+      "--ocio-input", "--refine",         "--refine-steps"};
   return names;
 }
 
@@ -32,6 +32,9 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
   ro.mode = render::parseViewMode(a.get("--mode").value_or("colormap"));
   ro.colormap = a.get("--colormap").value_or("default");
   ro.colorLayer = a.get("--color-layer").value_or("");
+  ro.refine = render::parseRefineMode(a.get("--refine").value_or("none"));
+  ro.refineSteps = a.integer("--refine-steps", 16);
+  if (ro.refineSteps < 1 || ro.refineSteps > 256) throw Error("--refine-steps must be in 1..256");
   ro.display.config = a.get("--ocio-config").value_or("");
   ro.display.display = a.get("--display").value_or("");
   ro.display.view = a.get("--view").value_or("");

@@ -155,11 +155,15 @@ class Caster {
     const glm::dvec3 pe{o_.x + te * d_.x, o_.y + te * d_.y, zAt(te)};
     const int lMin = std::max(lowLevel(pe), lodOptimal(cam_, pe, m_, opt_));
     if (l <= lMin) {
+      // §3.6: refine the box hit; no crossing of the refined surface here = no hit, the walk
+      // goes on with the next box.
+      double tr = te;
+      if (opt_.refine != Refine::None && !refineHit(l, cx, cy, h, te, iv.b, tr)) return false;
       out.hit = true;
-      out.t = te;
-      out.col = pe.x;
-      out.row = pe.y;
-      out.heightM = pe.z / S_;
+      out.t = tr;
+      out.col = o_.x + tr * d_.x;
+      out.row = o_.y + tr * d_.y;
+      out.heightM = (tr == te ? pe.z : o_.z + tr * d_.z) / S_;
       out.level = l;
       out.steps = steps_;
       return true;
@@ -194,6 +198,69 @@ class Caster {
       const auto& [kiv, kc] = kids[size_t(k)];
       if (visit(l - 1, kc[0], kc[1], kiv, out)) return true;
       if (aborted_) return false;
+    }
+    return false;
+  }
+
+  /// Heights of level l for refinement: NaN outside the grid, for nodata and where level l is
+  /// not resident (the streamed tile map says a coarser level serves there).
+  CellHeights heightsAt(int l) const {
+    return [this, l](int64_t x, int64_t y) {
+      const float v = pyr_.at(l, x, y);
+      if (std::isnan(v)) return double(v);
+      if (!opt_.lLow.empty() && lowLevel({std::ldexp(double(x), l), std::ldexp(double(y), l), 0}) > l)
+        return std::numeric_limits<double>::quiet_NaN();
+      return double(v) * S_;
+    };
+  }
+
+  /// The refined hit on level-l cell (cx, cy) of height h, entered at te, left at tb.
+  bool refineHit(int l, int64_t cx, int64_t cy, double h, double te, double tb, double& tr) const {
+    const double s = std::ldexp(1.0, l);
+    const CellHeights H = heightsAt(l);
+    auto z = [&](double t) { return o_.z + t * d_.z; };
+    if (opt_.refine == Refine::Linear) {
+      // Half a cell before and after along the ray (horizontally); no further than the whole
+      // height range takes vertically (beyond that both ends are certainly on either side).
+      const double hxy = std::hypot(d_.x, d_.y);
+      double dt = hxy > 0 ? 0.5 * s / hxy : kInf;
+      if (d_.z != 0) dt = std::min(dt, (zHi_ - zLo_ + 1.0) / std::abs(d_.z));
+      if (!std::isfinite(dt)) dt = 0.5 * s;
+      const double t0 = te - dt, t1 = te + dt;
+      auto f = [&](double t) { return z(t) - bilinearAt(H, (o_.x + t * d_.x) / s, (o_.y + t * d_.y) / s, h); };
+      const double f0 = f(t0), f1 = f(t1);
+      if (f0 > 0 && f1 <= 0) {
+        tr = t0 + f0 / (f0 - f1) * (t1 - t0);
+        return true;
+      }
+      if (f0 <= 0) {  // under the surface already: the box hit stands
+        tr = te;
+        return true;
+      }
+      return false;
+    }
+    // Bicubic: march the patch in refineSteps fixed steps over [te, tb]; the crossing between
+    // the last two steps by the secant.
+    const Patch P = makePatch(H, cx, cy, h, zLo_);
+    auto f = [&](double t) {
+      const double u = std::clamp((o_.x + t * d_.x) / s - double(cx), 0.0, 1.0);
+      const double v = std::clamp((o_.y + t * d_.y) / s - double(cy), 0.0, 1.0);
+      return zAt(t) - P.at(u, v);
+    };
+    double tp = te, fp = f(te);
+    if (fp <= 0) {
+      tr = te;
+      return true;
+    }
+    const int n = std::max(1, opt_.refineSteps);
+    for (int k = 1; k <= n; ++k) {
+      const double tk = te + (tb - te) * double(k) / double(n), fk = f(tk);
+      if (fk <= 0) {
+        tr = tp + fp / (fp - fk) * (tk - tp);
+        return true;
+      }
+      tp = tk;
+      fp = fk;
     }
     return false;
   }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "app/reference/Refine.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 
@@ -22,6 +23,8 @@ struct CastOptions {
   /// Optional residency: lLow[ty0 * tilesX0 + tx0] = lowest level with it and every coarser level
   /// resident over level-0 tile (tx0, ty0). Empty = everything resident (l_low = 0).
   std::vector<uint8_t> lLow;
+  Refine refine = Refine::None;  ///< surface refinement at the hit level (Refine.h)
+  int refineSteps = 16;          ///< bicubic: fixed steps through the cell's box
 };
 
 struct CastHit {

@@ -36,6 +36,25 @@ const char* toString(LodMode m) {
   return "?";
 }
 
+RefineMode parseRefineMode(const std::string& s) {
+  if (s == "none") return RefineMode::None;
+  if (s == "linear") return RefineMode::Linear;
+  if (s == "bicubic") return RefineMode::Bicubic;
+  throw Error("--refine: '" + s + "' is not one of none, linear, bicubic");
+}
+
+const char* toString(RefineMode m) {
+  switch (m) {
+    case RefineMode::None:
+      return "none";
+    case RefineMode::Linear:
+      return "linear";
+    case RefineMode::Bicubic:
+      return "bicubic";
+  }
+  return "?";
+}
+
 ViewMode parseViewMode(const std::string& s) {
   static const std::pair<const char*, ViewMode> names[] = {
       {"colormap", ViewMode::Colormap}, {"textured", ViewMode::Textured}, {"split", ViewMode::Split},
@@ -455,6 +474,8 @@ void RayCaster::setUniforms(const geo::Camera& cam) {
   glProgramUniform3f(p, loc(p, "u_cmapAbove"), cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]);
   glProgramUniform1i(p, loc(p, "u_shade"), opt_.shade ? 1 : 0);
   glProgramUniform1i(p, loc(p, "u_mode"), int(opt_.mode));
+  glProgramUniform1i(p, loc(p, "u_refine"), int(opt_.refine));
+  glProgramUniform1i(p, loc(p, "u_refineSteps"), std::max(1, opt_.refineSteps));
   setColorUniforms(cam);
   const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
   glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)),

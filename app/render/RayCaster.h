@@ -30,6 +30,11 @@ enum class ViewMode { Colormap = 0, Textured = 1, Split = 2, LLow = 3, LOpt = 4,
 ViewMode parseViewMode(const std::string& s);  ///< throws tc::Error naming the choices
 const char* toString(ViewMode m);
 
+/// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
+enum class RefineMode { None = 0, Linear = 1, Bicubic = 2 };
+RefineMode parseRefineMode(const std::string& s);  ///< throws tc::Error naming the choices
+const char* toString(RefineMode m);
+
 struct RenderOptions {
   LodMode lod = LodMode::Paper;
   double lodBias = 0;
@@ -38,6 +43,8 @@ struct RenderOptions {
   int activeTiles = 0;  ///< 0 = every tile resident; else an N x N active area per level
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
   bool shade = true;  ///< hillshade; off = flat colours
+  RefineMode refine = RefineMode::None;
+  int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
   ViewMode mode = ViewMode::Colormap;
   std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
   std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
