@@ -172,6 +172,8 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
       {"--sun 30", "--sun: '30' is not AZIMUTH,ELEVATION"},
       {"--shade maybe", "--shade: 'maybe' is not on or off"},
       {"--ambient 2", "--ambient must be in 0..1"},
+      {"--refine smooth", "--refine: 'smooth' is not one of none, linear, bicubic"},
+      {"--refine bicubic --refine-steps 0", "--refine-steps must be in 1..256"},
   };
   for (const auto& [opt, want] : bad) {
     r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 " + opt + " -o x.png", tmp.path());
