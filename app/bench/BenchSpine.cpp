@@ -7,6 +7,7 @@
 //   tc-bench build synthetic:... -o STORE        (the builder, for machines without GDAL)
 //   tc-bench flight STORE --flight F ...         (= terracast bench)
 //   tc-bench shading NAME=STORE ...              (plain / colour-mapped / textured / split, issue 4)
+//   tc-bench refine NAME=STORE ...               (none / linear / bicubic: cost and quality, issue 5)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,7 +23,9 @@
 #include "clipmap/PyramidBuilder.h"
 #include "clipmap/SyntheticGlobal.h"
 #include "layers/SyntheticSource.h"
+#include "app/reference/CpuRayCaster.h"
 #include "app/render/EglContext.h"
+#include "layers/Colormap.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
@@ -173,8 +176,203 @@ int benchShading(const std::vector<std::string>& argv) {
   return 0;
 }
 
+/// Camera sets by grid position (fractions of the grid), for stores without fixed geography
+/// (the SYNTHETIC city).
+std::vector<View> gridViews(const std::string& store, const geo::Georef& g) {
+  if (store != "city") return viewsFor(store);
+  auto at = [&](double fx, double fy, double alt, double heading, double pitch) {
+    const geo::LatLon ll = g.gridToGeo({fx * double(g.width()), fy * double(g.height())});
+    return geo::CameraPose{ll.latDeg, ll.lonDeg, alt, heading, pitch, 0};
+  };
+  return {{"street", at(0.5, 0.55, 80, 30, -12), 1},
+          {"roofs", at(0.4, 0.4, 160, 120, -35), 1},
+          {"down", at(0.5, 0.5, 400, 0, -90), 1}};
+}
+
+/// `tc-bench refine NAME=STORE ... [--sizes ...]`: surface refinement (issue 5). Timing: none,
+/// linear and bicubic interleaved round by round per view and size (median GPU time, the loss
+/// against none). Quality (exact LOD, device-independent): each method's hits against a dense
+/// reference, the ray's exact crossing of the bilinear interpolant of the level-0 samples found
+/// by fine marching and bisection on the CPU: hit-mask disagreement, depth error in level-0
+/// cells (median, p95), and the image error of the hillshaded colour against the same shading of
+/// the reference surface (mean absolute 8-bit difference).
+int benchRefine(const std::vector<std::string>& argv) {
+  const cli::Args a = cli::parseArgs(argv, {"--sizes", "--repeats", "--warmup", "--csv", "--quality-size"}, {});
+  if (a.positional.empty()) throw Error("usage: tc-bench refine [--sizes ...] [--quality-size WxH] NAME=STORE ...");
+  std::vector<std::pair<int, int>> sizes;
+  {
+    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
+    for (std::string item; std::getline(ss, item, ',');) sizes.push_back(cli::parseSize(item));
+  }
+  const auto [qw, qh] = cli::parseSize(a.get("--quality-size").value_or("160x120"));
+  const int repeats = a.integer("--repeats", 5), warmup = a.integer("--warmup", 100);
+  render::EglContext ctx;
+  std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
+  const render::RefineMode modes[] = {render::RefineMode::None, render::RefineMode::Linear,
+                                      render::RefineMode::Bicubic};
+  std::ofstream csv;
+  if (auto c = a.get("--csv")) {
+    csv.open(*c);
+    csv << "store,view,width,height,none_ms,linear_ms,bicubic_ms,renderer\n";
+  }
+  std::vector<std::string> quality;
+  std::printf("\n| store | view | size | none ms | linear ms | bicubic ms | linear loss | bicubic loss |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|\n");
+  for (const std::string& spec : a.positional) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
+    const std::string name = spec.substr(0, eq);
+    const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+    const clipmap::Manifest& m = store.manifest();
+    const geo::Georef g = m.georef();
+    const bool allResident = clipmap::planResidency(m, 0, 0, 0).slotCount <= 2048;
+    render::RenderOptions base;
+    if (!allResident) base.activeTiles = 5;  // a City-2-size store: an active area around the view
+    render::RayCaster caster(store, base);
+    for (const View& v : gridViews(name, g)) {
+      auto optionsFor = [&](render::RefineMode rm, render::LodMode lod) {
+        render::RenderOptions ro = base;
+        ro.refine = rm;
+        ro.lod = lod;
+        ro.heightScale = v.heightScale;
+        return ro;
+      };
+      for (const auto& [w, h] : sizes) {
+        const geo::Camera cam = geo::makeCamera(g, v.pose, 50, w, h);
+        caster.setOptions(optionsFor(render::RefineMode::None, render::LodMode::Paper));
+        caster.timeDispatches(cam, warmup);
+        std::vector<std::vector<double>> ms(3);
+        for (int r = 0; r < repeats; ++r)
+          for (size_t k = 0; k < 3; ++k) {
+            caster.setOptions(optionsFor(modes[k], render::LodMode::Paper));
+            for (const auto& [gm, wm] : caster.timeDispatches(cam, 3)) ms[k].push_back(gm > 0.05 * wm ? gm : wm);
+          }
+        const double none = median(ms[0]), lin = median(ms[1]), bic = median(ms[2]);
+        std::printf("| %s | %s | %dx%d | %.3f | %.3f | %.3f | %+.1f%% | %+.1f%% |\n", name.c_str(), v.name.c_str(), w,
+                    h, none, lin, bic, 100.0 * (none / lin - 1.0), 100.0 * (none / bic - 1.0));
+        std::fflush(stdout);
+        if (csv)
+          csv << name << "," << v.name << "," << w << "," << h << "," << none << "," << lin << "," << bic << ",\""
+              << ctx.renderer() << "\"\n";
+      }
+      // Quality at exact LOD against the dense reference.
+      const geo::Camera cam = geo::makeCamera(g, v.pose, 50, qw, qh);
+      const reference::HeightPyramid* pyr = nullptr;
+      std::unique_ptr<reference::HeightPyramid> own;
+      if (allResident) {
+        own = std::make_unique<reference::HeightPyramid>(store);
+        pyr = own.get();
+      }
+      if (!pyr) continue;  // the dense reference needs level 0 in memory
+      // Close-ups only: where a pixel covers several cells (the "down" views) every method
+      // samples noise and the comparison measures aliasing, not the surface.
+      if (v.name.find("down") != std::string::npos) continue;
+      const double S = v.heightScale;
+      auto H0 = [&](int64_t c, int64_t r) {
+        const float x = pyr->at(0, std::clamp<int64_t>(c, 0, m.width - 1), std::clamp<int64_t>(r, 0, m.height - 1));
+        return std::isnan(x) ? double(m.hMinM) * S : double(x) * S;
+      };
+      auto bil = [&](double x, double y, glm::dvec2* grad) {
+        const double u = x - 0.5, w2 = y - 0.5, fu = std::floor(u), fv = std::floor(w2);
+        const int64_t i = int64_t(fu), j = int64_t(fv);
+        const double ax = u - fu, ay = w2 - fv;
+        const double h00 = H0(i, j), h10 = H0(i + 1, j), h01 = H0(i, j + 1), h11 = H0(i + 1, j + 1);
+        if (grad) *grad = {(1 - ay) * (h10 - h00) + ay * (h11 - h01), (1 - ax) * (h01 - h00) + ax * (h11 - h10)};
+        return (1 - ay) * ((1 - ax) * h00 + ax * h10) + ay * ((1 - ax) * h01 + ax * h11);
+      };
+      const layers::Colormap cmap = layers::resolveColormap("default", m.hMaxM);
+      const double az = 315 * 3.14159265358979 / 180, el = 40 * 3.14159265358979 / 180;
+      const glm::dvec3 sun{std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)};
+      std::vector<double> tRef(size_t(qw) * size_t(qh), -1);
+      std::vector<std::array<int, 3>> cRef(tRef.size());
+      for (int py = 0; py < qh; ++py)
+        for (int px = 0; px < qw; ++px) {
+          const glm::dvec3 o = cam.posGrid, d = cam.localToGridDir(cam.rayLocal(px + 0.5, py + 0.5));
+          // March in 1/16 cell steps from where the ray enters the data's box.
+          const double hxy = std::hypot(d.x, d.y), zRange = (m.hMaxM - m.hMinM) * S + 1;
+          double dt = hxy > 0 ? 0.0625 / hxy : 1e300;
+          if (d.z != 0) dt = std::min(dt, 0.002 * zRange / std::abs(d.z));
+          // Within the data's box [0, W] x [0, H] x [H_min, H_max] (slabs).
+          double t = 0, tEnd = 1e300;
+          const double lo3[3] = {0, 0, m.hMinM * S - 1}, hi3[3] = {double(m.width), double(m.height), m.hMaxM * S};
+          for (int k = 0; k < 3; ++k) {
+            if (d[k] == 0) {
+              if (o[k] < lo3[k] || o[k] > hi3[k]) tEnd = -1;
+              continue;
+            }
+            const double ta = (lo3[k] - o[k]) / d[k], tb = (hi3[k] - o[k]) / d[k];
+            t = std::max(t, std::min(ta, tb));
+            tEnd = std::min(tEnd, std::max(ta, tb));
+          }
+          double tPrev = t;
+          bool found = false;
+          for (int k = 0; k < 4000000 && !found && t <= tEnd; ++k, t += dt) {
+            const glm::dvec3 p = o + t * d;
+            if (p.z <= bil(p.x, p.y, nullptr)) {
+              double lo = tPrev, hi = t;
+              for (int b = 0; b < 50; ++b) {
+                const double mid = 0.5 * (lo + hi);
+                const glm::dvec3 q = o + mid * d;
+                (q.z <= bil(q.x, q.y, nullptr) ? hi : lo) = mid;
+              }
+              t = hi;
+              found = true;
+              break;
+            }
+            tPrev = t;
+          }
+          if (!found) continue;
+          const size_t i = size_t(py * qw + px);
+          tRef[i] = t;
+          const glm::dvec3 p = o + t * d;
+          glm::dvec2 gr;
+          const double hz = bil(p.x, p.y, &gr);
+          const glm::dvec3 n = glm::normalize(glm::dvec3(-gr.x / cam.metresPerColumn, gr.y / cam.metresPerRow, 1.0));
+          const layers::Rgb alb = cmap.linearAt(hz / S);
+          const double lam = std::max(glm::dot(n, sun), 0.0), shade = 0.3 + 0.7 * lam;
+          for (int c = 0; c < 3; ++c)
+            cRef[i][size_t(c)] = int(std::lround(layers::linearToSrgb(float(alb[size_t(c)] * shade)) * 255));
+        }
+      for (const render::RefineMode rm : modes) {
+        caster.setOptions(optionsFor(rm, render::LodMode::Exact));
+        const render::Frame f = caster.render(cam);
+        std::vector<double> err;
+        double imgErr = 0;
+        int mismatch = 0, both = 0;
+        for (size_t i = 0; i < tRef.size(); ++i) {
+          const bool gh = !std::isnan(f.hit[4 * i]), rh = tRef[i] >= 0;
+          mismatch += gh != rh;
+          if (!gh || !rh) continue;
+          ++both;
+          const glm::dvec3 d =
+              cam.localToGridDir(cam.rayLocal(double(i % size_t(qw)) + 0.5, double(i / size_t(qw)) + 0.5));
+          err.push_back(std::abs(double(f.hit[4 * i + 3]) - tRef[i]) * std::hypot(d.x, d.y));
+          for (int c = 0; c < 3; ++c) imgErr += std::abs(int(f.rgba[4 * i + size_t(c)]) - cRef[i][size_t(c)]);
+        }
+        std::sort(err.begin(), err.end());
+        char line[320];
+        std::snprintf(line, sizeof line, "| %s | %s | %s | %.2f%% | %.3f | %.3f | %.1f |", name.c_str(), v.name.c_str(),
+                      render::toString(rm), 100.0 * mismatch / double(tRef.size()),
+                      err.empty() ? 0.0 : err[err.size() / 2], err.empty() ? 0.0 : err[err.size() * 95 / 100],
+                      both ? imgErr / (3.0 * both) : 0.0);
+        quality.push_back(line);
+      }
+    }
+  }
+  std::printf("\nloss = frame rate lost against none (paper's table 3: linear -20 %%, bicubic -69 %%)\n");
+  std::printf("\nquality at exact LOD, %dx%d, against the dense reference (the bilinear interpolant of level 0):\n\n",
+              qw, qh);
+  std::printf(
+      "| store | view | refine | hit-mask disagreement | depth error p50 (cells) | p95 | image error (8-bit, mean abs) "
+      "|\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|\n");
+  for (const std::string& l : quality) std::printf("%s\n", l.c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string(argv[1]) == "refine") return benchRefine({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "shading") return benchShading({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "build") return buildSynthetic({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "flight") return cli::runBench({argv + 2, argv + argc});
