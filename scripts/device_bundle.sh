@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 rm -rf .device && mkdir -p .device/bin .device/lib .device/stores
-cp build/app/tc-bench build/tests/test_gpu_reference build/tests/test_color_layer "$(command -v zstd)" .device/bin/
+cp build/app/tc-bench build/tests/test_gpu_reference build/tests/test_color_layer build/tests/test_refine "$(command -v zstd)" .device/bin/
 git rev-parse --short HEAD > .device/bin/tc-bench.commit
 # The shared libraries tc-bench needs beyond a bare Debian/Ubuntu base (ldd build/app/tc-bench).
 for l in libepoxy.so.0 libGeographicLib.so.23 liblz4.so.1 libOpenColorIO.so.2.1 libImath-3_1.so.29 libpystring.so.0 \

@@ -16,6 +16,9 @@ pack() { tar czf "$OUT/refine.tar.gz" -C "$R" .; }
 run() { echo "== $*" | tee -a "$R/log.txt"; "$@" 2>&1 | tee -a "$R/log.txt" | grep -E "^\| [0-9]" ; pack; }
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$R/gpu.txt"
 cat .device/bin/tc-bench.commit | tee -a "$R/gpu.txt"
+# GPU against the CPU reference for each method, on this driver.
+TC_STORE_DIR=$D/test-stores .device/bin/test_refine > "$R/test_refine.txt" 2>&1
+echo "test_refine exit $?" | tee -a "$R/log.txt"; tail -1 "$R/test_refine.txt"
 run $B refine --sizes "$SIZES" --repeats 5 --quality-size 96x72 --csv "$R/views.csv" \
   olinda="$D/test-stores/olinda.tcs" srtm3="$D/test-stores/srtm3.tcs"
 for r in none linear bicubic; do
