@@ -34,14 +34,15 @@ int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(
 
 int runBench(const std::vector<std::string>& argv) {
   std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json", "--frames-csv"});
+  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json", "--frames-csv", "--warmup"});
   const Args a = parseArgs(argv, valued, {"--quiet"});
   if (a.positional.size() != 1 || !a.get("--flight"))
     throw Error(
         "usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] "
-        "[--json F] [--frames-csv F]");
+        "[--json F] [--frames-csv F] [--warmup N]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
   const double step = a.number("--step", 1.0 / 60.0);
+  const int warmups = std::max(1, a.integer("--warmup", 200));
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
@@ -93,7 +94,11 @@ int runBench(const std::vector<std::string>& argv) {
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
     const int n = flightFrameCount(flight, step);
-    caster.warmUp(geo::makeCamera(g, flight.at(flight.startTime()), fov, w, h));  // not a measured frame
+    // Unmeasured casts of what is resident (the top tile) before the flight: the driver's
+    // first-use and clock ramp-up costs (a one-time 1.5 ms stall about 40 ms in on NVIDIA) stay
+    // out of the measured frames; residency starts cold as before.
+    const geo::Camera startCam = geo::makeCamera(g, flight.at(flight.startTime()), fov, w, h);
+    for (int k = 0; k < warmups; ++k) caster.warmUp(startCam);
     std::vector<double> wall, gpu, host;
     std::vector<int> uploadsPerFrame;
     long tilesLoaded = 0, stalls = 0;
@@ -170,9 +175,9 @@ int runBench(const std::vector<std::string>& argv) {
   }
   if (json) json << "\n]\n";
   std::printf(
-      "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); one unmeasured warm-up "
-      "cast "
-      "first\n");
+      "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); %d unmeasured warm-up "
+      "casts first\n",
+      warmups);
   for (const std::string& l : worstLines) std::printf("worst %s\n", l.c_str());
   for (const std::string& l : memoryLines) std::printf("memory %s\n", l.c_str());
   return 0;
