@@ -1,5 +1,7 @@
 #include "clipmap/Store.h"
 
+#include <cmath>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -84,6 +86,16 @@ TileStatus Store::readTile(int level, int tx, int ty, float* dst) const {
   }
   if (crc32(dst, bytes) != m.tile(level, tx, ty).crc) return TileStatus::ChecksumMismatch;
   return TileStatus::Ok;
+}
+
+float Store::cellHeight(int level, int64_t col, int64_t row) const {
+  const Manifest& m = manifest_;
+  if (level < 0 || level >= m.levelCount()) return NAN;
+  const LevelInfo& li = m.levels[size_t(level)];
+  if (col < 0 || row < 0 || col >= li.width || row >= li.height) return NAN;
+  std::vector<float> t(size_t(m.tileW) * size_t(m.tileH));
+  if (readTile(level, int(col / m.tileW), int(row / m.tileH), t.data()) != TileStatus::Ok) return NAN;
+  return t[size_t(row % m.tileH) * size_t(m.tileW) + size_t(col % m.tileW)];
 }
 
 }  // namespace tc::clipmap

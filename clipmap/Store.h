@@ -31,6 +31,9 @@ class Store {
 
   /// Reads tile (tx, ty) of level into dst (tileW * tileH floats, row-major, NaN = nodata).
   TileStatus readTile(int level, int tx, int ty, float* dst) const;
+  /// The height of level-`level` cell (col, row) in metres (reads its tile); NaN for nodata, a
+  /// damaged tile or a cell outside the level.
+  float cellHeight(int level, int64_t col, int64_t row) const;
 
  private:
   Store() = default;

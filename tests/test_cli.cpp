@@ -191,6 +191,17 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
           tmp.path());
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(fs::exists(tmp / "x.png"));
+  // --goto instead of --camera (issue 6): a position in any notation on the screen centre.
+  r = run("render '" + store + "' --goto \"8°0'30\\\"S 34°52'30\\\"W\" --range 3000 --pitch -35 -o g.png", tmp.path());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::exists(tmp / "g.png"));
+  r = run("render '" + store + "' --goto '91, 0' -o h.png", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--goto: '91, 0' is not a position"), std::string::npos) << r.err;
+  r = run("render '" + store + "' --goto '48.85, 2.29' -o h.png", tmp.path());
+  EXPECT_NE(r.err.find("is outside"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "h.png"));
   r = run("info '" + store + "'", tmp.path());
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("UTM 25S"), std::string::npos) << r.out;

@@ -1,4 +1,5 @@
 // terracast render STORE: headless (EGL) ray cast of one camera -> PNG and/or EXR.
+#include <cmath>
 #include <cstdio>
 
 #include "app/cli/Args.h"
@@ -10,16 +11,27 @@
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
+#include "geo/Goto.h"
 
 namespace tc::cli {
 
+namespace {
+/// The level-0 height under grid point g (metres; the data's minimum where there is none).
+double groundHeight(const clipmap::Store& store, glm::dvec2 g) {
+  const float h = store.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
+  return std::isnan(h) ? store.manifest().hMinM : double(h);
+}
+}  // namespace
+
 int runRender(const std::vector<std::string>& argv) {
   std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--camera", "--flight", "--step", "-o", "--exr"});
+  valued.insert({"--camera", "--flight", "--step", "-o", "--exr", "--goto", "--range", "--heading", "--pitch"});
   const Args a = parseArgs(argv, valued, {"--quiet", "--stream"});
   if (a.get("--flight")) return runRenderFlight(a);
-  if (a.positional.size() != 1 || !a.get("--camera"))
-    throw Error("usage: terracast render STORE --camera LAT,LON,ALT,HEADING,PITCH[,ROLL] [-o out.png] [--exr out.exr]");
+  if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
+    throw Error(
+        "usage: terracast render STORE (--camera LAT,LON,ALT,HEADING,PITCH[,ROLL] | --goto POSITION [--range M] "
+        "[--heading DEG] [--pitch DEG]) [-o out.png] [--exr out.exr]");
   if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
   auto endsWith = [](const std::string& s, const std::string& e) {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
@@ -27,10 +39,13 @@ int runRender(const std::vector<std::string>& argv) {
   if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
   if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
   geo::CameraPose pose;
-  try {
-    pose = geo::parseCameraPose(*a.get("--camera"));
-  } catch (const std::invalid_argument& e) {
-    throw Error(std::string("--camera: ") + e.what());
+  const bool gotoTarget = a.get("--goto").has_value();
+  if (!gotoTarget) {
+    try {
+      pose = geo::parseCameraPose(*a.get("--camera"));
+    } catch (const std::invalid_argument& e) {
+      throw Error(std::string("--camera: ") + e.what());
+    }
   }
   const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
   render::RenderOptions ro = renderOptionsFrom(a);
@@ -39,6 +54,22 @@ int runRender(const std::vector<std::string>& argv) {
 
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const geo::Georef georef = store.manifest().georef();
+  if (gotoTarget) {
+    // The target (decimal, DMS, UTM or MGRS) on the screen centre, seen from --range metres.
+    const geo::LatLon ll = geo::parseGoto(*a.get("--goto"));
+    glm::dvec2 g{-1, -1};
+    try {
+      g = georef.geoToGrid(ll);
+    } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
+    }
+    if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height())))
+      throw Error("--goto: " + std::to_string(ll.latDeg) + ", " + std::to_string(ll.lonDeg) + " is outside " +
+                  store.path());
+    const double range = a.number("--range", 2000);
+    if (!(range > 0)) throw Error("--range must be positive (metres)");
+    pose = geo::lookAtPose(georef, {g.x, g.y, groundHeight(store, g) * ro.heightScale}, range, a.number("--heading", 0),
+                           a.number("--pitch", -45));
+  }
   geo::Camera cam;
   try {
     cam = geo::makeCamera(georef, pose, fov, w, h);

@@ -1,0 +1,23 @@
+#pragma once
+// Going to a place (issue 6): coordinates typed by a user, and the camera pose that puts a target
+// on the screen centre.
+
+#include <string>
+
+#include "geo/Camera.h"
+#include "geo/Georef.h"
+
+namespace tc::geo {
+
+/// Decimal degrees ("48.8584, 2.2945", "-8.05 -34.9"), DMS ("48°51'30\"N 2°17'40\"E",
+/// "48:51:30N 2:17:40E", "48d51'30\"N 2d17'40\"E"), UTM/UPS ("31N 448252 5411933", "31U ..." with a
+/// latitude band) and MGRS ("31UDQ4825111932"), through GeographicLib's GeoCoords. Longitudes are
+/// normalised to [-180, 180). Throws tc::Error "--goto: 'TEXT' is not a position (reason)".
+LatLon parseGoto(const std::string& text);
+
+/// The pose whose optical axis passes through the grid point `target` (col, row, z in scaled
+/// metres as the renderer's boxes are) from `rangeM` metres away, looking with true heading
+/// `headingDeg` and pitch `pitchDeg` (< 0: down): the target lands exactly on the screen centre.
+CameraPose lookAtPose(const Georef& georef, glm::dvec3 targetGrid, double rangeM, double headingDeg, double pitchDeg);
+
+}  // namespace tc::geo

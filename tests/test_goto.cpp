@@ -1,0 +1,91 @@
+// Going to a place (issue 6): the position formats a user types, and the pose that lands the
+// target on the screen centre (within 0.5 px) for geographic and UTM grids.
+#include <gtest/gtest.h>
+
+#include <GeographicLib/GeoCoords.hpp>
+
+#include "geo/Error.h"
+#include "geo/Goto.h"
+
+using namespace tc;
+
+TEST(Goto, ParsesDecimalDmsUtmAndMgrs) {
+  // The Eiffel tower in four notations.
+  struct Case {
+    const char* text;
+    double lat, lon, tolDeg;
+  };
+  const Case cases[] = {
+      {"48.85837, 2.294481", 48.85837, 2.294481, 1e-9},
+      {"48.85837 2.294481", 48.85837, 2.294481, 1e-9},
+      {"48°51'30.1\"N 2°17'40.1\"E", 48.858361, 2.294472, 1e-5},
+      {"48:51:30.1N 2:17:40.1E", 48.858361, 2.294472, 1e-5},
+      {"48d51'30.1\"N 2d17'40.1\"E", 48.858361, 2.294472, 1e-5},
+      {"31n 448250.58 5411951.59", 48.85837, 2.294481, 1e-7},
+      {"31UDQ4825011951", 48.85837, 2.294481, 1e-5},  // 1 m precision: the square's centre
+      {"-8.05, -34.9", -8.05, -34.9, 1e-12},
+      {"10, 190", 10, -170, 1e-12},  // normalised to [-180, 180)
+      {"0 180", 0, -180, 1e-12},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const geo::LatLon p = geo::parseGoto(c.text);
+    EXPECT_NEAR(p.latDeg, c.lat, c.tolDeg);
+    EXPECT_NEAR(p.lonDeg, c.lon, c.tolDeg);
+  }
+}
+
+TEST(Goto, BadInputIsOneClearError) {
+  for (const char* bad : {"91, 0", "garbage", "", "  ", "48.8 2.3 7", "31Z 448252 5411935", "XX123"}) {
+    SCOPED_TRACE(bad);
+    try {
+      geo::parseGoto(bad);
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--goto: ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+}
+
+TEST(Goto, LookAtLandsTheTargetOnTheScreenCentre) {
+  // A global geographic grid (ETOPO5's) and a UTM grid far from its central meridian (where the
+  // meridian convergence is several degrees).
+  const geo::Georef global(geo::Crs{}, {-180, 1.0 / 12, 90, -1.0 / 12}, 4320, 2160);
+  const geo::Georef utm(geo::Crs::utm(33, true, "UTM 33N"), {150000, 10, 7000000, -10}, 20000, 20000);
+  for (const geo::Georef* g : {&global, &utm})
+    for (double heading : {0.0, 37.0, 200.0})
+      for (double pitch : {-90.0, -45.0, -8.0}) {
+        const glm::dvec3 target{double(g->width()) * 0.63, double(g->height()) * 0.41, 1234.5};
+        const geo::CameraPose pose = geo::lookAtPose(*g, target, 25000, heading, pitch);
+        const geo::Camera cam = geo::makeCamera(*g, pose, 50, 1920, 1080);
+        glm::dvec2 s;
+        ASSERT_TRUE(cam.projectGrid(target, s));
+        EXPECT_LT(std::abs(s.x - 0.5) * 1920, 0.5) << heading << " " << pitch;
+        EXPECT_LT(std::abs(s.y - 0.5) * 1080, 0.5) << heading << " " << pitch;
+        EXPECT_NEAR(pose.headingDeg - g->gridConvergenceDeg({pose.latDeg, pose.lonDeg}),
+                    heading - g->gridConvergenceDeg(g->gridToGeo({target.x, target.y})), 1e-9);
+      }
+}
+
+TEST(Goto, EveryNotationLandsWithinHalfAPixelOfTheCentre) {
+  // Olinda's grid (UTM 25S, 90 m): the same place typed four ways, seen from 3 km.
+  const geo::Georef olinda(geo::Crs::utm(25, false, "UTM 25S"), {288776.25, 89.994, 9120760.75, -89.994}, 111, 111);
+  const geo::LatLon place{-8.0084, -34.8750};
+  const GeographicLib::GeoCoords gc(place.latDeg, place.lonDeg);
+  const std::string forms[] = {"-8.0084, -34.8750", gc.DMSRepresentation(4), gc.UTMUPSRepresentation(3),
+                               gc.MGRSRepresentation(5)};
+  for (const std::string& text : forms) {
+    SCOPED_TRACE(text);
+    const geo::LatLon ll = geo::parseGoto(text);
+    const glm::dvec2 g = olinda.geoToGrid(ll);
+    const glm::dvec3 target{g.x, g.y, 40.0};
+    const geo::Camera cam = geo::makeCamera(olinda, geo::lookAtPose(olinda, target, 3000, 30, -35), 50, 1280, 720);
+    // The typed place itself (not only the parsed one) on the centre: parsing loses nothing.
+    glm::dvec2 s;
+    const glm::dvec2 want = olinda.geoToGrid(place);
+    ASSERT_TRUE(cam.projectGrid({want.x, want.y, 40.0}, s));
+    EXPECT_LT(std::abs(s.x - 0.5) * 1280, 0.5);
+    EXPECT_LT(std::abs(s.y - 0.5) * 720, 0.5);
+  }
+}
