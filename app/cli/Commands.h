@@ -7,6 +7,7 @@ int runBuild(const std::vector<std::string>& args);
 int runInfo(const std::vector<std::string>& args);
 int runRender(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
+int runView(const std::vector<std::string>& args);
 struct Args;
 int runRenderFlight(const Args& a);
 }  // namespace tc::cli

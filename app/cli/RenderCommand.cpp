@@ -8,6 +8,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
+#include "app/viewer/Sidecar.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
@@ -21,13 +22,42 @@ double groundHeight(const clipmap::Store& store, glm::dvec2 g) {
   const float h = store.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
   return std::isnan(h) ? store.manifest().hMinM : double(h);
 }
+/// `terracast render [STORE] --from-json SHOT.json -o out.png`: a viewer screenshot again,
+/// headless, from its sidecar (camera, size, options; the store from the sidecar unless given).
+int renderFromSidecar(const Args& a, const std::string& json) {
+  const viewer::Sidecar sc = viewer::readSidecar(json);
+  const auto o = a.get("-o");
+  if (!o && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
+  const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
+  render::RenderOptions ro = sc.options;
+  ro.streaming = true;  // as in the viewer: settle the clipmap, then render
+  geo::Camera cam;
+  try {
+    cam = geo::makeCamera(store.manifest().georef(), sc.pose, sc.fov, sc.width, sc.height);
+  } catch (const std::invalid_argument& e) {
+    throw fileError(json, e.what());
+  }
+  render::EglContext ctx;
+  render::RayCaster caster(store, ro);
+  for (int i = 0; i < 100000; ++i) {
+    const render::FrameTiming ft = caster.step(cam);
+    if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
+  }
+  const render::Frame f = caster.render(cam);
+  if (o) render::writePng(*o, f);
+  if (auto e = a.get("--exr")) render::writeExr(*e, f, store.manifest().georef());
+  return 0;
+}
+
 }  // namespace
 
 int runRender(const std::vector<std::string>& argv) {
   std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--camera", "--flight", "--step", "-o", "--exr", "--goto", "--range", "--heading", "--pitch"});
+  valued.insert(
+      {"--camera", "--flight", "--step", "-o", "--exr", "--goto", "--range", "--heading", "--pitch", "--from-json"});
   const Args a = parseArgs(argv, valued, {"--quiet", "--stream"});
   if (a.get("--flight")) return runRenderFlight(a);
+  if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
   if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
     throw Error(
         "usage: terracast render STORE (--camera LAT,LON,ALT,HEADING,PITCH[,ROLL] | --goto POSITION [--range M] "

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     if (cmd == "info") return tc::cli::runInfo(rest);
     if (cmd == "render") return tc::cli::runRender(rest);
     if (cmd == "bench") return tc::cli::runBench(rest);
+    if (cmd == "view") return tc::cli::runView(rest);
     std::fprintf(stderr, "terracast: unknown command '%s'\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const tc::Error& e) {

@@ -536,6 +536,15 @@ Frame RayCaster::render(const geo::Camera& cam) {
   return f;
 }
 
+bool RayCaster::probe(const geo::Camera& cam, int px, int py, glm::dvec3& out) const {
+  if (px < 0 || py < 0 || px >= imgW_ || py >= imgH_) return false;
+  float v[4];
+  glGetTextureSubImage(hitImg_.get(), 0, px, py, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, sizeof v, v);
+  if (std::isnan(v[0])) return false;
+  out = {std::floor(cam.posGrid.x) + double(v[0]), std::floor(cam.posGrid.y) + double(v[1]), double(v[2])};
+  return true;
+}
+
 std::vector<std::pair<double, double>> RayCaster::timeDispatches(const geo::Camera& cam, int repeats) {
   makeResident(cam);
   ensureImages(cam.width, cam.height);

@@ -1,0 +1,107 @@
+// The viewer (issue 6) under Xvfb (Mesa GLX): a command script drives `terracast view`, its
+// screenshots are rendered again headless from their JSON sidecars and compared pixel by pixel;
+// goto lands the target on the centre; bad input in the script is a message, never a crash.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "app/viewer/Sidecar.h"
+#include "geo/Goto.h"
+#include "tests/TestSupport.h"
+
+namespace fs = std::filesystem;
+using namespace tc;
+
+namespace {
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// Max channel difference and the fraction of pixels differing by more than 2.
+std::pair<int, double> compare(const std::string& a, const std::string& b) {
+  OIIO::ImageBuf ia(a), ib(b);
+  EXPECT_TRUE(ia.read(0, 0, true, OIIO::TypeDesc::UINT8)) << a;
+  EXPECT_TRUE(ib.read(0, 0, true, OIIO::TypeDesc::UINT8)) << b;
+  EXPECT_EQ(ia.spec().width, ib.spec().width);
+  EXPECT_EQ(ia.spec().height, ib.spec().height);
+  const size_t n = size_t(ia.spec().width) * size_t(ia.spec().height);
+  std::vector<unsigned char> pa(n * 4), pb(n * 4);
+  ia.get_pixels(ia.roi(), OIIO::TypeDesc::UINT8, pa.data());
+  ib.get_pixels(ib.roi(), OIIO::TypeDesc::UINT8, pb.data());
+  int mx = 0;
+  size_t differing = 0;
+  for (size_t i = 0; i < n; ++i) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(pa[4 * i + size_t(c)]) - int(pb[4 * i + size_t(c)])));
+    mx = std::max(mx, d);
+    differing += d > 2;
+  }
+  return {mx, double(differing) / double(n)};
+}
+
+}  // namespace
+
+TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
+  test::TempDir tmp;
+  const std::string store = test::storeDir() + "/olinda.tcs";
+  const std::string places[] = {"8°0'30\"S 34°52'30\"W", "25s 293500 9114500"};
+  {
+    std::ofstream s(tmp / "script.txt");
+    s << "# two places, two modes\n"
+      << "goto " << places[0] << " @ 3000\nmode textured\nframes 20\nscreenshot " << tmp / "a.png" << "\n"
+      << "goto 91, 0\n"  // bad input: reported, the script goes on
+      << "goto " << places[1] << " @ 2000\nmode split\nrefine linear\nframes 20\nscreenshot " << tmp / "b.png"
+      << "\nquit\n";
+  }
+  const std::string log = tmp / "view.log";
+  const int rc = sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+                    "' --size 320x180 --height-scale 5 --script '" + tmp / "script.txt" + "' > '" + log + "' 2>&1");
+  std::ifstream lf(log);
+  const std::string out((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 1) << out;  // the bad line makes the exit status non-zero, after finishing the script
+  EXPECT_NE(out.find("script.txt: line 6: --goto: '91, 0' is not a position"), std::string::npos) << out;
+  for (int k = 0; k < 2; ++k) {
+    const std::string shot = tmp / (k == 0 ? "a.png" : "b.png");
+    SCOPED_TRACE(shot);
+    ASSERT_TRUE(fs::exists(shot)) << out;
+    ASSERT_TRUE(fs::exists(shot + ".json"));
+    ASSERT_EQ(sh(std::string(TC_TERRACAST) + " render --from-json '" + shot + ".json' -o '" + shot + ".again.png'"), 0);
+    const auto [mx, frac] = compare(shot, shot + ".again.png");
+    EXPECT_LE(mx, 8);
+    EXPECT_LE(frac, 0.001);
+    // The goto target on the centre of the screenshot's camera (within 0.5 px).
+    const viewer::Sidecar sc = viewer::readSidecar(shot + ".json");
+    const clipmap::Store st = clipmap::Store::open(store);
+    const geo::Georef g = st.manifest().georef();
+    const geo::LatLon ll = geo::parseGoto(places[k]);
+    const glm::dvec2 gp = g.geoToGrid(ll);
+    const float h = st.cellHeight(0, int64_t(gp.x), int64_t(gp.y));
+    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.fov, sc.width, sc.height);
+    glm::dvec2 s;
+    ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * sc.options.heightScale}, s));
+    EXPECT_LT(std::abs(s.x - 0.5) * sc.width, 0.5);
+    EXPECT_LT(std::abs(s.y - 0.5) * sc.height, 0.5);
+    EXPECT_EQ(render::toString(sc.options.mode), std::string(k == 0 ? "textured" : "split"));
+  }
+}
+
+TEST(Viewer, BadStoreAndBadScriptAreOneLineErrors) {
+  test::TempDir tmp;
+  EXPECT_EQ(sh(std::string(TC_TERRACAST) + " view '" + tmp / "nope.tcs" + "' 2> '" + tmp / "e.txt" + "'"), 1);
+  std::ifstream e(tmp / "e.txt");
+  std::string line;
+  std::getline(e, line);
+  EXPECT_NE(line.find("nope.tcs: no such store"), std::string::npos) << line;
+  EXPECT_EQ(sh(std::string(TC_TERRACAST) + " view '" + test::storeDir() + "/olinda.tcs' --script '" + tmp / "none.txt" +
+               "' 2> '" + tmp / "e2.txt" + "'"),
+            1);
+  std::ifstream e2(tmp / "e2.txt");
+  std::getline(e2, line);
+  EXPECT_NE(line.find("none.txt: cannot open the script"), std::string::npos) << line;
+}
