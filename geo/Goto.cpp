@@ -1,8 +1,10 @@
 #include "geo/Goto.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <GeographicLib/GeoCoords.hpp>
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/Math.hpp>
 
 #include "geo/Error.h"
@@ -37,6 +39,33 @@ CameraPose lookAtPose(const Georef& georef, glm::dvec3 t, double rangeM, double 
                      t.z - rangeM * f.z};
   const LatLon ll = georef.gridToGeo({c.x, c.y});
   return {ll.latDeg, ll.lonDeg, c.z, gridHeading + georef.gridConvergenceDeg(ll), pitchDeg, 0};
+}
+
+namespace {
+double shortArc(double a, double b) { return std::remainder(b - a, 360.0); }  // signed, in (-180, 180]
+}  // namespace
+
+GotoPath::GotoPath(const CameraPose& from, const CameraPose& to, double seconds) : from_(from), to_(to) {
+  const GeographicLib::Geodesic& g = GeographicLib::Geodesic::WGS84();
+  double azi2 = 0;
+  g.Inverse(from.latDeg, from.lonDeg, to.latDeg, to.lonDeg, distance_, azimuth_, azi2);
+  arc_ = std::min(distance_ / 3.0, 3.0e6);  // the climb at the middle of the hop
+  duration_ = seconds > 0 ? seconds : std::clamp(1.0 + 0.5 * std::log10(1.0 + distance_ / 100.0), 1.0, 4.5);
+}
+
+CameraPose GotoPath::at(double t) const {
+  if (t >= duration_) return to_;
+  const double u = std::clamp(t / duration_, 0.0, 1.0), e = u * u * (3.0 - 2.0 * u);  // smoothstep
+  CameraPose p;
+  double lat = 0, lon = 0;
+  GeographicLib::Geodesic::WGS84().Direct(from_.latDeg, from_.lonDeg, azimuth_, e * distance_, lat, lon);
+  p.latDeg = lat;
+  p.lonDeg = GeographicLib::Math::AngNormalize(lon);
+  p.altM = from_.altM + e * (to_.altM - from_.altM) + arc_ * 4.0 * e * (1.0 - e);
+  p.headingDeg = from_.headingDeg + e * shortArc(from_.headingDeg, to_.headingDeg);
+  p.pitchDeg = from_.pitchDeg + e * (to_.pitchDeg - from_.pitchDeg);
+  p.rollDeg = from_.rollDeg + e * shortArc(from_.rollDeg, to_.rollDeg);
+  return p;
 }
 
 }  // namespace tc::geo

@@ -20,4 +20,21 @@ LatLon parseGoto(const std::string& text);
 /// `headingDeg` and pitch `pitchDeg` (< 0: down): the target lands exactly on the screen centre.
 CameraPose lookAtPose(const Georef& georef, glm::dvec3 targetGrid, double rangeM, double headingDeg, double pitchDeg);
 
+/// An animated goto: from one pose to another along the geodesic between the two camera
+/// positions (GeographicLib), with an altitude arc that climbs for long hops (up to a third of the
+/// distance, so a jump across a continent rises above it), headings and pitch along their short
+/// arcs, eased in and out. at(duration()) is exactly `to`.
+class GotoPath {
+ public:
+  /// seconds <= 0: a duration from the distance (1 s for a street, ~4 s across the globe).
+  GotoPath(const CameraPose& from, const CameraPose& to, double seconds = 0);
+  double duration() const { return duration_; }
+  double distanceM() const { return distance_; }
+  CameraPose at(double t) const;
+
+ private:
+  CameraPose from_, to_;
+  double duration_ = 1, distance_ = 0, azimuth_ = 0, arc_ = 0;
+};
+
 }  // namespace tc::geo

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <GeographicLib/GeoCoords.hpp>
+#include <GeographicLib/Geodesic.hpp>
+
+#include <cmath>
 
 #include "geo/Error.h"
 #include "geo/Goto.h"
@@ -88,4 +91,36 @@ TEST(Goto, EveryNotationLandsWithinHalfAPixelOfTheCentre) {
     EXPECT_LT(std::abs(s.x - 0.5) * 1280, 0.5);
     EXPECT_LT(std::abs(s.y - 0.5) * 720, 0.5);
   }
+}
+
+TEST(Goto, AnimatedGotoFollowsTheGeodesicWithAnAltitudeArc) {
+  // From orbit over ETOPO5's Atlantic to Olinda: the path is the geodesic, it climbs in between,
+  // and it ends exactly at the target pose.
+  const geo::CameraPose from{30, -40, 8.0e6, 0, -90, 0}, to{-8.0084, -34.875, 3000, 30, -45, 0};
+  const geo::GotoPath path(from, to);
+  EXPECT_GT(path.duration(), 2.0);
+  EXPECT_LE(path.duration(), 4.5);
+  const geo::CameraPose end = path.at(path.duration());
+  EXPECT_EQ(end.latDeg, to.latDeg);
+  EXPECT_EQ(end.lonDeg, to.lonDeg);
+  EXPECT_EQ(end.altM, to.altM);
+  const geo::CameraPose start = path.at(0);
+  EXPECT_NEAR(start.latDeg, from.latDeg, 1e-9);
+  EXPECT_NEAR(start.altM, from.altM, 1e-6);
+  // Halfway in time (smoothstep: halfway in distance too): equidistant from both ends on the
+  // ellipsoid, and above the straight altitude ramp by the arc.
+  const geo::CameraPose mid = path.at(path.duration() / 2);
+  const GeographicLib::Geodesic& g = GeographicLib::Geodesic::WGS84();
+  double s1 = 0, s2 = 0;
+  g.Inverse(from.latDeg, from.lonDeg, mid.latDeg, mid.lonDeg, s1);
+  g.Inverse(mid.latDeg, mid.lonDeg, to.latDeg, to.lonDeg, s2);
+  EXPECT_NEAR(s1, s2, 1.0);
+  EXPECT_NEAR(s1 + s2, path.distanceM(), 1.0);
+  EXPECT_GT(mid.altM, 0.5 * (from.altM + to.altM));
+  // Headings along the short arc (350 -> 10 passes through 0, not 180).
+  const geo::GotoPath turn({0, 0, 1000, 350, -10, 0}, {0, 0.001, 1000, 10, -10, 0}, 2.0);
+  EXPECT_NEAR(std::remainder(turn.at(1.0).headingDeg, 360.0), 0.0, 1e-9);
+  // A short hop takes about a second.
+  const geo::GotoPath hop({-8.0, -34.9, 500, 0, -30, 0}, {-8.0, -34.899, 500, 0, -30, 0});
+  EXPECT_LT(hop.duration(), 1.6);
 }

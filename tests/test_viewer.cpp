@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "app/viewer/Sidecar.h"
+#include "geo/Flight.h"
 #include "geo/Goto.h"
 #include "tests/TestSupport.h"
 
@@ -54,7 +55,8 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
   {
     std::ofstream s(tmp / "script.txt");
     s << "# two places, two modes\n"
-      << "goto " << places[0] << " @ 3000\nmode textured\nframes 20\nscreenshot " << tmp / "a.png" << "\n"
+      << "goto " << places[0] << " @ 3000\nmode textured\nframes 20\nscreenshot " << tmp / "a.png"
+      << "\n"
       << "goto 91, 0\n"  // bad input: reported, the script goes on
       << "goto " << places[1] << " @ 2000\nmode split\nrefine linear\nframes 20\nscreenshot " << tmp / "b.png"
       << "\nquit\n";
@@ -104,4 +106,47 @@ TEST(Viewer, BadStoreAndBadScriptAreOneLineErrors) {
   std::ifstream e2(tmp / "e2.txt");
   std::getline(e2, line);
   EXPECT_NE(line.find("none.txt: cannot open the script"), std::string::npos) << line;
+}
+
+TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
+  // From the default view over ETOPO5 to Olinda's coordinates, animated along the geodesic and
+  // recorded; when the animation is over the target is on the centre; the recorded flight plays
+  // back to the same place.
+  test::TempDir tmp;
+  const std::string store = test::storeDir() + "/etopo5.tcs";
+  {
+    std::ofstream s(tmp / "fly.txt");
+    s << "record " << tmp / "rec.csv"
+      << "\nflyto -8.0084, -34.875 @ 300000\nframes 230\nrecord\nscreenshot " << tmp / "end.png"
+      << "\nquit\n";
+    std::ofstream p(tmp / "play.txt");
+    p << "play " << tmp / "rec.csv"
+      << "\nframes 230\nscreenshot " << tmp / "played.png"
+      << "\nquit\n";
+  }
+  const std::string view = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+                           "' --size 120x72 --height-scale 20 --script ";
+  ASSERT_EQ(sh(view + "'" + tmp / "fly.txt" + "' > /dev/null"), 0);
+  const viewer::Sidecar end = viewer::readSidecar(tmp / "end.png.json");
+  const clipmap::Store st = clipmap::Store::open(store);
+  const geo::Georef g = st.manifest().georef();
+  const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
+  const float h = st.cellHeight(0, int64_t(gp.x), int64_t(gp.y));
+  const geo::Camera cam = geo::makeCamera(g, end.pose, end.fov, end.width, end.height);
+  glm::dvec2 s;
+  ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * 20}, s));
+  EXPECT_LT(std::abs(s.x - 0.5) * end.width, 0.5);
+  EXPECT_LT(std::abs(s.y - 0.5) * end.height, 0.5);
+  // The recording: a flight file that starts high over the globe, climbs no lower than the end,
+  // and finishes where the animation did.
+  const geo::Flight f = geo::Flight::load(tmp / "rec.csv");
+  EXPECT_GE(f.keyframes().size(), 200u);
+  EXPECT_GT(f.keyframes().front().pose.altM, 1e6);
+  EXPECT_NEAR(f.keyframes().back().pose.latDeg, end.pose.latDeg, 1e-6);
+  EXPECT_NEAR(f.keyframes().back().pose.lonDeg, end.pose.lonDeg, 1e-6);
+  ASSERT_EQ(sh(view + "'" + tmp / "play.txt" + "' > /dev/null"), 0);
+  const viewer::Sidecar played = viewer::readSidecar(tmp / "played.png.json");
+  EXPECT_NEAR(played.pose.latDeg, end.pose.latDeg, 1e-6);
+  EXPECT_NEAR(played.pose.lonDeg, end.pose.lonDeg, 1e-6);
+  EXPECT_NEAR(played.pose.altM, end.pose.altM, 0.01);
 }

@@ -5,7 +5,7 @@
 //
 // Keys: W/S/A/D fly, Q/E down/up, Shift x5, right mouse drag look, left mouse drag orbit the point
 // under the cursor, wheel zoom towards the cursor, G goto (typed on stdin), 1..7 view modes,
-// R refinement, L LOD rule, V vsync, P screenshot, H help, Esc quit.
+// R refinement, V vsync, P screenshot, F record a flight (CSV), H help, Esc quit.
 #include <epoxy/gl.h>  // before GLFW, which must not pull in GL/gl.h itself
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "app/cli/Args.h"
@@ -26,6 +27,7 @@
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
+#include "geo/Flight.h"
 #include "geo/Goto.h"
 
 namespace tc::cli {
@@ -50,6 +52,13 @@ struct Viewer {
   double lastX = 0, lastY = 0;
   bool looking = false, orbiting = false;
   glm::dvec3 pivot{0};
+  std::optional<geo::GotoPath> anim;  // an animated goto in progress
+  double animT = 0;
+  std::ofstream record;  // flight recording (the flight CSV format), one row per frame
+  std::string recordPath;
+  double recordT = 0;
+  std::optional<geo::Flight> playback;
+  double playT = 0;
 
   geo::Camera camera() const { return geo::makeCamera(georef, pose, fov, width, height); }
 
@@ -69,7 +78,7 @@ struct Viewer {
     pose.altM = std::max(pose.altM, groundAt({pose.latDeg, pose.lonDeg}) * ro.heightScale + clearance);
   }
 
-  void gotoText(const std::string& text, double range) {
+  void gotoText(const std::string& text, double range, bool animate = false) {
     const geo::LatLon ll = geo::parseGoto(text);
     glm::dvec2 g{-1, -1};
     try {
@@ -78,8 +87,50 @@ struct Viewer {
     }
     if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height())))
       throw Error("goto: " + text + " is outside " + store.path());
-    pose = geo::lookAtPose(georef, {g.x, g.y, groundAt(ll) * ro.heightScale}, range, pose.headingDeg, -45);
-    keepAboveGround();
+    const geo::CameraPose target =
+        geo::lookAtPose(georef, {g.x, g.y, groundAt(ll) * ro.heightScale}, range, pose.headingDeg, -45);
+    if (animate) {
+      anim.emplace(pose, target);  // along the geodesic with an altitude arc
+      animT = 0;
+    } else {
+      pose = target;
+      keepAboveGround();
+    }
+  }
+
+  /// Per frame: the goto animation, a flight being played, the recording.
+  void advance(double dt) {
+    if (anim) {
+      animT += dt;
+      pose = anim->at(animT);
+      if (animT >= anim->duration()) anim.reset();
+    }
+    if (playback) {
+      playT += dt;
+      pose = playback->at(playback->startTime() + playT);
+      if (playT >= playback->duration()) playback.reset();
+    }
+    if (record.is_open()) {
+      char row[256];
+      std::snprintf(row, sizeof row, "%.4f,%.9f,%.9f,%.3f,%.4f,%.4f,%.4f\n", recordT, pose.latDeg, pose.lonDeg,
+                    pose.altM, pose.headingDeg, pose.pitchDeg, pose.rollDeg);
+      record << row;
+      recordT += dt;
+    }
+  }
+
+  void toggleRecording(const std::string& path) {
+    if (record.is_open()) {
+      record.close();
+      std::printf("flight recorded to %s (terracast render STORE --flight %s ... or view --play)\n", recordPath.c_str(),
+                  recordPath.c_str());
+      return;
+    }
+    record.open(path);
+    if (!record) throw fileError(path, "cannot write the flight");
+    record << "# recorded by terracast view on " << store.path() << "\nt,lat,lon,alt,heading,pitch,roll\n";
+    recordPath = path;
+    recordT = 0;
   }
 
   /// Fly in the local frame: forward/right along the ground, up; speed by height above ground.
@@ -149,6 +200,18 @@ struct Viewer {
         rest = rest.substr(0, at);
       }
       gotoText(rest, range);
+    } else if (cmd == "flyto") {  // animated
+      double range = 2000;
+      if (const auto at = rest.find('@'); at != std::string::npos) {
+        range = std::stod(rest.substr(at + 1));
+        rest = rest.substr(0, at);
+      }
+      gotoText(rest, range, true);
+    } else if (cmd == "record") {
+      toggleRecording(rest.empty() ? "terracast-flight.csv" : rest);
+    } else if (cmd == "play") {
+      playback = geo::Flight::load(rest);
+      playT = 0;
     } else if (cmd == "camera") {
       try {
         pose = geo::parseCameraPose(rest);
@@ -171,7 +234,8 @@ struct Viewer {
     } else if (cmd == "quit") {
       quit = true;
     } else {
-      throw Error("unknown command '" + cmd + "' (goto, camera, mode, refine, lod, frames, screenshot, quit)");
+      throw Error("unknown command '" + cmd +
+                  "' (goto, flyto, camera, mode, refine, lod, frames, screenshot, record, play, quit)");
     }
   }
 
@@ -196,7 +260,7 @@ struct Viewer {
 
 int runView(const std::vector<std::string>& argv) {
   std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--camera", "--goto", "--range", "--script"});
+  valued.insert({"--camera", "--goto", "--range", "--script", "--play"});
   const Args a = parseArgs(argv, valued, {"--no-vsync"});
   if (a.positional.size() != 1)
     throw Error(
@@ -236,12 +300,14 @@ int runView(const std::vector<std::string>& argv) {
     if (auto c = a.get("--camera")) {
       v.pose = geo::parseCameraPose(*c);
     } else {
-      const glm::dvec3 centre{double(g.width()) / 2, double(g.height()) / 2, store.manifest().hMinM * v.ro.heightScale};
+      // Straight down over the centre, high enough to see the whole store.
+      const glm::dvec3 centre{double(g.width()) / 2, double(g.height()) / 2, store.manifest().hMaxM * v.ro.heightScale};
       const double extent = std::max(double(g.width()) * g.metresPerColumn(), double(g.height()) * g.metresPerRow());
-      v.pose = geo::lookAtPose(g, centre, extent, 0, -60);
+      v.pose = geo::lookAtPose(g, centre, 0.9 * extent / std::tan(v.fov * kDeg / 2) / 2, 0, -90);
     }
     v.rebuild();
     if (auto go = a.get("--goto")) v.gotoText(*go, a.number("--range", 2000));
+    if (auto pl = a.get("--play")) v.playback = geo::Flight::load(*pl);
     glfwSetWindowUserPointer(v.window, &v);
     glfwSetScrollCallback(v.window, [](GLFWwindow* win, double, double dy) {
       auto* vw = static_cast<Viewer*>(glfwGetWindowUserPointer(win));
@@ -268,12 +334,13 @@ int runView(const std::vector<std::string>& argv) {
           std::printf("goto (decimal, DMS, UTM or MGRS): ");
           std::fflush(stdout);
           std::string line;
-          if (std::getline(std::cin, line)) vw->gotoText(line, 2000);
+          if (std::getline(std::cin, line)) vw->gotoText(line, 2000, true);
         }
+        if (key == GLFW_KEY_F) vw->toggleRecording("terracast-flight.csv");
         if (key == GLFW_KEY_H)
           std::printf(
               "W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, 1-7 "
-              "modes, R refine, V vsync, P screenshot, Esc quit\n");
+              "modes, R refine, V vsync, P screenshot, F record a flight, Esc quit\n");
       } catch (const std::exception& e) {
         std::fprintf(stderr, "terracast view: %s\n", e.what());  // bad input: a message, never a crash
       }
@@ -320,6 +387,7 @@ int runView(const std::vector<std::string>& argv) {
         ++next;
       }
       if (!script.empty() && next >= script.size() && framesToRun == 0) v.quit = true;
+      v.advance(script.empty() ? dt : 1.0 / 60.0);  // scripts step time exactly: reproducible
       v.drawFrame();
       if (framesToRun > 0) --framesToRun;
       // The point under the cursor, live, in the title.
