@@ -6,11 +6,21 @@ target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EP
 
 add_subdirectory(reference)
 
+# Dear ImGui (Debian libimgui-dev: headers and libimgui.a) with its GLFW and OpenGL 3 backends,
+# which Debian ships as example sources (scripts/setup.sh keeps a copy in .deps/ when a minimal
+# image dropped /usr/share/doc). Third-party code: compiled without our warning flags.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(TC_IMGUI_BACKENDS imgui_impl_glfw.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends
+          ${PROJECT_SOURCE_DIR}/.deps/imgui-backends NO_DEFAULT_PATH REQUIRED)
+add_library(tc_imgui STATIC ${TC_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${TC_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+target_include_directories(tc_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+target_link_libraries(tc_imgui PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+
 add_executable(terracast cli/main.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp cli/RenderCommand.cpp
                          cli/Args.cpp cli/RenderArgs.cpp cli/FlightCommands.cpp cli/BenchCommand.cpp
                          viewer/ViewCommand.cpp viewer/Sidecar.cpp)
 tc_target_defaults(terracast)
-target_link_libraries(terracast PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw)
+target_link_libraries(terracast PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
 
 add_executable(tc-bench bench/BenchSpine.cpp cli/Args.cpp cli/RenderArgs.cpp cli/BenchCommand.cpp)
 tc_target_defaults(tc-bench)

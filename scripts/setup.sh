@@ -11,6 +11,7 @@ PKGS=(
   libegl-dev libegl1-mesa-dev libgl1-mesa-dri libgles-dev
   libgdal-dev gdal-bin
   libgtest-dev googletest
+  libimgui-dev
   xvfb xauth time file
 )
 missing=()
@@ -24,4 +25,19 @@ if [ "${#missing[@]}" -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "setup: all packages present"
+fi
+
+# Dear ImGui's GLFW and OpenGL 3 backends ship in libimgui-dev only as documentation examples,
+# which minimal images drop (dpkg path-exclude for /usr/share/doc): keep a copy from the .deb
+# itself in .deps/imgui-backends/ (git-ignored) where CMake looks for them.
+B=/usr/share/doc/libimgui-dev/examples/backends
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ ! -f "$B/imgui_impl_glfw.cpp" ] && [ ! -f "$ROOT/.deps/imgui-backends/imgui_impl_glfw.cpp" ]; then
+  t="$(mktemp -d)"
+  (cd "$t" && apt-get download -q libimgui-dev >/dev/null 2>&1) || { echo "setup: cannot download libimgui-dev" >&2; exit 1; }
+  dpkg-deb -x "$t"/libimgui-dev_*.deb "$t/x"
+  mkdir -p "$ROOT/.deps/imgui-backends"
+  cp "$t/x$B/imgui_impl_glfw.cpp" "$t/x$B/imgui_impl_opengl3.cpp" "$ROOT/.deps/imgui-backends/"
+  rm -rf "$t"
+  echo "setup: Dear ImGui backends copied to .deps/imgui-backends/"
 fi

@@ -150,3 +150,35 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
   EXPECT_NEAR(played.pose.lonDeg, end.pose.lonDeg, 1e-6);
   EXPECT_NEAR(played.pose.altM, end.pose.altM, 0.01);
 }
+
+TEST(Viewer, HudIsDrawnOverTheImageAndCanBeHidden) {
+  test::TempDir tmp;
+  {
+    std::ofstream s(tmp / "hud.txt");
+    s << "goto -8.0084, -34.875 @ 3000\nframes 40\nwindowshot " << tmp / "on.png"
+      << "\nhud off\nframes 2\nwindowshot " << tmp / "off.png"
+      << "\nquit\n";
+  }
+  ASSERT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
+               "/olinda.tcs' --size 640x480 --height-scale 5 --script '" + tmp / "hud.txt" + "' > /dev/null 2>&1"),
+            0);
+  OIIO::ImageBuf on(tmp / "on.png"), off(tmp / "off.png");
+  ASSERT_TRUE(on.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  ASSERT_TRUE(off.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  ASSERT_EQ(on.spec().width, 640);
+  std::vector<unsigned char> a(640 * 480 * 4), b(a.size());
+  on.get_pixels(on.roi(), OIIO::TypeDesc::UINT8, a.data());
+  off.get_pixels(off.roi(), OIIO::TypeDesc::UINT8, b.data());
+  // The HUD panel sits at the top left (about 480 x 390 here); the bottom right corner is the image
+  // alone in both.
+  int hudDiff = 0, restDiff = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const size_t i = size_t(y * 640 + x) * 4;
+      const bool differs = std::abs(int(a[i]) - int(b[i])) + std::abs(int(a[i + 1]) - int(b[i + 1])) > 8;
+      if (x < 200 && y < 60) hudDiff += differs;
+      if (x >= 520 && y >= 420) restDiff += differs;
+    }
+  EXPECT_GT(hudDiff, 200 * 60 / 2);  // the panel's title, fps line and graph
+  EXPECT_EQ(restDiff, 0);
+}

@@ -9,6 +9,9 @@
 #include <epoxy/gl.h>  // before GLFW, which must not pull in GL/gl.h itself
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
 
 #include <chrono>
 #include <cmath>
@@ -59,6 +62,15 @@ struct Viewer {
   double recordT = 0;
   std::optional<geo::Flight> playback;
   double playT = 0;
+  // HUD (Dear ImGui).
+  bool hud = true, help = false;
+  std::vector<float> frameMs = std::vector<float>(120, 0.f);
+  size_t frameIdx = 0;
+  render::FrameTiming lastFrame;
+  std::string cursorText = "-", message;
+  char gotoBuf[128] = "";
+  char cmapBuf[128] = "default";
+  std::string pendingWindowshot;
 
   geo::Camera camera() const { return geo::makeCamera(georef, pose, fov, width, height); }
 
@@ -231,11 +243,19 @@ struct Viewer {
       framesToRun = std::max(1, std::stoi(rest));
     } else if (cmd == "screenshot") {
       screenshot(rest);
+    } else if (cmd == "hud") {
+      hud = rest != "off";
+    } else if (cmd == "help") {
+      help = rest != "off";
+    } else if (cmd == "windowshot") {
+      pendingWindowshot = rest;  // after the next frame is drawn, before it is shown
+      framesToRun = 1;
     } else if (cmd == "quit") {
       quit = true;
     } else {
-      throw Error("unknown command '" + cmd +
-                  "' (goto, flyto, camera, mode, refine, lod, frames, screenshot, record, play, quit)");
+      throw Error(
+          "unknown command '" + cmd +
+          "' (goto, flyto, camera, mode, refine, lod, frames, screenshot, windowshot, hud, help, record, play, quit)");
     }
   }
 
@@ -243,16 +263,130 @@ struct Viewer {
     caster = std::make_unique<render::RayCaster>(store, ro);
   }
 
+  void drawHud() {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.75f);
+    ImGui::Begin("terracast", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    const float ms = frameMs[(frameIdx + frameMs.size() - 1) % frameMs.size()];
+    ImGui::Text("%.0f fps  %.2f ms  (GPU %.2f ms)", ms > 0 ? 1000.0 / ms : 0.0, ms, lastFrame.gpuMs);
+    ImGui::PlotLines("##ms", frameMs.data(), int(frameMs.size()), int(frameIdx), "frame ms", 0.f, 40.f,
+                     ImVec2(260, 40));
+    if (const clipmap::ClipmapCache* c = caster->cache())
+      ImGui::Text("tiles %zu resident, %zu in RAM, %zu loading | RAM %.1f MiB VRAM %.1f MiB", c->tilesResident(),
+                  c->tilesInRam(), lastFrame.residency.pending,
+                  double(c->tilesInRam() * store.manifest().tileBytes()) / 1048576.0,
+                  double(c->vramBytesNeeded()) / 1048576.0);
+    ImGui::Text("cursor %s", cursorText.c_str());
+    ImGui::Separator();
+    render::RenderOptions o = ro;
+    bool changed = false, needsRebuild = false;
+    int mode = int(o.mode), refine = int(o.refine), lod = int(o.lod);
+    const char* modes[] = {"colour map", "textured", "split", "l_low", "l_opt", "l_tex", "steps"};
+    if (ImGui::Combo("view", &mode, modes, 7)) {
+      o.mode = render::ViewMode(mode);
+      needsRebuild = true;
+    }
+    const char* refines[] = {"none", "linear", "bicubic"};
+    changed |= ImGui::Combo("refine", &refine, refines, 3);
+    const char* lods[] = {"paper", "pixel", "exact"};
+    changed |= ImGui::Combo("LOD rule", &lod, lods, 3);
+    float bias = float(o.lodBias), scale = float(o.heightScale), az = float(o.sunAzimuthDeg),
+          el = float(o.sunElevationDeg);
+    changed |= ImGui::SliderFloat("LOD bias", &bias, -3.f, 3.f);
+    changed |= ImGui::SliderFloat("height scale", &scale, 0.5f, 50.f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    changed |= ImGui::SliderFloat("sun azimuth", &az, 0.f, 360.f);
+    changed |= ImGui::SliderFloat("sun elevation", &el, 0.f, 90.f);
+    changed |= ImGui::Checkbox("hillshade", &o.shade);
+    if (ImGui::InputText("colour map", cmapBuf, sizeof cmapBuf, ImGuiInputTextFlags_EnterReturnsTrue)) {
+      o.colormap = cmapBuf;
+      changed = true;
+    }
+    if (ImGui::InputText("goto", gotoBuf, sizeof gotoBuf, ImGuiInputTextFlags_EnterReturnsTrue)) {
+      try {
+        gotoText(gotoBuf, 2000, true);
+        message.clear();
+      } catch (const std::exception& e) {
+        message = e.what();  // bad input: shown here, never a crash
+      }
+    }
+    if (ImGui::Checkbox("vsync", &vsync)) glfwSwapInterval(vsync ? 1 : 0);
+    ImGui::SameLine();
+    ImGui::Checkbox("help", &help);
+    if (record.is_open()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "recording %s", recordPath.c_str());
+    if (!message.empty()) ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s", message.c_str());
+    ImGui::End();
+    if (help) {
+      ImGui::SetNextWindowPos(ImVec2(float(width) / 2, float(height) / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+      ImGui::Begin("keys", &help, ImGuiWindowFlags_AlwaysAutoResize);
+      ImGui::TextUnformatted(
+          "W/S/A/D fly (speed by height above ground), Shift x5, Q/E down/up\n"
+          "right drag: look around    left drag: orbit the point under the cursor\n"
+          "wheel: zoom towards the cursor    G: goto from the terminal (or the goto field)\n"
+          "1-7: view modes    R: refinement    V: vsync    P: screenshot + JSON\n"
+          "F: record a flight    H: this help    F1: HUD on/off    Esc: quit");
+      ImGui::End();
+    }
+    ImGui::Render();
+    if (changed || needsRebuild) {
+      o.refine = render::RefineMode(refine);
+      o.lod = render::LodMode(lod);
+      o.lodBias = bias;
+      o.heightScale = scale;
+      o.sunAzimuthDeg = az;
+      o.sunElevationDeg = el;
+      try {
+        render::RenderOptions before = ro;
+        ro = o;
+        if (needsRebuild)
+          rebuild();
+        else
+          caster->setOptions(ro);
+        (void)before;
+        message.clear();
+      } catch (const std::exception& e) {
+        message = e.what();  // e.g. textured on a store without colour, a bad colour map
+        ro.colormap = "default";
+        rebuild();
+      }
+    }
+  }
+
   void drawFrame() {
     glfwGetFramebufferSize(window, &width, &height);
     width = std::max(width, 1);
     height = std::max(height, 1);
+    const auto t0 = std::chrono::steady_clock::now();
     const geo::Camera c = camera();
-    caster->step(c);
+    lastFrame = caster->step(c);
     glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, caster->colorTexture(), 0);
     // Row 0 of the image is the top: flip while blitting to the bottom-up window.
+    glDisable(GL_SCISSOR_TEST);  // blits obey the scissor test, which the HUD leaves set up
     glBlitNamedFramebuffer(fbo, 0, 0, 0, width, height, 0, height, width, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glfwSwapBuffers(window);
+    if (hud) {
+      drawHud();
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    }
+    frameMs[frameIdx] = float(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    frameIdx = (frameIdx + 1) % frameMs.size();
+  }
+
+  /// The window as shown (image and HUD), for the tests.
+  void windowshot(const std::string& png) {
+    render::Frame f;
+    f.width = width;
+    f.height = height;
+    f.rgba.resize(size_t(width) * size_t(height) * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, f.rgba.data());
+    for (int y = 0; y < height / 2; ++y)  // bottom-up -> top row first
+      std::swap_ranges(f.rgba.begin() + ptrdiff_t(y) * width * 4, f.rgba.begin() + ptrdiff_t(y + 1) * width * 4,
+                       f.rgba.begin() + ptrdiff_t(height - 1 - y) * width * 4);
+    render::writePng(png, f);
   }
 };
 
@@ -310,6 +444,7 @@ int runView(const std::vector<std::string>& argv) {
     if (auto pl = a.get("--play")) v.playback = geo::Flight::load(*pl);
     glfwSetWindowUserPointer(v.window, &v);
     glfwSetScrollCallback(v.window, [](GLFWwindow* win, double, double dy) {
+      if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
       auto* vw = static_cast<Viewer*>(glfwGetWindowUserPointer(win));
       double x, y;
       glfwGetCursorPos(win, &x, &y);
@@ -317,7 +452,9 @@ int runView(const std::vector<std::string>& argv) {
     });
     glfwSetKeyCallback(v.window, [](GLFWwindow* win, int key, int, int action, int) {
       if (action != GLFW_PRESS) return;
+      if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;  // typing in the HUD
       auto* vw = static_cast<Viewer*>(glfwGetWindowUserPointer(win));
+      if (key == GLFW_KEY_F1) vw->hud = !vw->hud;
       try {
         if (key == GLFW_KEY_ESCAPE) vw->quit = true;
         if (key == GLFW_KEY_P) vw->screenshot("terracast-screenshot.png");
@@ -337,6 +474,7 @@ int runView(const std::vector<std::string>& argv) {
           if (std::getline(std::cin, line)) vw->gotoText(line, 2000, true);
         }
         if (key == GLFW_KEY_F) vw->toggleRecording("terracast-flight.csv");
+        if (key == GLFW_KEY_H) vw->help = !vw->help;
         if (key == GLFW_KEY_H)
           std::printf(
               "W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, 1-7 "
@@ -345,6 +483,13 @@ int runView(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "terracast view: %s\n", e.what());  // bad input: a message, never a crash
       }
     });
+    // Dear ImGui after our callbacks: its GLFW backend chains to them.
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
+    ImGui::StyleColorsDark();
+    if (!ImGui_ImplGlfw_InitForOpenGL(v.window, true) || !ImGui_ImplOpenGL3_Init("#version 450"))
+      throw Error("view: the HUD (Dear ImGui) cannot start on this OpenGL context");
     size_t next = 0;
     int framesToRun = 0;
     auto t0 = std::chrono::steady_clock::now();
@@ -361,8 +506,9 @@ int runView(const std::vector<std::string>& argv) {
       if (fwd != 0 || right != 0 || up != 0) v.fly(dt, fwd, right, up, boost);
       double x, y;
       glfwGetCursorPos(v.window, &x, &y);
-      const bool rmb = glfwGetMouseButton(v.window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
-      const bool lmb = glfwGetMouseButton(v.window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+      const bool hudMouse = v.hud && ImGui::GetIO().WantCaptureMouse;
+      const bool rmb = !hudMouse && glfwGetMouseButton(v.window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+      const bool lmb = !hudMouse && glfwGetMouseButton(v.window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
       if (rmb && v.looking) {
         v.pose.headingDeg += 0.2 * (x - v.lastX);
         v.pose.pitchDeg = std::clamp(v.pose.pitchDeg - 0.2 * (y - v.lastY), -89.0, 89.0);
@@ -395,6 +541,9 @@ int runView(const std::vector<std::string>& argv) {
       char title[256];
       if (v.caster->probe(v.camera(), int(x), int(y), hit)) {
         const geo::LatLon ll = v.georef.gridToGeo({hit.x, hit.y});
+        char ct[96];
+        std::snprintf(ct, sizeof ct, "%.6f, %.6f, %.1f m", ll.latDeg, ll.lonDeg, hit.z);
+        v.cursorText = ct;
         std::snprintf(title, sizeof title, "terracast %s | %.6f, %.6f, %.1f m | %s, refine %s | H: help",
                       store.path().c_str(), ll.latDeg, ll.lonDeg, hit.z, render::toString(v.ro.mode),
                       render::toString(v.ro.refine));
@@ -403,6 +552,11 @@ int runView(const std::vector<std::string>& argv) {
                       render::toString(v.ro.mode));
       }
       glfwSetWindowTitle(v.window, title);
+      if (!v.pendingWindowshot.empty()) {
+        v.windowshot(v.pendingWindowshot);
+        v.pendingWindowshot.clear();
+      }
+      glfwSwapBuffers(v.window);
     }
   } catch (...) {
     v.caster.reset();
@@ -411,6 +565,9 @@ int runView(const std::vector<std::string>& argv) {
     glfwTerminate();
     throw;
   }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
   v.caster.reset();
   glDeleteFramebuffers(1, &v.fbo);
   glfwDestroyWindow(v.window);
