@@ -182,3 +182,47 @@ TEST(Viewer, HudIsDrawnOverTheImageAndCanBeHidden) {
   EXPECT_GT(hudDiff, 200 * 60 / 2);  // the panel's title, fps line and graph
   EXPECT_EQ(restDiff, 0);
 }
+
+TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
+  test::TempDir tmp;
+  const std::string store = test::storeDir() + "/olinda.tcs";
+  {
+    std::ofstream s(tmp / "nav.txt");
+    s << "goto -8.0084, -34.875 @ 3000\nframes 30\nscreenshot " << tmp / "0.png"
+      << "\nzoom 0.5\nframes 30\nscreenshot " << tmp / "1.png"      // towards the centre point
+      << "\norbit 60 -10\nframes 30\nscreenshot " << tmp / "2.png"  // about the centre point
+      << "\nfly 0 0 -1 30\nframes 2\nscreenshot " << tmp / "3.png"  // straight down for 30 s
+      << "\nquit\n";
+  }
+  ASSERT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+               "' --size 160x120 --height-scale 5 --script '" + tmp / "nav.txt" + "' > /dev/null 2>&1"),
+            0);
+  const clipmap::Store st = clipmap::Store::open(store);
+  const geo::Georef g = st.manifest().georef();
+  const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
+  const glm::dvec3 target{gp.x, gp.y, double(st.cellHeight(0, int64_t(gp.x), int64_t(gp.y))) * 5};
+  auto centreOf = [&](const std::string& shot, glm::dvec2& s) {
+    const viewer::Sidecar sc = viewer::readSidecar(tmp / shot);
+    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.fov, sc.width, sc.height);
+    return cam.projectGrid(target, s);
+  };
+  glm::dvec2 s0, s1;
+  ASSERT_TRUE(centreOf("0.png.json", s0));
+  ASSERT_TRUE(centreOf("1.png.json", s1));
+  // Zoom keeps the point under the cursor (the centre) where it was, twice as close.
+  const viewer::Sidecar v0 = viewer::readSidecar(tmp / "0.png.json"), v1 = viewer::readSidecar(tmp / "1.png.json");
+  EXPECT_LT(glm::length((s1 - s0) * glm::dvec2(160, 120)), 1.0);
+  EXPECT_NEAR(v1.pose.altM - target.z, 0.5 * (v0.pose.altM - target.z), 0.05 * (v0.pose.altM - target.z));
+  // Orbit turned the heading by 60 degrees and kept the pivot near the centre.
+  const viewer::Sidecar v2 = viewer::readSidecar(tmp / "2.png.json");
+  EXPECT_NEAR(std::remainder(v2.pose.headingDeg - v1.pose.headingDeg, 360.0), 60.0, 1.0);
+  glm::dvec2 s2;
+  ASSERT_TRUE(centreOf("2.png.json", s2));
+  EXPECT_LT(glm::length((s2 - glm::dvec2(0.5)) * glm::dvec2(160, 120)), 2.0);
+  // Flying down for 30 s ends above the ground, not under it.
+  const viewer::Sidecar v3 = viewer::readSidecar(tmp / "3.png.json");
+  const glm::dvec2 c3 = g.geoToGrid({v3.pose.latDeg, v3.pose.lonDeg});
+  const float ground = st.cellHeight(0, int64_t(c3.x), int64_t(c3.y));
+  EXPECT_GE(v3.pose.altM, double(ground) * 5);
+  EXPECT_LT(v3.pose.altM, double(ground) * 5 + 20);  // it did come down to the surface
+}

@@ -243,6 +243,25 @@ struct Viewer {
       framesToRun = std::max(1, std::stoi(rest));
     } else if (cmd == "screenshot") {
       screenshot(rest);
+    } else if (cmd == "fly") {  // fly FWD RIGHT UP SECONDS: the keys' motion, for tests
+      std::istringstream a(rest);
+      double f = 0, r = 0, u = 0, sec = 0;
+      if (!(a >> f >> r >> u >> sec) || sec < 0) throw Error("fly: expected FORWARD RIGHT UP SECONDS");
+      for (double t = 0; t < sec; t += 1.0 / 60.0) fly(1.0 / 60.0, f, r, u, 1.0);
+    } else if (cmd == "zoom") {  // zoom FACTOR [PX PY]: the wheel at a pixel (default the centre)
+      std::istringstream a(rest);
+      double f = 0, px = width / 2.0, py = height / 2.0;
+      if (!(a >> f) || !(f > 0)) throw Error("zoom: expected FACTOR [PX PY]");
+      a >> px >> py;
+      zoomTowards(px, py, f);
+    } else if (cmd == "orbit") {  // orbit DYAW DPITCH about the point under the centre (left drag)
+      std::istringstream a(rest);
+      double dy = 0, dp = 0;
+      if (!(a >> dy >> dp)) throw Error("orbit: expected DYAW DPITCH (degrees)");
+      glm::dvec3 hit;
+      if (!caster->probe(camera(), width / 2, height / 2, hit)) throw Error("orbit: nothing under the centre");
+      pivot = {hit.x, hit.y, hit.z * ro.heightScale};
+      orbit(dy, dp);
     } else if (cmd == "hud") {
       hud = rest != "off";
     } else if (cmd == "help") {
@@ -255,7 +274,8 @@ struct Viewer {
     } else {
       throw Error(
           "unknown command '" + cmd +
-          "' (goto, flyto, camera, mode, refine, lod, frames, screenshot, windowshot, hud, help, record, play, quit)");
+          "' (goto, flyto, camera, fly, zoom, orbit, mode, refine, lod, frames, screenshot, windowshot, hud, help, "
+          "record, play, quit)");
     }
   }
 
