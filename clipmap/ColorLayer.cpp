@@ -87,28 +87,21 @@ void reduceLinear2x2(const uint8_t* child, int64_t cw, int64_t rows, uint8_t* pa
     }
 }
 
-BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDirIn, int tileSize, bool force) {
-  std::string outDir = outDirIn;
-  while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
+BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDir, int tileSize, bool force) {
   if (tileSize < 16 || tileSize > 8192 || tileSize % 2) throw Error("--tile-size must be even and in 16..8192");
   std::error_code ec;
-  const bool exists = fs::exists(outDir, ec);
-  if (exists && !force) throw fileError(outDir, "already exists (use --force to replace it)");
   fs::create_directories(fs::path(outDir).parent_path(), ec);
-  const std::string tmp = outDir + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(tmp, ec);
-  if (!fs::create_directory(tmp, ec)) throw fileError(tmp, "cannot create directory: " + ec.message());
-  Manifest m;
-  m.texel = Texel::Rgba8Srgb;
-  m.source = img.source;
-  m.crs = img.crs;
-  m.transform = img.transform;
-  m.width = img.width;
-  m.height = img.height;
-  m.tileW = m.tileH = tileSize;
-  m.hMinM = m.hMaxM = 0;  // not heights
-  BuildStats st;
-  try {
+  return buildAtomically(outDir, force, [&](const std::string& tmp) {
+    Manifest m;
+    m.texel = Texel::Rgba8Srgb;
+    m.source = img.source;
+    m.crs = img.crs;
+    m.transform = img.transform;
+    m.width = img.width;
+    m.height = img.height;
+    m.tileW = m.tileH = tileSize;
+    m.hMinM = m.hMaxM = 0;  // not heights
+    BuildStats st;
     const int L = levelCountFor(img.width, img.height, tileSize, tileSize);
     std::vector<uint8_t> level = img.rgba, next;
     int64_t w = img.width, h = img.height;
@@ -146,12 +139,8 @@ BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& out
     st.levels = L;
     const std::string text = m.serialize();
     writeFile(tmp + "/" + kManifestName, text.data(), text.size());
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  publishDirectory(tmp, outDir, exists);
-  return st;
+    return st;
+  });
 }
 
 }  // namespace tc::clipmap

@@ -133,9 +133,12 @@ Manifest Manifest::parse(const std::string& path, const std::string& text) {
     if (std::getline(in, peek) && peek.rfind("texel ", 0) == 0) {
       ++lineNo;
       const std::string t = peek.substr(6);
-      if (t == "rgba8-srgb") m.texel = Texel::Rgba8Srgb;
-      else if (t == "f32") m.texel = Texel::F32;
-      else throw fail("unknown texel type '" + t + "'");
+      if (t == "rgba8-srgb")
+        m.texel = Texel::Rgba8Srgb;
+      else if (t == "f32")
+        m.texel = Texel::F32;
+      else
+        throw fail("unknown texel type '" + t + "'");
     } else {
       in.clear();
       in.seekg(pos);

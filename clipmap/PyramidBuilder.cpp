@@ -305,27 +305,34 @@ void publishDirectory(const std::string& tmp, const std::string& outDir, bool re
   }
 }
 
-BuildStats buildStore(layers::RasterSource& source, const std::string& outDirIn, const BuildOptions& opt) {
+BuildStats buildAtomically(const std::string& outDirIn, bool force,
+                           const std::function<BuildStats(const std::string& tmp)>& build) {
   std::string outDir = outDirIn;
   while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
-  if (opt.tileSize < 16 || opt.tileSize > 8192 || opt.tileSize % 2)
-    throw Error("--tile-size must be even and in 16..8192");
   std::error_code ec;
   const bool exists = fs::exists(outDir, ec);
-  if (exists && !opt.force) throw fileError(outDir, "already exists (use --force to replace it)");
+  if (exists && !force) throw fileError(outDir, "already exists (use --force to replace it)");
   const std::string tmp = outDir + ".partial-" + std::to_string(::getpid());
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) throw fileError(tmp, "cannot create directory: " + ec.message());
   BuildStats st;
   try {
-    Builder b(source, tmp, opt);
-    st = b.run();
+    st = build(tmp);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
   }
   publishDirectory(tmp, outDir, exists);
   return st;
+}
+
+BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, const BuildOptions& opt) {
+  if (opt.tileSize < 16 || opt.tileSize > 8192 || opt.tileSize % 2)
+    throw Error("--tile-size must be even and in 16..8192");
+  return buildAtomically(outDir, opt.force, [&](const std::string& tmp) {
+    Builder b(source, tmp, opt);
+    return b.run();
+  });
 }
 
 }  // namespace tc::clipmap

@@ -38,6 +38,11 @@ BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, c
 /// removing `tmp` on failure; tc::Error naming outDir if it cannot.
 void publishDirectory(const std::string& tmp, const std::string& outDir, bool replace);
 
+/// The atomic build every store uses: refuses an existing outDir without `force`, runs `build`
+/// into a fresh OUTDIR.partial-PID, removes it if `build` throws, else publishes it in place.
+BuildStats buildAtomically(const std::string& outDir, bool force,
+                           const std::function<BuildStats(const std::string& tmp)>& build);
+
 /// One 2x2 max reduction of rows [0, childRows) of a child band (childW wide) into parent rows
 /// (ceil(childRows/2) rows, ceil(childW/2) wide). NaN never wins; four NaNs give NaN.
 void reduceMax2x2(const float* child, int64_t childW, int64_t childRows, float* parent);

@@ -61,6 +61,21 @@ std::vector<View> viewsFor(const std::string& store) {
   throw Error("tc-bench: no camera set for store name '" + store + "' (etopo5, marble, srtm3, olinda)");
 }
 
+/// "NAME=STORE" -> (NAME, STORE).
+std::pair<std::string, std::string> splitSpec(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
+  return {spec.substr(0, eq), spec.substr(eq + 1)};
+}
+
+/// --sizes WxH,WxH,... (default the paper's three resolutions).
+std::vector<std::pair<int, int>> sizesFrom(const cli::Args& a) {
+  std::vector<std::pair<int, int>> sizes;
+  std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
+  for (std::string item; std::getline(ss, item, ',');) sizes.push_back(cli::parseSize(item));
+  return sizes;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -104,11 +119,7 @@ int benchShading(const std::vector<std::string>& argv) {
   if (a.positional.empty())
     throw Error(
         "usage: tc-bench shading [--sizes 1024x768,1280x1024,1920x1080] [--repeats N] [--csv F] NAME=STORE ...");
-  std::vector<std::pair<int, int>> sizes;
-  {
-    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
-    for (std::string item; std::getline(ss, item, ',');) sizes.push_back(cli::parseSize(item));
-  }
+  const std::vector<std::pair<int, int>> sizes = sizesFrom(a);
   const int repeats = a.integer("--repeats", 5), warmup = a.integer("--warmup", 100);
   render::EglContext ctx;
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
@@ -133,10 +144,8 @@ int benchShading(const std::vector<std::string>& argv) {
                         {render::ViewMode::Textured, true},
                         {render::ViewMode::Split, true}};
   for (const std::string& spec : a.positional) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
-    const std::string name = spec.substr(0, eq);
-    const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+    const auto [name, path] = splitSpec(spec);
+    const clipmap::Store store = clipmap::Store::open(path);
     const geo::Georef g = store.manifest().georef();
     render::RenderOptions base;
     base.mode = render::ViewMode::Textured;  // loads the colour layer; the modes switch below
@@ -199,11 +208,7 @@ std::vector<View> gridViews(const std::string& store, const geo::Georef& g) {
 int benchRefine(const std::vector<std::string>& argv) {
   const cli::Args a = cli::parseArgs(argv, {"--sizes", "--repeats", "--warmup", "--csv", "--quality-size"}, {});
   if (a.positional.empty()) throw Error("usage: tc-bench refine [--sizes ...] [--quality-size WxH] NAME=STORE ...");
-  std::vector<std::pair<int, int>> sizes;
-  {
-    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
-    for (std::string item; std::getline(ss, item, ',');) sizes.push_back(cli::parseSize(item));
-  }
+  const std::vector<std::pair<int, int>> sizes = sizesFrom(a);
   const auto [qw, qh] = cli::parseSize(a.get("--quality-size").value_or("160x120"));
   const int repeats = a.integer("--repeats", 5), warmup = a.integer("--warmup", 100);
   render::EglContext ctx;
@@ -219,10 +224,8 @@ int benchRefine(const std::vector<std::string>& argv) {
   std::printf("\n| store | view | size | none ms | linear ms | bicubic ms | linear loss | bicubic loss |\n");
   std::printf("|---|---|---|---:|---:|---:|---:|---:|\n");
   for (const std::string& spec : a.positional) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
-    const std::string name = spec.substr(0, eq);
-    const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+    const auto [name, path] = splitSpec(spec);
+    const clipmap::Store store = clipmap::Store::open(path);
     const clipmap::Manifest& m = store.manifest();
     const geo::Georef g = m.georef();
     const bool allResident = clipmap::planResidency(m, 0, 0, 0).slotCount <= 2048;
@@ -398,10 +401,8 @@ int main(int argc, char** argv) {
              "fraction,mean_level,renderer\n";
     }
     for (const std::string& spec : a.positional) {
-      const auto eq = spec.find('=');
-      if (eq == std::string::npos) throw Error("tc-bench: '" + spec + "' is not NAME=STORE");
-      const std::string name = spec.substr(0, eq);
-      const clipmap::Store store = clipmap::Store::open(spec.substr(eq + 1));
+      const auto [name, path] = splitSpec(spec);
+      const clipmap::Store store = clipmap::Store::open(path);
       const geo::Georef g = store.manifest().georef();
       render::RayCaster caster(store, {});
       for (const View& v : viewsFor(name)) {

@@ -66,10 +66,7 @@ void difference(double a, double b, double& sum, int& n) {
 
 }  // namespace
 
-double Patch::raw(double s, double t) const {
-  double bs[4], bt[4];
-  basis(s, bs);
-  basis(t, bt);
+double Patch::combine(const double bs[4], const double bt[4]) const {
   // G = [[p00 p01 tt00 tt01] [p10 p11 tt10 tt11] [ts00 ts01 0 0] [ts10 ts11 0 0]] (zero twist).
   double z = 0;
   for (int i = 0; i < 2; ++i)
@@ -78,17 +75,20 @@ double Patch::raw(double s, double t) const {
   return z;
 }
 
+double Patch::raw(double s, double t) const {
+  double bs[4], bt[4];
+  basis(s, bs);
+  basis(t, bt);
+  return combine(bs, bt);
+}
+
 double Patch::at(double s, double t) const { return std::clamp(raw(s, t), lo, hi); }
 
 double Patch::dds(double s, double t) const {
   double bs[4], bt[4];
   dbasis(s, bs);
   basis(t, bt);
-  double z = 0;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      z += bs[i] * bt[j] * p[i][j] + bs[i] * bt[2 + j] * tt[i][j] + bs[2 + i] * bt[j] * ts[i][j];
-  return z;
+  return combine(bs, bt);
 }
 
 Patch makePatch(const CellHeights& h, int64_t cx, int64_t cy, double c, double lo) {

@@ -41,6 +41,9 @@ struct Patch {
   double raw(double s, double t) const;  ///< unclamped
   double at(double s, double t) const;   ///< clamped into [lo, hi]
   double dds(double s, double t) const;  ///< dh/ds of the unclamped patch
+
+ private:
+  double combine(const double bs[4], const double bt[4]) const;  ///< the Hermite form with given bases
 };
 
 /// The patch of cell (cx, cy) with height c and box bottom `lo`, tangents shared per corner.
