@@ -1,4 +1,4 @@
-add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
+add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/RenderOptions.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
                              render/ImageFiles.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
@@ -16,12 +16,28 @@ add_library(tc_imgui STATIC ${TC_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${TC_IMGUI_
 target_include_directories(tc_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
 target_link_libraries(tc_imgui PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
 
-add_executable(terracast cli/main.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp cli/RenderCommand.cpp
-                         cli/Args.cpp cli/RenderArgs.cpp cli/FlightCommands.cpp cli/BenchCommand.cpp
-                         viewer/ViewCommand.cpp viewer/Sidecar.cpp)
-tc_target_defaults(terracast)
-target_link_libraries(terracast PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+# The version (git describe), regenerated each build, rewritten only when it changes.
+add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBASE=${PROJECT_VERSION}
+                          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake)
 
-add_executable(tc-bench bench/BenchSpine.cpp cli/Args.cpp cli/RenderArgs.cpp cli/BenchCommand.cpp)
+# The commands (CLI11 command line, the options model's CLI/JSON faces): linked by the binary
+# and the tests.
+add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/Args.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
+                          cli/RenderCommand.cpp cli/FlightCommands.cpp cli/BenchCommand.cpp viewer/ViewCommand.cpp
+                          viewer/Sidecar.cpp)
+tc_target_defaults(tc_cli)
+add_dependencies(tc_cli tc_version)
+target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(tc_cli PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+
+add_executable(terracast cli/main.cpp)
+tc_target_defaults(terracast)
+target_link_libraries(terracast PRIVATE tc_cli)
+
+add_executable(tc-bench bench/BenchSpine.cpp bench/DeviceCommands.cpp cli/CommandLine.cpp cli/Args.cpp
+                        cli/BenchCommand.cpp)
 tc_target_defaults(tc-bench)
+add_dependencies(tc-bench tc_version)
+target_include_directories(tc-bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tc-bench PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo)

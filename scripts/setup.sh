@@ -11,7 +11,7 @@ PKGS=(
   libegl-dev libegl1-mesa-dev libgl1-mesa-dri libgles-dev
   libgdal-dev gdal-bin
   libgtest-dev googletest
-  libimgui-dev
+  libimgui-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth time file
 )
 missing=()

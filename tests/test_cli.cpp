@@ -168,12 +168,12 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
       {"--mode pretty", "--mode: 'pretty' is not one of"},
       {"--colormap no-such-table", "--colormap: no colour table 'no-such-table'"},
       {"--colormap bad.cpt", "bad.cpt: line 1: unknown colour name 'nocolour'"},
-      {"--colormap-range 10/5", "--colormap-range: '10/5' needs LO < HI"},
+      {"--colormap-range 10/5", "--colormap-range: '10/5' is not LO/HI in metres with LO < HI"},
       {"--sun 30", "--sun: '30' is not AZIMUTH,ELEVATION"},
       {"--shade maybe", "--shade: 'maybe' is not on or off"},
-      {"--ambient 2", "--ambient must be in 0..1"},
+      {"--ambient 2", "--ambient: '2' is not a number in 0..1"},
       {"--refine smooth", "--refine: 'smooth' is not one of none, linear, bicubic"},
-      {"--refine bicubic --refine-steps 0", "--refine-steps must be in 1..256"},
+      {"--refine bicubic --refine-steps 0", "--refine-steps: '0' is not an integer in 1..256"},
   };
   for (const auto& [opt, want] : bad) {
     r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 " + opt + " -o x.png", tmp.path());

@@ -84,11 +84,11 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
     const geo::LatLon ll = geo::parseGoto(places[k]);
     const glm::dvec2 gp = g.geoToGrid(ll);
     const float h = st.cellHeight(0, int64_t(gp.x), int64_t(gp.y));
-    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.fov, sc.width, sc.height);
+    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.options.fovDeg, sc.options.width, sc.options.height);
     glm::dvec2 s;
     ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * sc.options.heightScale}, s));
-    EXPECT_LT(std::abs(s.x - 0.5) * sc.width, 0.5);
-    EXPECT_LT(std::abs(s.y - 0.5) * sc.height, 0.5);
+    EXPECT_LT(std::abs(s.x - 0.5) * sc.options.width, 0.5);
+    EXPECT_LT(std::abs(s.y - 0.5) * sc.options.height, 0.5);
     EXPECT_EQ(render::toString(sc.options.mode), std::string(k == 0 ? "textured" : "split"));
   }
 }
@@ -132,11 +132,11 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
   const geo::Georef g = st.manifest().georef();
   const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
   const float h = st.cellHeight(0, int64_t(gp.x), int64_t(gp.y));
-  const geo::Camera cam = geo::makeCamera(g, end.pose, end.fov, end.width, end.height);
+  const geo::Camera cam = geo::makeCamera(g, end.pose, end.options.fovDeg, end.options.width, end.options.height);
   glm::dvec2 s;
   ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * 20}, s));
-  EXPECT_LT(std::abs(s.x - 0.5) * end.width, 0.5);
-  EXPECT_LT(std::abs(s.y - 0.5) * end.height, 0.5);
+  EXPECT_LT(std::abs(s.x - 0.5) * end.options.width, 0.5);
+  EXPECT_LT(std::abs(s.y - 0.5) * end.options.height, 0.5);
   // The recording: a flight file that starts high over the globe, climbs no lower than the end,
   // and finishes where the animation did.
   const geo::Flight f = geo::Flight::load(tmp / "rec.csv");
@@ -203,7 +203,7 @@ TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
   const glm::dvec3 target{gp.x, gp.y, double(st.cellHeight(0, int64_t(gp.x), int64_t(gp.y))) * 5};
   auto centreOf = [&](const std::string& shot, glm::dvec2& s) {
     const viewer::Sidecar sc = viewer::readSidecar(tmp / shot);
-    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.fov, sc.width, sc.height);
+    const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.options.fovDeg, sc.options.width, sc.options.height);
     return cam.projectGrid(target, s);
   };
   glm::dvec2 s0, s1;

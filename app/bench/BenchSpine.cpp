@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/cli/Args.h"
+#include "app/cli/CommandLine.h"
 #include "app/cli/Commands.h"
 #include "clipmap/PyramidBuilder.h"
 #include "clipmap/SyntheticGlobal.h"
@@ -378,7 +379,13 @@ int main(int argc, char** argv) {
     if (argc > 1 && std::string(argv[1]) == "refine") return benchRefine({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "shading") return benchShading({argv + 2, argv + argc});
     if (argc > 1 && std::string(argv[1]) == "build") return buildSynthetic({argv + 2, argv + argc});
-    if (argc > 1 && std::string(argv[1]) == "flight") return cli::runBench({argv + 2, argv + argc});
+    if (argc > 1 && std::string(argv[1]) == "flight") {
+      // The same command line as `terracast bench`.
+      std::vector<char*> args(argv, argv + argc);
+      static char bench[] = "bench";
+      args[1] = bench;
+      return cli::runCommandLine(int(args.size()), args.data());
+    }
     const cli::Args a = cli::parseArgs({argv + 1, argv + argc}, {"--size", "--repeats", "--csv", "--warmup"}, {});
     const auto [w, h] = cli::parseSize(a.get("--size").value_or("1920x1080"));
     const int repeats = a.integer("--repeats", 5);

@@ -12,7 +12,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
-#include "app/cli/RenderArgs.h"
+#include "app/cli/CommandLine.h"
 #include "app/reference/CpuRayCaster.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
@@ -30,12 +30,22 @@ double percentile(std::vector<double> v, double p) {
 }
 }  // namespace
 
+CommandDecl benchCommand() {
+  return {"bench", "streamed flights per resolution: fps, frame times, tiles and bytes moved", "STORE", "the tile store", 1, 1,
+       {{"--flight", "F.csv", "", "", "the flight (required)"},
+        {"--sizes", "WxH,...", "px", "1024x768,1280x1024,1920x1080", "resolutions, one flight each"},
+        {"--step", "S", "s", "1/60", "time between frames"},
+        {"--warmup", "N", "casts", "200", "unmeasured casts before each flight"},
+        {"--csv", "FILE", "", "", "one summary row per resolution"},
+        {"--json", "FILE", "", "", "the summary as JSON"},
+        {"--frames-csv", "FILE", "", "", "one row per frame"},
+        {"--quiet", nullptr, "", "", "no table"}},
+       render::kCli, runBench, ""};
+}
+
 int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }
 
-int runBench(const std::vector<std::string>& argv) {
-  std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--flight", "--sizes", "--step", "--csv", "--json", "--frames-csv", "--warmup"});
-  const Args a = parseArgs(argv, valued, {"--quiet"});
+int runBench(const Args& a) {
   if (a.positional.size() != 1 || !a.get("--flight"))
     throw Error(
         "usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] "
@@ -46,7 +56,7 @@ int runBench(const std::vector<std::string>& argv) {
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
-  const double fov = a.number("--fov", 50);
+  const double fov = ro.fovDeg;
   std::vector<std::pair<int, int>> sizes;
   {
     std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));

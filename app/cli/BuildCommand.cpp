@@ -90,11 +90,7 @@ std::string colorName(const Args& a) {
 
 }  // namespace
 
-int runBuild(const std::vector<std::string>& argv) {
-  const Args a = parseArgs(argv,
-                           {"-o", "--band", "--z-factor", "--tile-size", "--color", "--color-name", "--color-extent",
-                            "--color-bands", "--color-stretch", "--color-tile-size"},
-                           {"--force", "--quiet"});
+int runBuild(const Args& a) {
   const bool colorOnly = a.positional.empty() && a.get("--color");
   if ((a.positional.size() != 1 && !colorOnly) || !a.get("-o"))
     throw Error(

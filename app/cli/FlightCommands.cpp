@@ -8,7 +8,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
-#include "app/cli/RenderArgs.h"
+#include "app/cli/CommandLine.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -40,8 +40,8 @@ int runRenderFlight(const Args& a) {
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
-  const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
-  const double fov = a.number("--fov", 50);
+  const int w = ro.width, h = ro.height;
+  const double fov = ro.fovDeg;
   const std::string pattern = *a.get("-o");
   if (pattern.find('%') == std::string::npos) std::filesystem::create_directories(pattern);
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);

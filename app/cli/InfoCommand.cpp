@@ -12,8 +12,7 @@
 
 namespace tc::cli {
 
-int runInfo(const std::vector<std::string>& argv) {
-  const Args a = parseArgs(argv, {}, {});
+int runInfo(const Args& a) {
   if (a.positional.size() != 1) throw Error("usage: terracast info STORE");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const clipmap::Manifest& m = store.manifest();

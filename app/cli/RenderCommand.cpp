@@ -4,7 +4,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
-#include "app/cli/RenderArgs.h"
+#include "app/cli/CommandLine.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -33,7 +33,7 @@ int renderFromSidecar(const Args& a, const std::string& json) {
   ro.streaming = true;  // as in the viewer: settle the clipmap, then render
   geo::Camera cam;
   try {
-    cam = geo::makeCamera(store.manifest().georef(), sc.pose, sc.fov, sc.width, sc.height);
+    cam = geo::makeCamera(store.manifest().georef(), sc.pose, ro.fovDeg, ro.width, ro.height);
   } catch (const std::invalid_argument& e) {
     throw fileError(json, e.what());
   }
@@ -51,11 +51,8 @@ int renderFromSidecar(const Args& a, const std::string& json) {
 
 }  // namespace
 
-int runRender(const std::vector<std::string>& argv) {
-  std::set<std::string> valued = renderOptionNames();
-  valued.insert(
-      {"--camera", "--flight", "--step", "-o", "--exr", "--goto", "--range", "--heading", "--pitch", "--from-json"});
-  const Args a = parseArgs(argv, valued, {"--quiet", "--stream"});
+int runRender(const Args& a) {
+  const render::RenderOptions ro = renderOptionsFrom(a);  // bad options first, before anything is opened
   if (a.get("--flight")) return runRenderFlight(a);
   if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
   if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
@@ -77,10 +74,8 @@ int runRender(const std::vector<std::string>& argv) {
       throw Error(std::string("--camera: ") + e.what());
     }
   }
-  const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
-  render::RenderOptions ro = renderOptionsFrom(a);
-  ro.streaming = a.has("--stream");
-  const double fov = a.number("--fov", 50);
+  const int w = ro.width, h = ro.height;
+  const double fov = ro.fovDeg;
 
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const geo::Georef georef = store.manifest().georef();

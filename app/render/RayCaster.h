@@ -13,49 +13,13 @@
 
 #include "app/render/DisplayTransform.h"
 #include "app/render/GlObjects.h"
+#include "app/render/RenderOptions.h"
 #include "clipmap/ClipmapCache.h"
 #include "clipmap/Residency.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 
 namespace tc::render {
-
-enum class LodMode { Paper = 0, Pixel = 1, Exact = 2 };
-LodMode parseLodMode(const std::string& s);  ///< "paper" | "pixel" | "exact"; throws tc::Error
-const char* toString(LodMode m);
-
-/// What a hit pixel shows (issue 4): the colour map, or the paper's Fig. 5 level views, or a
-/// heat map of traversal steps per ray (hits and misses).
-enum class ViewMode { Colormap = 0, Textured = 1, Split = 2, LLow = 3, LOpt = 4, LTex = 5, Steps = 6 };
-ViewMode parseViewMode(const std::string& s);  ///< throws tc::Error naming the choices
-const char* toString(ViewMode m);
-
-/// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
-enum class RefineMode { None = 0, Linear = 1, Bicubic = 2 };
-RefineMode parseRefineMode(const std::string& s);  ///< throws tc::Error naming the choices
-const char* toString(RefineMode m);
-
-struct RenderOptions {
-  LodMode lod = LodMode::Paper;
-  double lodBias = 0;
-  double heightScale = 1;
-  int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
-  int activeTiles = 0;  ///< 0 = every tile resident; else an N x N active area per level
-  double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
-  bool shade = true;  ///< hillshade; off = flat colours
-  RefineMode refine = RefineMode::None;
-  int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
-  ViewMode mode = ViewMode::Colormap;
-  std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
-  std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
-  std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
-  DisplayOptions display;  ///< OCIO display transform (built-in sRGB by default)
-  /// Stream through the clipmap (active/clip areas, worker threads, per-frame upload budget)
-  /// instead of making every tile resident. Fixed at construction.
-  bool streaming = false;
-  clipmap::ClipmapConfig clip;
-  int uploadThreads = 1;  ///< threads copying a frame's tiles into the upload ring (GL thread included)
-};
 
 /// What one streamed frame cost and moved.
 struct FrameTiming {

@@ -1,9 +1,11 @@
 #include "app/viewer/Sidecar.h"
 
+#include <sys/stat.h>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "geo/Error.h"
@@ -12,110 +14,155 @@ namespace tc::viewer {
 
 namespace {
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+using render::OptionType;
+constexpr const char* kFormat = "terracast-screenshot-1";
+constexpr long kMaxBytes = 1 << 20;
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
+/// The JSON value as the option's text (what the command line would carry), or "" with ok=false
+/// for a value of the wrong JSON type.
+std::string asText(const render::OptionSpec& s, const nlohmann::json& v, bool& ok) {
+  ok = true;
+  switch (s.type) {
+    case OptionType::Real:
+    case OptionType::Int:
+      if (v.is_number_integer()) return std::to_string(v.get<long long>());
+      if (v.is_number()) {
+        char b[40];
+        std::snprintf(b, sizeof b, "%.17g", v.get<double>());
+        return b;
+      }
+      break;
+    case OptionType::OnOff:
+    case OptionType::Flag:
+      if (v.is_boolean()) return v.get<bool>() ? "on" : "off";
+      if (v.is_string()) return v.get<std::string>();
+      break;
+    default:
+      if (v.is_string()) return v.get<std::string>();
+      break;
   }
-  return o + "\"";
+  ok = false;
+  return v.dump();
 }
 
 }  // namespace
 
-void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& p, double fov, int width,
-                  int height, const render::RenderOptions& o) {
-  std::ostringstream j;
-  j << "{\n  \"store\": " << quoted(store) << ",\n"
-    << "  \"lat\": " << num(p.latDeg) << ", \"lon\": " << num(p.lonDeg) << ", \"alt\": " << num(p.altM)
-    << ", \"heading\": " << num(p.headingDeg) << ", \"pitch\": " << num(p.pitchDeg) << ", \"roll\": " << num(p.rollDeg)
-    << ",\n  \"fov\": " << num(fov) << ", \"width\": " << width << ", \"height\": " << height << ",\n"
-    << "  \"mode\": " << quoted(render::toString(o.mode)) << ", \"lod\": " << quoted(render::toString(o.lod))
-    << ", \"lod_bias\": " << num(o.lodBias) << ", \"height_scale\": " << num(o.heightScale) << ",\n"
-    << "  \"refine\": " << quoted(render::toString(o.refine)) << ", \"refine_steps\": " << o.refineSteps
-    << ", \"colormap\": " << quoted(o.colormap) << ", \"color_layer\": " << quoted(o.colorLayer) << ",\n"
-    << "  \"shade\": " << (o.shade ? 1 : 0) << ", \"sun_azimuth\": " << num(o.sunAzimuthDeg)
-    << ", \"sun_elevation\": " << num(o.sunElevationDeg) << ", \"ambient\": " << num(o.ambient) << "\n}\n";
+nlohmann::json optionsToJson(const render::RenderOptions& o) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const render::OptionSpec& s : render::optionTable()) {
+    if (!(s.scope & render::kJson)) continue;
+    const std::string v = s.get(o);
+    switch (s.type) {
+      case OptionType::Real:
+        j[s.jsonKey()] = std::strtod(v.c_str(), nullptr);
+        break;
+      case OptionType::Int:
+        j[s.jsonKey()] = std::strtoll(v.c_str(), nullptr, 10);
+        break;
+      case OptionType::OnOff:
+      case OptionType::Flag:
+        j[s.jsonKey()] = v == "on";
+        break;
+      default:
+        j[s.jsonKey()] = v;
+    }
+  }
+  return j;
+}
+
+void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const std::string& context) {
+  if (!obj.is_object()) throw Error(context + "\"options\" is not an object");
+  for (const auto& [key, value] : obj.items()) {
+    const render::OptionSpec* s = render::findOption(key);
+    if (!s || !(s->scope & render::kJson) || key != s->jsonKey()) {
+      std::vector<std::string> keys;
+      for (const render::OptionSpec& t : render::optionTable())
+        if (t.scope & render::kJson) keys.push_back(t.jsonKey());
+      const std::string near = render::nearestName(key, keys);
+      throw Error(context + "unknown option \"" + key + "\"" + (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+    }
+    bool ok = true;
+    const std::string text = asText(*s, value, ok);
+    try {
+      if (!ok) throw Error(std::string("--") + s->name + ": '" + text + "' is not " + s->validRange());
+      s->apply(o, text);
+    } catch (const Error& e) {
+      throw Error(context + e.what());
+    }
+  }
+  try {
+    render::validate(o);
+  } catch (const Error& e) {
+    throw Error(context + e.what());
+  }
+}
+
+void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& p,
+                  const render::RenderOptions& o) {
+  std::error_code ec;
+  const std::string abs = std::filesystem::absolute(store, ec).lexically_normal().string();
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["store"] = ec ? store : abs;
+  j["camera"] = {{"lat", p.latDeg},       {"lon", p.lonDeg},       {"alt", p.altM},
+                 {"heading", p.headingDeg}, {"pitch", p.pitchDeg}, {"roll", p.rollDeg}};
+  j["options"] = optionsToJson(o);
   const std::string tmp = path + ".partial";
   {
     std::ofstream f(tmp);
-    f << j.str();
-    if (!f) throw fileError(path, "cannot write the sidecar");
+    f << j.dump(2) << '\n';
+    f.close();
+    if (!f) {
+      std::filesystem::remove(tmp, ec);
+      throw fileError(path, "cannot write the sidecar");
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw fileError(path, "cannot write the sidecar: " + ec.message());
 }
 
 Sidecar readSidecar(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw fileError(path, "cannot open the sidecar (no such file)");
+  if (!S_ISREG(st.st_mode)) throw fileError(path, "is not a regular file");
+  if (st.st_size > kMaxBytes) throw fileError(path, "is larger than 1 MiB: not a screenshot sidecar");
   std::ifstream f(path);
   if (!f) throw fileError(path, "cannot open the sidecar");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string t = ss.str();
-  // A flat JSON object of numbers and strings (what writeSidecar writes).
-  std::map<std::string, std::string> kv;
-  size_t i = 0;
-  while ((i = t.find('"', i)) != std::string::npos) {
-    const size_t k1 = t.find('"', i + 1);
-    if (k1 == std::string::npos) break;
-    const std::string key = t.substr(i + 1, k1 - i - 1);
-    size_t c = t.find_first_not_of(" \t\n", k1 + 1);
-    if (c == std::string::npos || t[c] != ':') throw fileError(path, "malformed JSON near '" + key + "'");
-    c = t.find_first_not_of(" \t\n", c + 1);
-    if (c == std::string::npos) throw fileError(path, "malformed JSON near '" + key + "'");
-    std::string value;
-    if (t[c] == '"') {
-      size_t e = c + 1;
-      for (; e < t.size() && t[e] != '"'; ++e) {
-        if (t[e] == '\\' && e + 1 < t.size()) ++e;
-        value += t[e];
-      }
-      i = e + 1;
-    } else {
-      const size_t e = t.find_first_of(",}\n", c);
-      value = t.substr(c, e - c);
-      i = e;
-    }
-    kv[key] = value;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    if (const size_t k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
+    throw fileError(path, "not JSON: " + what);
   }
-  auto str = [&](const char* k) {
-    auto it = kv.find(k);
-    if (it == kv.end()) throw fileError(path, std::string("no \"") + k + "\" field");
-    return it->second;
-  };
-  auto number = [&](const char* k) {
-    const std::string v = str(k);
-    char* end = nullptr;
-    const double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end) throw fileError(path, std::string("\"") + k + "\" is not a number");
-    return d;
-  };
+  const std::string ctx = path + ": ";
+  if (!j.is_object()) throw fileError(path, "not a screenshot sidecar (a JSON object)");
+  if (!j.contains("format") || j["format"] != kFormat)
+    throw fileError(path, std::string("not a screenshot sidecar (\"format\" is not \"") + kFormat + "\")");
+  if (!j.contains("store") || !j["store"].is_string() || j["store"].get<std::string>().empty())
+    throw fileError(path, "no \"store\" path");
   Sidecar s;
-  s.store = str("store");
-  s.pose = {number("lat"), number("lon"), number("alt"), number("heading"), number("pitch"), number("roll")};
-  s.fov = number("fov");
-  s.width = int(number("width"));
-  s.height = int(number("height"));
-  render::RenderOptions& o = s.options;
-  o.mode = render::parseViewMode(str("mode"));
-  o.lod = render::parseLodMode(str("lod"));
-  o.lodBias = number("lod_bias");
-  o.heightScale = number("height_scale");
-  o.refine = render::parseRefineMode(str("refine"));
-  o.refineSteps = int(number("refine_steps"));
-  o.colormap = str("colormap");
-  o.colorLayer = str("color_layer");
-  o.shade = number("shade") != 0;
-  o.sunAzimuthDeg = number("sun_azimuth");
-  o.sunElevationDeg = number("sun_elevation");
-  o.ambient = number("ambient");
+  s.store = j["store"].get<std::string>();
+  if (!j.contains("camera") || !j["camera"].is_object()) throw fileError(path, "no \"camera\" object");
+  const nlohmann::json& c = j["camera"];
+  auto field = [&](const char* k, double lo, double hi) {
+    if (!c.contains(k) || !c[k].is_number()) throw fileError(path, std::string("camera \"") + k + "\" is not a number");
+    const double v = c[k].get<double>();
+    if (!(std::isfinite(v) && v >= lo && v <= hi))
+      throw fileError(path, std::string("camera \"") + k + "\": " + c[k].dump() + " is not in " +
+                                std::to_string(lo) + ".." + std::to_string(hi));
+    return v;
+  };
+  s.pose = {field("lat", -90, 90),         field("lon", -1e3, 1e3),      field("alt", -1e5, 1e9),
+            field("heading", -1e4, 1e4),  field("pitch", -90, 90),     field("roll", -1e4, 1e4)};
+  for (const auto& [k, v] : c.items())
+    if (k != "lat" && k != "lon" && k != "alt" && k != "heading" && k != "pitch" && k != "roll")
+      throw fileError(path, "unknown camera field \"" + k + "\"");
+  if (j.contains("options")) optionsFromJson(s.options, j["options"], ctx);
+  for (const auto& [k, v] : j.items())
+    if (k != "format" && k != "store" && k != "camera" && k != "options")
+      throw fileError(path, "unknown field \"" + k + "\"");
   return s;
 }
 

@@ -1,26 +1,33 @@
 #pragma once
-// The JSON sidecar of a viewer screenshot: camera, image size and the render options, from which
-// `terracast render --from-json` reproduces the same image.
+// The JSON sidecar of a viewer screenshot: the store (absolute path), the camera and every render
+// option (the options model's JSON face), from which `terracast render --from-json` reproduces
+// the same image from any working directory.
+
+#include <nlohmann/json.hpp>
 
 #include <string>
 
-#include "app/render/RayCaster.h"
+#include "app/render/RenderOptions.h"
 #include "geo/Camera.h"
 
 namespace tc::viewer {
 
 struct Sidecar {
-  std::string store;
+  std::string store;  ///< absolute
   geo::CameraPose pose;
-  double fov = 50;
-  int width = 0, height = 0;
-  render::RenderOptions options;
+  render::RenderOptions options;  ///< image size and field of view included
 };
 
+/// Every JSON-scoped option, keyed by OptionSpec::jsonKey(): numbers, booleans, strings.
+nlohmann::json optionsToJson(const render::RenderOptions& o);
+/// Sets the options an object names (others keep their defaults). A wrong type, a bad value or an
+/// unknown key throws the options model's one-line error prefixed by `context` ("FILE: ").
+void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const std::string& context);
+
 /// Written atomically (temporary name, then rename); tc::Error naming the file on failure.
-void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& pose, double fov, int width,
-                  int height, const render::RenderOptions& options);
-/// tc::Error "PATH: problem" for a missing file or a missing / malformed field.
+void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& pose,
+                  const render::RenderOptions& options);
+/// tc::Error "PATH: problem" for a missing file, malformed JSON, a missing camera field or a bad option.
 Sidecar readSidecar(const std::string& path);
 
 }  // namespace tc::viewer

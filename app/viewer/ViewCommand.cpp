@@ -23,7 +23,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
-#include "app/cli/RenderArgs.h"
+#include "app/cli/CommandLine.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "app/viewer/Sidecar.h"
@@ -191,7 +191,11 @@ struct Viewer {
     const geo::Camera c = camera();
     const render::Frame f = caster->render(c);
     render::writePng(png, f);
-    viewer::writeSidecar(png + ".json", store.path(), pose, fov, width, height, ro);
+    render::RenderOptions o = ro;
+    o.fovDeg = fov;
+    o.width = width;
+    o.height = height;
+    viewer::writeSidecar(png + ".json", store.path(), pose, o);
     std::printf("screenshot %s (+ .json: terracast render %s --from-json %s.json -o ...)\n", png.c_str(),
                 store.path().c_str(), png.c_str());
   }
@@ -412,10 +416,7 @@ struct Viewer {
 
 }  // namespace
 
-int runView(const std::vector<std::string>& argv) {
-  std::set<std::string> valued = renderOptionNames();
-  valued.insert({"--camera", "--goto", "--range", "--script", "--play"});
-  const Args a = parseArgs(argv, valued, {"--no-vsync"});
+int runView(const Args& a) {
   if (a.positional.size() != 1)
     throw Error(
         "usage: terracast view STORE [--goto POSITION [--range M] | --camera LAT,LON,ALT,HEADING,PITCH] [--size WxH] "
@@ -423,8 +424,8 @@ int runView(const std::vector<std::string>& argv) {
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   Viewer v(store, renderOptionsFrom(a));
   v.ro.streaming = true;
-  v.fov = a.number("--fov", 50);
-  const auto [w, h] = parseSize(a.get("--size").value_or("1280x720"));
+  v.fov = v.ro.fovDeg;
+  const int w = v.ro.width, h = v.ro.height;
   v.width = w;
   v.height = h;
   std::vector<std::string> script;

@@ -1,0 +1,82 @@
+// The commands and their own options (the render options come from the options model).
+#include "app/cli/Commands.h"
+
+#include "app/cli/CommandLine.h"
+
+namespace tc::cli {
+
+namespace {
+
+const char* kBuildFooter =
+    "SRC: any single-band GDAL raster (GeoTIFF, NetCDF, SRTM .hgt, VRT, ...) in EPSG:4326 or a UTM/UPS zone,\n"
+    "or synthetic:fractal:WxH[:SEED] / synthetic:city:... / synthetic:global:... (SYNTHETIC test terrain).\n"
+    "Without SRC, --color IMG adds a colour layer to the existing STORE.\n"
+    "Example: terracast build data/etopo5.tif -o stores/etopo5.tcs --color data/earth-blue-marble.jpg \\\n"
+    "           --color-extent -180,-90,180,90";
+
+const char* kRenderFooter =
+    "The camera: --camera LAT,LON,ALT,HEADING,PITCH[,ROLL] (degrees, metres above the data's datum; heading\n"
+    "clockwise from true north, pitch negative looking down), or --goto POSITION (decimal, DMS, UTM/UPS or MGRS)\n"
+    "seen from --range metres, or --from-json SHOT.json (a viewer screenshot's sidecar), or --flight F.csv.\n"
+    "Example: terracast render stores/etopo5.tcs --goto '27.99,86.93' --range 60000 --height-scale 3 -o everest.png";
+
+const char* kViewFooter =
+    "Keys: W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto,\n"
+    "1-7 view modes, R refinement, V vsync, P screenshot (+ JSON sidecar), F record a flight, H help, F1 HUD.\n"
+    "Script commands (--script): goto POSITION [@ RANGE], flyto, camera, fly, zoom, orbit, set OPTION VALUE,\n"
+    "mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
+
+const std::vector<OptionDecl> kCameraOptions = {
+    {"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "", "the camera pose"},
+    {"--goto", "POSITION", "", "", "put a place (decimal, DMS, UTM/UPS, MGRS) on the screen centre"},
+    {"--range", "M", "m", "2000", "with --goto: distance from the place"},
+    {"--heading", "DEG", "deg", "0", "with --goto: view heading, clockwise from true north"},
+    {"--pitch", "DEG", "deg", "-45", "with --goto: view pitch (negative looks down)"},
+};
+
+std::vector<OptionDecl> concat(std::vector<OptionDecl> a, const std::vector<OptionDecl>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+const std::vector<CommandDecl>& commands() {
+  static const std::vector<CommandDecl> cmds = {
+      {"build", "a DEM (or imagery) -> a max-pyramid tile store", "SRC", "the DEM: a GDAL raster or a synthetic: spec (see below)", 0, 1,
+       {{"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
+        {"--band", "N", "", "the only band", "the raster band holding heights"},
+        {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
+        {"--tile-size", "N", "samples", "512", "tile side"},
+        {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
+        {"--quiet", nullptr, "", "", "no progress bar, no summary"},
+        {"--color", "IMG", "", "", "drape this image as a colour layer"},
+        {"--color-name", "NAME", "", "the image's file name", "colour layer name (letters, digits, - and _)"},
+        {"--color-extent", "W,S,E,N", "CRS units", "the image's georeference",
+         "place a plain image by its extent in the heights' CRS"},
+        {"--color-bands", "R,G,B", "", "1,2,3", "bands of the image used as red, green, blue"},
+        {"--color-stretch", "none|auto|LO/HI", "", "none", "contrast stretch (auto: each band's 2-98 % cut)"},
+        {"--color-tile-size", "N", "texels", "512", "colour layer tile side"}},
+       0, runBuild, kBuildFooter},
+      {"info", "what a store holds: CRS, grid, levels, extent, heights, colour layers", "STORE", "the tile store (a directory)", 1, 1, {}, 0, runInfo,
+       ""},
+      {"render", "headless ray cast (EGL) of one view or a flight -> PNG / EXR", "STORE", "the tile store (with --from-json: the sidecar's unless given)", 0, 1,
+       concat(kCameraOptions,
+              {{"-o", "PNG", "", "", "8-bit sRGB image (with --flight: a directory or a PATTERN with one %0Nd)"},
+               {"--exr", "EXR", "", "", "float channels: lat, lon, height, col, row, distance, level, steps"},
+               {"--from-json", "SHOT.json", "", "", "re-render a viewer screenshot from its sidecar"},
+               {"--flight", "F.csv", "", "", "render every frame of a flight (t,lat,lon,alt,heading,pitch,roll)"},
+               {"--step", "S", "s", "1/30", "with --flight: time between frames"},
+               {"--quiet", nullptr, "", "", "no summary line"}}),
+       render::kCli, runRender, kRenderFooter},
+      {"view", "the interactive viewer (GLFW window, HUD, goto, screenshots, scripts)", "STORE", "the tile store", 1, 1,
+       concat(kCameraOptions, {{"--script", "FILE", "", "", "run viewer commands from FILE, then quit"},
+                               {"--play", "F.csv", "", "", "play a flight"},
+                               {"--no-vsync", nullptr, "", "", "do not wait for the display's refresh"}}),
+       render::kCli, runView, kViewFooter},
+      benchCommand(),
+  };
+  return cmds;
+}
+
+}  // namespace tc::cli

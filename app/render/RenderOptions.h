@@ -1,0 +1,131 @@
+#pragma once
+// The options model: every render, image and streaming option in one table (name, type, unit,
+// default, valid range, help). The command line (app/cli), the screenshot sidecar's JSON, the
+// viewer's HUD and script commands all read and write RenderOptions through this table, so a bad
+// value anywhere is the same one-line error: "--NAME: 'VALUE' is not ... (valid: RANGE)".
+//
+// Adding an option: a field in RenderOptions, one row in optionTable() (RenderOptions.cpp), and
+// its use (a shader parameter in render/ShaderParams.h, or the caster, or the clipmap config).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "app/render/DisplayTransform.h"
+#include "clipmap/ClipmapCache.h"
+#include "shaders/ShaderEnums.h"
+
+namespace tc::render {
+
+/// §3.4: where a ray stops descending.
+enum class LodMode { Paper = TC_LOD_PAPER, Pixel = TC_LOD_PIXEL, Exact = TC_LOD_EXACT };
+/// What a hit pixel shows (issue 4): the colour map, the imagery, both, the paper's Fig. 5 level
+/// views, or a heat map of traversal steps per ray.
+enum class ViewMode {
+  Colormap = TC_MODE_COLORMAP,
+  Textured = TC_MODE_TEXTURED,
+  Split = TC_MODE_SPLIT,
+  LLow = TC_MODE_L_LOW,
+  LOpt = TC_MODE_L_OPT,
+  LTex = TC_MODE_L_TEX,
+  Steps = TC_MODE_STEPS
+};
+/// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
+enum class RefineMode { None = TC_REFINE_NONE, Linear = TC_REFINE_LINEAR, Bicubic = TC_REFINE_BICUBIC };
+
+LodMode parseLodMode(const std::string& s);  ///< throws tc::Error naming the choices
+ViewMode parseViewMode(const std::string& s);
+RefineMode parseRefineMode(const std::string& s);
+const char* toString(LodMode m);
+const char* toString(ViewMode m);
+const char* toString(RefineMode m);
+/// The view modes that need a colour layer.
+bool needsColorLayer(ViewMode m);
+
+struct RenderOptions {
+  RenderOptions();  ///< the defaults (reader and copy threads from the core count)
+  // Image.
+  double fovDeg = 50;  ///< vertical field of view
+  int width = 1280, height = 720;
+  // Traversal.
+  LodMode lod = LodMode::Paper;
+  double lodBias = 0;
+  double heightScale = 1;
+  int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
+  int activeTiles = 0;  ///< static renders: 0 = every tile resident; else an N x N active area per level
+  RefineMode refine = RefineMode::None;
+  int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
+  // Shading and colour.
+  ViewMode mode = ViewMode::Colormap;
+  double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
+  bool shade = true;                  ///< hillshade; off = flat colours
+  std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
+  std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
+  std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
+  DisplayOptions display;  ///< OCIO display transform (built-in sRGB by default)
+  // Streaming. Stream through the clipmap (active/clip areas, reader threads, per-frame upload
+  // budget) instead of making every tile resident. Fixed at construction of a RayCaster.
+  bool streaming = false;
+  clipmap::ClipmapConfig clip;
+  int uploadThreads = 1;  ///< threads copying a frame's tiles into the upload ring (GL thread included)
+};
+
+/// How an option is written: its value's shape on the command line and in JSON.
+enum class OptionType {
+  Real,    ///< a finite number in [min, max]
+  Int,     ///< an integer in [min, max]
+  Choice,  ///< one of `choices`
+  OnOff,   ///< on | off (JSON: true | false)
+  Flag,    ///< present or not (CLI: --NAME with no value; JSON: true | false)
+  Text,    ///< free text (a name or a path); `nonEmpty` refuses ""
+  Size,    ///< WIDTHxHEIGHT, each in [min, max]
+  Sun,     ///< AZIMUTH,ELEVATION in degrees
+  Range,   ///< LO/HI (metres), or "auto"
+};
+
+/// Where an option may be set.
+enum OptionScope : unsigned {
+  kCli = 1,     ///< render / view / bench command lines
+  kJson = 2,    ///< stored in and read from the screenshot sidecar
+  kScript = 4,  ///< `set NAME VALUE` in a viewer script or the HUD
+};
+
+struct OptionSpec {
+  const char* name;   ///< "lod-bias": CLI --lod-bias, JSON "lod_bias", script "set lod-bias"
+  const char* group;  ///< help section
+  OptionType type;
+  const char* unit;  ///< "deg", "m", "MiB", ... ("" for none)
+  const char* help;
+  double min = 0, max = 0;             ///< Real, Int, Size
+  std::vector<const char*> choices{};  ///< Choice
+  unsigned scope = kCli | kJson | kScript;
+  bool nonEmpty = false;  ///< Text
+  std::string (*get)(const RenderOptions&) = nullptr;
+  void (*set)(RenderOptions&, const std::string&) = nullptr;  ///< the checked text, parsed
+
+  std::string jsonKey() const;      ///< '-' -> '_'
+  std::string validRange() const;  ///< "-16..16", "paper, pixel, exact", "on, off", ...
+  /// Parses and checks `value`, then stores it; throws tc::Error "--NAME: 'VALUE' ... (valid: ...)".
+  void apply(RenderOptions& o, const std::string& value) const;
+  std::string value(const RenderOptions& o) const { return get(o); }
+};
+
+/// Every option, in help order.
+const std::vector<OptionSpec>& optionTable();
+/// By name ("lod-bias", "--lod-bias" or "lod_bias"); null if none.
+const OptionSpec* findOption(std::string_view name);
+/// The option nearest to a misspelt name (edit distance), for "did you mean" hints; "" if none close.
+std::string nearestOption(std::string_view name, unsigned scope);
+/// The candidate nearest to a misspelt name (leading dashes ignored); "" if none is close.
+std::string nearestName(std::string_view name, const std::vector<std::string>& candidates);
+/// Checks what no single option can: the clip area holds the active area.
+void validate(const RenderOptions& o);
+/// Sets one option by name; unknown names and bad values throw one-line tc::Errors.
+void setOption(RenderOptions& o, std::string_view name, const std::string& value);
+/// The canonical text of an option's current value (what `apply` reads back identically).
+std::string optionValue(const RenderOptions& o, std::string_view name);
+
+}  // namespace tc::render

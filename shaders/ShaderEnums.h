@@ -1,0 +1,31 @@
+// The enumerations shared by C++ (app/render/RenderOptions.h) and GLSL (prepended to every
+// shader by ShaderProgram): one definition, no magic numbers on either side. Plain #defines, so
+// the file is valid C++ and GLSL 4.50 alike.
+#ifndef TC_SHADER_ENUMS_H
+#define TC_SHADER_ENUMS_H
+
+// LodMode: where a ray stops descending (§3.4).
+#define TC_LOD_PAPER 0
+#define TC_LOD_PIXEL 1
+#define TC_LOD_EXACT 2
+
+// ViewMode: what a hit pixel shows.
+#define TC_MODE_COLORMAP 0
+#define TC_MODE_TEXTURED 1
+#define TC_MODE_SPLIT 2
+#define TC_MODE_L_LOW 3
+#define TC_MODE_L_OPT 4
+#define TC_MODE_L_TEX 5
+#define TC_MODE_STEPS 6
+
+// RefineMode: surface refinement (§3.6).
+#define TC_REFINE_NONE 0
+#define TC_REFINE_LINEAR 1
+#define TC_REFINE_BICUBIC 2
+
+// layers::ColorModel: the space a colour table is interpolated in.
+#define TC_CMAP_LINEAR_RGB 0
+#define TC_CMAP_SRGB_RGB 1
+#define TC_CMAP_HSV 2
+
+#endif
