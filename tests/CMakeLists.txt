@@ -57,3 +57,6 @@ tc_test(test_viewer gpu test_viewer.cpp)  # runs terracast view under xvfb-run (
 target_link_libraries(test_viewer PRIVATE tc_render tc_clipmap tc_geo PkgConfig::OIIO)
 target_link_libraries(test_viewer PRIVATE tc_cli)
 add_dependencies(test_viewer terracast)
+tc_test(test_options gpu test_options.cpp)  # the options table through the real binary (renders on llvmpipe)
+target_link_libraries(test_options PRIVATE tc_cli)
+add_dependencies(test_options terracast)

@@ -164,7 +164,7 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   // Colour and view options (issue 4): one line naming the option and the problem, no image.
   sh("printf '0 red 10 nocolour\\n' > '" + tmp / "bad.cpt'");
   const std::pair<const char*, const char*> bad[] = {
-      {"--mode textured --color-layer nope", "no colour layer 'nope'"},
+      {"--mode textured --color-layer nope", "--color-layer: 'nope' is not a colour layer of"},
       {"--mode pretty", "--mode: 'pretty' is not one of"},
       {"--colormap no-such-table", "--colormap: no colour table 'no-such-table'"},
       {"--colormap bad.cpt", "bad.cpt: line 1: unknown colour name 'nocolour'"},
@@ -185,7 +185,7 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   r = run("render '" + tc::test::storeDir() + "/srtm3.tcs' --camera 57.5,11.7,3000,0,-30 --mode split -o x.png",
           tmp.path());
   EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.err.find("needs a colour layer, and this store has none"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has no colour layer (add one: terracast build --color IMG -o STORE)"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.png"));
   r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 --colormap globe --sun 90,30 --shade off -o x.png",
           tmp.path());

@@ -65,7 +65,9 @@ void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
     if (!o.value) {
       sub.add_flag(o.name, p.flags[o.name], o.help);
     } else {
-      sub.add_option(o.name, p.values[o.name], describe(o.help, o.unit, o.def))->type_name(o.value);
+      sub.add_option(o.name, p.values[o.name], describe(o.help, o.unit, o.def))
+          ->type_name(o.value)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
     }
   }
   if (!c.renderScope) return;
@@ -81,6 +83,7 @@ void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
       const std::string def = s.get(defaults);
       sub.add_option(name, p.values[name], describe(s.help, s.unit, def.empty() ? "\"\"" : def))
           ->type_name(typeName(s))
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
           ->group(group + " options");
     }
   }
@@ -139,8 +142,19 @@ int runCommandLine(int argc, char** argv) {
     declare(*sub, cmds[i], parsed[i]);
     subs.push_back(sub);
   }
+  // "--name=" with nothing after '=' is an empty value (CLI11 would take the next argument).
+  std::vector<std::string> args;
+  for (int i = argc - 1; i >= 1; --i) {  // CLI11 wants them reversed
+    const std::string s = argv[i];
+    if (s.size() > 3 && s.rfind("--", 0) == 0 && s.back() == '=' && s.find('=') == s.size() - 1) {
+      args.push_back("");
+      args.push_back(s.substr(0, s.size() - 1));
+    } else {
+      args.push_back(s);
+    }
+  }
   try {
-    app.parse(argc, argv);
+    app.parse(args);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);  // the help of the command given (CLI11 delegates), exit 0
   } catch (const CLI::ParseError& e) {

@@ -67,6 +67,7 @@ const std::vector<CommandDecl>& commands() {
                {"--from-json", "SHOT.json", "", "", "re-render a viewer screenshot from its sidecar"},
                {"--flight", "F.csv", "", "", "render every frame of a flight (t,lat,lon,alt,heading,pitch,roll)"},
                {"--step", "S", "s", "1/30", "with --flight: time between frames"},
+               {"--sidecar", nullptr, "", "", "also write PNG.json: the store, camera and every option (--from-json)"},
                {"--quiet", nullptr, "", "", "no summary line"}}),
        render::kCli, runRender, kRenderFooter},
       {"view", "the interactive viewer (GLFW window, HUD, goto, screenshots, scripts)", "STORE", "the tile store", 1, 1,

@@ -22,85 +22,36 @@ double groundHeight(const clipmap::Store& store, glm::dvec2 g) {
   const float h = store.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
   return std::isnan(h) ? store.manifest().hMinM : double(h);
 }
-/// `terracast render [STORE] --from-json SHOT.json -o out.png`: a viewer screenshot again,
-/// headless, from its sidecar (camera, size, options; the store from the sidecar unless given).
-int renderFromSidecar(const Args& a, const std::string& json) {
-  const viewer::Sidecar sc = viewer::readSidecar(json);
-  const auto o = a.get("-o");
-  if (!o && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
-  const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
-  render::RenderOptions ro = sc.options;
-  ro.streaming = true;  // as in the viewer: settle the clipmap, then render
-  geo::Camera cam;
+/// --goto POSITION [--range M] [--heading DEG] [--pitch DEG]: the place (decimal, DMS, UTM or
+/// MGRS) on the screen centre, seen from --range metres.
+geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text, double heightScale) {
+  const geo::Georef georef = store.manifest().georef();
+  const geo::LatLon ll = geo::parseGoto(text);
+  glm::dvec2 g{-1, -1};
   try {
-    cam = geo::makeCamera(store.manifest().georef(), sc.pose, ro.fovDeg, ro.width, ro.height);
-  } catch (const std::invalid_argument& e) {
-    throw fileError(json, e.what());
+    g = georef.geoToGrid(ll);
+  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
   }
-  render::EglContext ctx;
-  render::RayCaster caster(store, ro);
-  for (int i = 0; i < 100000; ++i) {
-    const render::FrameTiming ft = caster.step(cam);
-    if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
-  }
-  const render::Frame f = caster.render(cam);
-  if (o) render::writePng(*o, f);
-  if (auto e = a.get("--exr")) render::writeExr(*e, f, store.manifest().georef());
-  return 0;
+  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height())))
+    throw Error("--goto: " + std::to_string(ll.latDeg) + ", " + std::to_string(ll.lonDeg) + " is outside " +
+                store.path());
+  const double range = a.number("--range", 2000), heading = a.number("--heading", 0), pitch = a.number("--pitch", -45);
+  if (!(range > 0 && range <= 1e9)) throw Error("--range: '" + *a.get("--range") + "' is not a number in 0..1e9 m (> 0)");
+  if (!(pitch >= -90 && pitch <= 90)) throw Error("--pitch: '" + *a.get("--pitch") + "' is not a number in -90..90 deg");
+  return geo::lookAtPose(georef, {g.x, g.y, groundHeight(store, g) * heightScale}, range, heading, pitch);
 }
 
-}  // namespace
-
-int runRender(const Args& a) {
-  const render::RenderOptions ro = renderOptionsFrom(a);  // bad options first, before anything is opened
-  if (a.get("--flight")) return runRenderFlight(a);
-  if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
-  if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
-    throw Error(
-        "usage: terracast render STORE (--camera LAT,LON,ALT,HEADING,PITCH[,ROLL] | --goto POSITION [--range M] "
-        "[--heading DEG] [--pitch DEG]) [-o out.png] [--exr out.exr]");
-  if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
-  auto endsWith = [](const std::string& s, const std::string& e) {
-    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-  };
-  if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
-  if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
-  geo::CameraPose pose;
-  const bool gotoTarget = a.get("--goto").has_value();
-  if (!gotoTarget) {
-    try {
-      pose = geo::parseCameraPose(*a.get("--camera"));
-    } catch (const std::invalid_argument& e) {
-      throw Error(std::string("--camera: ") + e.what());
-    }
-  }
-  const int w = ro.width, h = ro.height;
-  const double fov = ro.fovDeg;
-
-  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+/// One still: settled (when streaming), cast, written; the summary line unless --quiet.
+int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPose& pose,
+                const render::RenderOptions& ro) {
   const geo::Georef georef = store.manifest().georef();
-  if (gotoTarget) {
-    // The target (decimal, DMS, UTM or MGRS) on the screen centre, seen from --range metres.
-    const geo::LatLon ll = geo::parseGoto(*a.get("--goto"));
-    glm::dvec2 g{-1, -1};
-    try {
-      g = georef.geoToGrid(ll);
-    } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
-    }
-    if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height())))
-      throw Error("--goto: " + std::to_string(ll.latDeg) + ", " + std::to_string(ll.lonDeg) + " is outside " +
-                  store.path());
-    const double range = a.number("--range", 2000);
-    if (!(range > 0)) throw Error("--range must be positive (metres)");
-    pose = geo::lookAtPose(georef, {g.x, g.y, groundHeight(store, g) * ro.heightScale}, range, a.number("--heading", 0),
-                           a.number("--pitch", -45));
-  }
   geo::Camera cam;
   try {
-    cam = geo::makeCamera(georef, pose, fov, w, h);
+    cam = geo::makeCamera(georef, pose, ro.fovDeg, ro.width, ro.height);
   } catch (const std::invalid_argument& e) {
     throw Error(e.what());
   }
+  render::validateFor(ro, store.path());
   render::EglContext ctx;
   render::RayCaster caster(store, ro);
   if (ro.streaming) {
@@ -114,19 +65,62 @@ int runRender(const Args& a) {
   const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
+  if (a.has("--sidecar")) viewer::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
   if (!a.has("--quiet")) {
     size_t hits = 0;
     double steps = 0;
-    const size_t n = size_t(w) * size_t(h);
+    const size_t n = size_t(f.width) * size_t(f.height);
     for (size_t i = 0; i < n; ++i) {
       hits += f.info[4 * i + 2] > 0.5f ? 1 : 0;
       steps += double(f.info[4 * i + 1]);
     }
     std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %.2f ms gpu, %.2f ms wall [%s]\n",
-                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), w, h, render::toString(ro.lod),
-                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs, ctx.renderer().c_str());
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
+                render::toString(ro.lod), 100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs,
+                ctx.renderer().c_str());
   }
   return 0;
+}
+
+/// `terracast render [STORE] --from-json SHOT.json -o out.png`: a screenshot again, headless,
+/// from its sidecar (camera and every option; the store from the sidecar unless given).
+int renderFromSidecar(const Args& a, const std::string& json) {
+  for (const render::OptionSpec& s : render::optionTable())
+    if (a.has(std::string("--") + s.name))
+      throw Error(std::string("--") + s.name + ": the sidecar " + json + " sets every option; edit it instead");
+  const viewer::Sidecar sc = viewer::readSidecar(json);
+  const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
+  return renderStill(a, store, sc.pose, sc.options);
+}
+
+}  // namespace
+
+int runRender(const Args& a) {
+  const render::RenderOptions ro = renderOptionsFrom(a);  // bad options first, before anything is opened
+  if (a.get("--flight")) return runRenderFlight(a);
+  auto endsWith = [](const std::string& s, const std::string& e) {
+    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+  };
+  if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
+  if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
+  if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
+  if (a.has("--sidecar") && !a.get("-o")) throw Error("--sidecar writes PNG.json beside -o PNG: give -o");
+  if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
+  if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
+    throw Error("give STORE and either --camera or --goto (see terracast render --help)");
+  geo::CameraPose pose;
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const geo::Georef georef = store.manifest().georef();
+  if (auto g = a.get("--goto")) {
+    pose = gotoPose(a, store, *g, ro.heightScale);
+  } else {
+    try {
+      pose = geo::parseCameraPose(*a.get("--camera"));
+    } catch (const std::invalid_argument& e) {
+      throw Error(std::string("--camera: ") + e.what());
+    }
+  }
+  return renderStill(a, store, pose, ro);
 }
 
 }  // namespace tc::cli

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <thread>
 
+#include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
 
@@ -332,6 +333,19 @@ void validate(const RenderOptions& o) {
   if (o.clip.clipTiles < o.clip.activeTiles)
     throw Error("--clip-area: '" + std::to_string(o.clip.clipTiles) + "' is smaller than --active-area (" +
                 std::to_string(o.clip.activeTiles) + "); the clip area holds the active area");
+}
+
+void validateFor(const RenderOptions& o, const std::string& storePath) {
+  validate(o);
+  const std::vector<std::string> layers = clipmap::listColorLayers(storePath);
+  std::string names;
+  for (const std::string& l : layers) names += (names.empty() ? "" : ", ") + l;
+  if (!o.colorLayer.empty() && std::find(layers.begin(), layers.end(), o.colorLayer) == layers.end())
+    throw Error("--color-layer: '" + o.colorLayer + "' is not a colour layer of " + storePath +
+                (layers.empty() ? " (it has none)" : " (it has " + names + ")"));
+  if (needsColorLayer(o.mode) && layers.empty())
+    throw Error("--mode " + std::string(toString(o.mode)) + ": " + storePath +
+                " has no colour layer (add one: terracast build --color IMG -o STORE)");
 }
 
 LodMode parseLodMode(const std::string& s) {

@@ -123,6 +123,8 @@ std::string nearestOption(std::string_view name, unsigned scope);
 std::string nearestName(std::string_view name, const std::vector<std::string>& candidates);
 /// Checks what no single option can: the clip area holds the active area.
 void validate(const RenderOptions& o);
+/// Checks the options against a store: a named colour layer exists, a mode that needs one has one.
+void validateFor(const RenderOptions& o, const std::string& storePath);
 /// Sets one option by name; unknown names and bad values throw one-line tc::Errors.
 void setOption(RenderOptions& o, std::string_view name, const std::string& value);
 /// The canonical text of an option's current value (what `apply` reads back identically).
