@@ -106,7 +106,15 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
   j["store"] = ec ? store : abs;
   j["camera"] = {{"lat", p.latDeg},       {"lon", p.lonDeg},       {"alt", p.altM},
                  {"heading", p.headingDeg}, {"pitch", p.pitchDeg}, {"roll", p.rollDeg}};
-  j["options"] = optionsToJson(o);
+  // Paths an option names are made absolute too, so the sidecar works from any directory.
+  render::RenderOptions opts = o;
+  auto absolute = [&](std::string& file) {
+    if (!file.empty() && std::filesystem::is_regular_file(file, ec))
+      file = std::filesystem::absolute(file, ec).lexically_normal().string();
+  };
+  absolute(opts.colormap);
+  absolute(opts.display.config);
+  j["options"] = optionsToJson(opts);
   const std::string tmp = path + ".partial";
   {
     std::ofstream f(tmp);
