@@ -21,11 +21,12 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
                   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBASE=${PROJECT_VERSION}
                           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake)
 
-# The commands (CLI11 command line, the options model's CLI/JSON faces): linked by the binary
+# The commands (CLI11 command line, the options model's CLI/JSON faces) and the viewer (app/viewer:
+# model, script, HUD, window loop; Sidecar.h depends on app/render and geo only): linked by the binary
 # and the tests.
 add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/Args.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
                           cli/RenderCommand.cpp cli/FlightCommands.cpp cli/BenchCommand.cpp viewer/ViewCommand.cpp
-                          viewer/Sidecar.cpp)
+                          viewer/ViewerModel.cpp viewer/Script.cpp viewer/Hud.cpp viewer/Sidecar.cpp)
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

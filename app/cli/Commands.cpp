@@ -24,7 +24,7 @@ const char* kViewFooter =
     "Keys: W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto,\n"
     "1-7 view modes, R refinement, V vsync, P screenshot (+ JSON sidecar), F record a flight, H help, F1 HUD.\n"
     "Script commands (--script): goto POSITION [@ RANGE], flyto, camera, fly, zoom, orbit, set OPTION VALUE,\n"
-    "mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
+    "get OPTION, mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
 
 const std::vector<OptionDecl> kCameraOptions = {
     {"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "", "the camera pose"},

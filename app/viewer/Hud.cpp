@@ -1,0 +1,231 @@
+#include "app/viewer/Hud.h"
+
+#include <epoxy/gl.h>  // before GLFW, which must not pull in GL/gl.h itself
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "app/render/RenderOptions.h"
+#include "app/viewer/ViewerModel.h"
+#include "geo/Error.h"
+
+namespace tc::viewer {
+
+namespace {
+
+/// Slider spans narrower than the table's valid range where the whole range would make a slider
+/// useless (height scale 0.001..10000); always clamped into the table's [min, max], and typed
+/// values (Ctrl+click) may go anywhere the table allows.
+struct Span {
+  const char* name;
+  double lo, hi;
+};
+constexpr Span kSpans[] = {{"fov", 5, 120}, {"lod-bias", -4, 4}, {"height-scale", 0.1, 100}, {"refine-steps", 1, 64}};
+constexpr float kItemWidth = 150;
+constexpr int kSliderIntMaxSpan = 1000;  // wider integer ranges get a typed field
+
+std::pair<double, double> sliderSpan(const render::OptionSpec& s) {
+  double lo = s.min, hi = s.max;
+  for (const Span& sp : kSpans)
+    if (std::strcmp(sp.name, s.name) == 0) {
+      lo = std::clamp(sp.lo, s.min, s.max);
+      hi = std::clamp(sp.hi, s.min, s.max);
+    }
+  return {lo, hi};
+}
+
+std::string text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// A Real option's slider; logarithmic over spans of two decades or more.
+std::optional<std::string> realSlider(const char* label, double value, std::pair<double, double> span) {
+  float v = float(value);
+  const bool log = span.first > 0 && span.second / span.first >= 100;
+  if (!ImGui::SliderFloat(label, &v, float(span.first), float(span.second), "%.3g",
+                          log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None))
+    return std::nullopt;
+  return text(double(v));
+}
+
+}  // namespace
+
+Hud::Hud(GLFWwindow* window) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
+  ImGui::StyleColorsDark();
+  ImGuiStyle& st = ImGui::GetStyle();  // compact: the panel stays small over the image
+  st.FramePadding = ImVec2(4, 2);
+  st.ItemSpacing = ImVec2(6, 3);
+  st.WindowPadding = ImVec2(6, 6);
+  if (!ImGui_ImplGlfw_InitForOpenGL(window, true) || !ImGui_ImplOpenGL3_Init("#version 450")) {
+    ImGui::DestroyContext();
+    throw Error("view: the HUD (Dear ImGui) cannot start on this OpenGL context");
+  }
+}
+
+Hud::~Hud() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+bool Hud::wantsMouse() const { return visible && ImGui::GetIO().WantCaptureMouse; }
+bool Hud::wantsKeyboard() const { return visible && ImGui::GetIO().WantCaptureKeyboard; }
+
+void Hud::frameTime(float ms) {
+  frameMs_[frameIdx_] = ms;
+  frameIdx_ = (frameIdx_ + 1) % frameMs_.size();
+}
+
+void Hud::stats(ViewerModel& model, const render::FrameTiming& last) {
+  const float ms = frameMs_[(frameIdx_ + frameMs_.size() - 1) % frameMs_.size()];
+  ImGui::Text("%.0f fps  %.2f ms  (GPU %.2f ms)", ms > 0 ? 1000.0 / double(ms) : 0.0, double(ms), last.gpuMs);
+  ImGui::PlotLines("##ms", frameMs_.data(), int(frameMs_.size()), int(frameIdx_), "frame ms", 0.f, 40.f,
+                   ImVec2(230, 30));
+  if (const clipmap::ClipmapCache* c = model.caster() ? model.caster()->cache() : nullptr) {
+    ImGui::Text("tiles %zu GPU, %zu RAM, %zu loading", c->tilesResident(), c->tilesInRam(), last.residency.pending);
+    ImGui::Text("RAM %.1f MiB  VRAM %.1f MiB",
+                double(c->tilesInRam() * model.store().manifest().tileBytes()) / 1048576.0,
+                double(c->vramBytesNeeded()) / 1048576.0);
+  }
+  ImGui::Text("cursor %s", cursor.c_str());
+  if (model.recording()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "recording %s", model.recordPath().c_str());
+}
+
+std::optional<std::string> Hud::textField(const render::OptionSpec& s, const std::string& value) {
+  std::array<char, 256>& buf = text_[s.name];
+  if (!editing_[s.name]) std::snprintf(buf.data(), buf.size(), "%s", value.c_str());  // follow the model
+  const bool enter = ImGui::InputText(s.name, buf.data(), buf.size(), ImGuiInputTextFlags_EnterReturnsTrue);
+  editing_[s.name] = ImGui::IsItemActive();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s; Enter applies)", s.help, s.validRange().c_str());
+  if (enter) return std::string(buf.data());
+  return std::nullopt;
+}
+
+/// One option's widget, from its table row; the new value's text when the user changed it.
+std::optional<std::string> Hud::widget(const render::OptionSpec& s, const std::string& value) {
+  using T = render::OptionType;
+  std::optional<std::string> changed;
+  switch (s.type) {
+    case T::Real:
+      changed = realSlider(s.name, std::strtod(value.c_str(), nullptr), sliderSpan(s));
+      break;
+    case T::Int: {
+      int v = std::atoi(value.c_str());
+      const auto [lo, hi] = sliderSpan(s);
+      if (hi - lo <= kSliderIntMaxSpan ? ImGui::SliderInt(s.name, &v, int(lo), int(hi))
+                                       : ImGui::InputInt(s.name, &v, 1, 100, ImGuiInputTextFlags_EnterReturnsTrue))
+        changed = std::to_string(v);
+      break;
+    }
+    case T::Choice: {
+      int k = 0;
+      for (size_t i = 0; i < s.choices.size(); ++i)
+        if (value == s.choices[i]) k = int(i);
+      if (ImGui::Combo(s.name, &k, s.choices.data(), int(s.choices.size()))) changed = s.choices[size_t(k)];
+      break;
+    }
+    case T::OnOff:
+    case T::Flag: {
+      bool on = value == "on";
+      if (ImGui::Checkbox(s.name, &on)) changed = on ? "on" : "off";
+      break;
+    }
+    case T::Sun: {  // two sliders: azimuth within the table's range, elevation above the horizon
+      const size_t comma = value.find(',');
+      const double az = std::strtod(value.c_str(), nullptr), el = std::strtod(value.c_str() + comma + 1, nullptr);
+      const std::string name = s.name;
+      if (auto a = realSlider((name + " azimuth").c_str(), az, {std::max(0.0, s.min), std::min(360.0, s.max)}))
+        changed = *a + "," + text(el);
+      if (auto e = realSlider((name + " elevation").c_str(), el, {0, 90})) changed = text(az) + "," + *e;
+      break;
+    }
+    default:  // names, paths, ranges: typed, applied on Enter
+      return textField(s, value);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s)", s.help, s.validRange().c_str());
+  return changed;
+}
+
+void Hud::options(ViewerModel& model) {
+  const char* group = nullptr;
+  bool open = false;
+  for (const render::OptionSpec& s : render::optionTable()) {
+    if (!(s.scope & render::kScript)) continue;
+    if (!group || std::strcmp(group, s.group) != 0) {
+      group = s.group;
+      open = ImGui::CollapsingHeader(group);  // closed at first: a small panel
+    }
+    if (!open) continue;
+    if (auto v = widget(s, model.option(s.name))) {
+      try {
+        model.setOption(s.name, *v);  // the options model's checks, as for the command line
+        message.clear();
+      } catch (const std::exception& e) {
+        message = e.what();
+      }
+    }
+  }
+}
+
+void Hud::helpOverlay(const ViewerModel& model) {
+  const render::RenderOptions& o = model.options();
+  ImGui::SetNextWindowPos(ImVec2(float(o.width) / 2, float(o.height) / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("keys", &help, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::TextUnformatted(
+      "W/S/A/D fly (speed by height above ground), Shift x5, Q/E down/up\n"
+      "right drag: look around    left drag: orbit the point under the cursor\n"
+      "wheel: zoom towards the cursor    G: goto from the terminal (or the goto field)\n"
+      "1-7: view modes    R: refinement    V: vsync    P: screenshot + JSON\n"
+      "F: record a flight    H: this help    F1: HUD on/off    Esc: quit");
+  ImGui::End();
+}
+
+bool Hud::draw(ViewerModel& model, const render::FrameTiming& last, bool& vsync) {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("terracast", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::PushItemWidth(kItemWidth);
+  stats(model, last);
+  options(model);
+  std::array<char, 256>& go = text_["goto"];
+  if (ImGui::InputText("goto", go.data(), go.size(), ImGuiInputTextFlags_EnterReturnsTrue)) {
+    try {
+      model.gotoText(go.data(), ViewerModel::kGotoRangeM, true);
+      message.clear();
+    } catch (const std::exception& e) {
+      message = e.what();  // bad input: shown here, never a crash
+    }
+  }
+  const bool vsyncToggled = ImGui::Checkbox("vsync", &vsync);
+  ImGui::SameLine();
+  ImGui::Checkbox("help", &help);
+  if (!message.empty()) {
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 300);
+    ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s", message.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::PopItemWidth();
+  ImGui::End();
+  if (help) helpOverlay(model);
+  ImGui::Render();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  return vsyncToggled;
+}
+
+}  // namespace tc::viewer

@@ -1,0 +1,233 @@
+#include "app/viewer/ViewerModel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app/render/ImageFiles.h"
+#include "app/viewer/Sidecar.h"
+#include "geo/Error.h"
+
+namespace tc::viewer {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// What a RayCaster fixes at construction: the colour layer (opened for the modes that show it)
+/// and the OCIO display transform (compiled into the shader). The rest is setOptions().
+bool needsNewCaster(const render::RenderOptions& a, const render::RenderOptions& b) {
+  const render::DisplayOptions &da = a.display, &db = b.display;
+  return a.mode != b.mode || a.colorLayer != b.colorLayer || da.config != db.config || da.display != db.display ||
+         da.view != db.view || da.input != db.input;
+}
+
+/// "unknown option 'NAME'; did you mean NEAREST?" among the options of `scope`.
+Error unknownOption(std::string_view name, unsigned scope) {
+  const std::string near = render::nearestOption(name, scope);
+  return Error("unknown option '" + std::string(name) + "'" + (near.empty() ? "" : "; did you mean " + near + "?"));
+}
+
+}  // namespace
+
+ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions options)
+    : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)) {
+  ro_.streaming = true;
+}
+
+ViewerModel::~ViewerModel() = default;
+
+void ViewerModel::startRendering() { caster_ = std::make_unique<render::RayCaster>(store_, ro_); }
+
+void ViewerModel::setOption(std::string_view name, const std::string& value) {
+  const render::OptionSpec* s = render::findOption(name);
+  if (!s) throw unknownOption(name, render::kScript);
+  if (!(s->scope & render::kScript))
+    throw Error(std::string("--") + s->name + ": not settable in the viewer (give it on the command line)");
+  render::RenderOptions o = ro_;
+  s->apply(o, value);  // the options model's one-line error for a bad value
+  render::validate(o);
+  applyOptions(o, s->name);
+}
+
+void ViewerModel::applyOptions(const render::RenderOptions& o, std::string_view changed) {
+  if (!caster_) {
+    ro_ = o;
+    return;
+  }
+  try {
+    if (needsNewCaster(ro_, o)) {
+      caster_ = std::make_unique<render::RayCaster>(store_, o);  // the old one stays until this succeeds
+    } else {
+      caster_->setOptions(o);  // a colour map that cannot be read throws here
+    }
+    ro_ = o;
+  } catch (const std::exception& e) {
+    caster_->setOptions(ro_);  // as it was (a failed colour map left the caster half changed)
+    const std::string flag = "--" + std::string(changed);
+    const std::string what = e.what();
+    throw Error(what.find(flag) == std::string::npos ? flag + ": " + what : what);
+  }
+}
+
+std::string ViewerModel::option(std::string_view name) const {
+  if (!render::findOption(name)) throw unknownOption(name, render::kCli | render::kScript);
+  return render::optionValue(ro_, name);
+}
+
+void ViewerModel::resize(int width, int height) {
+  ro_.width = std::max(width, 1);
+  ro_.height = std::max(height, 1);
+}
+
+geo::Camera ViewerModel::camera() const { return geo::makeCamera(georef_, pose_, ro_.fovDeg, ro_.width, ro_.height); }
+
+void ViewerModel::overview() {
+  const geo::Georef& g = georef_;
+  const glm::dvec3 centre{double(g.width()) / 2, double(g.height()) / 2, store_.manifest().hMaxM * ro_.heightScale};
+  const double extent = std::max(double(g.width()) * g.metresPerColumn(), double(g.height()) * g.metresPerRow());
+  pose_ = geo::lookAtPose(g, centre, 0.9 * extent / std::tan(ro_.fovDeg * kDeg / 2) / 2, 0, -90);
+}
+
+double ViewerModel::groundAt(const geo::LatLon& ll) const {
+  try {
+    const glm::dvec2 g = georef_.geoToGrid(ll);
+    const float h = store_.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
+    return std::isnan(h) ? store_.manifest().hMinM : double(h);
+  } catch (const std::exception&) {
+    return store_.manifest().hMinM;
+  }
+}
+
+void ViewerModel::keepAboveGround() {
+  const double clearance = std::max(2.0, 0.05 * georef_.metresPerColumn());
+  pose_.altM = std::max(pose_.altM, groundAt({pose_.latDeg, pose_.lonDeg}) * ro_.heightScale + clearance);
+}
+
+void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate, std::optional<double> headingDeg,
+                           double pitchDeg) {
+  if (!(std::isfinite(rangeM) && rangeM > 0)) throw Error("goto: the range must be a positive number of metres");
+  const geo::LatLon ll = geo::parseGoto(text);
+  glm::dvec2 g{-1, -1};
+  try {
+    g = georef_.geoToGrid(ll);
+  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
+  }
+  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef_.width()) && g.y < double(georef_.height())))
+    throw Error("goto: " + text + " is outside " + store_.path());
+  const geo::CameraPose target = geo::lookAtPose(georef_, {g.x, g.y, groundAt(ll) * ro_.heightScale}, rangeM,
+                                                 headingDeg.value_or(pose_.headingDeg), pitchDeg);
+  playback_.reset();
+  if (animate) {
+    anim_.emplace(pose_, target);  // along the geodesic with an altitude arc
+    animT_ = 0;
+  } else {
+    anim_.reset();
+    pose_ = target;
+    keepAboveGround();
+  }
+}
+
+void ViewerModel::fly(double dt, double fwd, double right, double up, double boost) {
+  const double agl = std::max(5.0, pose_.altM - groundAt({pose_.latDeg, pose_.lonDeg}) * ro_.heightScale);
+  const double v = 0.8 * agl * boost * dt;  // metres this frame
+  const double h = pose_.headingDeg * kDeg;
+  const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
+  const geo::Camera c = camera();
+  const glm::dvec2 g{c.posGrid.x + de / georef_.metresPerColumn(), c.posGrid.y - dn / georef_.metresPerRow()};
+  const geo::LatLon ll = georef_.gridToGeo(g);
+  pose_.latDeg = ll.latDeg;
+  pose_.lonDeg = ll.lonDeg;
+  pose_.altM += v * up;
+  keepAboveGround();
+}
+
+void ViewerModel::look(double dHeadingDeg, double dPitchDeg) {
+  pose_.headingDeg += dHeadingDeg;
+  pose_.pitchDeg = std::clamp(pose_.pitchDeg + dPitchDeg, -89.0, 89.0);
+}
+
+bool ViewerModel::probe(double px, double py, glm::dvec3& colRowHeight) const {
+  return caster_ && caster_->probe(camera(), int(px), int(py), colRowHeight);
+}
+
+bool ViewerModel::zoomTowards(double px, double py, double factor) {
+  glm::dvec3 hit;
+  if (!probe(px, py, hit)) return false;
+  const glm::dvec3 target{hit.x, hit.y, hit.z * ro_.heightScale};
+  const glm::dvec3 cam = camera().posGrid;
+  const glm::dvec3 p = target + (cam - target) * factor;  // along the line to the point (grid space)
+  const geo::LatLon ll = georef_.gridToGeo({p.x, p.y});
+  pose_.latDeg = ll.latDeg;
+  pose_.lonDeg = ll.lonDeg;
+  pose_.altM = p.z;
+  keepAboveGround();
+  return true;
+}
+
+bool ViewerModel::pickPivot(double px, double py) {
+  glm::dvec3 hit;
+  if (!probe(px, py, hit)) return false;
+  pivot_ = {hit.x, hit.y, hit.z * ro_.heightScale};
+  return true;
+}
+
+void ViewerModel::orbit(double dYawDeg, double dPitchDeg) {
+  // Rotate the camera about the pivot (grid space, metres in the local frame).
+  const geo::Camera c = camera();
+  const glm::dvec3 rel{(c.posGrid.x - pivot_.x) * georef_.metresPerColumn(),
+                       -(c.posGrid.y - pivot_.y) * georef_.metresPerRow(), c.posGrid.z - pivot_.z};
+  const double r = glm::length(rel);
+  if (!(r > 0)) return;
+  const double pitch = std::clamp(pose_.pitchDeg + dPitchDeg, -89.0, -2.0), heading = pose_.headingDeg + dYawDeg;
+  pose_ = geo::lookAtPose(georef_, pivot_, r, heading, pitch);
+  keepAboveGround();
+}
+
+void ViewerModel::advance(double dt) {
+  if (anim_) {
+    animT_ += dt;
+    pose_ = anim_->at(animT_);
+    if (animT_ >= anim_->duration()) anim_.reset();
+  }
+  if (playback_) {
+    playT_ += dt;
+    pose_ = playback_->at(playback_->startTime() + playT_);
+    if (playT_ >= playback_->duration()) playback_.reset();
+  }
+  if (record_.is_open()) {
+    char row[256];
+    std::snprintf(row, sizeof row, "%.4f,%.9f,%.9f,%.3f,%.4f,%.4f,%.4f\n", recordT_, pose_.latDeg, pose_.lonDeg,
+                  pose_.altM, pose_.headingDeg, pose_.pitchDeg, pose_.rollDeg);
+    record_ << row;
+    recordT_ += dt;
+  }
+}
+
+bool ViewerModel::toggleRecording(const std::string& path) {
+  if (record_.is_open()) {
+    record_.close();
+    return false;
+  }
+  record_.open(path);
+  if (!record_) throw fileError(path, "cannot write the flight");
+  record_ << "# recorded by terracast view on " << store_.path() << "\nt,lat,lon,alt,heading,pitch,roll\n";
+  recordPath_ = path;
+  recordT_ = 0;
+  return true;
+}
+
+void ViewerModel::play(const std::string& path) {
+  playback_ = geo::Flight::load(path);
+  playT_ = 0;
+  anim_.reset();
+}
+
+void ViewerModel::screenshot(const std::string& png) {
+  if (!caster_) throw Error("screenshot: nothing is rendered yet");
+  const render::Frame f = caster_->render(camera());
+  render::writePng(png, f);
+  writeSidecar(png + ".json", store_.path(), pose_, ro_);
+}
+
+}  // namespace tc::viewer
