@@ -57,3 +57,5 @@ tc_test(test_viewer gpu test_viewer.cpp)  # runs terracast view under xvfb-run (
 target_link_libraries(test_viewer PRIVATE tc_render tc_clipmap tc_geo PkgConfig::OIIO)
 target_link_libraries(test_viewer PRIVATE tc_cli)
 add_dependencies(test_viewer terracast)
+tc_test(test_script gpu test_script.cpp)  # the viewer's script interpreter on an EGL context, no window
+target_link_libraries(test_script PRIVATE tc_cli)

@@ -169,18 +169,55 @@ TEST(Viewer, HudIsDrawnOverTheImageAndCanBeHidden) {
   std::vector<unsigned char> a(640 * 480 * 4), b(a.size());
   on.get_pixels(on.roi(), OIIO::TypeDesc::UINT8, a.data());
   off.get_pixels(off.roi(), OIIO::TypeDesc::UINT8, b.data());
-  // The HUD panel sits at the top left (about 480 x 390 here); the bottom right corner is the image
-  // alone in both.
-  int hudDiff = 0, restDiff = 0;
+  // The HUD panel sits at the top left (about 270 x 250, its option sections closed); the bottom
+  // right corner is the image alone in both.
+  int hudDiff = 0, restDiff = 0, x1 = 0, y1 = 0;
   for (int y = 0; y < 480; ++y)
     for (int x = 0; x < 640; ++x) {
       const size_t i = size_t(y * 640 + x) * 4;
       const bool differs = std::abs(int(a[i]) - int(b[i])) + std::abs(int(a[i + 1]) - int(b[i + 1])) > 8;
       if (x < 200 && y < 60) hudDiff += differs;
       if (x >= 520 && y >= 420) restDiff += differs;
+      if (differs) x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
     }
   EXPECT_GT(hudDiff, 200 * 60 / 2);  // the panel's title, fps line and graph
   EXPECT_EQ(restDiff, 0);
+  // At most a tenth of a 1280 x 720 window (the panel's size in pixels does not depend on the window's).
+  EXPECT_LE(double(x1) * y1, 0.10 * 1280 * 720) << x1 << " x " << y1;
+}
+
+TEST(Viewer, ScriptSetAndGetGoThroughTheOptionsModel) {
+  // Through the binary: `set` and `get`, a bad value's one-line error (the options model's), the
+  // script going on, exit status 1 at the end; the screenshot carries the good value only.
+  test::TempDir tmp;
+  {
+    std::ofstream s(tmp / "set.txt");
+    s << "set lod-bias 1.5\nget lod-bias\nset lod-bias nan\nmode fancy\nset sun 300,30\nframes 2\nscreenshot "
+      << tmp / "a.png"
+      << "\nquit\n";
+  }
+  const std::string out = tmp / "out.txt", err = tmp / "err.txt";
+  EXPECT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
+               "/olinda.tcs' --size 96x64 --script '" + tmp / "set.txt" + "' > '" + out + "' 2> '" + err + "'"),
+            1);
+  std::ifstream o(out), e(err);
+  const std::string stdoutText((std::istreambuf_iterator<char>(o)), {}),
+      stderrText((std::istreambuf_iterator<char>(e)), {});
+  EXPECT_NE(stdoutText.find("lod-bias=1.5\n"), std::string::npos) << stdoutText;
+  const std::string script = tmp / "set.txt";
+  EXPECT_NE(
+      stderrText.find("terracast view: " + script + ": line 3: --lod-bias: 'nan' is not a number in -16..16 levels\n"),
+      std::string::npos)
+      << stderrText;
+  EXPECT_NE(stderrText.find(
+                "terracast view: " + script +
+                ": line 4: --mode: 'fancy' is not one of colormap, textured, split, l_low, l_opt, l_tex, steps\n"),
+            std::string::npos)
+      << stderrText;
+  const viewer::Sidecar sc = viewer::readSidecar(tmp / "a.png.json");
+  EXPECT_EQ(sc.options.lodBias, 1.5);
+  EXPECT_EQ(sc.options.sunAzimuthDeg, 300);
+  EXPECT_EQ(render::toString(sc.options.mode), std::string("colormap"));
 }
 
 TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {

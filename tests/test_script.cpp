@@ -1,0 +1,320 @@
+// The viewer's script interpreter (issue 10) without a window: the model on a headless EGL context,
+// commands run as `terracast view --script` would run them. `set` reaches every script-scoped
+// option of the options model and gives what the command line gives — the same value for a good
+// one, the same one-line error for a bad one (which changes nothing); numeric arguments are strict;
+// `goto ... @ RANGE` really puts the camera RANGE metres from the target.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "app/cli/Args.h"
+#include "app/cli/CommandLine.h"
+#include "app/render/EglContext.h"
+#include "app/viewer/Script.h"
+#include "app/viewer/Sidecar.h"
+#include "app/viewer/ViewerModel.h"
+#include "geo/Error.h"
+#include "tests/TestSupport.h"
+
+namespace fs = std::filesystem;
+using namespace tc;
+
+namespace {
+
+constexpr const char* kOlinda = "-8.0084, -34.875";
+
+/// What one script run printed and whether a line failed.
+struct Ran {
+  std::string out, err;
+  bool failed = false;
+  viewer::ScriptRequests req;
+};
+
+class ScriptTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ctx_ = new render::EglContext(); }
+  static void TearDownTestSuite() {
+    delete ctx_;
+    ctx_ = nullptr;
+  }
+  void SetUp() override {
+    store_ = std::make_unique<clipmap::Store>(clipmap::Store::open(test::storeDir() + "/olinda.tcs"));
+    render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
+    ro.width = 64;
+    ro.height = 48;
+    model_ = std::make_unique<viewer::ViewerModel>(*store_, ro);
+    model_->overview();
+    model_->startRendering();
+  }
+  void TearDown() override { model_.reset(); }
+
+  /// Runs `lines` as the script "s.txt" (every line: a test of one command is one script).
+  Ran run(const std::vector<std::string>& lines) {
+    viewer::Script s("s.txt", lines);
+    Ran r;
+    std::ostringstream out, err;
+    while (!s.finished() && !r.req.quit) {
+      r.req.frames = 0;
+      s.run(*model_, r.req, out, err);
+    }
+    r.out = out.str();
+    r.err = err.str();
+    r.failed = s.failed();
+    return r;
+  }
+  /// Every option's value, to see that a bad line changed nothing.
+  std::map<std::string, std::string> allOptions() const {
+    std::map<std::string, std::string> m;
+    for (const render::OptionSpec& s : render::optionTable()) m[s.name] = model_->option(s.name);
+    return m;
+  }
+
+  static render::EglContext* ctx_;
+  test::TempDir tmp_;
+  std::unique_ptr<clipmap::Store> store_;
+  std::unique_ptr<viewer::ViewerModel> model_;
+};
+render::EglContext* ScriptTest::ctx_ = nullptr;
+
+/// The command line's error for `--NAME VALUE`, or "" when it takes the value.
+std::string cliError(const std::string& name, const std::string& value) {
+  cli::Args a;
+  a.values["--" + name] = value;
+  try {
+    cli::renderOptionsFrom(a);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A GMT colour table and an OCIO config (two displays) of the test's own.
+void writeColourFiles(const test::TempDir& tmp) {
+  std::ofstream(tmp / "ramp.cpt") << "0 0 0 255 100 255 0 0\n";
+  std::ofstream(tmp / "config.ocio")
+      << "ocio_profile_version: 2\nsearch_path: \".\"\nroles:\n  scene_linear: linear\n  default: linear\n"
+         "displays:\n  gamma22:\n    - !<View> {name: Raw, colorspace: g22}\n"
+         "active_displays: []\nactive_views: []\ncolorspaces:\n"
+         "  - !<ColorSpace>\n    name: linear\n"
+         "  - !<ColorSpace>\n    name: g22\n"
+         "    from_scene_reference: !<ExponentTransform> {value: [2.2, 2.2, 2.2, 1], direction: inverse}\n";
+}
+
+}  // namespace
+
+TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
+  writeColourFiles(tmp_);
+  // A good value, not the default, for every option a script may set (in table order: the OCIO
+  // config before its display and view). A new option without one here fails the test.
+  const std::map<std::string, std::string> good = {{"fov", "30"},
+                                                   {"lod", "pixel"},
+                                                   {"lod-bias", "1.5"},
+                                                   {"height-scale", "3"},
+                                                   {"step-cap", "5000"},
+                                                   {"refine", "bicubic"},
+                                                   {"refine-steps", "24"},
+                                                   {"mode", "textured"},
+                                                   {"colormap", tmp_ / "ramp.cpt"},
+                                                   {"colormap-range", "-10/120"},
+                                                   {"sun", "300,30"},
+                                                   {"ambient", "0.5"},
+                                                   {"shade", "off"},
+                                                   {"color-layer", "landsat"},
+                                                   {"ocio-config", tmp_ / "config.ocio"},
+                                                   {"display", "gamma22"},
+                                                   {"view", "Raw"},
+                                                   {"ocio-input", "linear"}};
+  int options = 0;
+  for (const render::OptionSpec& s : render::optionTable()) {
+    if (!(s.scope & render::kScript)) continue;
+    SCOPED_TRACE(s.name);
+    ++options;
+    ASSERT_TRUE(good.count(s.name)) << "no good value for " << s.name;
+    const std::string v = good.at(s.name);
+    ASSERT_NE(model_->option(s.name), v) << "the good value is the default: it tests nothing";
+    const render::RayCaster* before = model_->caster();
+    const Ran r = run({"set " + std::string(s.name) + " " + v, "get " + std::string(s.name)});
+    EXPECT_EQ(r.err, "");
+    EXPECT_FALSE(r.failed);
+    EXPECT_EQ(model_->option(s.name), v);
+    EXPECT_EQ(r.out, std::string(s.name) + "=" + v + "\n");
+    cli::Args a;  // the command line's value for the same text
+    a.values[std::string("--") + s.name] = v;
+    EXPECT_EQ(render::optionValue(cli::renderOptionsFrom(a), s.name), v);
+    for (const render::OptionSpec& t : render::optionTable())  // the caster has them too
+      if (t.scope & render::kScript) {
+        EXPECT_EQ(render::optionValue(model_->caster()->options(), t.name), model_->option(t.name));
+      }
+    const bool rebuilt = model_->caster() != before;
+    const bool fixedAtConstruction = s.name == std::string("mode") || s.name == std::string("color-layer") ||
+                                     s.group == std::string("colour management");
+    EXPECT_EQ(rebuilt, fixedAtConstruction);
+  }
+  EXPECT_GE(options, 18);
+  EXPECT_NE(model_->caster()->colorStore(), nullptr);  // textured: the Landsat layer is open
+  EXPECT_NE(model_->caster()->display().describe().find("gamma22"), std::string::npos);
+}
+
+TEST_F(ScriptTest, BadValuesGiveTheOptionsModelsErrorAndChangeNothing) {
+  const std::vector<std::string> generic = {"nan", "inf", "-inf", "-1e300", "1e300", "", "abc", "1,5x"};
+  const std::map<render::OptionType, std::vector<std::string>> special = {
+      {render::OptionType::Int, {"1.5", "1e9", "-1"}},
+      {render::OptionType::Sun, {"nan,30", "inf,30", "300,nan", "-400,30", "300,100", "300", "north"}},
+      {render::OptionType::Range, {"nan/1", "1/inf", "5/-5", "10/10", "/", "low/high"}},
+      {render::OptionType::Choice, {"PAPER", "0", "paper,pixel"}},
+      {render::OptionType::OnOff, {"yes", "1", "true"}}};
+  const auto before = allOptions();
+  int line = 0, rejected = 0;
+  for (const render::OptionSpec& s : render::optionTable()) {
+    if (!(s.scope & render::kScript)) continue;
+    std::vector<std::string> values = generic;
+    if (special.count(s.type)) values.insert(values.end(), special.at(s.type).begin(), special.at(s.type).end());
+    for (const std::string& v : values) {
+      const std::string want = cliError(s.name, v);
+      if (want.empty()) {  // free text (a layer or config name): the table takes anything on one line
+        EXPECT_EQ(s.type, render::OptionType::Text) << s.name << " '" << v << "'";
+        continue;
+      }
+      SCOPED_TRACE(std::string(s.name) + " '" + v + "'");
+      ++rejected;
+      EXPECT_EQ(want.rfind(std::string("--") + s.name + ": '" + v + "' is not ", 0), 0u) << want;
+      const Ran r = run({"set " + std::string(s.name) + " " + v, "screenshot " + tmp_ / "shot.png"});
+      ++line;
+      EXPECT_EQ(r.err, "terracast view: s.txt: line 1: " + want + "\n");
+      EXPECT_TRUE(r.failed);
+      EXPECT_EQ(allOptions(), before);
+      // The next line ran (the script goes on), with the options as they were.
+      ASSERT_TRUE(fs::exists(tmp_ / "shot.png.json"));
+      EXPECT_EQ(viewer::optionsToJson(viewer::readSidecar(tmp_ / "shot.png.json").options),
+                viewer::optionsToJson(model_->options()));
+      fs::remove(tmp_ / "shot.png.json");
+    }
+  }
+  EXPECT_GE(rejected, 12 * int(generic.size()));  // every generic bad value, for every non-text option
+  // The short forms are `set`: the same messages.
+  for (const char* opt : {"mode", "refine", "lod"}) {
+    const Ran r = run({std::string(opt) + " nan"});
+    EXPECT_EQ(r.err, "terracast view: s.txt: line 1: " + cliError(opt, "nan") + "\n");
+  }
+}
+
+TEST_F(ScriptTest, BadLinesWriteNoScreenshotAndTheScriptGoesOn) {
+  const Ran r = run({"set lod-bias nan", "screenshot " + tmp_ / "a.jpg", "screenshot", "set lod-bias 2",
+                     "screenshot " + tmp_ / "good.png"});
+  EXPECT_TRUE(r.failed);
+  std::istringstream err(r.err);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(err, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 3u) << r.err;
+  EXPECT_EQ(lines[0], "terracast view: s.txt: line 1: --lod-bias: 'nan' is not a number in -16..16 levels");
+  EXPECT_EQ(lines[1], "terracast view: s.txt: line 2: screenshot: '" + tmp_ / "a.jpg" + "' is not a .png name");
+  EXPECT_EQ(lines[2], "terracast view: s.txt: line 3: screenshot: expected FILE.png");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(tmp_.path())) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"good.png", "good.png.json"}));
+  EXPECT_EQ(viewer::readSidecar(tmp_ / "good.png.json").options.lodBias, 2.0);
+}
+
+TEST_F(ScriptTest, UnknownNamesSuggestTheNearest) {
+  const Ran r = run({"set lod-bais 1", "get fovv", "set size 10x10", "gotoo 1 2", "set"});
+  std::istringstream err(r.err);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(err, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 5u) << r.err;
+  EXPECT_EQ(lines[0], "terracast view: s.txt: line 1: unknown option 'lod-bais'; did you mean lod-bias?");
+  EXPECT_EQ(lines[1], "terracast view: s.txt: line 2: unknown option 'fovv'; did you mean fov?");
+  EXPECT_EQ(lines[2].rfind("terracast view: s.txt: line 3: --size: not settable in the viewer", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[3].rfind("terracast view: s.txt: line 4: unknown command 'gotoo'; did you mean goto?", 0), 0u)
+      << lines[3];
+  EXPECT_EQ(lines[4].rfind("terracast view: s.txt: line 5: set: expected OPTION VALUE", 0), 0u) << lines[4];
+  // `get` reads any option, the command line's too: the size is the window's.
+  EXPECT_EQ(run({"get size"}).out, "size=64x48\n");
+}
+
+TEST_F(ScriptTest, ACasterThatCannotBeMadeIsAnErrorNamingTheOptionAndKeepsTheOldOne) {
+  const render::RayCaster* before = model_->caster();
+  const auto options = allOptions();
+  const Ran r = run({"set color-layer nope", "set ocio-config " + tmp_ / "none.ocio", "set colormap nope-table"});
+  std::istringstream err(r.err);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(err, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 2u) << r.err;  // a colour layer is only opened for the modes that show it
+  EXPECT_EQ(lines[0].rfind("terracast view: s.txt: line 2: --ocio-config: ", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("terracast view: s.txt: line 3: --colormap: ", 0), 0u) << lines[1];
+  auto expected = options;
+  expected["color-layer"] = "nope";
+  EXPECT_EQ(allOptions(), expected);
+  const Ran t = run({"set mode textured"});
+  EXPECT_NE(t.err.find("--mode: "), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("no colour layer 'nope'"), std::string::npos) << t.err;
+  EXPECT_EQ(model_->option("mode"), "colormap");
+  EXPECT_NE(model_->caster(), nullptr);
+  (void)before;
+}
+
+TEST_F(ScriptTest, NumericArgumentsAreStrict) {
+  const geo::CameraPose start = model_->pose();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {std::string("goto ") + kOlinda + " @ nan", "goto: RANGE 'nan' is not a number in 0.01..1e+09 m"},
+      {std::string("goto ") + kOlinda + " @ inf", "goto: RANGE 'inf' is not a number"},
+      {std::string("goto ") + kOlinda + " @ -500", "goto: RANGE '-500' is not a number"},
+      {std::string("goto ") + kOlinda + " @ 0", "goto: RANGE '0' is not a number"},
+      {std::string("goto ") + kOlinda + " @ 3km", "goto: RANGE '3km' is not a number"},
+      {std::string("flyto ") + kOlinda + " @", "flyto: RANGE '' is not a number"},
+      {"frames nan", "frames: N 'nan' is not an integer in 1..1e+06"},
+      {"frames inf", "frames: N 'inf' is not an integer"},
+      {"frames 0", "frames: N '0' is not an integer"},
+      {"frames 2.5", "frames: N '2.5' is not an integer"},
+      {"frames 1e300", "frames: N '1e300' is not an integer"},
+      {"frames", "frames: expected N"},
+      {"frames 3 4", "frames: expected N"},
+      {"fly 1 0 0 nan", "fly: SECONDS 'nan' is not a number in 0..600 s"},
+      {"fly inf 0 0 1", "fly: FORWARD 'inf' is not a number"},
+      {"fly 1 0 0 1e300", "fly: SECONDS '1e300' is not a number"},
+      {"fly 1 0 x 1", "fly: UP 'x' is not a number"},
+      {"fly 1 0 0", "fly: expected FORWARD RIGHT UP SECONDS"},
+      {"zoom nan", "zoom: FACTOR 'nan' is not a number"},
+      {"zoom 0", "zoom: FACTOR '0' is not a number"},
+      {"zoom -2", "zoom: FACTOR '-2' is not a number"},
+      {"zoom inf", "zoom: FACTOR 'inf' is not a number"},
+      {"zoom 0.5 10", "zoom: expected FACTOR [PX PY]"},
+      {"zoom 0.5 10 nan", "zoom: PY 'nan' is not a number"},
+      {"orbit nan 0", "orbit: DYAW 'nan' is not a number in -360..360 deg"},
+      {"orbit 10 -inf", "orbit: DPITCH '-inf' is not a number"},
+      {"orbit 10", "orbit: expected DYAW DPITCH"},
+  };
+  for (const auto& [line, want] : bad) {
+    SCOPED_TRACE(line);
+    const Ran r = run({line});
+    EXPECT_TRUE(r.failed);
+    EXPECT_EQ(r.err.rfind("terracast view: s.txt: line 1: " + want, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.req.frames, 0);
+    EXPECT_EQ(model_->pose().altM, start.altM);
+    EXPECT_EQ(model_->pose().latDeg, start.latDeg);
+  }
+}
+
+TEST_F(ScriptTest, GotoRangeIsTheCameraDistanceToTheTarget) {
+  const geo::Georef& g = model_->georef();
+  const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
+  for (const double hs : {1.0, 5.0}) {
+    for (const std::string range : {"", "800", "3000", "25000.5"}) {
+      SCOPED_TRACE(range + " at height scale " + std::to_string(hs));
+      const Ran r = run({"set height-scale " + std::to_string(hs),
+                         std::string("goto ") + kOlinda + (range.empty() ? "" : " @ " + range)});
+      ASSERT_EQ(r.err, "");
+      const glm::dvec3 target{gp.x, gp.y, model_->groundAt({-8.0084, -34.875}) * hs};
+      const glm::dvec3 cam = model_->camera().posGrid;
+      const glm::dvec3 d{(cam.x - target.x) * g.metresPerColumn(), (cam.y - target.y) * g.metresPerRow(),
+                         cam.z - target.z};
+      const double want = range.empty() ? viewer::ViewerModel::kGotoRangeM : std::stod(range);
+      EXPECT_NEAR(glm::length(d), want, 1e-6 * want);
+    }
+  }
+}
