@@ -237,24 +237,27 @@ TEST_F(ScriptTest, UnknownNamesSuggestTheNearest) {
 }
 
 TEST_F(ScriptTest, ACasterThatCannotBeMadeIsAnErrorNamingTheOptionAndKeepsTheOldOne) {
-  const render::RayCaster* before = model_->caster();
+  // A colour layer is only opened for the modes that show it: the name alone is taken.
+  ASSERT_EQ(run({"set color-layer nope"}).err, "");
+  const render::RayCaster* caster = model_->caster();
   const auto options = allOptions();
-  const Ran r = run({"set color-layer nope", "set ocio-config " + tmp_ / "none.ocio", "set colormap nope-table"});
+  const Ran r = run({"set ocio-config " + tmp_ / "none.ocio", "set colormap nope-table", "set mode textured"});
   std::istringstream err(r.err);
   std::vector<std::string> lines;
   for (std::string l; std::getline(err, l);) lines.push_back(l);
-  ASSERT_EQ(lines.size(), 2u) << r.err;  // a colour layer is only opened for the modes that show it
-  EXPECT_EQ(lines[0].rfind("terracast view: s.txt: line 2: --ocio-config: ", 0), 0u) << lines[0];
-  EXPECT_EQ(lines[1].rfind("terracast view: s.txt: line 3: --colormap: ", 0), 0u) << lines[1];
-  auto expected = options;
-  expected["color-layer"] = "nope";
-  EXPECT_EQ(allOptions(), expected);
-  const Ran t = run({"set mode textured"});
-  EXPECT_NE(t.err.find("--mode: "), std::string::npos) << t.err;
-  EXPECT_NE(t.err.find("no colour layer 'nope'"), std::string::npos) << t.err;
-  EXPECT_EQ(model_->option("mode"), "colormap");
-  EXPECT_NE(model_->caster(), nullptr);
-  (void)before;
+  ASSERT_EQ(lines.size(), 3u) << r.err;
+  EXPECT_EQ(lines[0].rfind("terracast view: s.txt: line 1: --ocio-config: ", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("terracast view: s.txt: line 2: --colormap: ", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("terracast view: s.txt: line 3: --mode: ", 0), 0u) << lines[2];
+  EXPECT_NE(lines[2].find("no colour layer 'nope'"), std::string::npos) << lines[2];
+  EXPECT_EQ(allOptions(), options);
+  EXPECT_EQ(model_->caster(), caster);  // the old caster, still rendering
+  for (const render::OptionSpec& t : render::optionTable()) {
+    if (t.scope & render::kScript) {
+      EXPECT_EQ(render::optionValue(caster->options(), t.name), options.at(t.name)) << t.name;
+    }
+  }
+  EXPECT_EQ(run({"screenshot " + tmp_ / "still.png"}).err, "");
 }
 
 TEST_F(ScriptTest, NumericArgumentsAreStrict) {
