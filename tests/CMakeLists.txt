@@ -60,3 +60,5 @@ add_dependencies(test_viewer terracast)
 tc_test(test_options gpu test_options.cpp)  # the options table through the real binary (renders on llvmpipe)
 target_link_libraries(test_options PRIVATE tc_cli)
 add_dependencies(test_options terracast)
+tc_test(test_script gpu test_script.cpp)  # the viewer's script interpreter on an EGL context, no window
+target_link_libraries(test_script PRIVATE tc_cli)
