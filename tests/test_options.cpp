@@ -61,7 +61,6 @@ std::string slurp(const std::string& path) {
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
-
 /// A valid value other than the default for every option, on the Olinda store (colour layer
 /// "landsat"). An option missing here fails the walk.
 std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
@@ -118,9 +117,12 @@ std::vector<std::string> badValues(const OptionSpec& s) {
     case OptionType::Text:
       break;
   }
-  static const std::map<std::string, std::vector<std::string>> text = {
-      {"colormap", {"", "no-such-table"}}, {"color-layer", {"nope"}},     {"ocio-config", {"/no/such.ocio"}},
-      {"display", {"nope"}},               {"view", {"nope"}},            {"ocio-input", {"nope"}}};
+  static const std::map<std::string, std::vector<std::string>> text = {{"colormap", {"", "no-such-table"}},
+                                                                       {"color-layer", {"nope"}},
+                                                                       {"ocio-config", {"/no/such.ocio"}},
+                                                                       {"display", {"nope"}},
+                                                                       {"view", {"nope"}},
+                                                                       {"ocio-input", {"nope"}}};
   return text.at(s.name);
 }
 
@@ -175,7 +177,8 @@ TEST_F(Options, EveryOptionRoundTripsThroughTheSidecarByteForByte) {
     const std::string png = tmp / (std::string(s.name) + ".png");
     std::vector<std::string> args = {"--sidecar", "-o", png, std::string("--") + s.name};
     if (s.type != OptionType::Flag) args.push_back(v);
-    if (std::string(s.name) == "clip-area") args.insert(args.end(), {"--active-area", "3"});  // it holds the active area
+    if (std::string(s.name) == "clip-area")
+      args.insert(args.end(), {"--active-area", "3"});  // it holds the active area
     CmdResult r = cli(base(args), tmp.path());
     ASSERT_EQ(r.rc, 0) << s.name << ": " << r.err;
     // The sidecar holds the value as given (canonical form), under the option's JSON key.
@@ -229,8 +232,9 @@ TEST_F(Options, EveryOptionNamesItsBadValueInTheSidecar) {
       const CmdResult r = cli({"render", "--from-json", side, "-o", out}, tmp / "elsewhere");
       EXPECT_EQ(r.rc, 1) << s.name << " = " << v.dump() << ": " << r.err;
       EXPECT_EQ(lines(r.err), 1) << s.name << " = " << v.dump() << ": " << r.err;
-      const bool named = r.err.find(std::string("--") + s.name) != std::string::npos ||
-                         (v.is_string() && !v.get<std::string>().empty() && r.err.find(v.get<std::string>()) != std::string::npos);
+      const bool named =
+          r.err.find(std::string("--") + s.name) != std::string::npos ||
+          (v.is_string() && !v.get<std::string>().empty() && r.err.find(v.get<std::string>()) != std::string::npos);
       EXPECT_TRUE(named) << s.name << " = " << v.dump() << ": " << r.err;
       EXPECT_FALSE(fs::exists(out)) << s.name << " = " << v.dump() << " rendered anyway";
       ++cases;

@@ -237,19 +237,21 @@ TEST_F(ScriptTest, UnknownNamesSuggestTheNearest) {
 }
 
 TEST_F(ScriptTest, ACasterThatCannotBeMadeIsAnErrorNamingTheOptionAndKeepsTheOldOne) {
-  // A colour layer is only opened for the modes that show it: the name alone is taken.
-  ASSERT_EQ(run({"set color-layer nope"}).err, "");
+  // A colour layer the store lacks is refused when it is set, whatever the mode.
+  EXPECT_EQ(run({"set color-layer nope"})
+                .err.rfind("terracast view: s.txt: line 1: --color-layer: 'nope' is not a colour layer of", 0),
+            0u);
   const render::RayCaster* caster = model_->caster();
   const auto options = allOptions();
-  const Ran r = run({"set ocio-config " + tmp_ / "none.ocio", "set colormap nope-table", "set mode textured"});
+  const Ran r = run({"set ocio-config " + tmp_ / "none.ocio", "set colormap nope-table", "set display nope"});
   std::istringstream err(r.err);
   std::vector<std::string> lines;
   for (std::string l; std::getline(err, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 3u) << r.err;
   EXPECT_EQ(lines[0].rfind("terracast view: s.txt: line 1: --ocio-config: ", 0), 0u) << lines[0];
   EXPECT_EQ(lines[1].rfind("terracast view: s.txt: line 2: --colormap: ", 0), 0u) << lines[1];
-  EXPECT_EQ(lines[2].rfind("terracast view: s.txt: line 3: --mode: ", 0), 0u) << lines[2];
-  EXPECT_NE(lines[2].find("no colour layer 'nope'"), std::string::npos) << lines[2];
+  EXPECT_EQ(lines[2].rfind("terracast view: s.txt: line 3: --display: ", 0), 0u) << lines[2];
+  EXPECT_NE(lines[2].find("no display 'nope'"), std::string::npos) << lines[2];
   EXPECT_EQ(allOptions(), options);
   EXPECT_EQ(model_->caster(), caster);  // the old caster, still rendering
   for (const render::OptionSpec& t : render::optionTable()) {

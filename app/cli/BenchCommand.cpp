@@ -31,16 +31,23 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 CommandDecl benchCommand() {
-  return {"bench", "streamed flights per resolution: fps, frame times, tiles and bytes moved", "STORE", "the tile store", 1, 1,
-       {{"--flight", "F.csv", "", "", "the flight (required)"},
-        {"--sizes", "WxH,...", "px", "1024x768,1280x1024,1920x1080", "resolutions, one flight each"},
-        {"--step", "S", "s", "1/60", "time between frames"},
-        {"--warmup", "N", "casts", "200", "unmeasured casts before each flight"},
-        {"--csv", "FILE", "", "", "one summary row per resolution"},
-        {"--json", "FILE", "", "", "the summary as JSON"},
-        {"--frames-csv", "FILE", "", "", "one row per frame"},
-        {"--quiet", nullptr, "", "", "no table"}},
-       render::kCli, runBench, ""};
+  return {"bench",
+          "streamed flights per resolution: fps, frame times, tiles and bytes moved",
+          "STORE",
+          "the tile store",
+          1,
+          1,
+          {{"--flight", "F.csv", "", "", "the flight (required)"},
+           {"--sizes", "WxH,...", "px", "1024x768,1280x1024,1920x1080", "resolutions, one flight each"},
+           {"--step", "S", "s", "1/60", "time between frames"},
+           {"--warmup", "N", "casts", "200", "unmeasured casts before each flight"},
+           {"--csv", "FILE", "", "", "one summary row per resolution"},
+           {"--json", "FILE", "", "", "the summary as JSON"},
+           {"--frames-csv", "FILE", "", "", "one row per frame"},
+           {"--quiet", nullptr, "", "", "no table"}},
+          render::kCli,
+          runBench,
+          ""};
 }
 
 int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }

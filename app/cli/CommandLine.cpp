@@ -60,7 +60,9 @@ struct Parsed {
 
 void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
   if (c.maxPositionals > 0)
-    sub.add_option(c.positionals, p.positional, c.positionalHelp)->expected(0, 1 << 20)->type_name("");  // counted below
+    sub.add_option(c.positionals, p.positional, c.positionalHelp)
+        ->expected(0, 1 << 20)
+        ->type_name("");  // counted below
   for (const OptionDecl& o : c.options) {
     if (!o.value) {
       sub.add_flag(o.name, p.flags[o.name], o.help);
@@ -100,8 +102,8 @@ std::string unknownOption(const CLI::App& sub, const std::vector<std::string>& e
     if (e.size() < 2 || e[0] != '-') continue;
     const std::string key = e.substr(0, e.find('='));
     const std::string near = render::nearestName(key, names);
-    return "unknown option " + key + (near.empty() ? "" : "; did you mean " + near + "?") + " (see " +
-           sub.get_name() + " --help)";
+    return "unknown option " + key + (near.empty() ? "" : "; did you mean " + near + "?") + " (see " + sub.get_name() +
+           " --help)";
   }
   return "unexpected argument '" + extras.front() + "' (see " + sub.get_name() + " --help)";
 }
@@ -125,9 +127,10 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
 }
 
 int runCommandLine(int argc, char** argv) {
-  CLI::App app("terracast: GPU ray casting of digital surface models of any size over tile clipmaps "
-               "(Feldmann & Hinrichs 2012)",
-               "terracast");
+  CLI::App app(
+      "terracast: GPU ray casting of digital surface models of any size over tile clipmaps "
+      "(Feldmann & Hinrichs 2012)",
+      "terracast");
   app.footer("Run 'terracast COMMAND --help' for a command's options.");
   bool showVersion = false;
   app.add_flag("--version", showVersion, "print the version and exit");

@@ -36,8 +36,10 @@ geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::
     throw Error("--goto: " + std::to_string(ll.latDeg) + ", " + std::to_string(ll.lonDeg) + " is outside " +
                 store.path());
   const double range = a.number("--range", 2000), heading = a.number("--heading", 0), pitch = a.number("--pitch", -45);
-  if (!(range > 0 && range <= 1e9)) throw Error("--range: '" + *a.get("--range") + "' is not a number in 0..1e9 m (> 0)");
-  if (!(pitch >= -90 && pitch <= 90)) throw Error("--pitch: '" + *a.get("--pitch") + "' is not a number in -90..90 deg");
+  if (!(range > 0 && range <= 1e9))
+    throw Error("--range: '" + *a.get("--range") + "' is not a number in 0..1e9 m (> 0)");
+  if (!(pitch >= -90 && pitch <= 90))
+    throw Error("--pitch: '" + *a.get("--pitch") + "' is not a number in -90..90 deg");
   return geo::lookAtPose(georef, {g.x, g.y, groundHeight(store, g) * heightScale}, range, heading, pitch);
 }
 
@@ -75,9 +77,8 @@ int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPos
       steps += double(f.info[4 * i + 1]);
     }
     std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %.2f ms gpu, %.2f ms wall [%s]\n",
-                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
-                render::toString(ro.lod), 100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs,
-                ctx.renderer().c_str());
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, render::toString(ro.lod),
+                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs, ctx.renderer().c_str());
   }
   return 0;
 }

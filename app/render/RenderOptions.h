@@ -61,7 +61,7 @@ struct RenderOptions {
   // Shading and colour.
   ViewMode mode = ViewMode::Colormap;
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;
-  bool shade = true;                  ///< hillshade; off = flat colours
+  bool shade = true;                 ///< hillshade; off = flat colours
   std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
   std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
   std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
@@ -106,7 +106,7 @@ struct OptionSpec {
   std::string (*get)(const RenderOptions&) = nullptr;
   void (*set)(RenderOptions&, const std::string&) = nullptr;  ///< the checked text, parsed
 
-  std::string jsonKey() const;      ///< '-' -> '_'
+  std::string jsonKey() const;     ///< '-' -> '_'
   std::string validRange() const;  ///< "-16..16", "paper, pixel, exact", "on, off", ...
   /// Parses and checks `value`, then stores it; throws tc::Error "--NAME: 'VALUE' ... (valid: ...)".
   void apply(RenderOptions& o, const std::string& value) const;

@@ -79,7 +79,8 @@ void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const 
       for (const render::OptionSpec& t : render::optionTable())
         if (t.scope & render::kJson) keys.push_back(t.jsonKey());
       const std::string near = render::nearestName(key, keys);
-      throw Error(context + "unknown option \"" + key + "\"" + (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+      throw Error(context + "unknown option \"" + key + "\"" +
+                  (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
     }
     bool ok = true;
     const std::string text = asText(*s, value, ok);
@@ -104,7 +105,7 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
   nlohmann::json j;
   j["format"] = kFormat;
   j["store"] = ec ? store : abs;
-  j["camera"] = {{"lat", p.latDeg},       {"lon", p.lonDeg},       {"alt", p.altM},
+  j["camera"] = {{"lat", p.latDeg},         {"lon", p.lonDeg},     {"alt", p.altM},
                  {"heading", p.headingDeg}, {"pitch", p.pitchDeg}, {"roll", p.rollDeg}};
   // Paths an option names are made absolute too, so the sidecar works from any directory.
   render::RenderOptions opts = o;
@@ -158,12 +159,12 @@ Sidecar readSidecar(const std::string& path) {
     if (!c.contains(k) || !c[k].is_number()) throw fileError(path, std::string("camera \"") + k + "\" is not a number");
     const double v = c[k].get<double>();
     if (!(std::isfinite(v) && v >= lo && v <= hi))
-      throw fileError(path, std::string("camera \"") + k + "\": " + c[k].dump() + " is not in " +
-                                std::to_string(lo) + ".." + std::to_string(hi));
+      throw fileError(path, std::string("camera \"") + k + "\": " + c[k].dump() + " is not in " + std::to_string(lo) +
+                                ".." + std::to_string(hi));
     return v;
   };
-  s.pose = {field("lat", -90, 90),         field("lon", -1e3, 1e3),      field("alt", -1e5, 1e9),
-            field("heading", -1e4, 1e4),  field("pitch", -90, 90),     field("roll", -1e4, 1e4)};
+  s.pose = {field("lat", -90, 90),       field("lon", -1e3, 1e3), field("alt", -1e5, 1e9),
+            field("heading", -1e4, 1e4), field("pitch", -90, 90), field("roll", -1e4, 1e4)};
   for (const auto& [k, v] : c.items())
     if (k != "lat" && k != "lon" && k != "alt" && k != "heading" && k != "pitch" && k != "roll")
       throw fileError(path, "unknown camera field \"" + k + "\"");

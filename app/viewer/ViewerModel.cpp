@@ -46,7 +46,7 @@ void ViewerModel::setOption(std::string_view name, const std::string& value) {
     throw Error(std::string("--") + s->name + ": not settable in the viewer (give it on the command line)");
   render::RenderOptions o = ro_;
   s->apply(o, value);  // the options model's one-line error for a bad value
-  render::validate(o);
+  render::validateFor(o, store_.path());  // a colour layer the store lacks is refused now, not at the next mode
   applyOptions(o, s->name);
 }
 
