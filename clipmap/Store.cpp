@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -96,6 +97,31 @@ float Store::cellHeight(int level, int64_t col, int64_t row) const {
   std::vector<float> t(size_t(m.tileW) * size_t(m.tileH));
   if (readTile(level, int(col / m.tileW), int(row / m.tileH), t.data()) != TileStatus::Ok) return NAN;
   return t[size_t(row % m.tileH) * size_t(m.tileW) + size_t(col % m.tileW)];
+}
+
+double Store::groundHeight(const geo::LatLon& ll) const {
+  try {
+    const glm::dvec2 g = manifest_.georef().geoToGrid(ll);
+    const float h = cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
+    return std::isnan(h) ? manifest_.hMinM : double(h);
+  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
+    return manifest_.hMinM;
+  }
+}
+
+glm::dvec3 Store::placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const {
+  const geo::Georef georef = manifest_.georef();
+  glm::dvec2 g{-1, -1};
+  try {
+    g = georef.geoToGrid(ll);
+  } catch (const std::exception&) {
+  }
+  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height()))) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
+    throw Error(what + ": " + b + " is outside " + dir_);
+  }
+  return {g.x, g.y, groundHeight(ll) * heightScale};
 }
 
 }  // namespace tc::clipmap

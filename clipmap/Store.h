@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "clipmap/Manifest.h"
+#include "geo/Georef.h"
 
 namespace tc::clipmap {
 
@@ -34,6 +37,11 @@ class Store {
   /// The height of level-`level` cell (col, row) in metres (reads its tile); NaN for nodata, a
   /// damaged tile or a cell outside the level.
   float cellHeight(int level, int64_t col, int64_t row) const;
+  /// The level-0 height (metres) under a place; the data's minimum outside the grid or for nodata.
+  double groundHeight(const geo::LatLon& ll) const;
+  /// A place (goto) as a grid point on the ground, z = height x heightScale; throws tc::Error
+  /// "WHAT: PLACE is outside STORE" when the grid does not hold it.
+  glm::dvec3 placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const;
 
  private:
   Store() = default;

@@ -17,30 +17,16 @@
 namespace tc::cli {
 
 namespace {
-/// The level-0 height under grid point g (metres; the data's minimum where there is none).
-double groundHeight(const clipmap::Store& store, glm::dvec2 g) {
-  const float h = store.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
-  return std::isnan(h) ? store.manifest().hMinM : double(h);
-}
 /// --goto POSITION [--range M] [--heading DEG] [--pitch DEG]: the place (decimal, DMS, UTM or
 /// MGRS) on the screen centre, seen from --range metres.
 geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text, double heightScale) {
-  const geo::Georef georef = store.manifest().georef();
-  const geo::LatLon ll = geo::parseGoto(text);
-  glm::dvec2 g{-1, -1};
-  try {
-    g = georef.geoToGrid(ll);
-  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
-  }
-  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height())))
-    throw Error("--goto: " + std::to_string(ll.latDeg) + ", " + std::to_string(ll.lonDeg) + " is outside " +
-                store.path());
+  const glm::dvec3 target = store.placeOnGround(geo::parseGoto(text), heightScale, "--goto");
   const double range = a.number("--range", 2000), heading = a.number("--heading", 0), pitch = a.number("--pitch", -45);
   if (!(range > 0 && range <= 1e9))
     throw Error("--range: '" + *a.get("--range") + "' is not a number in 0..1e9 m (> 0)");
   if (!(pitch >= -90 && pitch <= 90))
     throw Error("--pitch: '" + *a.get("--pitch") + "' is not a number in -90..90 deg");
-  return geo::lookAtPose(georef, {g.x, g.y, groundHeight(store, g) * heightScale}, range, heading, pitch);
+  return geo::lookAtPose(store.manifest().georef(), target, range, heading, pitch);
 }
 
 /// One still: settled (when streaming), cast, written; the summary line unless --quiet.

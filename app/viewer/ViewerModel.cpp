@@ -89,15 +89,7 @@ void ViewerModel::overview() {
   pose_ = geo::lookAtPose(g, centre, 0.9 * extent / std::tan(ro_.fovDeg * kDeg / 2) / 2, 0, -90);
 }
 
-double ViewerModel::groundAt(const geo::LatLon& ll) const {
-  try {
-    const glm::dvec2 g = georef_.geoToGrid(ll);
-    const float h = store_.cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
-    return std::isnan(h) ? store_.manifest().hMinM : double(h);
-  } catch (const std::exception&) {
-    return store_.manifest().hMinM;
-  }
-}
+double ViewerModel::groundAt(const geo::LatLon& ll) const { return store_.groundHeight(ll); }
 
 void ViewerModel::keepAboveGround() {
   const double clearance = std::max(2.0, 0.05 * georef_.metresPerColumn());
@@ -107,15 +99,8 @@ void ViewerModel::keepAboveGround() {
 void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate, std::optional<double> headingDeg,
                            double pitchDeg) {
   if (!(std::isfinite(rangeM) && rangeM > 0)) throw Error("goto: the range must be a positive number of metres");
-  const geo::LatLon ll = geo::parseGoto(text);
-  glm::dvec2 g{-1, -1};
-  try {
-    g = georef_.geoToGrid(ll);
-  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
-  }
-  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef_.width()) && g.y < double(georef_.height())))
-    throw Error("goto: " + text + " is outside " + store_.path());
-  const geo::CameraPose target = geo::lookAtPose(georef_, {g.x, g.y, groundAt(ll) * ro_.heightScale}, rangeM,
+  const glm::dvec3 place = store_.placeOnGround(geo::parseGoto(text), ro_.heightScale, "goto");
+  const geo::CameraPose target = geo::lookAtPose(georef_, place, rangeM,
                                                  headingDeg.value_or(pose_.headingDeg), pitchDeg);
   playback_.reset();
   if (animate) {
