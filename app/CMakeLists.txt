@@ -21,23 +21,32 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
                   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBASE=${PROJECT_VERSION}
                           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake)
 
+# The commands that need no GDAL, OpenImageIO or GLFW: bench (flights; views, shading, refine)
+# and the synthetic builder, with their camera sets read from assets/bench/ at run time.
+add_library(tc_bench STATIC cli/Args.cpp cli/BenchCommand.cpp cli/BuildSynthetic.cpp bench/BenchViewSet.cpp
+                            bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp)
+tc_target_defaults(tc_bench)
+target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
+
 # The commands (CLI11 command line, the options model's CLI/JSON faces): linked by the binary
 # and the tests.
-add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/Args.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
-                          cli/RenderCommand.cpp cli/FlightCommands.cpp cli/BenchCommand.cpp viewer/ViewCommand.cpp
-                          viewer/Sidecar.cpp)
+add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
+                          cli/RenderCommand.cpp cli/FlightCommands.cpp viewer/ViewCommand.cpp viewer/Sidecar.cpp)
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tc_cli PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+target_link_libraries(tc_cli PUBLIC tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
 
 add_executable(terracast cli/main.cpp)
 tc_target_defaults(terracast)
 target_link_libraries(terracast PRIVATE tc_cli)
 
-add_executable(tc-bench bench/BenchSpine.cpp bench/DeviceCommands.cpp cli/CommandLine.cpp cli/Args.cpp
-                        cli/BenchCommand.cpp)
-tc_target_defaults(tc-bench)
-add_dependencies(tc-bench tc_version)
-target_include_directories(tc-bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tc-bench PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo)
+# The device build: the same program (command line and commands from the same sources) with
+# app/bench/DeviceCommands.cpp's table, linking no GDAL, OpenImageIO or GLFW, so that its
+# shared-library closure travels to the GPU device (scripts/device_bundle.sh).
+add_executable(terracast-device cli/main.cpp cli/CommandLine.cpp bench/DeviceCommands.cpp)
+tc_target_defaults(terracast-device)
+add_dependencies(terracast-device tc_version)
+target_include_directories(terracast-device PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(terracast-device PRIVATE tc_bench)

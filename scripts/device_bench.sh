@@ -2,7 +2,7 @@
 # Runs the GPU-vs-CPU test and the benchmark on the lent NVIDIA machine (the `device` tool).
 # Expects, carried in the working tree (both git-ignored):
 #   .gl/      glvnd/EGL .debs (Debian's libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
-#   .device/  bin/{tc-bench,test_gpu_reference,zstd}, lib/ (libepoxy, libGeographicLib, liblz4),
+#   .device/  bin/{terracast-device,test_gpu_reference,zstd}, lib/ (libepoxy, libGeographicLib, liblz4, OCIO),
 #             stores/{test-stores,stores}.tar.zst   (made by scripts/device_bundle.sh)
 # Writes its results to $OUT/results.tar.gz.
 set -uo pipefail
@@ -18,19 +18,20 @@ echo "test_gpu_reference exit $?"; tail -4 "$R/gpu_reference.txt"
 stores="etopo5=$D/test-stores/etopo5.tcs marble=$D/stores/marble.tcs srtm3=$D/test-stores/srtm3.tcs olinda=$D/stores/olinda.tcs"
 for size in ${SIZES:-1920x1080 1280x1024 1024x768}; do
   # shellcheck disable=SC2086
-  .device/bin/tc-bench --size "$size" --repeats "${REPEATS:-15}" --csv "$R/bench_$size.csv" $stores > "$R/bench_$size.md" 2>&1
-  echo "tc-bench $size exit $?"
+  .device/bin/terracast-device bench views --size "$size" --repeats "${REPEATS:-15}" --csv "$R/bench_$size.csv" $stores > "$R/bench_$size.md" 2>&1
+  echo "bench views $size exit $?"
 done
-# A/B: a baseline build of tc-bench carried as bin/tc-bench-base runs in the same call, on the
-# same warm GPU, interleaved with the current one (base, current, base, current).
-if [ -x .device/bin/tc-bench-base ]; then
+# A/B: a baseline build of terracast-device (a commit from issue 10 on: the same spelling)
+# carried as bin/terracast-device-base runs in the same call, on the same warm GPU, interleaved
+# with the current one (base, current, base, current).
+if [ -x .device/bin/terracast-device-base ]; then
   for run in 1 2; do
     # shellcheck disable=SC2086
-    .device/bin/tc-bench-base --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_base_$run.csv" $stores > "$R/ab_base_$run.md" 2>&1
+    .device/bin/terracast-device-base bench views --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_base_$run.csv" $stores > "$R/ab_base_$run.md" 2>&1
     # shellcheck disable=SC2086
-    .device/bin/tc-bench --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_new_$run.csv" $stores > "$R/ab_new_$run.md" 2>&1
+    .device/bin/terracast-device bench views --size 1920x1080 --repeats "${REPEATS:-15}" --csv "$R/ab_new_$run.csv" $stores > "$R/ab_new_$run.md" 2>&1
   done
-  echo "A/B: base $(cat .device/bin/tc-bench-base.commit 2>/dev/null) vs current $(cat .device/bin/tc-bench.commit 2>/dev/null)"
+  echo "A/B: base $(cat .device/bin/terracast-device-base.commit 2>/dev/null) vs current $(cat .device/bin/terracast-device.commit 2>/dev/null)"
 fi
 cat "$R/bench_1920x1080.md"
 tar czf "$OUT/results.tar.gz" -C "$R" .

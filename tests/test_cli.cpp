@@ -21,9 +21,9 @@ struct CmdResult {
   std::string err, out;
 };
 
-CmdResult run(const std::string& args, const std::string& cwd) {
+CmdResult run(const std::string& args, const std::string& cwd, const std::string& binary = TC_TERRACAST) {
   const std::string errFile = cwd + "/stderr.txt";
-  const std::string cmd = "cd '" + cwd + "' && '" TC_TERRACAST "' " + args + " 2>'" + errFile + "'";
+  const std::string cmd = "cd '" + cwd + "' && '" + binary + "' " + args + " 2>'" + errFile + "'";
   CmdResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -206,4 +206,87 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("UTM 25S"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("111 x 111 samples"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BenchViewsReadTheirCameraSetsFromCsvFiles) {
+  tc::test::TempDir tmp;
+  const std::string store = tc::test::storeDir() + "/olinda.tcs";
+  const std::string quick = " --size 32x24 --repeats 1 --warmup 0";
+  // The store's name picks assets/bench/views_olinda.csv: 4 views x 3 LOD rules.
+  CmdResult r = run("bench views olinda='" + store + "'" + quick + " --csv v.csv", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  int rows = 0;
+  for (size_t at = r.out.find("\n| olinda | "); at != std::string::npos; at = r.out.find("\n| olinda | ", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 12) << r.out;
+  for (const char* v : {"| olinda | down | exact |", "| olinda | grazing | pixel |"})
+    EXPECT_NE(r.out.find(v), std::string::npos) << v << r.out;
+  std::ifstream csv(tmp / "v.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("store,view,lod,width,height,", 0), 0u) << header;
+  // --views FILE, positions as grid fractions; a set found in ./assets/bench/ by the name.
+  sh("mkdir -p '" + tmp / "assets/bench'");
+  sh("printf '# one view\\nname,col_fraction,row_fraction,alt,heading,pitch,roll,height_scale\\n"
+     "mid,0.5,0.5,800,30,-20,0,2\\n' > '" +
+     tmp / "assets/bench/views_mine.csv'");
+  for (const std::string& args :
+       {"--views assets/bench/views_mine.csv olinda='" + store + "'", std::string("mine='") + store + "'"}) {
+    r = run("bench views " + args + quick, tmp.path());
+    ASSERT_EQ(r.rc, 0) << args << ": " << r.err;
+    EXPECT_NE(r.out.find("| mid | paper |"), std::string::npos) << r.out;
+  }
+  // Bad camera sets and bad numbers: one line naming the file or the option, exit 1.
+  sh("printf 'name,lat,lon,alt,heading,pitch,roll,height_scale\\na,1,2,x,4,5,6,1\\n' > '" + tmp / "nan.csv'");
+  sh("printf 'name,lat,lon,alt\\n' > '" + tmp / "head.csv'");
+  sh("printf 'name,lat,lon,alt,heading,pitch,roll,height_scale\\na,95,2,3,4,5,6,1\\n' > '" + tmp / "lat.csv'");
+  const std::string olinda = " olinda='" + store + "'";
+  const std::pair<std::string, std::string> bad[] = {
+      {"views nosuchname='" + store + "'",
+       "assets/bench/views_nosuchname.csv: no camera set for store name 'nosuchname'"},
+      {"views --views missing.csv" + olinda, "missing.csv: no such camera set"},
+      {"views --views nan.csv" + olinda, "nan.csv: line 2: 'x' is not a number"},
+      {"views --views head.csv" + olinda, "head.csv: line 1: expected the header name,lat,lon,"},
+      {"views --views lat.csv" + olinda, "lat.csv: line 2: latitude or pitch outside [-90, 90]"},
+      {"views '" + store + "'", "is not NAME=STORE"},
+      {"views" + olinda + " --repeats 2x", "--repeats: '2x' is not a number"},
+      {"views" + olinda + " --repeats 0", "--repeats: '0' must be at least 1"},
+      {"views" + olinda + " --warmup 1.5", "--warmup: '1.5' is not an integer"},
+      {"views" + olinda + " --size 32", "--size: '32' is not WIDTHxHEIGHT"},
+      {"views", "needs NAME=STORE"},
+      {"--height-scale 2 views" + olinda, "options and arguments go after 'views'"},
+      {"shading" + olinda + " --sizes 32x24,", "--sizes: '32x24,' is not WIDTHxHEIGHT"},
+      {"refine" + olinda + " --quality-size 0x2", "--quality-size: '0x2'"},
+      {"wiews" + olinda, "unknown subcommand 'wiews'; did you mean views?"},
+  };
+  for (const auto& [args, want] : bad) {
+    r = run("bench " + args, tmp.path());
+    EXPECT_EQ(r.rc, 1) << args;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+TEST(Cli, TheDeviceBuildHasBenchAndTheSyntheticBuilderOnly) {
+  tc::test::TempDir tmp;
+  CmdResult r = run("--help", tmp.path(), TC_TERRACAST_DEVICE);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("lacks render, view and info"), std::string::npos) << r.out;
+  for (const char* cmd :
+       {"bench --help", "bench views --help", "bench shading --help", "bench refine --help", "build --help"}) {
+    r = run(cmd, tmp.path(), TC_TERRACAST_DEVICE);
+    EXPECT_EQ(r.rc, 0) << cmd << ": " << r.err;
+  }
+  r = run("render x.tcs", tmp.path(), TC_TERRACAST_DEVICE);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("unknown command 'render'"), std::string::npos) << r.err;
+  r = run("build '" + tc::test::dataDir() + "/etopo5.tif' -o out.tcs", tmp.path(), TC_TERRACAST_DEVICE);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is not a synthetic: spec"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out.tcs"));
+  r = run("build synthetic:fractal:300x200:7 -o f.tcs --tile-size 128", tmp.path(), TC_TERRACAST_DEVICE);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("f.tcs: 300 x 200 samples"), std::string::npos) << r.out;
+  EXPECT_EQ(tc::clipmap::Store::open(tmp / "f.tcs").manifest().width, 300);
 }

@@ -282,6 +282,20 @@ TEST_F(Options, HelpListsEveryCommandAndEveryOptionWithItsDefault) {
   }
   for (const char* cmd : {"build", "info"})
     EXPECT_EQ(std::system(("'" TC_TERRACAST "' " + std::string(cmd) + " --help > /dev/null").c_str()), 0) << cmd;
+  // bench's subcommands: each its own help with its options, units and defaults.
+  ASSERT_EQ(std::system(("'" TC_TERRACAST "' bench --help > '" + out + "'").c_str()), 0);
+  for (const char* sub : {"views", "shading", "refine"}) EXPECT_NE(slurp(out).find(sub), std::string::npos) << sub;
+  const std::pair<const char*, std::vector<const char*>> subs[] = {
+      {"views", {"--size WxH", "(px; default: 1920x1080)", "(dispatches; default: 200)", "--views FILE"}},
+      {"shading", {"--sizes WxH,...", "default: 1024x768,1280x1024,1920x1080", "(dispatches; default: 100)"}},
+      {"refine", {"--quality-size WxH", "(px; default: 160x120)", "(rounds; default: 5)", "--csv FILE"}}};
+  for (const auto& [sub, wants] : subs) {
+    ASSERT_EQ(std::system(("'" TC_TERRACAST "' bench " + std::string(sub) + " --help > '" + out + "'").c_str()), 0)
+        << sub;
+    const std::string h = slurp(out);
+    EXPECT_NE(h.find(std::string("terracast bench ") + sub), std::string::npos) << h;
+    for (const char* w : wants) EXPECT_NE(h.find(w), std::string::npos) << sub << " --help lacks " << w << ":\n" << h;
+  }
   // An unknown option suggests the nearest; an unknown command too.
   CmdResult r = cli(base({"--lod-bais", "1", "-o", "x.png"}), tmp.path());
   EXPECT_EQ(r.rc, 1);

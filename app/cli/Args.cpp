@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "geo/Error.h"
 
@@ -64,12 +65,20 @@ Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>
   return a;
 }
 
-std::pair<int, int> parseSize(const std::string& s) {
+std::pair<int, int> parseSize(const std::string& s, const std::string& option) {
   int w = 0, h = 0;
   char tail = 0;
   if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0 || w > 16384 || h > 16384)
-    throw Error("--size: '" + s + "' is not WIDTHxHEIGHT (1..16384)");
+    throw Error(option + ": '" + s + "' is not WIDTHxHEIGHT (1..16384)");
   return {w, h};
+}
+
+std::vector<std::pair<int, int>> parseSizes(const std::string& list, const std::string& option) {
+  if (list.empty() || list.back() == ',') throw Error(option + ": '" + list + "' is not WIDTHxHEIGHT,... (1..16384)");
+  std::vector<std::pair<int, int>> sizes;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) sizes.push_back(parseSize(item, option));
+  return sizes;
 }
 
 }  // namespace tc::cli

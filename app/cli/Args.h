@@ -24,7 +24,11 @@ struct Args {
 Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>& valued,
                const std::set<std::string>& flags);
 
-/// "WxH" -> (W, H); throws tc::Error.
-std::pair<int, int> parseSize(const std::string& s);
+/// "WxH" -> (W, H); throws tc::Error naming `option`.
+std::pair<int, int> parseSize(const std::string& s, const std::string& option = "--size");
+/// "WxH,WxH,..." -> sizes; throws tc::Error naming `option`.
+std::vector<std::pair<int, int>> parseSizes(const std::string& list, const std::string& option = "--sizes");
+/// The paper's three resolutions (the benches' default --sizes).
+inline constexpr const char* kPaperSizes = "1024x768,1280x1024,1920x1080";
 
 }  // namespace tc::cli

@@ -1,15 +1,16 @@
 // `terracast bench STORE --flight F --sizes WxH,...`: a streamed flight per resolution, the
 // paper's table 2 columns (frames, min fps, avg fps) plus p50/p99 frame time, tiles loaded,
-// bytes uploaded and stall frames; CSV and JSON on request. No GDAL, no image files: this file
-// also builds into tc-bench for the GPU device.
+// bytes uploaded and stall frames; CSV and JSON on request. Its subcommands views, shading and
+// refine (app/bench/) bench single views. No GDAL, no image files: this file also builds into
+// the device build (terracast-device).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include <sys/resource.h>
 
+#include "app/bench/BenchCommands.h"
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
@@ -31,16 +32,24 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 CommandDecl benchCommand() {
-  return {"bench", "streamed flights per resolution: fps, frame times, tiles and bytes moved", "STORE", "the tile store", 1, 1,
-       {{"--flight", "F.csv", "", "", "the flight (required)"},
-        {"--sizes", "WxH,...", "px", "1024x768,1280x1024,1920x1080", "resolutions, one flight each"},
-        {"--step", "S", "s", "1/60", "time between frames"},
-        {"--warmup", "N", "casts", "200", "unmeasured casts before each flight"},
-        {"--csv", "FILE", "", "", "one summary row per resolution"},
-        {"--json", "FILE", "", "", "the summary as JSON"},
-        {"--frames-csv", "FILE", "", "", "one row per frame"},
-        {"--quiet", nullptr, "", "", "no table"}},
-       render::kCli, runBench, ""};
+  return {"bench",
+          "streamed flights per resolution: fps, frame times, tiles and bytes moved",
+          "STORE",
+          "the tile store",
+          1,
+          1,
+          {{"--flight", "F.csv", "", "", "the flight (required)"},
+           {"--sizes", "WxH,...", "px", "1024x768,1280x1024,1920x1080", "resolutions, one flight each"},
+           {"--step", "S", "s", "1/60", "time between frames"},
+           {"--warmup", "N", "casts", "200", "unmeasured casts before each flight"},
+           {"--csv", "FILE", "", "", "one summary row per resolution"},
+           {"--json", "FILE", "", "", "the summary as JSON"},
+           {"--frames-csv", "FILE", "", "", "one row per frame"},
+           {"--quiet", nullptr, "", "", "no table"}},
+          render::kCli,
+          runBench,
+          "Per view, every tile resident: terracast bench views|shading|refine NAME=STORE ... (see their --help).",
+          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand()}};
 }
 
 int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }
@@ -57,12 +66,7 @@ int runBench(const Args& a) {
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
   const double fov = ro.fovDeg;
-  std::vector<std::pair<int, int>> sizes;
-  {
-    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
-    std::string item;
-    while (std::getline(ss, item, ',')) sizes.push_back(parseSize(item));
-  }
+  const std::vector<std::pair<int, int>> sizes = parseSizes(a.get("--sizes").value_or(kPaperSizes));
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const clipmap::Manifest& m = store.manifest();
   const geo::Georef g = m.georef();

@@ -1,9 +1,6 @@
 // terracast build SRC -o STORE: a source raster -> max-pyramid tile store, out of core.
 #include <unistd.h>
 
-#include <atomic>
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,19 +12,12 @@
 #include "clipmap/ColorLayer.h"
 #include "clipmap/PyramidBuilder.h"
 #include "clipmap/Store.h"
-#include "clipmap/SyntheticGlobal.h"
 #include "geo/Error.h"
 #include "layers/ColorImage.h"
 #include "layers/Colormap.h"
 #include "layers/GdalSource.h"
-#include "layers/SyntheticSource.h"
 
 namespace tc::cli {
-
-namespace {
-std::atomic<bool> gCancel{false};
-extern "C" void onSignal(int) { gCancel.store(true); }
-}  // namespace
 
 namespace {
 
@@ -116,10 +106,8 @@ int runBuild(const Args& a) {
   so.zFactor = a.number("--z-factor", 1.0);
   if (a.has("--band") && so.band < 1) throw Error("--band must be >= 1");
   if (!(so.zFactor > 0)) throw Error("--z-factor must be positive");
-  std::unique_ptr<layers::RasterSource> source = src.rfind("synthetic:global:", 0) == 0
-                                                     ? clipmap::openSyntheticGlobal(src)
-                                                 : layers::isSyntheticSpec(src) ? layers::openSyntheticSource(src)
-                                                                                : layers::openGdalSource(src, so);
+  std::unique_ptr<layers::RasterSource> source = openSyntheticSpec(src);
+  if (!source) source = layers::openGdalSource(src, so);
   // The colour layer is read and checked before the heights are built, so bad colour input
   // leaves nothing behind.
   std::optional<layers::ColorImage> color;
@@ -128,24 +116,6 @@ int runBuild(const Args& a) {
     color = readColorOption(a, source->georef().crs());
     colorDirName = colorName(a);
   }
-
-  clipmap::BuildOptions bo;
-  bo.tileSize = a.integer("--tile-size", 512);
-  bo.force = a.has("--force");
-  bo.cancel = &gCancel;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  const bool bar = !a.has("--quiet") && ::isatty(2);
-  const auto t0 = std::chrono::steady_clock::now();
-  if (bar)
-    bo.progress = [&](int64_t done, int64_t total) {
-      const int width = 40, filled = int(double(width) * double(done) / double(total));
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "\rbuilding %s [%.*s%*s] %3d%% %.0fs", out.c_str(), filled,
-                   "========================================", width - filled, "",
-                   int(100.0 * double(done) / double(total)), s);
-      std::fflush(stderr);
-    };
   // The colour layer first, in a sibling directory: if it fails, the destination is untouched.
   std::string colorTmp;
   clipmap::BuildStats colorStats;
@@ -155,22 +125,14 @@ int runBuild(const Args& a) {
     colorTmp = base + ".color-partial-" + std::to_string(::getpid()) + "/" + colorDirName + ".tcs";
     colorStats = clipmap::buildColorLayer(*color, colorTmp, colorTile, true);
   }
-  clipmap::BuildStats st;
   try {
-    st = clipmap::buildStore(*source, out, bo);
+    buildHeights(*source, a);
   } catch (...) {
     if (color) {
       std::error_code ec;
       std::filesystem::remove_all(std::filesystem::path(colorTmp).parent_path(), ec);
     }
     throw;
-  }
-  if (bar) std::fputc('\n', stderr);
-  if (!a.has("--quiet")) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s: %lld x %lld samples, %d levels, %lld tiles, %.1f MiB, heights %.6g .. %.6g m, %.1f s\n",
-                out.c_str(), (long long)source->width(), (long long)source->height(), st.levels, (long long)st.tiles,
-                double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
   }
   if (color) {
     // Built beside the heights' destination first, moved in once the heights are in place.

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 
@@ -60,7 +61,9 @@ struct Parsed {
 
 void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
   if (c.maxPositionals > 0)
-    sub.add_option(c.positionals, p.positional, c.positionalHelp)->expected(0, 1 << 20)->type_name("");  // counted below
+    sub.add_option(c.positionals, p.positional, c.positionalHelp)
+        ->expected(0, c.maxPositionals > 1 ? CLI::detail::expected_max_vector_size : 1 << 20)
+        ->type_name("");  // counted below
   for (const OptionDecl& o : c.options) {
     if (!o.value) {
       sub.add_flag(o.name, p.flags[o.name], o.help);
@@ -90,7 +93,7 @@ void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
 }
 
 /// The unknown option among CLI11's leftovers, with the nearest known name.
-std::string unknownOption(const CLI::App& sub, const std::vector<std::string>& extras) {
+std::string unknownOption(const CLI::App& sub, const std::string& path, const std::vector<std::string>& extras) {
   std::vector<std::string> names;
   for (const CLI::Option* o : sub.get_options()) {
     for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
@@ -100,10 +103,95 @@ std::string unknownOption(const CLI::App& sub, const std::vector<std::string>& e
     if (e.size() < 2 || e[0] != '-') continue;
     const std::string key = e.substr(0, e.find('='));
     const std::string near = render::nearestName(key, names);
-    return "unknown option " + key + (near.empty() ? "" : "; did you mean " + near + "?") + " (see " +
-           sub.get_name() + " --help)";
+    return "unknown option " + key + (near.empty() ? "" : "; did you mean " + near + "?") + " (see " + path +
+           " --help)";
   }
-  return "unexpected argument '" + extras.front() + "' (see " + sub.get_name() + " --help)";
+  return "unexpected argument '" + extras.front() + "' (see " + path + " --help)";
+}
+
+/// A declared command: its CLI11 subcommand, what it parsed into, and its own subcommands.
+/// Held by pointer: CLI11 keeps references into `parsed`.
+struct Node {
+  const CommandDecl* decl = nullptr;
+  const Node* parent = nullptr;  ///< null for a command of the program
+  CLI::App* app = nullptr;
+  std::string path;  ///< "terracast bench views", for messages
+  Parsed parsed;
+  std::vector<std::unique_ptr<Node>> children;
+};
+
+std::unique_ptr<Node> declareTree(CLI::App& parent, const CommandDecl& c, const std::string& parentPath,
+                                  const Node* parentNode = nullptr) {
+  auto n = std::make_unique<Node>();
+  n->decl = &c;
+  n->parent = parentNode;
+  n->path = parentPath + " " + c.name;
+  n->app = parent.add_subcommand(c.name, c.summary);
+  n->app->allow_extras();
+  if (*c.footer) n->app->footer(c.footer);
+  declare(*n->app, c, n->parsed);
+  for (const CommandDecl& s : c.subcommands) n->children.push_back(declareTree(*n->app, s, n->path, n.get()));
+  return n;
+}
+
+/// The command the line named: the deepest parsed one below `n`.
+const Node& deepestParsed(const Node& n) {
+  for (const std::unique_ptr<Node>& k : n.children)
+    if (k->app->parsed()) return deepestParsed(*k);
+  return n;
+}
+
+/// Whether the line gave `n` anything of its own (options, positionals, leftovers).
+bool gaveAnything(const Node& n) {
+  for (const auto& kv : n.parsed.values)
+    if (n.app->count(kv.first)) return true;
+  for (const auto& kv : n.parsed.flags)
+    if (kv.second) return true;
+  return !n.parsed.positional.empty() || !n.app->remaining().empty();
+}
+
+/// The positionals' count, and a misspelt subcommand (`terracast bench wiews ...`, which would
+/// read as a positional); throws tc::Error.
+void checkPositionals(const Node& n, const std::vector<std::string>& positional) {
+  const CommandDecl& c = *n.decl;
+  if (!c.subcommands.empty() && !positional.empty()) {
+    std::vector<std::string> names;
+    for (const CommandDecl& s : c.subcommands) names.push_back(s.name);
+    const std::string near = render::nearestName(positional[0], names);
+    if (!near.empty() && !std::filesystem::exists(positional[0]))
+      throw Error("unknown subcommand '" + positional[0] + "'; did you mean " + near + "? (see " + n.path + " --help)");
+  }
+  if (int(positional.size()) > c.maxPositionals)
+    throw Error("unexpected argument '" + positional[size_t(c.maxPositionals)] + "' (see " + n.path + " --help)");
+  if (int(positional.size()) < c.minPositionals)
+    throw Error(std::string("needs ") + c.positionals + " (see " + n.path + " --help)");
+}
+
+/// Checks the positionals and leftovers, builds Args and runs the command; the exit status.
+int runNode(const Node& n) {
+  const CommandDecl& c = *n.decl;
+  try {
+    if (!n.app->remaining().empty()) throw Error(unknownOption(*n.app, n.path, n.app->remaining()));
+    // `terracast bench --height-scale 3 views ...`: bench's options do not reach views.
+    for (const Node* p = n.parent; p; p = p->parent)
+      if (gaveAnything(*p))
+        throw Error(std::string("options and arguments go after '") + c.name + "' (see " + n.path + " --help)");
+    if (!c.run) throw Error("a subcommand is required (see " + n.path + " --help)");
+    checkPositionals(n, n.parsed.positional);
+    Args a;
+    a.positional = n.parsed.positional;
+    for (const auto& [k, v] : n.parsed.values)
+      if (n.app->count(k)) a.values[k] = v;
+    for (const auto& [k, on] : n.parsed.flags)
+      if (on) a.flags.insert(k);
+    return c.run(a);
+  } catch (const tc::Error& e) {
+    std::fprintf(stderr, "%s: %s\n", n.path.c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", n.path.c_str(), e.what());
+    return 3;
+  }
 }
 
 }  // namespace
@@ -125,23 +213,17 @@ render::RenderOptions renderOptionsFrom(const Args& a) {
 }
 
 int runCommandLine(int argc, char** argv) {
-  CLI::App app("terracast: GPU ray casting of digital surface models of any size over tile clipmaps "
-               "(Feldmann & Hinrichs 2012)",
-               "terracast");
-  app.footer("Run 'terracast COMMAND --help' for a command's options.");
+  const std::string prog = programName();
+  CLI::App app(
+      "terracast: GPU ray casting of digital surface models of any size over tile clipmaps "
+      "(Feldmann & Hinrichs 2012)",
+      prog);
+  app.footer(programFooter());
   bool showVersion = false;
   app.add_flag("--version", showVersion, "print the version and exit");
   app.allow_extras();
-  const std::vector<CommandDecl>& cmds = commands();
-  std::vector<Parsed> parsed(cmds.size());
-  std::vector<CLI::App*> subs;
-  for (size_t i = 0; i < cmds.size(); ++i) {
-    CLI::App* sub = app.add_subcommand(cmds[i].name, cmds[i].summary);
-    sub->allow_extras();
-    if (*cmds[i].footer) sub->footer(cmds[i].footer);
-    declare(*sub, cmds[i], parsed[i]);
-    subs.push_back(sub);
-  }
+  std::vector<std::unique_ptr<Node>> roots;
+  for (const CommandDecl& c : commands()) roots.push_back(declareTree(app, c, prog));
   // "--name=" with nothing after '=' is an empty value (CLI11 would take the next argument).
   std::vector<std::string> args;
   for (int i = argc - 1; i >= 1; --i) {  // CLI11 wants them reversed
@@ -158,49 +240,26 @@ int runCommandLine(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);  // the help of the command given (CLI11 delegates), exit 0
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "terracast: %s\n", e.what());
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
     return 1;
   }
   if (showVersion) {
     std::printf("terracast %s\n", version());
     return 0;
   }
-  for (size_t i = 0; i < cmds.size(); ++i) {
-    if (!subs[i]->parsed()) continue;
-    const CommandDecl& c = cmds[i];
-    try {
-      if (!subs[i]->remaining().empty()) throw Error(unknownOption(*subs[i], subs[i]->remaining()));
-      Args a;
-      a.positional = parsed[i].positional;
-      if (int(a.positional.size()) > c.maxPositionals)
-        throw Error("unexpected argument '" + a.positional[size_t(c.maxPositionals)] + "' (see terracast " + c.name +
-                    " --help)");
-      if (int(a.positional.size()) < c.minPositionals)
-        throw Error(std::string("needs ") + c.positionals + " (see terracast " + c.name + " --help)");
-      for (const auto& [k, v] : parsed[i].values)
-        if (subs[i]->count(k)) a.values[k] = v;
-      for (const auto& [k, on] : parsed[i].flags)
-        if (on) a.flags.insert(k);
-      return c.run(a);
-    } catch (const tc::Error& e) {
-      std::fprintf(stderr, "terracast %s: %s\n", c.name, e.what());
-      return 1;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "terracast %s: internal error: %s\n", c.name, e.what());
-      return 3;
-    }
-  }
+  for (const std::unique_ptr<Node>& r : roots)
+    if (r->app->parsed()) return runNode(deepestParsed(*r));
   if (!app.remaining().empty()) {
     const std::string first = app.remaining().front();
     std::vector<std::string> names;
-    for (const CommandDecl& c : cmds) names.push_back(c.name);
+    for (const CommandDecl& c : commands()) names.push_back(c.name);
     const std::string near = render::nearestName(first, names);
-    std::fprintf(stderr, "terracast: unknown command '%s'%s (see terracast --help)\n", first.c_str(),
-                 near.empty() ? "" : ("; did you mean " + near + "?").c_str());
+    std::fprintf(stderr, "%s: unknown command '%s'%s (see %s --help)\n", prog.c_str(), first.c_str(),
+                 near.empty() ? "" : ("; did you mean " + near + "?").c_str(), prog.c_str());
     return 1;
   }
   std::fputs(app.help().c_str(), stderr);
-  std::fputs("terracast: a command is required\n", stderr);
+  std::fprintf(stderr, "%s: a command is required\n", prog.c_str());
   return 1;
 }
 

@@ -28,15 +28,24 @@ struct CommandDecl {
   const char* positionalHelp;
   int minPositionals = 0, maxPositionals = 0;
   std::vector<OptionDecl> options;
-  unsigned renderScope = 0;  ///< render options it takes (render::kCli) or 0
-  int (*run)(const Args&) = nullptr;
-  const char* footer = "";  ///< extra help text (formats, examples)
+  unsigned renderScope = 0;           ///< render options it takes (render::kCli) or 0
+  int (*run)(const Args&) = nullptr;  ///< null: only its subcommands run
+  const char* footer = "";            ///< extra help text (formats, examples)
+  /// `terracast bench views ...`: each with its own positionals, options and --help. A word
+  /// that names a subcommand is taken as one, never as this command's positional.
+  std::vector<CommandDecl> subcommands = {};
 };
 
-/// `terracast bench` (also the whole of the device build, app/bench/DeviceCommands.cpp).
+/// `terracast bench` with its subcommands views, shading and refine (also in the device build).
 CommandDecl benchCommand();
-/// Every command, in help order.
+/// `build` for synthetic: specs only: the device build's builder (no GDAL).
+CommandDecl buildSyntheticCommand();
+/// Every command, in help order (app/cli/Commands.cpp; the device build's
+/// app/bench/DeviceCommands.cpp).
 const std::vector<CommandDecl>& commands();
+/// The program's name and the last lines of its --help (the device build says what it lacks).
+const char* programName();
+const char* programFooter();
 
 /// The program: parses argv, prints help/version or runs a command; returns the exit status
 /// (0 ok, 1 a one-line error on stderr).

@@ -41,22 +41,23 @@ std::vector<OptionDecl> concat(std::vector<OptionDecl> a, const std::vector<Opti
 
 }  // namespace
 
+const char* programName() { return "terracast"; }
+const char* programFooter() { return "Run 'terracast COMMAND --help' for a command's options."; }
+
 const std::vector<CommandDecl>& commands() {
   static const std::vector<CommandDecl> cmds = {
-      {"build", "a DEM (or imagery) -> a max-pyramid tile store", "SRC", "the DEM: a GDAL raster or a synthetic: spec (see below)", 0, 1,
-       {{"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
-        {"--band", "N", "", "the only band", "the raster band holding heights"},
-        {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
-        {"--tile-size", "N", "samples", "512", "tile side"},
-        {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
-        {"--quiet", nullptr, "", "", "no progress bar, no summary"},
-        {"--color", "IMG", "", "", "drape this image as a colour layer"},
-        {"--color-name", "NAME", "", "the image's file name", "colour layer name (letters, digits, - and _)"},
-        {"--color-extent", "W,S,E,N", "CRS units", "the image's georeference",
-         "place a plain image by its extent in the heights' CRS"},
-        {"--color-bands", "R,G,B", "", "1,2,3", "bands of the image used as red, green, blue"},
-        {"--color-stretch", "none|auto|LO/HI", "", "none", "contrast stretch (auto: each band's 2-98 % cut)"},
-        {"--color-tile-size", "N", "texels", "512", "colour layer tile side"}},
+      {"build", "a DEM (or imagery) -> a max-pyramid tile store", "SRC",
+       "the DEM: a GDAL raster or a synthetic: spec (see below)", 0, 1,
+       concat(buildHeightOptions(),
+              {{"--band", "N", "", "the only band", "the raster band holding heights"},
+               {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
+               {"--color", "IMG", "", "", "drape this image as a colour layer"},
+               {"--color-name", "NAME", "", "the image's file name", "colour layer name (letters, digits, - and _)"},
+               {"--color-extent", "W,S,E,N", "CRS units", "the image's georeference",
+                "place a plain image by its extent in the heights' CRS"},
+               {"--color-bands", "R,G,B", "", "1,2,3", "bands of the image used as red, green, blue"},
+               {"--color-stretch", "none|auto|LO/HI", "", "none", "contrast stretch (auto: each band's 2-98 % cut)"},
+               {"--color-tile-size", "N", "texels", "512", "colour layer tile side"}}),
        0, runBuild, kBuildFooter},
       {"info", "what a store holds: CRS, grid, levels, extent, heights, colour layers", "STORE", "the tile store (a directory)", 1, 1, {}, 0, runInfo,
        ""},

@@ -1,20 +1,35 @@
 #pragma once
 // The commands' entry points (declared with their options in Commands.cpp).
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace tc::geo {
 class Flight;
 }
+namespace tc::layers {
+class RasterSource;
+}
+namespace tc::clipmap {
+struct BuildStats;
+}
 
 namespace tc::cli {
 struct Args;
+struct OptionDecl;
 int runBuild(const Args& a);
 int runInfo(const Args& a);
 int runRender(const Args& a);
 int runBench(const Args& a);
 int runView(const Args& a);
 int runRenderFlight(const Args& a);
+/// The options every build takes: -o, --tile-size, --force, --quiet (app/cli/BuildSynthetic.cpp).
+const std::vector<OptionDecl>& buildHeightOptions();
+/// A synthetic: spec's source (SYNTHETIC test terrain); null when `spec` is no synthetic: spec.
+std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec);
+/// Builds the heights of `source` into -o with --tile-size and --force: a progress bar on a
+/// terminal, Ctrl-C stops cleanly, a summary line unless --quiet. Throws tc::Error.
+clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a);
 /// Frames of a flight sampled every `step` seconds, both ends included.
 int flightFrameCount(const geo::Flight& f, double step);
 }  // namespace tc::cli

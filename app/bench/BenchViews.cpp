@@ -1,0 +1,119 @@
+// `terracast bench views NAME=STORE ...`: renders real stores from their camera sets at one size
+// with each LOD rule and prints ms per frame (GL timer queries where the driver has them; wall
+// clock around dispatch + glFinish always), steps and texel fetches per ray. Exact mode (level 0
+// everywhere) is the baseline each rule is compared with, in the same invocation.
+#include <algorithm>
+#include <cstdio>
+
+#include "app/bench/BenchCommands.h"
+#include "app/bench/BenchViewSet.h"
+#include "app/cli/Args.h"
+#include "app/render/EglContext.h"
+
+namespace tc::bench {
+
+namespace {
+
+constexpr render::LodMode kLods[] = {render::LodMode::Exact, render::LodMode::Paper, render::LodMode::Pixel};
+
+/// What one read-back frame says per ray.
+struct RayCounts {
+  double stepsPerRay = 0, p99Steps = 0, fetchesPerRay = 0, hitFraction = 0, meanLevel = 0;
+};
+
+RayCounts countRays(const render::Frame& f) {
+  const size_t n = size_t(f.width) * size_t(f.height);
+  std::vector<float> steps(n);
+  double sumSteps = 0, fetches = 0, hits = 0, levels = 0;
+  for (size_t i = 0; i < n; ++i) {
+    steps[i] = f.info[4 * i + 1];
+    sumSteps += steps[i];
+    const bool hit = f.info[4 * i + 2] > 0.5f;
+    // Per step one height texel; per box hit one tile-map texel; 5 height texels to shade a hit
+    // (centre and four neighbours).
+    fetches += double(steps[i]) + double(f.info[4 * i + 3]) + (hit ? 5 : 0);
+    hits += hit ? 1 : 0;
+    levels += hit ? double(f.info[4 * i]) : 0;
+  }
+  std::nth_element(steps.begin(), steps.begin() + long(n * 99 / 100), steps.end());
+  return {sumSteps / double(n), double(steps[n * 99 / 100]), fetches / double(n), hits / double(n),
+          hits > 0 ? levels / hits : 0.0};
+}
+
+/// One view: counts from one read-back frame per rule, then the interleaved timing; a row per rule.
+void benchView(render::RayCaster& caster, const std::string& storeName, const View& v, const geo::Camera& cam,
+               int warmup, int repeats, const std::string& renderer, std::ofstream& csv) {
+  std::vector<render::RenderOptions> sets;
+  for (render::LodMode lod : kLods) {
+    render::RenderOptions ro;
+    ro.lod = lod;
+    ro.heightScale = v.heightScale;
+    sets.push_back(ro);
+  }
+  std::vector<RayCounts> counts;
+  for (const render::RenderOptions& ro : sets) {
+    caster.setOptions(ro);
+    counts.push_back(countRays(caster.render(cam)));
+  }
+  const std::vector<Timings> t = timeInterleaved(caster, cam, sets, 0, warmup, repeats);
+  // The GPU clock where the driver times compute work (llvmpipe's reads ~0), else wall.
+  const bool useGpu = median(t[0].gpuMs) > 0.05 * median(t[0].wallMs);
+  const double exactMs = useGpu ? median(t[0].gpuMs) : median(t[0].wallMs);
+  for (size_t k = 0; k < sets.size(); ++k) {
+    const RayCounts& c = counts[k];
+    const double gm = median(t[k].gpuMs), wm = median(t[k].wallMs), ratio = exactMs / (useGpu ? gm : wm);
+    const char* lod = render::toString(kLods[k]);
+    std::printf("| %s | %s | %s | %.3f | %.2f | %.2fx | %.2f | %.0f | %.2f | %.1f | %.2f |\n", storeName.c_str(),
+                v.name.c_str(), lod, gm, wm, ratio, c.stepsPerRay, c.p99Steps, c.fetchesPerRay, 100.0 * c.hitFraction,
+                c.meanLevel);
+    std::fflush(stdout);
+    if (csv)
+      csv << storeName << "," << v.name << "," << lod << "," << cam.width << "," << cam.height << "," << gm << "," << wm
+          << "," << ratio << "," << c.stepsPerRay << "," << c.p99Steps << "," << c.fetchesPerRay << "," << c.hitFraction
+          << "," << c.meanLevel << ",\"" << renderer << "\"\n";
+  }
+}
+
+int runBenchViews(const cli::Args& a) {
+  const auto [w, h] = cli::parseSize(a.get("--size").value_or("1920x1080"));
+  BenchSetup b = setUpBench(a, 200,
+                            "store,view,lod,width,height,gpu_ms,wall_ms,ratio_vs_exact,steps_per_ray,p99_steps,"
+                            "fetches_per_ray,hit_fraction,mean_level,renderer");
+  render::EglContext ctx;
+  std::printf("device: %s | %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str(), ctx.platform().c_str());
+  std::printf(
+      "size %dx%d, %d warm-up dispatches per view, then %d rounds x 3 dispatches per rule, interleaved (median); all "
+      "tiles resident\n\n",
+      w, h, b.warmup, b.repeats);
+  std::printf(
+      "| store | view | lod | gpu ms | wall ms | vs exact | steps/ray | p99 steps | fetches/ray | hit %% | mean level "
+      "|\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const BenchStore& s : b.stores) {
+    const geo::Georef g = s.store.manifest().georef();
+    render::RayCaster caster(s.store, {});
+    for (const View& v : s.views)
+      benchView(caster, s.name, v, geo::makeCamera(g, v.pose, 50, w, h), b.warmup, b.repeats, ctx.renderer(), b.csv);
+  }
+  std::printf(
+      "\nvs exact = exact-mode time / this row's time (gpu ms where the driver measures compute, else wall ms)\n");
+  return 0;
+}
+
+}  // namespace
+
+cli::CommandDecl benchViewsCommand() {
+  return {"views",
+          "each LOD rule against exact mode per view: ms per frame, steps and texel fetches per ray",
+          "NAME=STORE",
+          "stores by name (the name picks the camera set: etopo5, marble, srtm3, olinda, city)",
+          1,
+          1 << 20,
+          benchViewOptions({{"--size", "WxH", "px", "1920x1080", "the image size"}}, "200"),
+          0,
+          runBenchViews,
+          "Example: terracast bench views --size 1920x1080 etopo5=build/test-stores/etopo5.tcs "
+          "srtm3=build/test-stores/srtm3.tcs"};
+}
+
+}  // namespace tc::bench

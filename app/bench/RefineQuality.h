@@ -1,0 +1,36 @@
+#pragma once
+// The quality half of `terracast bench refine` (issue 5): the ray caster's hits at exact LOD
+// against a dense CPU reference — each ray's exact crossing of the bilinear interpolant of the
+// level-0 samples, found by fine marching and bisection — and the hillshaded colour there.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "app/reference/CpuRayCaster.h"
+#include "app/render/RayCaster.h"
+#include "geo/Camera.h"
+
+namespace tc::bench {
+
+/// Per pixel of one camera: the distance to the reference surface along the ray (-1: no hit)
+/// and the 8-bit sRGB colour the default colour map and hillshade give there.
+struct DenseReference {
+  std::vector<double> t;
+  std::vector<std::array<int, 3>> rgb;
+};
+
+/// The reference of `cam` over level 0 of `pyramid`, heights times `heightScale`. CPU only; slow
+/// (1/16-cell steps): meant for small images.
+DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale);
+
+/// How a frame (cast with `cam`) differs from the reference.
+struct RefineError {
+  double hitMaskPct = 0;  ///< pixels hit in one and missed in the other, % of all
+  double depthP50 = 0;    ///< |distance error| in level-0 cells (horizontal), median over both-hit pixels
+  double depthP95 = 0;
+  double imageMeanAbs = 0;  ///< mean absolute 8-bit colour difference over both-hit pixels
+};
+RefineError compareWithReference(const render::Frame& f, const DenseReference& ref, const geo::Camera& cam);
+
+}  // namespace tc::bench

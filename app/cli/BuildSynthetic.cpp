@@ -1,0 +1,94 @@
+// Building the heights of a store from an open source (progress bar, Ctrl-C, summary), and
+// `build` for synthetic: specs only: the builder without GDAL, as the device build has it.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+
+#include "app/cli/Args.h"
+#include "app/cli/CommandLine.h"
+#include "app/cli/Commands.h"
+#include "clipmap/PyramidBuilder.h"
+#include "clipmap/SyntheticGlobal.h"
+#include "geo/Error.h"
+#include "layers/SyntheticSource.h"
+
+namespace tc::cli {
+
+namespace {
+std::atomic<bool> gCancel{false};
+extern "C" void onSignal(int) { gCancel.store(true); }
+}  // namespace
+
+const std::vector<OptionDecl>& buildHeightOptions() {
+  static const std::vector<OptionDecl> options = {
+      {"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
+      {"--tile-size", "N", "samples", "512", "tile side"},
+      {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
+      {"--quiet", nullptr, "", "", "no progress bar, no summary"}};
+  return options;
+}
+
+std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec) {
+  if (spec.rfind("synthetic:global:", 0) == 0) return clipmap::openSyntheticGlobal(spec);
+  return layers::isSyntheticSpec(spec) ? layers::openSyntheticSource(spec) : nullptr;
+}
+
+clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a) {
+  const std::string out = *a.get("-o");
+  clipmap::BuildOptions bo;
+  bo.tileSize = a.integer("--tile-size", 512);
+  bo.force = a.has("--force");
+  bo.cancel = &gCancel;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  const bool bar = !a.has("--quiet") && ::isatty(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (bar)
+    bo.progress = [&](int64_t done, int64_t total) {
+      const int width = 40, filled = int(double(width) * double(done) / double(total));
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "\rbuilding %s [%.*s%*s] %3d%% %.0fs", out.c_str(), filled,
+                   "========================================", width - filled, "",
+                   int(100.0 * double(done) / double(total)), s);
+      std::fflush(stderr);
+    };
+  const clipmap::BuildStats st = clipmap::buildStore(source, out, bo);
+  if (bar) std::fputc('\n', stderr);
+  if (!a.has("--quiet")) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s: %lld x %lld samples, %d levels, %lld tiles, %.1f MiB, heights %.6g .. %.6g m, %.1f s\n",
+                out.c_str(), (long long)source.width(), (long long)source.height(), st.levels, (long long)st.tiles,
+                double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
+  }
+  return st;
+}
+
+namespace {
+
+int runBuildSynthetic(const Args& a) {
+  if (!a.get("-o")) throw Error("needs -o STORE");
+  const std::unique_ptr<layers::RasterSource> source = openSyntheticSpec(a.positional[0]);
+  if (!source) throw Error("'" + a.positional[0] + "' is not a synthetic: spec; this build reads no rasters (no GDAL)");
+  buildHeights(*source, a);
+  return 0;
+}
+
+}  // namespace
+
+CommandDecl buildSyntheticCommand() {
+  return {"build",
+          "a synthetic: spec -> a max-pyramid tile store (SYNTHETIC test terrain; no GDAL here)",
+          "SPEC",
+          "synthetic:fractal:WxH[:SEED], synthetic:city[:WxH[:CELL_M[:SEED]]] or synthetic:global:STORE",
+          1,
+          1,
+          buildHeightOptions(),
+          0,
+          runBuildSynthetic,
+          "Example: terracast-device build synthetic:city -o /tmp/city.tcs --force"};
+}
+
+}  // namespace tc::cli
