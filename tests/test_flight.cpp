@@ -1,5 +1,5 @@
 // Flights: CSV parsing with clear errors, interpolation (antimeridian, heading wrap), and the
-// flight commands' bad input through the real binary.
+// flight commands' bad input and the bench's JSON through the real binary.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "geo/Error.h"
 #include "geo/Flight.h"
@@ -92,4 +94,34 @@ TEST(Flight, CommandsRejectBadInput) {
   std::tie(rc, err) = run("render '" + store + "' --flight '" + d / "ok.csv" + "' --step 0");
   EXPECT_EQ(rc, 1);
   EXPECT_NE(err.find("--step"), std::string::npos) << err;
+}
+
+TEST(Flight, BenchWritesJsonThatParses) {
+  test::TempDir d;
+  const std::string store = test::storeDir() + "/olinda.tcs";
+  write(d, "ok.csv", "0,-8.07,-34.9,600,20,-12,0\n0.1,-8.0,-34.87,300,45,-8,0\n");
+  const std::string cmd = std::string("'") + TC_TERRACAST + "' bench '" + store + "' --flight '" + d / "ok.csv" +
+                          "' --sizes 64x48,32x24 --step 0.05 --warmup 1 --quiet --json '" + d / "out.json" + "'";
+  ASSERT_EQ(std::system((cmd + " > /dev/null").c_str()), 0) << cmd;
+  std::ifstream in(d / "out.json");
+  const nlohmann::json j = nlohmann::json::parse(in);  // throws (fails the test) if not JSON
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["width"], 64);
+  EXPECT_EQ(j[0]["height"], 48);
+  EXPECT_EQ(j[1]["width"], 32);
+  for (const nlohmann::json& run : j) {
+    EXPECT_EQ(run["store"], store);
+    EXPECT_EQ(run["flight"], d / "ok.csv");
+    EXPECT_EQ(run["frames"], 3);
+    for (const char* k : {"min_fps", "avg_fps", "p50_ms", "p99_ms"}) {
+      EXPECT_TRUE(run[k].is_number()) << k;
+      EXPECT_GT(run[k].get<double>(), 0) << k;
+    }
+    for (const char* k : {"tiles_loaded", "bytes_uploaded", "stall_frames", "failed_tiles"})
+      EXPECT_TRUE(run[k].is_number_integer()) << k;
+    EXPECT_GT(run["tiles_loaded"].get<int>(), 0);
+    EXPECT_EQ(run["failed_tiles"], 0);
+    EXPECT_FALSE(run["renderer"].get<std::string>().empty());
+  }
 }

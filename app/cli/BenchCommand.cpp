@@ -10,6 +10,8 @@
 
 #include <sys/resource.h>
 
+#include <nlohmann/json.hpp>
+
 #include "app/bench/BenchCommands.h"
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
@@ -79,8 +81,12 @@ int runBench(const Args& a) {
   lodOpt.heightScale = ro.heightScale;
   std::ofstream csv, json;
   if (auto c = a.get("--csv")) csv.open(*c);
-  if (auto j = a.get("--json")) json.open(*j);
-  std::ofstream frames;  // one row per frame: where the time went, what moved, the stall test
+  if (auto j = a.get("--json")) {
+    json.open(*j);
+    if (!json) throw fileError(*j, "cannot write");
+  }
+  nlohmann::json runs = nlohmann::json::array();  // one object per resolution
+  std::ofstream frames;                           // one row per frame: where the time went, what moved, the stall test
   if (auto fc = a.get("--frames-csv")) {
     frames.open(*fc);
     if (!frames) throw Error(*fc + ": cannot write");
@@ -91,7 +97,6 @@ int runBench(const Args& a) {
     csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
            "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,centre_from_hit,"
            "renderer\n";
-  if (json) json << "[\n";
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   std::printf(
       "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame, "
@@ -103,7 +108,6 @@ int runBench(const Args& a) {
       "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | host p99 / max ms | GPU p99 / max ms | "
       "tiles loaded | MiB uploaded | stall frames |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  bool first = true;
   std::vector<std::string> memoryLines, worstLines;
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
@@ -177,17 +181,22 @@ int runBench(const Args& a) {
           << double(bytes) / 1048576.0 << "," << stalls << "," << 100.0 * double(stalls) / double(n) << "," << failed
           << "," << percentile(host, 0.99) << "," << hostMax << "," << gpuMax << "," << caster.jumps() << ","
           << caster.centreFromHit() << ",\"" << ctx.renderer() << "\"\n";
-    if (json) {
-      json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w
-           << ", \"height\": " << h << ", \"frames\": " << n << ", \"min_fps\": " << minFps
-           << ", \"avg_fps\": " << avgFps << ", \"p50_ms\": " << percentile(wall, 0.5)
-           << ", \"p99_ms\": " << percentile(wall, 0.99) << ", \"tiles_loaded\": " << tilesLoaded
-           << ", \"bytes_uploaded\": " << bytes << ", \"stall_frames\": " << stalls << ", \"failed_tiles\": " << failed
-           << ", \"renderer\": \"" << ctx.renderer() << "\"}";
-      first = false;
-    }
+    runs.push_back({{"store", store.path()},
+                    {"flight", *a.get("--flight")},
+                    {"width", w},
+                    {"height", h},
+                    {"frames", n},
+                    {"min_fps", minFps},
+                    {"avg_fps", avgFps},
+                    {"p50_ms", percentile(wall, 0.5)},
+                    {"p99_ms", percentile(wall, 0.99)},
+                    {"tiles_loaded", tilesLoaded},
+                    {"bytes_uploaded", bytes},
+                    {"stall_frames", stalls},
+                    {"failed_tiles", failed},
+                    {"renderer", ctx.renderer()}});
   }
-  if (json) json << "\n]\n";
+  if (json) json << runs.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::printf(
       "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); %d unmeasured warm-up "
       "casts first\n",
