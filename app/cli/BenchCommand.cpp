@@ -1,15 +1,18 @@
 // `terracast bench STORE --flight F --sizes WxH,...`: a streamed flight per resolution, the
 // paper's table 2 columns (frames, min fps, avg fps) plus p50/p99 frame time, tiles loaded,
-// bytes uploaded and stall frames; CSV and JSON on request. No GDAL, no image files: this file
-// also builds into tc-bench for the GPU device.
+// bytes uploaded and stall frames; CSV and JSON on request. Its subcommands views, shading and
+// refine (app/bench/) bench single views. No GDAL, no image files: this file also builds into
+// the device build (terracast-device).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include <sys/resource.h>
 
+#include <nlohmann/json.hpp>
+
+#include "app/bench/BenchCommands.h"
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
@@ -47,7 +50,8 @@ CommandDecl benchCommand() {
            {"--quiet", nullptr, "", "", "no table"}},
           render::kCli,
           runBench,
-          ""};
+          "Per view, every tile resident: terracast bench views|shading|refine NAME=STORE ... (see their --help).",
+          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand()}};
 }
 
 int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }
@@ -64,12 +68,7 @@ int runBench(const Args& a) {
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
   const double fov = ro.fovDeg;
-  std::vector<std::pair<int, int>> sizes;
-  {
-    std::stringstream ss(a.get("--sizes").value_or("1024x768,1280x1024,1920x1080"));
-    std::string item;
-    while (std::getline(ss, item, ',')) sizes.push_back(parseSize(item));
-  }
+  const std::vector<std::pair<int, int>> sizes = parseSizes(a.get("--sizes").value_or(kPaperSizes));
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const clipmap::Manifest& m = store.manifest();
   const geo::Georef g = m.georef();
@@ -82,8 +81,12 @@ int runBench(const Args& a) {
   lodOpt.heightScale = ro.heightScale;
   std::ofstream csv, json;
   if (auto c = a.get("--csv")) csv.open(*c);
-  if (auto j = a.get("--json")) json.open(*j);
-  std::ofstream frames;  // one row per frame: where the time went, what moved, the stall test
+  if (auto j = a.get("--json")) {
+    json.open(*j);
+    if (!json) throw fileError(*j, "cannot write");
+  }
+  nlohmann::json runs = nlohmann::json::array();  // one object per resolution
+  std::ofstream frames;                           // one row per frame: where the time went, what moved, the stall test
   if (auto fc = a.get("--frames-csv")) {
     frames.open(*fc);
     if (!frames) throw Error(*fc + ": cannot write");
@@ -94,7 +97,6 @@ int runBench(const Args& a) {
     csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
            "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,centre_from_hit,"
            "renderer\n";
-  if (json) json << "[\n";
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   std::printf(
       "store %s, flight %s (%.1f s, step %.4f s), lod %s, active %dx%d, clip %dx%d, upload budget %.1f MiB/frame, "
@@ -106,7 +108,6 @@ int runBench(const Args& a) {
       "| resolution | frames | min fps | avg fps | p50 ms | p99 ms | max ms | host p99 / max ms | GPU p99 / max ms | "
       "tiles loaded | MiB uploaded | stall frames |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  bool first = true;
   std::vector<std::string> memoryLines, worstLines;
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
@@ -180,17 +181,22 @@ int runBench(const Args& a) {
           << double(bytes) / 1048576.0 << "," << stalls << "," << 100.0 * double(stalls) / double(n) << "," << failed
           << "," << percentile(host, 0.99) << "," << hostMax << "," << gpuMax << "," << caster.jumps() << ","
           << caster.centreFromHit() << ",\"" << ctx.renderer() << "\"\n";
-    if (json) {
-      json << (first ? "" : ",\n") << "  {\"store\": \"" << store.path() << "\", \"width\": " << w
-           << ", \"height\": " << h << ", \"frames\": " << n << ", \"min_fps\": " << minFps
-           << ", \"avg_fps\": " << avgFps << ", \"p50_ms\": " << percentile(wall, 0.5)
-           << ", \"p99_ms\": " << percentile(wall, 0.99) << ", \"tiles_loaded\": " << tilesLoaded
-           << ", \"bytes_uploaded\": " << bytes << ", \"stall_frames\": " << stalls << ", \"failed_tiles\": " << failed
-           << ", \"renderer\": \"" << ctx.renderer() << "\"}";
-      first = false;
-    }
+    runs.push_back({{"store", store.path()},
+                    {"flight", *a.get("--flight")},
+                    {"width", w},
+                    {"height", h},
+                    {"frames", n},
+                    {"min_fps", minFps},
+                    {"avg_fps", avgFps},
+                    {"p50_ms", percentile(wall, 0.5)},
+                    {"p99_ms", percentile(wall, 0.99)},
+                    {"tiles_loaded", tilesLoaded},
+                    {"bytes_uploaded", bytes},
+                    {"stall_frames", stalls},
+                    {"failed_tiles", failed},
+                    {"renderer", ctx.renderer()}});
   }
-  if (json) json << "\n]\n";
+  if (json) json << runs.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::printf(
       "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); %d unmeasured warm-up "
       "casts first\n",
