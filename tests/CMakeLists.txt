@@ -23,7 +23,7 @@ set_tests_properties(stores_fixture PROPERTIES FIXTURES_SETUP stores LABELS "uni
 tc_test(test_pyramid unit test_pyramid.cpp)
 target_link_libraries(test_pyramid PRIVATE tc_clipmap)
 tc_test(test_frames unit test_frames.cpp)
-target_link_libraries(test_frames PRIVATE tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)
+target_link_libraries(test_frames PRIVATE tc_clipmap tc_geo tc_refcast PkgConfig::GEOGRAPHICLIB)
 tc_test(test_cli unit test_cli.cpp)
 target_link_libraries(test_cli PRIVATE tc_clipmap)
 add_dependencies(test_cli terracast)

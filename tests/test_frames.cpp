@@ -1,5 +1,6 @@
 // Frames: GeographicLib round trips, real stores' georeference (SRTM3 at Gothenburg, Olinda in
-// UTM 25S), camera orientation.
+// UTM 25S), camera orientation, known points onto their pixels (the renderer's camera and the CPU
+// reference's own).
 #include <gtest/gtest.h>
 
 #include <GeographicLib/UTMUPS.hpp>
@@ -8,7 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 
+#include "app/reference/Pinhole.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "tests/TestSupport.h"
@@ -139,6 +142,73 @@ TEST(Frames, CameraOrientation) {
   ASSERT_TRUE(cam.projectGrid(cam.posGrid + cam.localToGridDir(cam.rayLocal(0.5, 0.5)) * 100.0, s));
   EXPECT_NEAR(s.x, 0.5 / 200, 1e-9);
   EXPECT_NEAR(s.y, 1 - 0.5 / 100, 1e-9);
+}
+
+// Known points onto known pixels, the expected pixel from GeographicLib's convergence and plain
+// trigonometry (no camera code): the renderer's camera (geo::makeCamera) and the CPU reference's
+// own (reference::Pinhole) must both put them there. A scaled field of view, a heading not
+// corrected for the convergence or a flipped roll moves them by pixels.
+TEST(Frames, KnownPointsLandOnTheirPixels) {
+  constexpr double kRad = std::numbers::pi / 180.0;
+  const geo::Georef global(geo::Crs{}, {-180, 1.0 / 12, 90, -1.0 / 12}, 4320, 2160);
+  // UTM 33N at 60 N, 10 E: five degrees west of the central meridian, a convergence of ~ -4.3 deg.
+  const geo::Georef utm(geo::Crs::utm(33, true, "UTM 33N"), {150000, 10, 7000000, -10}, 20000, 20000);
+  const int w = 640, h = 360;
+  const double fov = 40, tanY = std::tan(fov / 2 * kRad), tanX = tanY * w / h;
+  for (const geo::Georef* g : {&global, &utm}) {
+    const glm::dvec2 eye = g == &global ? g->geoToGrid({30, 100}) : g->geoToGrid({60, 10});
+    const geo::LatLon ll = g->gridToGeo(eye);
+    double gamma = 0;  // bearing of grid north from true north
+    if (g == &utm) {
+      double x, y, k;
+      int zone;
+      bool northp;
+      GeographicLib::UTMUPS::Forward(ll.latDeg, ll.lonDeg, zone, northp, x, y, gamma, k, 33);
+      ASSERT_LT(gamma, -4);
+    }
+    const double alt = 3000, z0 = 200, depth = alt - z0;
+    struct Case {
+      double heading, pitch, roll;
+      glm::dvec2 offM;  // target's horizontal offset from the eye in the local frame (east, north)
+    };
+    const Case cases[] = {
+        {0, -90, 0, {300, 200}}, {37, -90, 0, {-250, 400}}, {200, -90, 20, {120, -330}}, {75, -30, 0, {0, 0}}};
+    for (const Case& c : cases) {
+      SCOPED_TRACE(std::to_string(c.heading) + " " + std::to_string(c.pitch) + " " + std::to_string(c.roll));
+      const geo::CameraPose pose{ll.latDeg, ll.lonDeg, alt, c.heading, c.pitch, c.roll};
+      const double b = (c.heading - gamma) * kRad;  // the heading as a bearing on the grid
+      glm::dvec2 want;                              // pixel, y down from the top edge
+      glm::dvec3 target;
+      if (c.pitch == -90) {
+        // Straight down: the heading is up in the image, then the roll turns the image.
+        const glm::dvec2 upG{std::sin(b), std::cos(b)}, rightG{std::cos(b), -std::sin(b)};
+        const double sx = glm::dot(c.offM, rightG) / depth / tanX, sy = glm::dot(c.offM, upG) / depth / tanY;
+        const double cr = std::cos(c.roll * kRad), sr = std::sin(c.roll * kRad);
+        const double rx = (cr * sx * tanX - sr * sy * tanY) / tanX, ry = (sr * sx * tanX + cr * sy * tanY) / tanY;
+        want = {(0.5 + 0.5 * rx) * w, (0.5 - 0.5 * ry) * h};
+        target = {eye.x + c.offM.x / g->metresPerColumn(), eye.y - c.offM.y / g->metresPerRow(), z0};
+      } else {
+        // Along the heading, 40 degrees below the horizon: 10 degrees below the centre.
+        const double dist = depth / std::tan(40 * kRad);
+        target = {eye.x + dist * std::sin(b) / g->metresPerColumn(), eye.y - dist * std::cos(b) / g->metresPerRow(),
+                  z0};
+        want = {0.5 * w, (0.5 + 0.5 * std::tan(10 * kRad) / tanY) * h};
+      }
+      glm::dvec2 s;
+      ASSERT_TRUE(geo::makeCamera(*g, pose, fov, w, h).projectGrid(target, s));
+      EXPECT_NEAR(s.x * w, want.x, 0.01) << "geo::Camera";
+      EXPECT_NEAR((1 - s.y) * h, want.y, 0.01) << "geo::Camera";
+      ASSERT_TRUE(reference::Pinhole::fromPose(*g, pose, fov, w, h).project(target, s));
+      EXPECT_NEAR(s.x * w, want.x, 0.01) << "reference::Pinhole";
+      EXPECT_NEAR((1 - s.y) * h, want.y, 0.01) << "reference::Pinhole";
+      // And the reference's ray through that pixel passes through the target.
+      const reference::Pinhole ph = reference::Pinhole::fromPose(*g, pose, fov, w, h);
+      const glm::dvec3 d = ph.rayGrid(want.x, want.y);
+      const double t = (target.z - ph.eyeGrid.z) / d.z;
+      EXPECT_NEAR((ph.eyeGrid.x + t * d.x - target.x) * g->metresPerColumn(), 0, 0.05);
+      EXPECT_NEAR((ph.eyeGrid.y + t * d.y - target.y) * g->metresPerRow(), 0, 0.05);
+    }
+  }
 }
 
 TEST(Frames, CameraPoseParsing) {

@@ -47,7 +47,7 @@ Interval slab(double o, double d, double lo, double hi, bool mine) {
 
 class Caster {
  public:
-  Caster(const HeightPyramid& pyr, const geo::Camera& cam, const CastOptions& opt, glm::dvec3 o, glm::dvec3 d)
+  Caster(const HeightPyramid& pyr, const Pinhole& cam, const CastOptions& opt, glm::dvec3 o, glm::dvec3 d)
       : pyr_(pyr), m_(pyr.manifest()), cam_(cam), opt_(opt), o_(o), d_(d) {
     cap_ = opt.stepCap > 0 ? opt.stepCap : 2 * std::max(m_.tileW, m_.tileH);
     L_ = m_.levelCount();
@@ -281,7 +281,7 @@ class Caster {
 
   const HeightPyramid& pyr_;
   const clipmap::Manifest& m_;
-  const geo::Camera& cam_;
+  const Pinhole& cam_;
   const CastOptions& opt_;
   glm::dvec3 o_, d_;
   int cap_ = 0, L_ = 1, steps_ = 0;
@@ -323,24 +323,32 @@ float HeightPyramid::at(int level, int64_t cx, int64_t cy) const {
   return levels_[size_t(level)][size_t(cy * li.width + cx)];
 }
 
-CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py, const CastOptions& options) {
+CastHit castPixel(const HeightPyramid& pyramid, const Pinhole& cam, int px, int py, const CastOptions& options) {
   const clipmap::Manifest& m = pyramid.manifest();
   if (!options.lLow.empty() && options.lLow.size() != size_t(m.levels[0].tilesX) * size_t(m.levels[0].tilesY))
     throw std::invalid_argument("CastOptions::lLow must have one entry per level-0 tile");
   if (!(options.heightScale > 0)) throw std::invalid_argument("heightScale must be positive");
-  const glm::dvec3 o = cam.posGrid;
-  const glm::dvec3 d = cam.localToGridDir(cam.rayLocal(double(px) + 0.5, double(py) + 0.5));
+  const glm::dvec3 o = cam.eyeGrid;
+  const glm::dvec3 d = cam.rayGrid(double(px) + 0.5, double(py) + 0.5);
   return Caster(pyramid, cam, options, o, d).run();
 }
 
+CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py, const CastOptions& options) {
+  return castPixel(pyramid, Pinhole::fromAxes(cam), px, py, options);
+}
+
 int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options) {
+  return lodOptimal(Pinhole::fromAxes(cam), pGrid, m, options);
+}
+
+int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options) {
   // §3.4 l_opt: the largest screen-space face of the level-0 box at the point.
   if (options.lod == LodRule::Exact) return 0;
   const int top = m.levelCount() - 1;
   const glm::dvec3 kappa{std::floor(pGrid.x), std::floor(pGrid.y), pGrid.z};
   glm::dvec2 a, b, c, f;
-  if (!cam.projectGrid(kappa, a) || !cam.projectGrid(kappa + glm::dvec3(1, 0, 0), b) ||
-      !cam.projectGrid(kappa + glm::dvec3(0, 1, 0), c) || !cam.projectGrid(kappa + glm::dvec3(0, 0, 1), f))
+  if (!cam.project(kappa, a) || !cam.project(kappa + glm::dvec3(1, 0, 0), b) ||
+      !cam.project(kappa + glm::dvec3(0, 1, 0), c) || !cam.project(kappa + glm::dvec3(0, 0, 1), f))
     return 0;
   const glm::dvec2 p = b - a, q = c - a, r = f - a;
   const double a1 = std::abs(p.x * q.y - p.y * q.x);

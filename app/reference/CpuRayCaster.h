@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "app/reference/Pinhole.h"
 #include "app/reference/Refine.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
@@ -49,7 +50,9 @@ class HeightPyramid {
   std::vector<std::vector<float>> levels_;  ///< [level][row * width + col]
 };
 
-/// Casts the ray through pixel (px + 0.5, py + 0.5) of cam (py = 0 is the top row).
+/// Casts the ray through pixel (px + 0.5, py + 0.5) of cam (py = 0 is the top row). The camera is
+/// the reference's own (Pinhole.h); a geo::Camera lends only its position and axes.
+CastHit castPixel(const HeightPyramid& pyramid, const Pinhole& cam, int px, int py, const CastOptions& options);
 CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, int py, const CastOptions& options);
 
 /// l_opt at a grid point p (col, row, z in scaled metres) for cam, as the shader computes it:
@@ -57,6 +60,7 @@ CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, 
 /// along x, along y, one unit of z up), in normalised screen units [0,1]^2.
 /// Paper: -log2(A * n * m); Pixel: 0.5 * log2(1 / (A * width * height)); then + bias, floored,
 /// clamped to [0, L-1]. A corner at or behind the camera plane gives 0.
+int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
 int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
 
 }  // namespace tc::reference
