@@ -29,6 +29,8 @@ target_link_libraries(test_cli PRIVATE tc_clipmap)
 add_dependencies(test_cli terracast)
 tc_test(test_cpu_reference unit test_cpu_reference.cpp)
 target_link_libraries(test_cpu_reference PRIVATE tc_refcast tc_clipmap)
+tc_test(test_cpu_lod unit test_cpu_lod.cpp)
+target_link_libraries(test_cpu_lod PRIVATE tc_refcast tc_clipmap)
 tc_test(test_gpu_reference gpu test_gpu_reference.cpp)
 target_link_libraries(test_gpu_reference PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)
 tc_test(test_golden gpu test_golden.cpp)
@@ -39,7 +41,7 @@ tc_test(test_streaming gpu test_streaming.cpp)
 target_link_libraries(test_streaming PRIVATE tc_render tc_refcast tc_clipmap)
 # These build their own stores: no need for the real-data fixture (and the TSan build has no
 # terracast binary to make it).
-set_tests_properties(test_pyramid test_cpu_reference test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
+set_tests_properties(test_pyramid test_cpu_reference test_cpu_lod test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_flight gpu test_flight.cpp)  # the budget case opens an EGL context
 target_link_libraries(test_flight PRIVATE tc_geo)
 add_dependencies(test_flight terracast)

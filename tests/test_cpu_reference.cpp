@@ -1,8 +1,6 @@
 // CPU reference ray caster (app/reference): values on small in-memory stores, and the exact mode
 // against a brute-force intersection with every level-0 box. No GPU.
 
-#include <stdlib.h>  // mkdtemp
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -26,110 +24,11 @@
 #include "geo/Camera.h"
 #include "geo/Error.h"
 #include "layers/RasterSource.h"
-#include "tests/TestSupport.h"
+#include "tests/RefcastSupport.h"
 
 namespace {
 
-using tc::geo::Camera;
-using tc::reference::CastHit;
-using tc::reference::CastOptions;
-using tc::reference::castPixel;
-using tc::reference::HeightPyramid;
-using tc::reference::lodOptimal;
-using tc::reference::LodRule;
-
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kNoCap = 1 << 30;
-
-using tc::test::MemorySource;
-
-/// A built store in its own temporary directory (removed afterwards) and its pyramid. The
-/// Store lives on the heap because the pyramid keeps a pointer to its manifest.
-struct TestStore {
-  std::string dir, path;
-  std::unique_ptr<tc::clipmap::Store> store;
-  std::unique_ptr<HeightPyramid> pyramid;
-  int64_t width = 0, height = 0;
-  std::vector<float> data;
-
-  const tc::clipmap::Manifest& manifest() const { return store->manifest(); }
-  float sample(int64_t c, int64_t r) const { return data[size_t(r * width + c)]; }
-  ~TestStore() {
-    pyramid.reset();
-    store.reset();
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-
-std::string makeTempDir() {
-  std::string tmpl = testing::TempDir();
-  if (tmpl.empty() || tmpl.back() != '/') tmpl += '/';
-  tmpl += "tc_refcast_XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  const char* d = ::mkdtemp(buf.data());
-  if (!d) throw std::runtime_error("mkdtemp failed for " + tmpl);
-  return d;
-}
-
-std::unique_ptr<TestStore> makeStore(int64_t w, int64_t h, std::vector<float> data, int tileSize, double pixelM = 1,
-                                     bool loadPyramid = true) {
-  auto ts = std::make_unique<TestStore>();
-  ts->dir = makeTempDir();
-  ts->path = ts->dir + "/store";
-  ts->width = w;
-  ts->height = h;
-  ts->data = data;
-  MemorySource src(w, h, std::move(data), pixelM);
-  tc::clipmap::BuildOptions bo;
-  bo.tileSize = tileSize;
-  tc::clipmap::buildStore(src, ts->path, bo);
-  ts->store = std::make_unique<tc::clipmap::Store>(tc::clipmap::Store::open(ts->path));
-  if (loadPyramid) ts->pyramid = std::make_unique<HeightPyramid>(*ts->store);
-  return ts;
-}
-
-std::vector<float> filled(int64_t w, int64_t h, const std::function<float(int64_t, int64_t)>& f) {
-  std::vector<float> v(size_t(w * h));
-  for (int64_t r = 0; r < h; ++r)
-    for (int64_t c = 0; c < w; ++c) v[size_t(r * w + c)] = f(c, r);
-  return v;
-}
-
-/// Camera at posGrid looking along forwardLocal (local frame: x east, y north, z up).
-Camera lookCam(glm::dvec3 posGrid, glm::dvec3 forwardLocal, int w, int h, double fovYDeg = 45, double rx = 1,
-               double ry = 1) {
-  Camera c;
-  c.posGrid = posGrid;
-  c.forward = glm::normalize(forwardLocal);
-  glm::dvec3 right = glm::cross(c.forward, glm::dvec3(0, 0, 1));
-  right = glm::length(right) < 1e-12 ? glm::dvec3(1, 0, 0) : glm::normalize(right);
-  c.right = right;
-  c.up = glm::cross(right, c.forward);
-  c.fovYDeg = fovYDeg;
-  c.width = w;
-  c.height = h;
-  c.metresPerColumn = rx;
-  c.metresPerRow = ry;
-  return c;
-}
-
-/// Camera at posGrid looking at a grid-space target.
-Camera lookAt(glm::dvec3 posGrid, glm::dvec3 targetGrid, int w, int h, double fovYDeg = 45) {
-  const glm::dvec3 g = targetGrid - posGrid;
-  return lookCam(posGrid, {g.x, -g.y, g.z}, w, h, fovYDeg);
-}
-
-CastOptions opts(LodRule rule, int cap = 0, double heightScale = 1, double bias = 0) {
-  CastOptions o;
-  o.lod = rule;
-  o.stepCap = cap;
-  o.heightScale = heightScale;
-  o.lodBias = bias;
-  return o;
-}
+using namespace tc::test;
 
 // --- brute force, written apart from the caster: closed slabs, every level-0 box -------------
 
@@ -412,136 +311,6 @@ TEST(CpuReference, ExactModeMatchesBruteForceOddSizeScaled) { bruteForceCompare(
 TEST(CpuReference, ExactModeMatchesBruteForceWideTopLevel) {
   // 64 x 32 with 32-texel tiles: two levels, the top one 32 x 16 cells (walked by the DDA).
   bruteForceCompare({64, 32, 32, 1.0}, 3);
-}
-
-// --- 4: LOD ------------------------------------------------------------------------------------
-
-std::unique_ptr<TestStore> hillsStore() {
-  return makeStore(256, 256,
-                   filled(256, 256,
-                          [](int64_t c, int64_t r) {
-                            return float(6 + 4 * std::sin(double(c) / 9.0) * std::cos(double(r) / 13.0) +
-                                         double((c * 7 + r * 13) % 5) * 0.3);
-                          }),
-                   16);
-}
-
-TEST(CpuReference, LodOptimalClosedForm) {
-  auto ts = hillsStore();
-  const auto& m = ts->manifest();
-  ASSERT_EQ(m.levelCount(), 5);
-  // Straight down, fov 90, square image: a level-0 top face at depth D spans 1/(2D) of the
-  // screen each way, A = 1/(4 D^2).
-  auto camAt = [](double depth) { return lookCam({100.5, 100.5, depth}, {0, 0, -1}, 256, 256, 90); };
-  const glm::dvec3 p{100.5, 100.5, 0};
-  // Paper: l = -log2(A n m) = 2 log2(D) - 6; D = 2^4.25 gives 2.5.
-  const Camera c1 = camAt(std::pow(2.0, 4.25));
-  EXPECT_EQ(lodOptimal(c1, p, m, opts(LodRule::Paper)), 2);
-  EXPECT_EQ(lodOptimal(c1, p, m, opts(LodRule::Paper, 0, 1, 1.0)), 3);
-  EXPECT_EQ(lodOptimal(c1, p, m, opts(LodRule::Paper, 0, 1, -3.0)), 0);
-  EXPECT_EQ(lodOptimal(c1, p, m, opts(LodRule::Paper, 0, 1, 10.0)), 4);
-  EXPECT_EQ(lodOptimal(c1, p, m, opts(LodRule::Exact)), 0);
-  // Pixel: l = 0.5 log2(1 / (A w h)) = log2(D) - 7; D = 2^9.5 gives 2.5.
-  const Camera c2 = camAt(std::pow(2.0, 9.5));
-  EXPECT_EQ(lodOptimal(c2, p, m, opts(LodRule::Pixel)), 2);
-  EXPECT_EQ(lodOptimal(c2, p, m, opts(LodRule::Pixel, 0, 1, 0.75)), 3);
-  // A corner behind the camera plane: 0.
-  EXPECT_EQ(lodOptimal(c2, {100.5, 100.5, 2000}, m, opts(LodRule::Pixel, 0, 1, 10)), 0);
-}
-
-TEST(CpuReference, PaperLodLevelsFollowLodOptimal) {
-  auto ts = hillsStore();
-  const auto& m = ts->manifest();
-  const Camera cam = lookCam({128, 250, 25}, {0, 1, -0.5}, 64, 48, 30);
-  const CastOptions paper = opts(LodRule::Paper, kNoCap);
-  const CastOptions exact = opts(LodRule::Exact, kNoCap);
-  int hits = 0, equal = 0, coarse = 0, exactHits = 0;
-  std::vector<int> levels(5, 0);
-  double sumLevel = 0;
-  for (int py = 0; py < cam.height; ++py)
-    for (int px = 0; px < cam.width; ++px) {
-      const CastHit h = castPixel(*ts->pyramid, cam, px, py, paper);
-      const CastHit e = castPixel(*ts->pyramid, cam, px, py, exact);
-      if (e.hit) {
-        ++exactHits;
-        // Coarser boxes contain the finer ones: a LOD hit exists and is no later.
-        ASSERT_TRUE(h.hit) << px << "," << py;
-        EXPECT_LE(h.t, e.t + 1e-9);
-      }
-      if (!h.hit) continue;
-      ++hits;
-      const int lOpt = lodOptimal(cam, {h.col, h.row, h.heightM}, m, paper);
-      EXPECT_LE(h.level, lOpt) << px << "," << py;
-      equal += h.level == lOpt;
-      coarse += h.level > 0;
-      levels[size_t(h.level)]++;
-      sumLevel += h.level;
-    }
-  ASSERT_GT(exactHits, 1000);
-  EXPECT_GE(equal, hits * 95 / 100);
-  EXPECT_GT(coarse, hits / 2);
-  int distinct = 0;
-  for (int n : levels) distinct += n > 0;
-  EXPECT_GE(distinct, 3) << "the view should span several levels";
-
-  // A positive bias coarsens; a huge one stops at the top; a huge negative one is exact.
-  double sumBiased = 0;
-  int biasedHits = 0;
-  for (int py = 0; py < cam.height; ++py)
-    for (int px = 0; px < cam.width; ++px) {
-      const CastHit b = castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, 1.5));
-      if (b.hit) {
-        ++biasedHits;
-        sumBiased += b.level;
-      }
-      const CastHit top = castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, 100));
-      if (top.hit) {
-        EXPECT_EQ(top.level, 4);
-      }
-      const CastHit fine = castPixel(*ts->pyramid, cam, px, py, opts(LodRule::Paper, kNoCap, 1, -100));
-      const CastHit e = castPixel(*ts->pyramid, cam, px, py, exact);
-      ASSERT_EQ(fine.hit, e.hit);
-      if (e.hit) {
-        EXPECT_EQ(fine.level, 0);
-        EXPECT_EQ(fine.t, e.t);
-      }
-    }
-  EXPECT_GT(sumBiased / biasedHits, sumLevel / hits + 0.5);
-}
-
-TEST(CpuReference, LowLevelFromTileMap) {
-  auto ts = hillsStore();
-  const auto& m = ts->manifest();
-  const int tilesX0 = m.levels[0].tilesX, tilesY0 = m.levels[0].tilesY;
-  const Camera cam = lookCam({128, 128, 200}, {0.2, 0.1, -1}, 40, 40, 60);
-  CastOptions o = opts(LodRule::Exact, kNoCap);
-  o.lLow.assign(size_t(tilesX0 * tilesY0), 0);
-  for (int ty = 0; ty < tilesY0; ++ty)
-    for (int tx = 0; tx < tilesX0; ++tx) o.lLow[size_t(ty * tilesX0 + tx)] = uint8_t((tx + ty) % 4);
-  int hits = 0, equal = 0;
-  for (int py = 0; py < cam.height; ++py)
-    for (int px = 0; px < cam.width; ++px) {
-      const CastHit h = castPixel(*ts->pyramid, cam, px, py, o);
-      if (!h.hit) continue;
-      ++hits;
-      const int64_t c = std::clamp<int64_t>(int64_t(std::floor(h.col)), 0, 255);
-      const int64_t r = std::clamp<int64_t>(int64_t(std::floor(h.row)), 0, 255);
-      const int lLow = o.lLow[size_t((r / 16) * tilesX0 + c / 16)];
-      EXPECT_LE(h.level, lLow);
-      equal += h.level == lLow;
-    }
-  ASSERT_GT(hits, 1000);
-  EXPECT_GE(equal, hits * 90 / 100);
-  // A uniform l_low is the level of every hit in exact mode.
-  std::fill(o.lLow.begin(), o.lLow.end(), uint8_t(3));
-  for (int px = 0; px < cam.width; ++px) {
-    const CastHit h = castPixel(*ts->pyramid, cam, px, 20, o);
-    if (h.hit) {
-      EXPECT_EQ(h.level, 3);
-    }
-  }
-  o.lLow.resize(3);
-  EXPECT_THROW(castPixel(*ts->pyramid, cam, 0, 0, o), std::invalid_argument);
 }
 
 // --- 5: nodata ---------------------------------------------------------------------------------
