@@ -13,6 +13,7 @@
 #include "clipmap/ColorLayer.h"
 #include "clipmap/Store.h"
 #include "geo/Error.h"
+#include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;

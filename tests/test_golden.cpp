@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,6 +22,7 @@
 #include "clipmap/Store.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
+#include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -109,13 +111,7 @@ std::map<std::string, Tolerance> readTolerances() {
   return t;
 }
 
-class Goldens : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { ctx_ = std::make_unique<render::EglContext>(); }
-  static void TearDownTestSuite() { ctx_.reset(); }
-  static std::unique_ptr<render::EglContext> ctx_;
-};
-std::unique_ptr<render::EglContext> Goldens::ctx_;
+class Goldens : public test::GlSuite<> {};
 
 }  // namespace
 
@@ -166,6 +162,7 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
     }
     const double mean = sum / double(g.size() / 4 * 3), frac = double(differing) / double(g.size() / 4);
     const bool ok = maxDiff <= tol.maxDiff && mean <= tol.meanDiff && frac <= tol.maxFraction;
+    std::printf("  %-26s max %3.0f mean %.4f differing %.5f\n", gd.name.c_str(), maxDiff, mean, frac);
     if (!ok) {
       render::writePng(outDir + "/" + gd.name + ".actual.png", f);
       render::Frame d = f;
