@@ -1,6 +1,8 @@
 // The GPU ray caster against the independent CPU reference, pixel by pixel, on the real stores
-// (ETOPO5, SRTM3, Olinda): hit masks, hit positions within one cell of the hit's level, and in
-// exact mode every hit on a level-0 box face with no box crossed before it.
+// (ETOPO5, SRTM3, Olinda): hit masks, hit positions within one cell of the hit's level, the hit
+// level itself, and in exact mode every hit on a level-0 box face with no box crossed before it.
+// The reference places its own camera from the same pose (reference::Pinhole), so the renderer's
+// camera model is checked too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,9 @@
 #include "app/reference/CpuRayCaster.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
+#include "tests/GpuSupport.h"
+#include "tests/RefcastSupport.h"
+#include "tests/ReferenceCompare.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -56,13 +61,7 @@ struct Stats {
   int rays = 0, maskAgree = 0, bothHit = 0, posWithinCell = 0, levelEqual = 0, stepsEqual = 0;
 };
 
-class GpuVsCpu : public ::testing::TestWithParam<std::string> {
- protected:
-  static void SetUpTestSuite() { ctx_ = std::make_unique<render::EglContext>(); }
-  static void TearDownTestSuite() { ctx_.reset(); }
-  static std::unique_ptr<render::EglContext> ctx_;
-};
-std::unique_ptr<render::EglContext> GpuVsCpu::ctx_;
+class GpuVsCpu : public test::GlSuite<::testing::TestWithParam<std::string>> {};
 
 reference::LodRule toRule(render::LodMode m) {
   return m == render::LodMode::Paper   ? reference::LodRule::Paper
@@ -143,8 +142,9 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
     for (const bool exactMode : {false, true}) {
       const geo::LatLon ll = g.gridToGeo({shot.col, shot.row});
       const double heading = shot.headingDeg + g.gridConvergenceDeg(ll);  // grid-relative shots
-      const geo::Camera cam = geo::makeCamera(
-          g, {ll.latDeg, ll.lonDeg, shot.altM, heading, shot.pitchDeg, shot.rollDeg}, shot.fovDeg, w, h);
+      const geo::CameraPose pose{ll.latDeg, ll.lonDeg, shot.altM, heading, shot.pitchDeg, shot.rollDeg};
+      const geo::Camera cam = geo::makeCamera(g, pose, shot.fovDeg, w, h);
+      const reference::Pinhole refCam = reference::Pinhole::fromPose(g, pose, shot.fovDeg, w, h);
       render::RenderOptions ro;
       ro.lod = exactMode ? render::LodMode::Exact : shot.lod;
       ro.lodBias = shot.bias;
@@ -160,7 +160,7 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
       for (int py = 0; py < h; ++py)
         for (int px = 0; px < w; ++px) {
           const size_t i = size_t(py * w + px);
-          const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
+          const reference::CastHit c = reference::castPixel(pyr, refCam, px, py, co);
           const bool gh = f.info[4 * i + 2] > 0.5f;
           ++local.rays;
           local.maskAgree += gh == c.hit ? 1 : 0;
@@ -178,7 +178,7 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
           local.levelEqual += int(f.info[4 * i]) == c.level ? 1 : 0;
           if (exactMode) {
             ++exactHits;
-            const glm::dvec3 d = cam.localToGridDir(cam.rayLocal(px + 0.5, py + 0.5));
+            const glm::dvec3 d = refCam.rayGrid(px + 0.5, py + 0.5);
             const double tg = double(f.hit[4 * i + 3]);
             const double S = ro.heightScale;
             const double zg = double(f.hit[4 * i + 2]) * S;
@@ -186,7 +186,7 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
             const double epsZ = 1e-5 * tg + 0.05 * S;
             const double epsXY = 1e-3 + 2e-6 * tg * std::max(std::abs(d.x), std::abs(d.y));
             onFace += onLevelZeroBoxFace(pyr, f.hit[4 * i], f.hit[4 * i + 1], zg, S, epsXY, epsZ) ? 1 : 0;
-            const bool ok = clearBeforeHit(pyr, cam.posGrid, d, boxEntry(m, cam.posGrid, d, S), tg, S, epsZ);
+            const bool ok = clearBeforeHit(pyr, refCam.eyeGrid, d, boxEntry(m, refCam.eyeGrid, d, S), tg, S, epsZ);
             clear += ok ? 1 : 0;
             if (!ok && std::getenv("TC_DEBUG"))
               std::printf("    not clear: %s px %d py %d t_gpu %.9g t_cpu %.9g z %.6g col %.6f row %.6f\n",
@@ -210,6 +210,8 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
     EXPECT_GT(st->bothHit, st->rays / 4);  // the shots must actually see terrain
     EXPECT_GE(double(st->posWithinCell) / st->bothHit, 0.995);
     EXPECT_GE(double(st->stepsEqual) / st->rays, 0.99);
+    // The level written to the info image is the level of the box that was hit (l_min's rule).
+    EXPECT_GE(double(st->levelEqual) / st->bothHit, 0.99) << st->levelEqual << " of " << st->bothHit;
   }
   EXPECT_GT(exactHits, 1000);
   EXPECT_GE(double(onFace) / exactHits, 0.999) << onFace << " of " << exactHits;
@@ -217,6 +219,44 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RealStores, GpuVsCpu, ::testing::Values("etopo5", "srtm3", "olinda"));
+
+// §3.4 takes the largest of a cell box's three projected faces. With the real stores' cells (90 m
+// and more) the 1 m side faces never win; on a city-scale grid (0.25 m cells, 1 m of height is four
+// cells) seen obliquely they do: the GPU must still stop at the reference's levels.
+TEST(GpuVsCpuCityScale, SideFacesSetTheLevelWhereCellsAreSmall) {
+  const render::EglContext ctx;
+  const auto ts =
+      test::makeStore(512, 512,
+                      test::filled(512, 512,
+                                   [](int64_t c, int64_t r) {
+                                     return float(4 + 3 * std::sin(double(c) / 29.0) * std::cos(double(r) / 37.0) +
+                                                  double((c / 8 + r / 8) % 3));
+                                   }),
+                      64, 0.25);
+  const geo::Georef g = ts->manifest().georef();
+  int both = 0, equal = 0, coarse = 0;
+  for (const render::LodMode lod : {render::LodMode::Paper, render::LodMode::Pixel}) {
+    render::RenderOptions ro;
+    ro.lod = lod;
+    render::RayCaster caster(*ts->store, ro);
+    reference::CastOptions co;
+    co.lod = toRule(lod);
+    for (const double pitch : {-12.0, -30.0}) {
+      const geo::LatLon ll = g.gridToGeo({256, 500});
+      const geo::CameraPose pose{ll.latDeg, ll.lonDeg, 20, g.gridConvergenceDeg(ll) + 10, pitch, 0};
+      const render::Frame f = caster.render(geo::makeCamera(g, pose, 50, 96, 64));
+      const test::Agreement a =
+          test::compareWithReference(f, *ts->pyramid, reference::Pinhole::fromPose(g, pose, 50, 96, 64), co);
+      EXPECT_GE(a.maskFraction(), 0.995);
+      both += a.bothHit;
+      equal += a.levelEqual;
+      coarse += a.coarse;
+    }
+  }
+  EXPECT_GT(both, 4 * 96 * 64 / 3);
+  EXPECT_GT(coarse, both / 5);  // the views do span levels
+  EXPECT_GE(double(equal) / both, 0.99) << equal << " of " << both;
+}
 
 // Only a 2x2 active area per level resident: the shader reads tiles only through the texture
 // array (toroidal slots) and the tile map, and must stop at l_low where finer tiles are absent.
@@ -230,46 +270,30 @@ TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
   render::RenderOptions ro;
   ro.activeTiles = 2;
   render::RayCaster caster(store, ro);
-  int rays = 0, agree = 0, both = 0, within = 0, levelEq = 0, coarser = 0;
+  test::Agreement all, exact;
   for (const geo::CameraPose pose :
        {geo::CameraPose{46, 10, 400000, 0, -35, 0}, geo::CameraPose{-30, 140, 1500000, 300, -50, 0},
         geo::CameraPose{35, 90, 50000, 90, -15, 0}})
     for (const render::LodMode lod : {render::LodMode::Exact, render::LodMode::Paper}) {
       ro.lod = lod;
       caster.setOptions(ro);
-      const geo::Camera cam = geo::makeCamera(g, pose, 50, 96, 64);
-      const render::Frame f = caster.render(cam);
+      const render::Frame f = caster.render(geo::makeCamera(g, pose, 50, 96, 64));
       const clipmap::ResidencyPlan& plan = caster.plan();
       ASSERT_FALSE(plan.allResident);
       ASSERT_EQ(plan.slotCount, 4 + 4 + 4 + 2 + 1);  // 2x2 on levels 0-2, 2x1 (all of it) on 3, the top tile
       reference::CastOptions co;
       co.lod = toRule(lod);
       co.lLow = plan.lLow;
-      for (int py = 0; py < cam.height; ++py)
-        for (int px = 0; px < cam.width; ++px) {
-          const size_t i = size_t(py * cam.width + px);
-          const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
-          const bool gh = f.info[4 * i + 2] > 0.5f;
-          if (std::getenv("TC_DEBUG") && (gh != c.hit || (gh && int(f.info[4 * i]) != c.level)) && px % 8 == 0)
-            std::printf("    differ: lod %s px %d py %d gpu hit %d level %g steps %g | cpu hit %d level %d steps %d\n",
-                        render::toString(lod), px, py, int(gh), f.info[4 * i], f.info[4 * i + 1], int(c.hit), c.level,
-                        c.steps);
-          ++rays;
-          agree += gh == c.hit;
-          if (!gh || !c.hit) continue;
-          ++both;
-          const int lvl = std::max(int(f.info[4 * i]), c.level);
-          within += std::abs(f.hit[4 * i] - c.col) <= std::ldexp(1.0, lvl) &&
-                    std::abs(f.hit[4 * i + 1] - c.row) <= std::ldexp(1.0, lvl);
-          levelEq += int(f.info[4 * i]) == c.level;
-          coarser += lod == render::LodMode::Exact && f.info[4 * i] > 0;
-        }
+      const test::Agreement a =
+          test::compareWithReference(f, pyr, reference::Pinhole::fromPose(g, pose, 50, 96, 64), co);
+      all += a;
+      if (lod == render::LodMode::Exact) exact += a;
     }
-  EXPECT_GE(double(agree) / rays, 0.995);
-  EXPECT_GT(both, rays / 3);
-  EXPECT_GE(double(within) / both, 0.995);
-  EXPECT_GE(double(levelEq) / both, 0.99);
-  EXPECT_GT(coarser, both / 100);  // even exact mode had to stop above level 0 outside the area
+  EXPECT_GE(all.maskFraction(), 0.995);
+  EXPECT_GT(all.bothHit, all.rays / 3);
+  EXPECT_GE(all.posFraction(), 0.995);
+  EXPECT_GE(all.levelFraction(), 0.99);
+  EXPECT_GT(exact.coarse, all.bothHit / 100);  // even exact mode had to stop above level 0 outside the area
 }
 
 }  // namespace

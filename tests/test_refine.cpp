@@ -1,7 +1,8 @@
 // Surface refinement (§3.6): the bicubic patch's continuity and the paper's box claim on many
 // random neighbourhoods; linear refinement reproducing planar and bilinear heightfields (CPU
 // reference and GPU); no holes where a smooth slope crosses tile and level borders; GPU against
-// the CPU reference for each method on real stores.
+// the CPU reference for each method on real stores: hit masks, positions and depths (where the
+// refined depth lies measurably off the unrefined box hit).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/PyramidBuilder.h"
+#include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -49,6 +51,10 @@ std::unique_ptr<Built> build(int64_t w, int64_t h, int tile, const std::function
 }
 
 render::RefineMode toRender(reference::Refine r) { return render::RefineMode(int(r)); }
+
+/// How far the GPU's hit depth t (metres) may be from the reference's: float32 rounding of the
+/// camera-relative walk, a few parts in 1e6 of the distance, and a centimetre.
+double depthTolerance(double t) { return 1e-5 * t + 0.01; }
 
 }  // namespace
 
@@ -247,7 +253,10 @@ TEST(Refine, GpuAgreesWithTheCpuReferenceForEachMethod) {
         co.heightScale = v.scale;
         co.lod = lod;
         co.refine = rf;
-        int rays = 0, agree = 0, both = 0, close = 0;
+        reference::CastOptions boxOnly = co;
+        boxOnly.refine = reference::Refine::None;
+        int rays = 0, agree = 0, both = 0, close = 0, depthClose = 0, refinedMoved = 0;
+        double worst = 0;
         for (int py = 0; py < cam.height; ++py)
           for (int px = 0; px < cam.width; ++px) {
             const size_t i = size_t(py * cam.width + px);
@@ -259,8 +268,21 @@ TEST(Refine, GpuAgreesWithTheCpuReferenceForEachMethod) {
             ++both;
             const double cell = std::ldexp(1.0, std::max(int(f.info[4 * i]), c.level));
             close += std::abs(f.hit[4 * i] - c.col) <= cell && std::abs(f.hit[4 * i + 1] - c.row) <= cell;
+            // Depth: the GPU's refined t against the reference's, within float error; and the
+            // refinement must matter there: the reference's unrefined box hit lies measurably off.
+            const double tol = depthTolerance(c.t);
+            const double err = std::abs(double(f.hit[4 * i + 3]) - c.t);
+            depthClose += err <= tol;
+            worst = std::max(worst, err / tol);
+            const reference::CastHit b = reference::castPixel(pyr, cam, px, py, boxOnly);
+            refinedMoved += b.hit && std::abs(b.t - c.t) > 10 * tol;
           }
         EXPECT_GE(double(agree) / rays, 0.995) << agree << " of " << rays;
         EXPECT_GE(double(close) / std::max(both, 1), 0.99) << close << " of " << both;
+        EXPECT_GE(double(depthClose) / std::max(both, 1), 0.99) << depthClose << " of " << both;
+        EXPECT_GE(double(refinedMoved) / std::max(both, 1), 0.2) << refinedMoved << " of " << both;
+        std::printf("%-8s %-7s %-6s depth within tolerance %.4f (worst %.1f x), refined off the box hit %.3f\n",
+                    reference::toString(rf), v.store, lod == reference::LodRule::Exact ? "exact" : "paper",
+                    double(depthClose) / std::max(both, 1), worst, double(refinedMoved) / std::max(both, 1));
       }
 }

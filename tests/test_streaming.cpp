@@ -1,9 +1,11 @@
 // Streaming on a real store through the GL sink (llvmpipe): a settled view agrees with the CPU
-// reference given the cache's own tile map; tiles damaged on disk while a flight runs are failed
-// once and rendered from a coarser level — no hole, no crash, no stall.
+// reference given the cache's own tile map (hits, positions, levels); tiles damaged on disk while a
+// flight runs are failed once and rendered from a coarser level — no hole, no ground that the
+// store does not have, no crash, no stall.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +13,8 @@
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "geo/Flight.h"
+#include "tests/GpuSupport.h"
+#include "tests/ReferenceCompare.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -48,34 +52,27 @@ TEST(Streaming, SettledViewMatchesTheReferenceWithTheCachesTileMap) {
     render::RenderOptions ro = streamingOptions();
     ro.uploadThreads = copyThreads;
     render::RayCaster caster(store, ro);
-    const geo::Camera cam = geo::makeCamera(g, {40, 20, 1500000, 90, -35, 0}, 50, 96, 64);
+    const geo::CameraPose pose{40, 20, 1500000, 90, -35, 0};
+    const geo::Camera cam = geo::makeCamera(g, pose, 50, 96, 64);
     settle(caster, cam);
     const render::Frame f = caster.render(cam);
     reference::CastOptions co;
     co.heightScale = ro.heightScale;
     co.lLow = caster.cache()->plan().lLow;
-    int rays = 0, agree = 0, both = 0, within = 0, coarse = 0;
-    for (int py = 0; py < cam.height; ++py)
-      for (int px = 0; px < cam.width; ++px) {
-        const size_t i = size_t(py * cam.width + px);
-        const reference::CastHit c = reference::castPixel(pyr, cam, px, py, co);
-        const bool gh = f.info[4 * i + 2] > 0.5f;
-        ++rays;
-        agree += gh == c.hit;
-        if (!gh || !c.hit) continue;
-        ++both;
-        const double cell = std::ldexp(1.0, std::max(int(f.info[4 * i]), c.level));
-        within += std::abs(f.hit[4 * i] - c.col) <= cell && std::abs(f.hit[4 * i + 1] - c.row) <= cell;
-        coarse += f.info[4 * i] > 0;
-      }
-    EXPECT_GE(double(agree) / rays, 0.995);
-    EXPECT_GT(both, rays / 3);
-    EXPECT_GE(double(within) / both, 0.995);
+    const test::Agreement a = test::compareWithReference(f, pyr, reference::Pinhole::fromPose(g, pose, 50, 96, 64), co);
+    std::printf("settled view: %d of %d hits at the reference's level, %d above level 0\n", a.levelEqual, a.bothHit,
+                a.coarse);
+    EXPECT_GE(a.maskFraction(), 0.995);
+    EXPECT_GT(a.bothHit, a.rays / 3);
+    EXPECT_GE(a.posFraction(), 0.995);
+    // The levels the GPU stopped at are the reference's for the same tile map, and with 2 x 2
+    // active tiles per level much of this wide view can only be served above level 0.
+    EXPECT_GE(a.levelFraction(), 0.99) << a.levelEqual << " of " << a.bothHit;
+    EXPECT_GT(a.coarse, a.bothHit / 10);
     EXPECT_LT(caster.cache()->tilesResident(), size_t(caster.cache()->slotCount()) + 1);
     EXPECT_EQ(caster.cache()->lowLevelAt(caster.cache()->plan().levels[0].x0 * 512 + 1.0,
                                          caster.cache()->plan().levels[0].y0 * 512 + 1.0),
               0);
-    (void)coarse;
   }
 }
 
@@ -93,7 +90,7 @@ TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {
   // West to east along 30 N: the clip area sweeps over every level-0 tile column.
   const geo::Flight flight =
       geo::Flight::fromKeyframes({{0, {30, -170, 2000000, 90, -40, 0}}, {10, {30, 170, 2000000, 90, -40, 0}}});
-  int frames = 0, holes = 0, hitsRef = 0;
+  int frames = 0, holes = 0, wrong = 0, hitsRef = 0, coarser = 0;
   bool damaged = false;
   for (double t = 0; t <= 10.0; t += 0.05, ++frames) {
     if (!damaged && t >= 2.0) {
@@ -119,12 +116,28 @@ TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {
         const bool wh = want.info[4 * i + 2] > 0.5f, gh = got.info[4 * i + 2] > 0.5f;
         hitsRef += wh;
         holes += wh && !gh;  // ground in the full store but sky in the streamed one: a hole
+        if (!wh || !gh) continue;
+        // Ground in both: the streamed frame stops at a coarser (or the same) box, which holds the
+        // full store's: no later along the ray, within one of its cells. Garbage heights (a
+        // damaged tile shown, a slot read that holds another tile) break one or the other.
+        const int level = int(got.info[4 * i]);
+        const float cell = std::ldexp(1.f, level);
+        const bool consistent = level >= int(want.info[4 * i]) &&
+                                got.hit[4 * i + 3] <= want.hit[4 * i + 3] * (1 + 1e-5f) + 1.f &&
+                                std::abs(got.hit[4 * i] - want.hit[4 * i]) <= cell &&
+                                std::abs(got.hit[4 * i + 1] - want.hit[4 * i + 1]) <= cell;
+        wrong += !consistent;
+        coarser += level > int(want.info[4 * i]);
       }
     }
   }
   EXPECT_GT(frames, 150);
   EXPECT_GT(hitsRef, 1000);
   EXPECT_LE(holes, hitsRef / 200) << "holes where damaged tiles were";
+  EXPECT_LE(wrong, hitsRef / 200) << "ground shown that the store does not have";
+  EXPECT_GT(coarser, hitsRef / 20);  // streaming did serve coarser levels
+  std::printf("flight: %d hits in the full store, %d holes, %d inconsistent, %d at a coarser level\n", hitsRef, holes,
+              wrong, coarser);
   const auto& failed = caster.cache()->failedTiles();
   EXPECT_TRUE(failed.count({0, 5, 2}) || failed.count({0, 6, 2})) << failed.size() << " failed";
   EXPECT_GE(failed.size(), 2u);
