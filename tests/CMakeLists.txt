@@ -43,7 +43,7 @@ target_link_libraries(test_streaming PRIVATE tc_render tc_refcast tc_clipmap)
 # terracast binary to make it).
 set_tests_properties(test_pyramid test_cpu_reference test_cpu_lod test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_flight gpu test_flight.cpp)  # the budget case opens an EGL context
-target_link_libraries(test_flight PRIVATE tc_geo)
+target_link_libraries(test_flight PRIVATE tc_geo tc_render)
 add_dependencies(test_flight terracast)
 tc_test(test_colormap unit test_colormap.cpp)
 target_link_libraries(test_colormap PRIVATE tc_layers)

@@ -342,6 +342,43 @@ TEST(ClipmapCache, CoarseCastFindsTheTopLevelBoxUnderTheRay) {
   EXPECT_NEAR(row, 320, 1e-9);
 }
 
+TEST(ClipmapCache, CoarseCastWalksTheTopLevelToTheFirstBoxItMeets) {
+  // Flat ground at 0 m but for a 500 m wall over columns 640..671 (top-level cell 20 of 32): rays
+  // over the ground must walk cell after cell of the top level and stop at the wall's face.
+  test::TempDir tmp;
+  std::vector<float> g(1024 * 640, 0.f);
+  for (int r = 0; r < 640; ++r)
+    for (int c = 640; c < 672; ++c) g[size_t(r * 1024 + c)] = 500.f;
+  test::MemorySource src(1024, 640, g);
+  clipmap::BuildOptions bo;
+  bo.tileSize = 32;
+  clipmap::buildStore(src, tmp / "wall.tcs", bo);
+  const clipmap::Store store = clipmap::Store::open(tmp / "wall.tcs");
+  ASSERT_EQ(store.manifest().levelCount(), 6);
+  FakeSink sink(&store);
+  clipmap::ClipmapCache c(store, {}, sink);
+  double col = 0, row = 0;
+  const double east[3] = {1, 0, 0}, west[3] = {-1, 0, 0}, slant[3] = {1, 0.3, 0};
+  const double low[3] = {10, 300.5, 100}, fromEast[3] = {1000, 50.25, 100};
+  ASSERT_TRUE(c.coarseCast(low, east, 1.0, col, row));
+  EXPECT_DOUBLE_EQ(col, 640);
+  EXPECT_DOUBLE_EQ(row, 300.5);
+  ASSERT_TRUE(c.coarseCast(fromEast, west, 1.0, col, row));
+  EXPECT_DOUBLE_EQ(col, 672);
+  EXPECT_DOUBLE_EQ(row, 50.25);
+  ASSERT_TRUE(c.coarseCast(low, slant, 1.0, col, row));  // across rows of top cells too
+  EXPECT_NEAR(col, 640, 1e-9);
+  EXPECT_NEAR(row, 300.5 + 0.3 * 630, 1e-9);
+  // From outside the grid, coming down: over 690 columns of ground, then the wall at 381 m.
+  const double high[3] = {-50, 100.5, 450}, down[3] = {1, 0, -0.1};
+  ASSERT_TRUE(c.coarseCast(high, down, 1.0, col, row));
+  EXPECT_NEAR(col, 640, 1e-9);
+  // Above the wall: nothing to meet. With heights scaled by 0.1 the wall is 50 m: passed over.
+  const double over[3] = {10, 300.5, 600};
+  EXPECT_FALSE(c.coarseCast(over, east, 1.0, col, row));
+  EXPECT_FALSE(c.coarseCast(low, east, 0.1, col, row));
+}
+
 // The tile map's definition, per level-0 tile: the lowest level whose covering tile and every
 // coarser one are inside their windows and resident. The fast block fill must match it exactly.
 TEST(Residency, LowLevelsMatchThePerTileDefinition) {

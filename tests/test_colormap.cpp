@@ -102,6 +102,30 @@ TEST(Colormap, HardHingeMasterTablesKeepSeaLevelAtZeroWhenStretched) {
   EXPECT_EQ(srgb8(land.linearAt(80)), srgb8(g.linearAt(0.5)));
 }
 
+TEST(Colormap, HardHingeTableFittedBelowSeaLevelUsesTheSeaHalfOnly) {
+  // A range entirely below 0 m (a bathymetry-only grid): the table's sea half stretched over it,
+  // its 0 at the range's top, its deepest colour at the range's bottom; no land slice is left.
+  const Colormap g = layers::loadCpt(std::string(TC_DATA_DIR) + "/cpt/gmt/globe.cpt");
+  ASSERT_TRUE(g.hardHinge);
+  const double lo = -6000, hi = -1000;
+  const Colormap sea = g.fitted(std::pair{lo, hi}, 0, 0);
+  ASSERT_FALSE(sea.slices.empty());
+  EXPECT_DOUBLE_EQ(sea.slices.front().z0, lo);
+  EXPECT_DOUBLE_EQ(sea.slices.back().z1, hi);
+  for (const layers::ColorSlice& sl : sea.slices) {
+    EXPECT_GE(sl.z0, lo);
+    EXPECT_LE(sl.z1, hi);
+  }
+  // Table z (normalised, -1 .. 0) maps linearly onto lo .. hi: hi - z * (hi - lo).
+  for (const double z : {-0.975, -0.725, -0.475, -0.225, -0.025}) {  // inside its slices
+    SCOPED_TRACE(z);
+    EXPECT_EQ(srgb8(sea.linearAt(hi + z * (hi - lo))), srgb8(g.linearAt(z)));
+  }
+  // The deep end is darker than the shallow end (globe's sea goes from navy to light blue).
+  const auto deep = srgb8(sea.linearAt(lo + 1)), shallow = srgb8(sea.linearAt(hi - 1));
+  EXPECT_LT(deep[0] + deep[1] + deep[2], shallow[0] + shallow[1] + shallow[2]);
+}
+
 TEST(Colormap, EveryDebianGmtTableParses) {
   int n = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(TC_DATA_DIR) + "/cpt")) {

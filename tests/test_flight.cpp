@@ -1,5 +1,5 @@
-// Flights: CSV parsing with clear errors, interpolation (antimeridian, heading wrap), and the
-// flight commands' bad input through the real binary.
+// Flights: CSV parsing with clear errors, interpolation (antimeridian, heading wrap, each segment
+// between its own keys), and the flight commands' bad input through the real binary.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -10,6 +10,7 @@
 
 #include "geo/Error.h"
 #include "geo/Flight.h"
+#include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -52,6 +53,39 @@ TEST(Flight, ParsesHeaderCommentsAndInterpolates) {
   EXPECT_DOUBLE_EQ(f.at(50).altM, 3000);
   const geo::CameraPose q = f.at(2.5);
   EXPECT_NEAR(q.lonDeg, 179.5, 1e-9);
+}
+
+TEST(Flight, LaterSegmentsInterpolateBetweenTheirOwnKeys) {
+  // Four keys at uneven times: a sample inside each segment is the mix of that segment's two
+  // keys (not of the first key), and every key is met exactly.
+  const geo::Flight f = geo::Flight::fromKeyframes({{0, {10, 20, 1000, 0, -10, 0}},
+                                                    {2, {12, 22, 3000, 40, -20, 10}},
+                                                    {6, {16, 30, 2000, 100, -50, -10}},
+                                                    {7, {15, 31, 2500, 80, -40, 0}}});
+  for (const auto& k : f.keyframes()) {
+    const geo::CameraPose p = f.at(k.t);
+    EXPECT_NEAR(p.latDeg, k.pose.latDeg, 1e-12) << k.t;
+    EXPECT_NEAR(p.lonDeg, k.pose.lonDeg, 1e-12) << k.t;
+    EXPECT_NEAR(p.altM, k.pose.altM, 1e-9) << k.t;
+    EXPECT_NEAR(p.headingDeg, k.pose.headingDeg, 1e-12) << k.t;
+  }
+  const geo::CameraPose a = f.at(1);  // halfway through the first segment
+  EXPECT_NEAR(a.latDeg, 11, 1e-12);
+  EXPECT_NEAR(a.altM, 2000, 1e-9);
+  const geo::CameraPose b = f.at(3);  // a quarter into the second (2 .. 6)
+  EXPECT_NEAR(b.latDeg, 13, 1e-12);
+  EXPECT_NEAR(b.lonDeg, 24, 1e-12);
+  EXPECT_NEAR(b.altM, 2750, 1e-9);
+  EXPECT_NEAR(b.headingDeg, 55, 1e-12);
+  EXPECT_NEAR(b.pitchDeg, -27.5, 1e-12);
+  EXPECT_NEAR(b.rollDeg, 5, 1e-12);
+  const geo::CameraPose c = f.at(6.5);  // halfway through the third (6 .. 7)
+  EXPECT_NEAR(c.latDeg, 15.5, 1e-12);
+  EXPECT_NEAR(c.lonDeg, 30.5, 1e-12);
+  EXPECT_NEAR(c.altM, 2250, 1e-9);
+  EXPECT_NEAR(c.headingDeg, 90, 1e-12);
+  EXPECT_NEAR(c.pitchDeg, -45, 1e-12);
+  EXPECT_NEAR(c.rollDeg, -5, 1e-12);
 }
 
 TEST(Flight, BadFilesGiveOneClearError) {

@@ -68,6 +68,12 @@ TEST(Goto, LookAtLandsTheTargetOnTheScreenCentre) {
         EXPECT_LT(std::abs(s.y - 0.5) * 1080, 0.5) << heading << " " << pitch;
         EXPECT_NEAR(pose.headingDeg - g->gridConvergenceDeg({pose.latDeg, pose.lonDeg}),
                     heading - g->gridConvergenceDeg(g->gridToGeo({target.x, target.y})), 1e-9);
+        // From the range away (metres in the local frame), above the target by range * sin(-pitch).
+        const glm::dvec2 at = g->geoToGrid({pose.latDeg, pose.lonDeg});
+        const glm::dvec3 rel{(at.x - target.x) * g->metresPerColumn(), (target.y - at.y) * g->metresPerRow(),
+                             pose.altM - target.z};
+        EXPECT_NEAR(std::sqrt(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z), 25000, 1e-3) << heading << " " << pitch;
+        EXPECT_NEAR(rel.z, 25000 * std::sin(-pitch * 3.14159265358979323846 / 180), 1e-3);
       }
 }
 

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "app/viewer/Sidecar.h"
 #include "geo/Flight.h"
 #include "geo/Goto.h"
+#include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
 namespace fs = std::filesystem;
@@ -58,7 +60,7 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
       << "goto " << places[0] << " @ 3000\nmode textured\nframes 20\nscreenshot " << tmp / "a.png"
       << "\n"
       << "goto 91, 0\n"  // bad input: reported, the script goes on
-      << "goto " << places[1] << " @ 2000\nmode split\nrefine linear\nframes 20\nscreenshot " << tmp / "b.png"
+      << "goto " << places[1] << " @ 1500\nmode split\nrefine linear\nframes 20\nscreenshot " << tmp / "b.png"
       << "\nquit\n";
   }
   const std::string log = tmp / "view.log";
@@ -89,6 +91,11 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
     ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * sc.options.heightScale}, s));
     EXPECT_LT(std::abs(s.x - 0.5) * sc.width, 0.5);
     EXPECT_LT(std::abs(s.y - 0.5) * sc.height, 0.5);
+    // ... seen from the script's "@ RANGE" metres away (in the local frame).
+    const glm::dvec2 eye = g.geoToGrid({sc.pose.latDeg, sc.pose.lonDeg});
+    const glm::dvec3 rel{(eye.x - gp.x) * g.metresPerColumn(), (gp.y - eye.y) * g.metresPerRow(),
+                         sc.pose.altM - double(h) * sc.options.heightScale};
+    EXPECT_NEAR(std::sqrt(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z), k == 0 ? 3000.0 : 1500.0, 0.5);
     EXPECT_EQ(render::toString(sc.options.mode), std::string(k == 0 ? "textured" : "split"));
   }
 }
