@@ -59,3 +59,6 @@ tc_test(test_viewer gpu test_viewer.cpp)  # runs terracast view under xvfb-run (
 target_link_libraries(test_viewer PRIVATE tc_render tc_clipmap tc_geo PkgConfig::OIIO)
 target_sources(test_viewer PRIVATE ${PROJECT_SOURCE_DIR}/app/viewer/Sidecar.cpp)
 add_dependencies(test_viewer terracast)
+tc_test(test_render_options gpu test_render_options.cpp)  # terracast render's options, on its pixels
+target_link_libraries(test_render_options PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)
+add_dependencies(test_render_options terracast)

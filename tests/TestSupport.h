@@ -1,8 +1,15 @@
 #pragma once
-// Helpers shared by the tests: an in-memory height source and temporary directories.
+// Helpers shared by the tests: an in-memory height source, temporary directories, the data and
+// store directories, and running the terracast binary.
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -60,6 +67,28 @@ inline std::string dataDir() {
 inline std::string storeDir() {
   const char* e = std::getenv("TC_STORE_DIR");
   return e ? e : TC_STORE_DIR;
+}
+
+struct CmdResult {
+  int rc = -1;
+  std::string err, out;
+};
+
+/// Runs `terracast ARGS` (the binary under test, TC_TERRACAST) in directory cwd; ARGS is shell
+/// text. Captures stdout and stderr (through cwd/stderr.txt).
+inline CmdResult runTerracast(const std::string& args, const std::string& cwd) {
+  const std::string errFile = cwd + "/stderr.txt";
+  const std::string cmd = "cd '" + cwd + "' && '" TC_TERRACAST "' " + args + " 2>'" + errFile + "'";
+  CmdResult r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream f(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(f), {});
+  return r;
 }
 
 }  // namespace tc::test

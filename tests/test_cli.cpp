@@ -16,25 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int rc = -1;
-  std::string err, out;
-};
-
-CmdResult run(const std::string& args, const std::string& cwd) {
-  const std::string errFile = cwd + "/stderr.txt";
-  const std::string cmd = "cd '" + cwd + "' && '" TC_TERRACAST "' " + args + " 2>'" + errFile + "'";
-  CmdResult r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream f(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(f), {});
-  return r;
-}
+using tc::test::CmdResult;
+CmdResult run(const std::string& args, const std::string& cwd) { return tc::test::runTerracast(args, cwd); }
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
