@@ -62,3 +62,6 @@ add_dependencies(test_viewer terracast)
 tc_test(test_render_options gpu test_render_options.cpp)  # terracast render's options, on its pixels
 target_link_libraries(test_render_options PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)
 add_dependencies(test_render_options terracast)
+tc_test(test_orientation gpu test_orientation.cpp)  # south-up rasters, the antimeridian
+target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO PkgConfig::GDAL)
+add_dependencies(test_orientation terracast)
