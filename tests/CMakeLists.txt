@@ -23,13 +23,15 @@ set_tests_properties(stores_fixture PROPERTIES FIXTURES_SETUP stores LABELS "uni
 tc_test(test_pyramid unit test_pyramid.cpp)
 target_link_libraries(test_pyramid PRIVATE tc_clipmap)
 tc_test(test_frames unit test_frames.cpp)
-target_link_libraries(test_frames PRIVATE tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)
+target_link_libraries(test_frames PRIVATE tc_clipmap tc_geo tc_refcast PkgConfig::GEOGRAPHICLIB)
 tc_test(test_cli unit test_cli.cpp)
 target_link_libraries(test_cli PRIVATE tc_clipmap)
 target_compile_definitions(test_cli PRIVATE TC_TERRACAST_DEVICE="$<TARGET_FILE:terracast-device>")
 add_dependencies(test_cli terracast terracast-device)
 tc_test(test_cpu_reference unit test_cpu_reference.cpp)
 target_link_libraries(test_cpu_reference PRIVATE tc_refcast tc_clipmap)
+tc_test(test_cpu_lod unit test_cpu_lod.cpp)
+target_link_libraries(test_cpu_lod PRIVATE tc_refcast tc_clipmap)
 tc_test(test_gpu_reference gpu test_gpu_reference.cpp)
 target_link_libraries(test_gpu_reference PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)
 tc_test(test_golden gpu test_golden.cpp)
@@ -40,9 +42,9 @@ tc_test(test_streaming gpu test_streaming.cpp)
 target_link_libraries(test_streaming PRIVATE tc_render tc_refcast tc_clipmap)
 # These build their own stores: no need for the real-data fixture (and the TSan build has no
 # terracast binary to make it).
-set_tests_properties(test_pyramid test_cpu_reference test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
+set_tests_properties(test_pyramid test_cpu_reference test_cpu_lod test_clipmap_cache PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_flight gpu test_flight.cpp)  # the budget case opens an EGL context
-target_link_libraries(test_flight PRIVATE tc_geo)
+target_link_libraries(test_flight PRIVATE tc_geo tc_render)
 add_dependencies(test_flight terracast)
 tc_test(test_colormap unit test_colormap.cpp)
 target_link_libraries(test_colormap PRIVATE tc_layers)
@@ -63,3 +65,9 @@ target_link_libraries(test_options PRIVATE tc_cli)
 add_dependencies(test_options terracast)
 tc_test(test_script gpu test_script.cpp)  # the viewer's script interpreter on an EGL context, no window
 target_link_libraries(test_script PRIVATE tc_cli)
+tc_test(test_render_options gpu test_render_options.cpp)  # terracast render's options, on its pixels
+target_link_libraries(test_render_options PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO)
+add_dependencies(test_render_options terracast)
+tc_test(test_orientation gpu test_orientation.cpp)  # south-up rasters, the antimeridian
+target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO PkgConfig::GDAL)
+add_dependencies(test_orientation terracast)

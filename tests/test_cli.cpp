@@ -16,24 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int rc = -1;
-  std::string err, out;
-};
-
+using tc::test::CmdResult;
 CmdResult run(const std::string& args, const std::string& cwd, const std::string& binary = TC_TERRACAST) {
-  const std::string errFile = cwd + "/stderr.txt";
-  const std::string cmd = "cd '" + cwd + "' && '" + binary + "' " + args + " 2>'" + errFile + "'";
-  CmdResult r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream f(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(f), {});
-  return r;
+  return tc::test::runTerracast(args, cwd, binary);
 }
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
