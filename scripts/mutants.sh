@@ -50,11 +50,11 @@ mutant 9 clipmap/ClipmapCache.cpp 's|step < 4 \* (m.tileW + m.tileH)|step < 1|' 
   "test_clipmap_cache" '^test_clipmap_cache$' "ClipmapCache::coarseCast looks at the entry cell only"
 mutant 10 geo/Goto.cpp 's|rangeM \* f\.|0.5 * rangeM * f.|g' \
   "test_goto" '^test_goto$' "geo::lookAtPose at half the range"
-mutant 11 app/viewer/ViewCommand.cpp 's|gotoText(rest, range);|gotoText(rest, 2000);|' \
+mutant 11 app/viewer/Script.cpp 's|c.m.gotoText(where, range, cmd == "flyto");|c.m.gotoText(where, 2000, cmd == "flyto");|' \
   "test_viewer terracast" '^test_viewer$' "viewer script 'goto P @ RANGE' ignores RANGE"
-mutant 12 app/cli/RenderArgs.cpp 's|ro.shade = shade == "on";|ro.shade = true;|' \
+mutant 12 app/render/RenderOptions.cpp 's|o.shade = v == "on";|o.shade = true;|' \
   "test_render_options terracast" '^test_render_options$' "render ignores --shade off"
-mutant 13 app/cli/RenderArgs.cpp 's/ro\.sun\(Azimuth\|Elevation\)Deg = std::strtod/(void)std::strtod/' \
+mutant 13 app/render/RenderOptions.cpp 's/o\.sun\(Azimuth\|Elevation\)Deg = p\.\(first\|second\);/(void)p;/' \
   "test_render_options terracast" '^test_render_options$' "render ignores --sun AZ,EL"
 mutant 14 app/cli/RenderCommand.cpp 's|a.number("--range", 2000)|2000.0|' \
   "test_render_options terracast" '^test_render_options$' "render --goto ignores --range"
