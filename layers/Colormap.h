@@ -12,11 +12,14 @@
 #include <utility>
 #include <vector>
 
+#include "shaders/ShaderEnums.h"
+
 namespace tc::layers {
 
 using Rgb = std::array<float, 3>;
 
-enum class ColorModel { LinearRgb = 0, SrgbRgb = 1, Hsv = 2 };
+/// The shader interpolates in the same model (colormap.glsl): the values are ShaderEnums.h's.
+enum class ColorModel { LinearRgb = TC_CMAP_LINEAR_RGB, SrgbRgb = TC_CMAP_SRGB_RGB, Hsv = TC_CMAP_HSV };
 
 struct ColorSlice {
   double z0 = 0, z1 = 0;

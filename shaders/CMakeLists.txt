@@ -1,7 +1,9 @@
 # Shaders are embedded into the binary (so a built terracast runs from anywhere, e.g. on the GPU
-# device) and resolved by name; "#include "x.glsl"" lines are expanded by the host.
+# device) and resolved by name; "#include "x.glsl"" lines are expanded by the host. ShaderEnums.h
+# is C++ and GLSL alike: RenderOptions.h and Colormap.h include it, raycast.comp too.
 set(TC_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ShaderEnums.h
   ${CMAKE_CURRENT_SOURCE_DIR}/common.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/tiles.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/lod.glsl

@@ -1,6 +1,6 @@
-// The enumerations shared by C++ (app/render/RenderOptions.h) and GLSL (prepended to every
-// shader by ShaderProgram): one definition, no magic numbers on either side. Plain #defines, so
-// the file is valid C++ and GLSL 4.50 alike.
+// The enumerations shared by C++ (app/render/RenderOptions.h, layers/Colormap.h) and GLSL
+// (embedded with the shaders; raycast.comp #includes it after #version): one definition, no
+// magic numbers on either side. Plain #defines, so the file is valid C++ and GLSL 4.50 alike.
 #ifndef TC_SHADER_ENUMS_H
 #define TC_SHADER_ENUMS_H
 

@@ -1,5 +1,5 @@
 // Colour maps (layers/Colormap.h): slices [z0, z1) with a colour at each end, interpolated in
-// the table's model (0 linear RGB, 1 sRGB RGB as GMT does, 2 HSV), heights in metres.
+// the table's model (TC_CMAP_*: linear RGB, sRGB RGB as GMT does, HSV), heights in metres.
 struct CmapSlice {
   vec4 z;   // z0, z1
   vec4 c0;  // rgb / hsv
@@ -33,8 +33,8 @@ vec3 colormap(float hM) {
   CmapSlice s = u_slices[lo];
   float f = s.z.y > s.z.x ? clamp((hM - s.z.x) / (s.z.y - s.z.x), 0.0, 1.0) : 0.0;
   vec3 c = mix(s.c0.rgb, s.c1.rgb, f);
-  if (u_cmapModel == 1) return srgbToLinear(clamp(c, 0.0, 1.0));
-  if (u_cmapModel == 2) return srgbToLinear(clamp(hsvToRgb(c), 0.0, 1.0));
+  if (u_cmapModel == TC_CMAP_SRGB_RGB) return srgbToLinear(clamp(c, 0.0, 1.0));
+  if (u_cmapModel == TC_CMAP_HSV) return srgbToLinear(clamp(hsvToRgb(c), 0.0, 1.0));
   return c;
 }
 

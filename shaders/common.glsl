@@ -21,6 +21,6 @@ uniform vec2 u_tanHalf;              // tan(fov/2) * aspect, tan(fov/2)
 uniform vec2 u_metresPerCell;        // Rx, Ry
 uniform ivec2 u_imageSize;
 
-uniform int u_lodMode;               // 0 paper, 1 pixel, 2 exact
+uniform int u_lodMode;               // TC_LOD_*
 uniform float u_lodBias;
 uniform int u_stepCap;

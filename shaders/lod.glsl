@@ -15,7 +15,7 @@ float cross2(vec2 a, vec2 b) { return abs(a.x * b.y - a.y * b.x); }
 // Corner kappa = (floor col, floor row, z); lambda, mu, nu one cell along x, y and one unit up.
 // Paper: 2^l_opt = P / A with P = 1/(n m); pixel rule: a cell's area of about one pixel.
 int lodOptimal(vec3 p) {
-  if (u_lodMode == 2) return 0;
+  if (u_lodMode == TC_LOD_EXACT) return 0;
   vec3 k = vec3(floor(p.xy), p.z);
   vec2 a, b, c, f;
   if (!projectToScreen(k, a) || !projectToScreen(k + vec3(1, 0, 0), b) ||
@@ -24,8 +24,8 @@ int lodOptimal(vec3 p) {
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
   if (A <= 0.0) return u_levels - 1;
-  float raw = u_lodMode == 0 ? -log2(A * float(u_tileSize.x) * float(u_tileSize.y))
-                             : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
+  float raw = u_lodMode == TC_LOD_PAPER ? -log2(A * float(u_tileSize.x) * float(u_tileSize.y))
+                                        : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
   return clamp(int(floor(raw + u_lodBias)), 0, u_levels - 1);
 }
 
@@ -37,7 +37,7 @@ uniform float u_lodThreshold[MAX_LEVELS];
 uniform vec3 u_camStepX, u_camStepY, u_camStepZ;  // (right, up, forward) . one cell / unit along x, y, z
 
 bool lodAllowsDescent(vec3 p, int l) {
-  if (u_lodMode == 2) return true;
+  if (u_lodMode == TC_LOD_EXACT) return true;
   vec3 k = vec3(floor(p.xy), p.z);
   vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
                   k.z - u_camFrac.z);

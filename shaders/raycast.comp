@@ -2,6 +2,7 @@
 // terracast: single-pass ray casting of a tile-clipmapped heightfield in a compute shader.
 layout(local_size_x = 8, local_size_y = 8) in;
 
+#include "ShaderEnums.h"
 #include "common.glsl"
 #include "tiles.glsl"
 #include "lod.glsl"
@@ -30,13 +31,13 @@ void main() {
   if (h.hit) {
     imageStore(o_hit, px, vec4(h.p.xy, h.p.z / u_heightScale, h.t));
     imageStore(o_info, px, vec4(float(h.level), float(h.steps), 1.0, float(h.lowFetches)));
-    vec3 c = u_mode == 6 ? stepsColour(h.steps) : shadeHit(h, px);
+    vec3 c = u_mode == TC_MODE_STEPS ? stepsColour(h.steps) : shadeHit(h, px);
     // split: a two-pixel divider at the middle column.
-    if (u_mode == 2 && abs(px.x - u_imageSize.x / 2) < 1) c = vec3(1.0);
+    if (u_mode == TC_MODE_SPLIT && abs(px.x - u_imageSize.x / 2) < 1) c = vec3(1.0);
     imageStore(o_color, px, vec4(display(c), 1.0));
   } else {
     imageStore(o_hit, px, vec4(nan));
     imageStore(o_info, px, vec4(nan, float(h.steps), 0.0, float(h.lowFetches)));
-    imageStore(o_color, px, vec4(display(u_mode == 6 ? stepsColour(h.steps) : sky(dLocal)), 1.0));
+    imageStore(o_color, px, vec4(display(u_mode == TC_MODE_STEPS ? stepsColour(h.steps) : sky(dLocal)), 1.0));
   }
 }

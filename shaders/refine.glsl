@@ -4,7 +4,7 @@
 // the hit; bicubic = a Hermite patch per cell (corner heights the min of four cells, one-sided
 // differences as corner tangents shared by the patches that meet there, zero twist), clamped into
 // the cell's box, marched in u_refineSteps fixed steps. No crossing: the walk goes on.
-uniform int u_refine;  // 0 none, 1 linear, 2 bicubic
+uniform int u_refine;  // TC_REFINE_*
 uniform int u_refineSteps;
 
 // Height of level-l cell c for refinement; false outside the grid, for nodata, not resident.

@@ -2,7 +2,7 @@
 uniform vec3 u_sunDir;  // local frame, unit, towards the sun
 uniform float u_ambient;
 uniform bool u_shade;     // hillshade on (else flat albedo)
-uniform int u_mode;       // app/render/RayCaster.h ViewMode: 0 colour map, 1 textured, 2 split, 3 l_low, 4 l_opt, 5 l_tex, 6 steps
+uniform int u_mode;       // app/render/RenderOptions.h ViewMode: TC_MODE_*
 
 float neighbourHeight(int l, ivec2 c, float fallback) {
   if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return fallback;
@@ -19,7 +19,7 @@ vec3 shadeHit(Hit h, ivec2 px) {
   float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
   float s = float(1 << h.level);
   vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
-  if (u_refine != 0) {
+  if (u_refine != TC_REFINE_NONE) {
     // A refined surface is smooth: its normal from the bilinear interpolant's gradient at the
     // hit (per level-0 cell, rows grow southward), its colour from the hit's own height.
     vec2 g;
@@ -29,16 +29,18 @@ vec3 shadeHit(Hit h, ivec2 px) {
   }
   vec3 n = normalize(vec3(-grad, 1.0));
   float lambert = max(dot(n, u_sunDir), 0.0);
-  // textured (1), split (2: textured on the left), l_tex (5) read the colour layer.
-  bool textured = u_hasColor && (u_mode == 1 || u_mode == 5 || (u_mode == 2 && px.x < u_imageSize.x / 2));
+  // textured, split (textured on the left), l_tex read the colour layer.
+  bool textured = u_hasColor && (u_mode == TC_MODE_TEXTURED || u_mode == TC_MODE_L_TEX ||
+                                 (u_mode == TC_MODE_SPLIT && px.x < u_imageSize.x / 2));
   vec3 albedo;
   if (textured) {
     float lTex;
     vec4 tc = colorAt(h.p, h.t, lTex);
-    albedo = u_mode == 5 ? levelColour(int(floor(lTex + 0.5))) : mix(colormap(hc / u_heightScale), tc.rgb, tc.a);
+    albedo = u_mode == TC_MODE_L_TEX ? levelColour(int(floor(lTex + 0.5)))
+                                     : mix(colormap(hc / u_heightScale), tc.rgb, tc.a);
   } else {
-    albedo = u_mode == 3   ? levelColour(lowLevelAt(h.cell << h.level))
-             : u_mode == 4 ? levelColour(lodOptimal(h.p))
+    albedo = u_mode == TC_MODE_L_LOW   ? levelColour(lowLevelAt(h.cell << h.level))
+             : u_mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p))
                            : colormap(hc / u_heightScale);
   }
   return u_shade ? albedo * (u_ambient + (1.0 - u_ambient) * lambert) : albedo;

@@ -92,8 +92,9 @@ Hit traverse(vec3 o, vec3 d) {
       }
       // §3.6: refine the box hit; no crossing of the refined surface here = on to the next box.
       float tr = t;
-      bool refined = u_refine == 0 || (u_refine == 1 ? refineLinear(o, d, l, c, h, t, tr)
-                                                     : refineBicubic(o, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+      bool refined = u_refine == TC_REFINE_NONE ||
+                     (u_refine == TC_REFINE_LINEAR ? refineLinear(o, d, l, c, h, t, tr)
+                                                   : refineBicubic(o, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
       if (refined) {
         r.hit = true;
         r.t = tr;
