@@ -4,7 +4,7 @@
 set(TC_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/ShaderEnums.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/common.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/params.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/tiles.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/lod.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/refine.glsl

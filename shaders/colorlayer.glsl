@@ -5,38 +5,27 @@
 // within a level and linear between the two adjacent levels (trilinear).
 layout(binding = 2) uniform sampler2DArray u_colorTex;  // SRGB8_ALPHA8: texelFetch returns linear
 layout(binding = 3) uniform usampler2D u_colorTileMap;  // l_low per colour level-0 tile
-uniform bool u_hasColor;
-uniform int u_colorLevels;
-uniform ivec2 u_colorTile;
-uniform ivec2 u_colorGrid;                          // colour level-0 texels
-uniform ivec2 u_colorLevelSize[MAX_LEVELS];
-uniform int u_colorLevelBase[MAX_LEVELS];
-uniform ivec2 u_colorLevelActive[MAX_LEVELS];
-uniform vec4 u_colorAffine;  // u = x * p.x + y, v = z * p.y + w (p relative to u_camBase)
-uniform bool u_colorWrap;    // the layer spans 360 degrees of longitude
-uniform float u_colorTexelMetres;
-uniform float u_pixelAngle;  // radians per pixel (vertical)
+// Its pyramid is u_colorLayer, the mapping u_colorAffine / u_colorWrap (params.glsl).
 
 int colorLowAt(ivec2 c0) {  // c0: colour level-0 texel
-  c0 = clamp(c0, ivec2(0), u_colorGrid - 1);
-  return int(texelFetch(u_colorTileMap, c0 / u_colorTile, 0).r);
+  c0 = clamp(c0, ivec2(0), u_colorLayer.grid - 1);
+  return int(texelFetch(u_colorTileMap, c0 / u_colorLayer.tile, 0).r);
 }
 
 ivec2 colorWrapX(int l, ivec2 c) {
-  ivec2 n = u_colorLevelSize[l];
+  ivec2 n = u_colorLayer.level[l].size;
   if (u_colorWrap) c.x = c.x - n.x * int(floor(float(c.x) / float(n.x)));  // (GLSL % of negatives is undefined)
   return c;
 }
 
-ivec2 colorClamp(int l, ivec2 c) { return clamp(colorWrapX(l, c), ivec2(0), u_colorLevelSize[l] - 1); }
+ivec2 colorClamp(int l, ivec2 c) { return clamp(colorWrapX(l, c), ivec2(0), u_colorLayer.level[l].size - 1); }
 
 // Beyond the layer's grid (imagery smaller than the heights) nothing is covered: alpha 0.
 vec4 colorTexel(int l, ivec2 c) {
   c = colorWrapX(l, c);
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_colorLevelSize[l]))) return vec4(0.0);
-  ivec2 t = c / u_colorTile, a = u_colorLevelActive[l];
-  int slot = u_colorLevelBase[l] + (t.y % a.y) * a.x + (t.x % a.x);
-  return texelFetch(u_colorTex, ivec3(c - t * u_colorTile, slot), 0);
+  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_colorLayer.level[l].size))) return vec4(0.0);
+  ivec2 t = c / u_colorLayer.tile;
+  return texelFetch(u_colorTex, ivec3(c - t * u_colorLayer.tile, toroidalSlot(u_colorLayer.level[l], t)), 0);
 }
 
 // Bilinear at level l (or the coarsest level its four texels are resident at).
@@ -63,10 +52,10 @@ vec4 colorBilinear(int l, vec2 uv) {
 vec4 colorAt(vec3 p, float t, out float lTex) {
   vec2 uv = vec2(u_colorAffine.x * p.x + u_colorAffine.y, u_colorAffine.z * p.y + u_colorAffine.w);
   float footprint = max(t * u_pixelAngle, 1e-6);
-  lTex = clamp(log2(footprint / u_colorTexelMetres), 0.0, float(u_colorLevels - 1));
+  lTex = clamp(log2(footprint / u_colorTexelMetres), 0.0, float(u_colorLayer.levels - 1));
   int l0 = int(floor(lTex));
   float f = lTex - float(l0);
-  int l1 = min(l0 + 1, u_colorLevels - 1);
+  int l1 = min(l0 + 1, u_colorLayer.levels - 1);
   vec4 c0 = colorBilinear(l0, uv);
   return f > 0.0 && l1 != l0 ? mix(c0, colorBilinear(l1, uv), f) : c0;
 }

@@ -1,14 +1,12 @@
 // Colour maps (layers/Colormap.h): slices [z0, z1) with a colour at each end, interpolated in
-// the table's model (TC_CMAP_*: linear RGB, sRGB RGB as GMT does, HSV), heights in metres.
+// the table's model (TC_CMAP_*: linear RGB, sRGB RGB as GMT does, HSV), heights in metres; the
+// count, model and the colours below and above the table are in the params block.
 struct CmapSlice {
   vec4 z;   // z0, z1
   vec4 c0;  // rgb / hsv
   vec4 c1;
 };
 layout(std430, binding = 0) readonly buffer ColormapSlices { CmapSlice u_slices[]; };
-uniform int u_cmapCount;
-uniform int u_cmapModel;
-uniform vec3 u_cmapBelow, u_cmapAbove;  // linear light
 
 vec3 srgbToLinear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));

@@ -23,18 +23,17 @@ int lodOptimal(vec3 p) {
     return 0;
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  if (A <= 0.0) return u_levels - 1;
-  float raw = u_lodMode == TC_LOD_PAPER ? -log2(A * float(u_tileSize.x) * float(u_tileSize.y))
+  if (A <= 0.0) return u_heightLayer.levels - 1;
+  float raw = u_lodMode == TC_LOD_PAPER ? -log2(A * float(u_heightLayer.tile.x) * float(u_heightLayer.tile.y))
                                         : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
-  return clamp(int(floor(raw + u_lodBias)), 0, u_levels - 1);
+  return clamp(int(floor(raw + u_lodBias)), 0, u_heightLayer.levels - 1);
 }
 
 // The descent test of §3.4 without the logarithm: l > l_opt  <=>  raw + bias < l  <=>  A > T_l,
 // with T_l = 2^(bias - l) / (n m) (paper) or 2^(2 (bias - l)) / (W H) (pixel) precomputed per
-// level on the host (u_lodThreshold). The three neighbours' camera-space positions are the
+// level on the host (u_lodThreshold4). The three neighbours' camera-space positions are the
 // corner's plus a constant per axis (u_camStepX/Y/Z), so one full projection is enough.
-uniform float u_lodThreshold[MAX_LEVELS];
-uniform vec3 u_camStepX, u_camStepY, u_camStepZ;  // (right, up, forward) . one cell / unit along x, y, z
+float lodThreshold(int l) { return u_lodThreshold4[l >> 2][l & 3]; }
 
 bool lodAllowsDescent(vec3 p, int l) {
   if (u_lodMode == TC_LOD_EXACT) return true;
@@ -49,5 +48,5 @@ bool lodAllowsDescent(vec3 p, int l) {
   // Screen [0,1]^2 is half of these normalised-device units per axis: areas scale by 1/4.
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  return A > u_lodThreshold[l];
+  return A > lodThreshold(l);
 }

@@ -3,7 +3,7 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 #include "ShaderEnums.h"
-#include "common.glsl"
+#include "params.glsl"
 #include "tiles.glsl"
 #include "lod.glsl"
 #include "refine.glsl"

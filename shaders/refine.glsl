@@ -4,14 +4,12 @@
 // the hit; bicubic = a Hermite patch per cell (corner heights the min of four cells, one-sided
 // differences as corner tangents shared by the patches that meet there, zero twist), clamped into
 // the cell's box, marched in u_refineSteps fixed steps. No crossing: the walk goes on.
-uniform int u_refine;  // TC_REFINE_*
-uniform int u_refineSteps;
 
 // Height of level-l cell c for refinement; false outside the grid, for nodata, not resident.
 bool refineHeight(int l, ivec2 c, out float h) {
   h = 0.0;
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return false;
-  if (!u_allResident && lowLevelAt(c << l) > l) return false;
+  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return false;
+  if (!u_heightLayer.allResident && lowLevelAt(c << l) > l) return false;
   h = cellHeight(l, c);
   return h > -1e37;
 }

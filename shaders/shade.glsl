@@ -1,12 +1,9 @@
-// Hillshade from the height layer's gradient at the hit level, sky where rays miss.
-uniform vec3 u_sunDir;  // local frame, unit, towards the sun
-uniform float u_ambient;
-uniform bool u_shade;     // hillshade on (else flat albedo)
-uniform int u_mode;       // app/render/RenderOptions.h ViewMode: TC_MODE_*
+// Hillshade from the height layer's gradient at the hit level, sky where rays miss. u_mode is
+// app/render/RenderOptions.h's ViewMode (TC_MODE_*).
 
 float neighbourHeight(int l, ivec2 c, float fallback) {
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return fallback;
-  if (!u_allResident && lowLevelAt(c << l) > l) return fallback;
+  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return fallback;
+  if (!u_heightLayer.allResident && lowLevelAt(c << l) > l) return fallback;
   float h = cellHeight(l, c);
   return h < -1e37 ? fallback : h;
 }

@@ -3,19 +3,23 @@
 layout(binding = 0) uniform sampler2DArray u_heights;  // R32F, one layer per resident tile
 layout(binding = 1) uniform usampler2D u_tileMap;      // R8UI, one texel per level-0 tile: l_low
 
+// The array slot of a resident tile of a level (either layer): toroidal in its active area.
+int toroidalSlot(LevelParams lv, ivec2 tile) {
+  return lv.slotBase + (tile.y % lv.area.y) * lv.area.x + (tile.x % lv.area.x);
+}
+
 // Max height (scaled metres) of level-l cell c; -BIG for nodata. c must be inside the level
 // grid and its tile resident.
 float cellHeight(int l, ivec2 c) {
-  ivec2 tile = c / u_tileSize;
-  ivec2 texel = c - tile * u_tileSize;
-  ivec2 a = u_levelActive[l];
-  int slot = u_levelBase[l] + (tile.y % a.y) * a.x + (tile.x % a.x);  // toroidal
+  ivec2 tile = c / u_heightLayer.tile;
+  ivec2 texel = c - tile * u_heightLayer.tile;
+  int slot = toroidalSlot(u_heightLayer.level[l], tile);
   float h = texelFetch(u_heights, ivec3(texel, slot), 0).r;
   return isnan(h) ? -BIG : h * u_heightScale;
 }
 
 // l_low at level-0 sample a (absolute, clamped into the grid).
 int lowLevelAt(ivec2 a) {
-  a = clamp(a, ivec2(0), u_gridSize - 1);
-  return int(texelFetch(u_tileMap, a / u_tileSize, 0).r);
+  a = clamp(a, ivec2(0), u_heightLayer.grid - 1);
+  return int(texelFetch(u_tileMap, a / u_heightLayer.tile, 0).r);
 }

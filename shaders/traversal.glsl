@@ -35,7 +35,7 @@ ivec2 cellAt(vec3 p, int l, int signs) {
   ivec2 a = u_camBase + ivec2(f);
   if ((signs & 1) != 0 && p.x == f.x) a.x -= 1;
   if ((signs & 2) != 0 && p.y == f.y) a.y -= 1;
-  return clamp(a, ivec2(0), u_gridSize - 1) >> l;
+  return clamp(a, ivec2(0), u_heightLayer.grid - 1) >> l;
 }
 
 Hit traverse(vec3 o, vec3 d) {
@@ -44,7 +44,7 @@ Hit traverse(vec3 o, vec3 d) {
   r.steps = 0;
   r.lowFetches = 0;
   r.level = -1;
-  vec3 lo = vec3(-vec2(u_camBase), u_boxZ.x), hi = vec3(vec2(u_gridSize - u_camBase), u_boxZ.y);
+  vec3 lo = vec3(-vec2(u_camBase), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - u_camBase), u_boxZ.y);
   float tIn, tOut;
   if (!intersectBox(o, d, lo, hi, tIn, tOut)) return r;
 
@@ -54,7 +54,7 @@ Hit traverse(vec3 o, vec3 d) {
   ivec2 far = ivec2((signs & 1) != 0 ? 0 : 1, (signs & 2) != 0 ? 0 : 1);  // exit border offset
   vec2 inv = vec2(d.x != 0.0 ? 1.0 / d.x : 0.0, d.y != 0.0 ? 1.0 / d.y : 0.0);
 
-  int l = u_levels - 1;
+  int l = u_heightLayer.levels - 1;
   float t = tIn;
   ivec2 c = cellAt(o + t * d, l, signs);
   for (int step = 0; step < u_stepCap; ++step) {
@@ -78,7 +78,7 @@ Hit traverse(vec3 o, vec3 d) {
       bool descend = false;
       if (l > 0) {
         int low = 0;
-        if (!u_allResident) {
+        if (!u_heightLayer.allResident) {
           low = lowLevelAt(u_camBase + ivec2(floor(p.xy)));
           r.lowFetches += 1;
         }
@@ -109,14 +109,14 @@ Hit traverse(vec3 o, vec3 d) {
     ivec2 prev = c;
     if (tx <= ty) c.x += dir.x;
     if (ty <= tx) c.y += dir.y;
-    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_levelSize[l]))) return r;
+    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return r;
     // Climb while the ray has left the level-(l+1) cell it was in.
-    while (l < u_levels - 1 && (c >> 1) != (prev >> 1)) {
+    while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
       l += 1;
       c >>= 1;
       prev >>= 1;
     }
-    if (!u_allResident) {
+    if (!u_heightLayer.allResident) {
       // Streaming: never read a level that is not resident here; coarser levels always are.
       // Test the cell just entered (its corner sample), not the border point, which may round
       // to the cell being left.

@@ -57,3 +57,5 @@ tc_test(test_viewer gpu test_viewer.cpp)  # runs terracast view under xvfb-run (
 target_link_libraries(test_viewer PRIVATE tc_render tc_clipmap tc_geo PkgConfig::OIIO)
 target_link_libraries(test_viewer PRIVATE tc_cli)
 add_dependencies(test_viewer terracast)
+tc_test(test_shader_params gpu test_shader_params.cpp)
+target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)

@@ -39,10 +39,7 @@ int renderFromSidecar(const Args& a, const std::string& json) {
   }
   render::EglContext ctx;
   render::RayCaster caster(store, ro);
-  for (int i = 0; i < 100000; ++i) {
-    const render::FrameTiming ft = caster.step(cam);
-    if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
-  }
+  caster.settle(cam);
   const render::Frame f = caster.render(cam);
   if (o) render::writePng(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, store.manifest().georef());
@@ -106,10 +103,7 @@ int runRender(const Args& a) {
   if (ro.streaming) {
     // A still over a store too large to keep resident: stream until the clipmap has settled
     // around this view (the frames in between are not written).
-    for (int i = 0; i < 100000; ++i) {
-      const render::FrameTiming ft = caster.step(cam);
-      if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
-    }
+    caster.settle(cam);
   }
   const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);

@@ -5,61 +5,48 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
-#include "app/render/GlTileSink.h"
-#include "clipmap/ColorLayer.h"
 #include "app/render/ShaderProgram.h"
+#include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
-#include "layers/Colormap.h"
 
 namespace tc::render {
 
 namespace {
-constexpr int kMaxLevels = 32;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+const char* const kStaticHint = "render it with --stream, or keep an --active N area resident";
+const char* const kStreamHint = "use a smaller --active-area";
 
-GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, name); }
+void accumulate(clipmap::FrameStats& into, const clipmap::FrameStats& fs) {
+  into.tilesLoaded += fs.tilesLoaded;
+  into.tilesUploaded += fs.tilesUploaded;
+  into.bytesUploaded += fs.bytesUploaded;
+  into.pending += fs.pending;
+}
 }  // namespace
 
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
-  const clipmap::Manifest& m = store.manifest();
-  if (m.levelCount() > kMaxLevels) throw Error(store.path() + ": more than 32 levels");
   display_ = std::make_unique<DisplayTransform>(opt_.display);
   program_ = buildComputeProgram("raycast.comp", {{"ocio_display.glsl", display_->glsl()}});
+  GLint blockBytes = 0;
+  glGetActiveUniformBlockiv(program_.get(), glGetUniformBlockIndex(program_.get(), "Params"),
+                            GL_UNIFORM_BLOCK_DATA_SIZE, &blockBytes);
+  if (size_t(blockBytes) != sizeof(ShaderParams))
+    throw Error("raycast.comp: its Params block takes " + std::to_string(blockBytes) + " bytes, ShaderParams " +
+                std::to_string(sizeof(ShaderParams)) + " (shaders/params.glsl and app/render/ShaderParams.h differ)");
   uploadColormap();
   GLuint q = 0;
   glCreateQueries(GL_TIME_ELAPSED, 1, &q);
   timer_ = GlQuery(q);
-  tileMap_ = createTexture(GL_TEXTURE_2D);
-  glTextureStorage2D(tileMap_.get(), 1, GL_R8UI, m.levels[0].tilesX, m.levels[0].tilesY);
-  // An integer texture with a linear filter is incomplete and texelFetch then reads 0.
-  glTextureParameteri(tileMap_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(tileMap_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  heights_ = std::make_unique<GpuLayer>(store, texelFormatFor(clipmap::Texel::F32), opt_.uploadThreads);
   if (opt_.streaming) {
-    // The active areas' slots are fixed for the session; allocate them, then let the cache fill them.
-    const int slots = clipmap::planResidency(m, opt_.clip.activeTiles, 0, 0).slotCount;
-    GLint maxLayers = 0;
-    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-    if (slots > maxLayers)
-      throw Error(store.path() + ": the active areas need " + std::to_string(slots) + " array layers, this GPU has " +
-                  std::to_string(maxLayers) + "; use a smaller --active-area");
-    heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
-    glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, slots);
-    glTextureParameteri(heights_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(heights_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    const uint64_t perFrame = std::max<uint64_t>(opt_.clip.uploadBytesPerFrame, m.tileBytes());
-    const int ring = int(std::max<uint64_t>(16, 3 * perFrame / m.tileBytes()));
-    sink_ = std::make_unique<GlTileSink>(heights_.get(), tileMap_.get(), m.tileW, m.tileH, m.levels[0].tilesX,
-                                         m.levels[0].tilesY, ring, std::max(1, opt_.uploadThreads));
-    cache_ = std::make_unique<clipmap::ClipmapCache>(store, opt_.clip, *sink_);
-    plan_ = cache_->plan();
+    heights_->stream(opt_.clip, kStreamHint);
     glCreateBuffers(1, &centrePbo_);
     glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
   }
-  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex) openColorLayer();
+  if (needsColorLayer(opt_.mode)) openColorLayer();
 }
 
 void RayCaster::openColorLayer() {
@@ -77,110 +64,32 @@ void RayCaster::openColorLayer() {
   colorStore_ = std::make_unique<clipmap::Store>(clipmap::Store::open(dir));
   const clipmap::Manifest& cm = colorStore_->manifest();
   if (cm.texel != clipmap::Texel::Rgba8Srgb) throw Error(dir + ": not a colour layer");
-  // Aligned by world coordinates (same CRS): colour texel = a * height cell + b, per axis.
-  colAx_ = hm.transform.dx / cm.transform.dx;
-  colBx_ = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
-  colAy_ = hm.transform.dy / cm.transform.dy;
-  colBy_ = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
-  colorWrap_ = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
-  colorTexelMetres_ = hm.georef().metresPerColumn() / colAx_;
-  // Static renders keep the whole layer resident; streaming ones give it active/clip areas.
-  clipmap::ClipmapConfig cfg = opt_.clip;
-  if (!opt_.streaming) {
-    cfg.activeTiles = cfg.clipTiles = std::max(cm.levels[0].tilesX, cm.levels[0].tilesY);
-    cfg.uploadBytesPerFrame = uint64_t(1) << 40;
-    cfg.ramBudgetBytes = cfg.vramBudgetBytes = 0;
-  }
-  const int slots = clipmap::planResidency(cm, cfg.activeTiles, 0, 0).slotCount;
-  GLint maxLayers = 0;
-  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-  if (slots > maxLayers)
-    throw Error(dir + ": the colour layer needs " + std::to_string(slots) + " array layers, this GPU has " +
-                std::to_string(maxLayers) + "; render it with --stream");
-  colorTex_ = createTexture(GL_TEXTURE_2D_ARRAY);
-  glTextureStorage3D(colorTex_.get(), 1, GL_SRGB8_ALPHA8, cm.tileW, cm.tileH, slots);
-  glTextureParameteri(colorTex_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(colorTex_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  colorTileMap_ = createTexture(GL_TEXTURE_2D);
-  glTextureStorage2D(colorTileMap_.get(), 1, GL_R8UI, cm.levels[0].tilesX, cm.levels[0].tilesY);
-  glTextureParameteri(colorTileMap_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(colorTileMap_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  const uint64_t perFrame =
-      std::min<uint64_t>(std::max<uint64_t>(cfg.uploadBytesPerFrame, cm.tileBytes()), uint64_t(slots) * cm.tileBytes());
-  const int ring = int(std::max<uint64_t>(16, 3 * perFrame / cm.tileBytes()));
-  colorSink_ = std::make_unique<GlTileSink>(colorTex_.get(), colorTileMap_.get(), cm.tileW, cm.tileH,
-                                            cm.levels[0].tilesX, cm.levels[0].tilesY, std::min(ring, 4096),
-                                            std::max(1, opt_.uploadThreads), GL_RGBA, GL_UNSIGNED_BYTE);
-  colorCache_ = std::make_unique<clipmap::ClipmapCache>(*colorStore_, cfg, *colorSink_);
-  if (!opt_.streaming) {
-    // Everything resident before the first frame (a still, or a small layer).
-    for (int i = 0; i < 100000; ++i) {
-      const clipmap::FrameStats fs = colorCache_->update(0, 0);
-      if (fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0 && i > 0) break;
-      if (fs.pending > 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  }
+  ColorAlignment& a = colorAlign_;
+  a.ax = hm.transform.dx / cm.transform.dx;
+  a.bx = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
+  a.ay = hm.transform.dy / cm.transform.dy;
+  a.by = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
+  a.wrapX = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
+  a.texelMetres = hm.georef().metresPerColumn() / a.ax;
+  color_ = std::make_unique<GpuLayer>(*colorStore_, texelFormatFor(cm.texel), opt_.uploadThreads);
+  // Streaming renders give the layer active and clip areas; static ones keep all of it resident.
+  if (opt_.streaming)
+    color_->stream(opt_.clip, kStreamHint);
+  else
+    color_->fillAll("render it with --stream");
 }
 
 void RayCaster::updateColor(double cc, double cr) {
-  if (!colorCache_ || !opt_.streaming) return;
-  double u = colAx_ * cc + colBx_;
-  const double v = colAy_ * cr + colBy_;
+  if (!color_ || !opt_.streaming) return;
+  const ColorAlignment& a = colorAlign_;
+  double u = a.ax * cc + a.bx;
+  const double v = a.ay * cr + a.by;
   const double w = double(colorStore_->manifest().width);
-  if (colorWrap_) u = u - std::floor(u / w) * w;
-  const clipmap::FrameStats fs = colorCache_->update(u, v);
-  lastStats_.tilesLoaded += fs.tilesLoaded;
-  lastStats_.tilesUploaded += fs.tilesUploaded;
-  lastStats_.bytesUploaded += fs.bytesUploaded;
-  lastStats_.pending += fs.pending;
-  bytesUploaded_ += fs.bytesUploaded;
+  if (a.wrapX) u = u - std::floor(u / w) * w;
+  accumulate(lastStats_, color_->update(u, v));
 }
 
-void RayCaster::setColorUniforms(const geo::Camera& cam) {
-  const GLuint p = program_.get();
-  glProgramUniform1i(p, loc(p, "u_hasColor"), colorCache_ ? 1 : 0);
-  if (!colorCache_) return;
-  const clipmap::Manifest& cm = colorStore_->manifest();
-  const clipmap::ResidencyPlan& plan = colorCache_->plan();
-  const int L = cm.levelCount();
-  std::vector<GLint> size, base, active;
-  for (int l = 0; l < L; ++l) {
-    size.insert(size.end(), {GLint(cm.levels[size_t(l)].width), GLint(cm.levels[size_t(l)].height)});
-    base.push_back(plan.levels[size_t(l)].slotBase);
-    active.insert(active.end(), {plan.levels[size_t(l)].ax, plan.levels[size_t(l)].ay});
-  }
-  glProgramUniform1i(p, loc(p, "u_colorLevels"), L);
-  glProgramUniform2i(p, loc(p, "u_colorTile"), cm.tileW, cm.tileH);
-  glProgramUniform2i(p, loc(p, "u_colorGrid"), GLint(cm.width), GLint(cm.height));
-  glProgramUniform2iv(p, loc(p, "u_colorLevelSize"), L, size.data());
-  glProgramUniform1iv(p, loc(p, "u_colorLevelBase"), L, base.data());
-  glProgramUniform2iv(p, loc(p, "u_colorLevelActive"), L, active.data());
-  // Relative to the camera's integer cell, in double on the host (as the heights).
-  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
-  glProgramUniform4f(p, loc(p, "u_colorAffine"), float(colAx_), float(colAx_ * bx + colBx_), float(colAy_),
-                     float(colAy_ * by + colBy_));
-  glProgramUniform1i(p, loc(p, "u_colorWrap"), colorWrap_ ? 1 : 0);
-  glProgramUniform1f(p, loc(p, "u_colorTexelMetres"), float(colorTexelMetres_));
-  glProgramUniform1f(p, loc(p, "u_pixelAngle"), float(2.0 * cam.tanHalfFovY() / double(cam.height)));
-}
-
-void RayCaster::uploadColormap() {
-  const clipmap::Manifest& m = store_.manifest();
-  const layers::Colormap cm =
-      layers::resolveColormap(opt_.colormap, m.hMaxM).fitted(opt_.colormapRange, m.hMinM, m.hMaxM);
-  std::vector<float> data;  // std430: vec4 z, vec4 c0, vec4 c1 per slice
-  for (const layers::ColorSlice& sl : cm.slices)
-    data.insert(data.end(),
-                {float(sl.z0), float(sl.z1), 0, 0, sl.c0[0], sl.c0[1], sl.c0[2], 0, sl.c1[0], sl.c1[1], sl.c1[2], 0});
-  if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
-  glCreateBuffers(1, &cmapBuffer_);
-  glNamedBufferStorage(cmapBuffer_, GLsizeiptr(std::max<size_t>(data.size(), 12) * sizeof(float)),
-                       data.empty() ? nullptr : data.data(), 0);
-  cmapCount_ = int(cm.slices.size());
-  cmapModel_ = int(cm.model);
-  cmapBelow_ = cm.below;
-  cmapAbove_ = cm.above;
-}
+uint64_t RayCaster::bytesUploaded() const { return heights_->bytesUploaded() + (color_ ? color_->bytesUploaded() : 0); }
 
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
@@ -189,17 +98,15 @@ void RayCaster::setOptions(const RenderOptions& o) {
 }
 
 RayCaster::~RayCaster() {
-  colorCache_.reset();
-  colorSink_.reset();
+  color_.reset();  // joins the loaders; releases slots through the sinks
+  heights_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
-  cache_.reset();  // joins the loader; releases slots through the sink
-  sink_.reset();
   if (centreFence_) glDeleteSync(centreFence_);
   if (centrePbo_) glDeleteBuffers(1, &centrePbo_);
 }
 
 void RayCaster::requestCentre(const geo::Camera& cam) {
-  if (!cache_) return;
+  if (!opt_.streaming) return;
   if (centreFence_) glDeleteSync(centreFence_);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, centrePbo_);
   glGetTextureSubImage(hitImg_.get(), 0, cam.width / 2, cam.height / 2, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, 16, nullptr);
@@ -233,6 +140,43 @@ int RayCaster::stepCap() const {
   return opt_.stepCap > 0 ? opt_.stepCap : 2 * std::max(m.tileW, m.tileH);
 }
 
+void RayCaster::clipCentre(const geo::Camera& cam, const glm::dvec3& d, double midZ, double& cc, double& cr) {
+  const clipmap::Manifest& m = store_.manifest();
+  pollCentre();
+  // After a jump (a teleport, a goto, a sharp turn) the previous frame's centre hit belongs to
+  // another view: this frame's centre comes from the coarse cast, so its loads start now.
+  const glm::dvec3 pos = cam.posGrid, fwd = glm::normalize(d);
+  if (haveCentre_ && haveLastCam_) {
+    const double moved = std::hypot(pos.x - lastCamPos_.x, pos.y - lastCamPos_.y);
+    const double reach = std::hypot(centreCol_ - lastCamPos_.x, centreRow_ - lastCamPos_.y);
+    const bool jumped = moved > std::max(0.5 * reach, double(std::max(m.tileW, m.tileH))) ||
+                        glm::dot(fwd, lastForward_) < std::cos(20.0 * kDegToRad);
+    if (jumped) {
+      haveCentre_ = false;
+      ++jumps_;
+    }
+  }
+  lastCamPos_ = pos;
+  lastForward_ = fwd;
+  haveLastCam_ = true;
+  lastFromHit_ = haveCentre_;
+  if (haveCentre_) {
+    ++centreFromHit_;
+    cc = centreCol_;
+    cr = centreRow_;
+  } else {
+    // No centre hit yet (first frame, or the centre looked at the sky): cast the centre ray
+    // against the top level on the CPU; fall back to the box's mid height.
+    const double o[3] = {cam.posGrid.x, cam.posGrid.y, cam.posGrid.z}, dd[3] = {d.x, d.y, d.z};
+    double c0 = 0, r0 = 0;
+    if (heights_->cache()->coarseCast(o, dd, opt_.heightScale, c0, r0)) {
+      cc = c0;
+      cr = r0;
+    }
+    centreZ_ = midZ;
+  }
+}
+
 void RayCaster::makeResident(const geo::Camera& cam) {
   const clipmap::Manifest& m = store_.manifest();
   // Clip centre (§3.3): the scene point under the viewport centre, here the centre ray's
@@ -245,94 +189,15 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     cc = cam.posGrid.x + t * d.x;
     cr = cam.posGrid.y + t * d.y;
   }
-  if (cache_) {
-    pollCentre();
-    // After a jump (a teleport, a goto, a sharp turn) the previous frame's centre hit belongs to
-    // another view: this frame's centre comes from the coarse cast, so its loads start now.
-    const glm::dvec3 pos = cam.posGrid, fwd = glm::normalize(d);
-    if (haveCentre_ && haveLastCam_) {
-      const double moved = std::hypot(pos.x - lastCamPos_.x, pos.y - lastCamPos_.y);
-      const double reach = std::hypot(centreCol_ - lastCamPos_.x, centreRow_ - lastCamPos_.y);
-      const bool jumped = moved > std::max(0.5 * reach, double(std::max(m.tileW, m.tileH))) ||
-                          glm::dot(fwd, lastForward_) < std::cos(20.0 * kDegToRad);
-      if (jumped) {
-        haveCentre_ = false;
-        ++jumps_;
-      }
-    }
-    lastCamPos_ = pos;
-    lastForward_ = fwd;
-    haveLastCam_ = true;
-    lastFromHit_ = haveCentre_;
-    if (haveCentre_) {
-      ++centreFromHit_;
-      cc = centreCol_;
-      cr = centreRow_;
-    } else {
-      // No centre hit yet (first frame, or the centre looked at the sky): cast the centre ray
-      // against the top level on the CPU; fall back to the box's mid height.
-      const double o[3] = {cam.posGrid.x, cam.posGrid.y, cam.posGrid.z}, dd[3] = {d.x, d.y, d.z};
-      double c0 = 0, r0 = 0;
-      if (cache_->coarseCast(o, dd, opt_.heightScale, c0, r0)) {
-        cc = c0;
-        cr = r0;
-      }
-      centreZ_ = midZ;
-    }
-    lastStats_ = cache_->update(cc, cr);
-    updateColor(cc, cr);
-    centreCol_ = cc;
-    centreRow_ = cr;
-    plan_ = cache_->plan();
-    bytesUploaded_ += lastStats_.bytesUploaded;
+  if (!opt_.streaming) {
+    heights_->makeResident(opt_.activeTiles, cc, cr, kStaticHint);
     return;
   }
-  for (;;) {
-    clipmap::ResidencyPlan plan = clipmap::planResidency(m, opt_.activeTiles, cc, cr, failed_);
-    GLint maxLayers = 0;
-    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-    if (plan.slotCount > maxLayers)
-      throw Error(store_.path() + ": " + std::to_string(plan.slotCount) + " resident tiles exceed this GPU's " +
-                  std::to_string(maxLayers) +
-                  " array layers; render it with --stream, or keep an --active N area resident");
-    if (!heights_.get() || int(slotKey_.size()) != plan.slotCount) {
-      heights_ = createTexture(GL_TEXTURE_2D_ARRAY);
-      glTextureStorage3D(heights_.get(), 1, GL_R32F, m.tileW, m.tileH, plan.slotCount);
-      glTextureParameteri(heights_.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTextureParameteri(heights_.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      slotKey_.assign(size_t(plan.slotCount), {-1, 0, 0});
-    }
-    std::vector<float> buf(size_t(m.tileW) * size_t(m.tileH));
-    bool newFailure = false;
-    for (int l = 0; l < m.levelCount() && !newFailure; ++l) {
-      const clipmap::LevelWindow& w = plan.levels[size_t(l)];
-      for (int ty = w.y0; ty < w.y0 + w.ay; ++ty)
-        for (int tx = w.x0; tx < w.x0 + w.ax; ++tx) {
-          const clipmap::TileKey key{l, tx, ty};
-          const int slot = w.slot(tx, ty);
-          if (slotKey_[size_t(slot)] == key || failed_.count(key)) continue;
-          const clipmap::TileStatus st = store_.readTile(l, tx, ty, buf.data());
-          if (st != clipmap::TileStatus::Ok) {
-            // Logged once; the tile map sends rays to the coarser level there (never a hole).
-            std::fprintf(stderr, "terracast: %s: tile %d/%d/%d %s; using a coarser level there\n",
-                         store_.path().c_str(), l, tx, ty, clipmap::toString(st));
-            if (l == m.levelCount() - 1) throw Error(store_.path() + ": the top tile is damaged; nothing to render");
-            failed_.insert(key);
-            newFailure = true;
-            continue;
-          }
-          glTextureSubImage3D(heights_.get(), 0, 0, 0, slot, m.tileW, m.tileH, 1, GL_RED, GL_FLOAT, buf.data());
-          slotKey_[size_t(slot)] = key;
-          bytesUploaded_ += m.tileBytes();
-        }
-    }
-    if (newFailure) continue;  // re-plan with the failure known
-    plan_ = std::move(plan);
-    break;
-  }
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(tileMap_.get(), 0, 0, 0, plan_.tileMapW, plan_.tileMapH, GL_RED_INTEGER, GL_UNSIGNED_BYTE,
-                      plan_.lLow.data());
+  clipCentre(cam, d, midZ, cc, cr);  // better: the previous frame's centre hit, or a coarse cast
+  lastStats_ = heights_->update(cc, cr);
+  updateColor(cc, cr);
+  centreCol_ = cc;
+  centreRow_ = cr;
 }
 
 void RayCaster::ensureImages(int w, int h) {
@@ -347,83 +212,12 @@ void RayCaster::ensureImages(int w, int h) {
   imgH_ = h;
 }
 
-void RayCaster::setUniforms(const geo::Camera& cam) {
-  const GLuint p = program_.get();
-  const clipmap::Manifest& m = store_.manifest();
-  const int L = m.levelCount();
-  glProgramUniform2i(p, loc(p, "u_gridSize"), GLint(m.width), GLint(m.height));
-  glProgramUniform2i(p, loc(p, "u_tileSize"), m.tileW, m.tileH);
-  glProgramUniform1i(p, loc(p, "u_levels"), L);
-  std::vector<GLint> size, base, active;
-  for (int l = 0; l < L; ++l) {
-    size.push_back(GLint(m.levels[size_t(l)].width));
-    size.push_back(GLint(m.levels[size_t(l)].height));
-    base.push_back(plan_.levels[size_t(l)].slotBase);
-    active.push_back(plan_.levels[size_t(l)].ax);
-    active.push_back(plan_.levels[size_t(l)].ay);
-  }
-  glProgramUniform2iv(p, loc(p, "u_levelSize"), L, size.data());
-  glProgramUniform1iv(p, loc(p, "u_levelBase"), L, base.data());
-  glProgramUniform2iv(p, loc(p, "u_levelActive"), L, active.data());
-  glProgramUniform1i(p, loc(p, "u_allResident"), plan_.allResident ? 1 : 0);
-  glProgramUniform1f(p, loc(p, "u_heightScale"), float(opt_.heightScale));
-  glProgramUniform2f(p, loc(p, "u_boxZ"), float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale));
-  // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
-  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
-  glProgramUniform2i(p, loc(p, "u_camBase"), GLint(bx), GLint(by));
-  glProgramUniform3f(p, loc(p, "u_camFrac"), float(cam.posGrid.x - bx), float(cam.posGrid.y - by),
-                     float(cam.posGrid.z));
-  glProgramUniform3f(p, loc(p, "u_right"), float(cam.right.x), float(cam.right.y), float(cam.right.z));
-  glProgramUniform3f(p, loc(p, "u_up"), float(cam.up.x), float(cam.up.y), float(cam.up.z));
-  glProgramUniform3f(p, loc(p, "u_fwd"), float(cam.forward.x), float(cam.forward.y), float(cam.forward.z));
-  glProgramUniform2f(p, loc(p, "u_tanHalf"), float(cam.tanHalfFovY() * cam.aspect()), float(cam.tanHalfFovY()));
-  glProgramUniform2f(p, loc(p, "u_metresPerCell"), float(cam.metresPerColumn), float(cam.metresPerRow));
-  glProgramUniform2i(p, loc(p, "u_imageSize"), cam.width, cam.height);
-  glProgramUniform1i(p, loc(p, "u_lodMode"), int(opt_.lod));
-  glProgramUniform1f(p, loc(p, "u_lodBias"), float(opt_.lodBias));
-  glProgramUniform1i(p, loc(p, "u_stepCap"), stepCap());
-  // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
-  // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
-  // A > 4^(bias - l) / (W H) for the pixel rule.
-  std::vector<float> thr;
-  for (int l = 0; l < L; ++l) {
-    const double e = opt_.lodBias - double(l);
-    thr.push_back(opt_.lod == LodMode::Pixel ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
-                                             : float(std::exp2(e) / (double(m.tileW) * double(m.tileH))));
-  }
-  glProgramUniform1fv(p, loc(p, "u_lodThreshold"), L, thr.data());
-  auto camStep = [&](glm::dvec3 v) {  // a local-frame step expressed in (right, up, forward)
-    return glm::vec3(float(glm::dot(v, cam.right)), float(glm::dot(v, cam.up)), float(glm::dot(v, cam.forward)));
-  };
-  const glm::vec3 sx = camStep({cam.metresPerColumn, 0, 0}), sy = camStep({0, -cam.metresPerRow, 0}),
-                  sz = camStep({0, 0, 1});
-  glProgramUniform3f(p, loc(p, "u_camStepX"), sx.x, sx.y, sx.z);
-  glProgramUniform3f(p, loc(p, "u_camStepY"), sy.x, sy.y, sy.z);
-  glProgramUniform3f(p, loc(p, "u_camStepZ"), sz.x, sz.y, sz.z);
-  glProgramUniform1i(p, loc(p, "u_cmapCount"), cmapCount_);
-  glProgramUniform1i(p, loc(p, "u_cmapModel"), cmapModel_);
-  glProgramUniform3f(p, loc(p, "u_cmapBelow"), cmapBelow_[0], cmapBelow_[1], cmapBelow_[2]);
-  glProgramUniform3f(p, loc(p, "u_cmapAbove"), cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]);
-  glProgramUniform1i(p, loc(p, "u_shade"), opt_.shade ? 1 : 0);
-  glProgramUniform1i(p, loc(p, "u_mode"), int(opt_.mode));
-  glProgramUniform1i(p, loc(p, "u_refine"), int(opt_.refine));
-  glProgramUniform1i(p, loc(p, "u_refineSteps"), std::max(1, opt_.refineSteps));
-  setColorUniforms(cam);
-  const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
-  glProgramUniform3f(p, loc(p, "u_sunDir"), float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)),
-                     float(std::sin(el)));
-  glProgramUniform1f(p, loc(p, "u_ambient"), float(opt_.ambient));
-}
-
 void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) {
   glUseProgram(program_.get());
-  glBindTextureUnit(0, heights_.get());
-  glBindTextureUnit(1, tileMap_.get());
+  heights_->bind(0);            // units 0, 1
+  if (color_) color_->bind(2);  // units 2, 3
   display_->bind(program_.get(), 4);
-  if (colorCache_) {
-    glBindTextureUnit(2, colorTex_.get());
-    glBindTextureUnit(3, colorTileMap_.get());
-  }
+  params_.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
@@ -445,7 +239,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
 Frame RayCaster::render(const geo::Camera& cam) {
   makeResident(cam);
   ensureImages(cam.width, cam.height);
-  setUniforms(cam);
+  params_.upload(shaderParams(cam));
   Frame f;
   f.width = cam.width;
   f.height = cam.height;
@@ -480,7 +274,7 @@ bool RayCaster::probe(const geo::Camera& cam, int px, int py, glm::dvec3& out) c
 std::vector<std::pair<double, double>> RayCaster::timeDispatches(const geo::Camera& cam, int repeats) {
   makeResident(cam);
   ensureImages(cam.width, cam.height);
-  setUniforms(cam);
+  params_.upload(shaderParams(cam));
   std::vector<std::pair<double, double>> out;
   for (int i = 0; i < repeats; ++i) {
     double g = 0, w = 0;
@@ -490,15 +284,11 @@ std::vector<std::pair<double, double>> RayCaster::timeDispatches(const geo::Came
   return out;
 }
 
-}  // namespace tc::render
-
-namespace tc::render {
-
 FrameTiming RayCaster::step(const geo::Camera& cam) {
   const auto t0 = std::chrono::steady_clock::now();
   makeResident(cam);
   ensureImages(cam.width, cam.height);
-  setUniforms(cam);
+  params_.upload(shaderParams(cam));
   FrameTiming ft;
   ft.hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   double wall = 0;
@@ -509,14 +299,23 @@ FrameTiming RayCaster::step(const geo::Camera& cam) {
   ft.centreCol = centreCol_;
   ft.centreRow = centreRow_;
   ft.centreZ = centreZ_;
-  ft.lowAtCentre = cache_ ? cache_->lowLevelAt(centreCol_, centreRow_) : 0;
+  ft.lowAtCentre = cache() ? cache()->lowLevelAt(centreCol_, centreRow_) : 0;
   ft.centreFromHit = lastFromHit_;
   return ft;
 }
 
+int RayCaster::settle(const geo::Camera& cam, int maxFrames) {
+  if (!opt_.streaming) return 0;  // a static render is resident once it is cast
+  for (int i = 0; i < maxFrames; ++i) {
+    const clipmap::FrameStats fs = step(cam).residency;
+    if (i >= 3 && fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0) return i + 1;
+  }
+  return maxFrames;
+}
+
 void RayCaster::warmUp(const geo::Camera& cam) {
   ensureImages(cam.width, cam.height);
-  setUniforms(cam);
+  params_.upload(shaderParams(cam));
   double g = 0, w = 0;
   dispatch(cam, g, w);
 }

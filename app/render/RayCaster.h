@@ -1,7 +1,8 @@
 #pragma once
-// GPU single-pass ray caster (compute shader) over a store's tiles. Owns the texture array with
-// toroidal slots, the tile map and the output images. Needs a current GL 4.5 context; every
-// method runs on the GL thread.
+// GPU single-pass ray caster (compute shader) over a store's tiles. Owns the layers on the GPU
+// (GpuLayer: the heights, and a colour layer where the mode drapes one), the shader parameters
+// (one uniform block, ShaderParams) and the output images. Needs a current GL 4.5 context;
+// every method runs on the GL thread.
 
 #include <array>
 #include <cstdint>
@@ -13,7 +14,9 @@
 
 #include "app/render/DisplayTransform.h"
 #include "app/render/GlObjects.h"
+#include "app/render/GpuLayer.h"
 #include "app/render/RenderOptions.h"
+#include "app/render/ShaderParams.h"
 #include "clipmap/ClipmapCache.h"
 #include "clipmap/Residency.h"
 #include "clipmap/Store.h"
@@ -55,20 +58,27 @@ class RayCaster {
   /// One frame of a flight: residency update, cast, no read-back but the centre pixel
   /// (asynchronously, for the next frame's clip centre). Ends with glFinish.
   FrameTiming step(const geo::Camera& cam);
+  /// Streaming: steps this camera until a frame (the fourth at the earliest, so that the clip
+  /// centre comes from a centre hit) has nothing pending, loaded or uploaded in any layer, at
+  /// most maxFrames; returns the frames stepped. What a still or a screenshot waits for.
+  int settle(const geo::Camera& cam, int maxFrames = 100000);
   /// One cast of what is resident now, no residency update: the driver's first-use costs
   /// (shader upload, image allocation) land here rather than in a measured frame.
   void warmUp(const geo::Camera& cam);
   /// Streamed frames whose clip centre was the previous frame's centre hit (else a coarse cast).
   int centreFromHit() const { return centreFromHit_; }
   /// The residency cache when streaming (else null).
-  const clipmap::ClipmapCache* cache() const { return cache_.get(); }
+  const clipmap::ClipmapCache* cache() const { return heights_->cache(); }
 
   void setOptions(const RenderOptions& o);
   const RenderOptions& options() const { return opt_; }
-  const clipmap::ResidencyPlan& plan() const { return plan_; }
+  const clipmap::ResidencyPlan& plan() const { return heights_->plan(); }
   /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.
-  const std::set<clipmap::TileKey>& failedTiles() const { return failed_; }
-  uint64_t bytesUploaded() const { return bytesUploaded_; }
+  const std::set<clipmap::TileKey>& failedTiles() const { return heights_->failedTiles(); }
+  /// Tile bytes uploaded so far, every layer.
+  uint64_t bytesUploaded() const;
+  /// The shader parameter block's uploads so far, and the frames that found it unchanged.
+  const ParamsBuffer& params() const { return params_; }
   /// Streamed frames whose clip centre came from the coarse cast because the camera jumped.
   int jumps() const { return jumps_; }
   int stepCap() const;
@@ -78,11 +88,30 @@ class RayCaster {
   /// The last frame's hit at pixel (px, py): level-0 (col, row) and height in metres; false for
   /// a miss or outside the image. Reads one texel back (synchronous: for the cursor, not per ray).
   bool probe(const geo::Camera& cam, int px, int py, glm::dvec3& colRowHeight) const;
+  /// The colour layer in use (null when the mode needs none).
+  const clipmap::ClipmapCache* colorCache() const { return color_ ? color_->cache() : nullptr; }
+  const clipmap::Store* colorStore() const { return colorStore_.get(); }
 
  private:
+  /// Where the colour layer lies on the heights (same CRS, aligned by world coordinates):
+  /// colour texel = a * height cell + b, per axis.
+  struct ColorAlignment {
+    double ax = 1, bx = 0, ay = 1, by = 0;
+    bool wrapX = false;      ///< the layer spans 360 degrees of longitude
+    double texelMetres = 1;  ///< its level-0 texel, metres
+  };
+
   void makeResident(const geo::Camera& cam);
+  /// Streaming: the clip centre from the previous frame's centre hit, else a coarse cast of the
+  /// centre ray d (cc, cr hold the mid-height estimate, midZ that height).
+  void clipCentre(const geo::Camera& cam, const glm::dvec3& d, double midZ, double& cc, double& cr);
+  void openColorLayer();
+  void updateColor(double centreCol, double centreRow);
   void ensureImages(int w, int h);
-  void setUniforms(const geo::Camera& cam);
+  // The shader's inputs (RayCasterParams.cpp): the colour map's slices, every parameter.
+  void uploadColormap();
+  ShaderParams shaderParams(const geo::Camera& cam) const;
+  void colorParams(const geo::Camera& cam, ShaderParams& p) const;
   void dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs);
   void requestCentre(const geo::Camera& cam);
   void pollCentre();
@@ -90,40 +119,21 @@ class RayCaster {
   const clipmap::Store& store_;
   RenderOptions opt_;
   GlProgram program_;
-  GlTexture heights_, tileMap_, hitImg_, infoImg_, colorImg_;
+  GlTexture hitImg_, infoImg_, colorImg_;
   GlQuery timer_;
   std::unique_ptr<DisplayTransform> display_;
+  ParamsBuffer params_;
   GLuint cmapBuffer_ = 0;
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
-  void uploadColormap();
-  // Colour layer (issue 4): its own store, texture array, tile map and residency cache.
-  void openColorLayer();
-  void updateColor(double centreCol, double centreRow);
-  void setColorUniforms(const geo::Camera& cam);
+  std::unique_ptr<GpuLayer> heights_;
+  // Colour layer (issue 4): its own store, drawn through a GpuLayer like the heights.
   std::unique_ptr<clipmap::Store> colorStore_;
-  GlTexture colorTex_, colorTileMap_;
-  std::unique_ptr<clipmap::UploadSink> colorSink_;
-  std::unique_ptr<clipmap::ClipmapCache> colorCache_;
-  double colAx_ = 1, colBx_ = 0, colAy_ = 1, colBy_ = 0;  ///< colour texel = a * height cell + b
-  bool colorWrap_ = false;
-  double colorTexelMetres_ = 1;
-
- public:
-  /// The colour layer in use (null when the mode needs none).
-  const clipmap::ClipmapCache* colorCache() const { return colorCache_.get(); }
-  const clipmap::Store* colorStore() const { return colorStore_.get(); }
-
- private:
+  std::unique_ptr<GpuLayer> color_;
+  ColorAlignment colorAlign_;
   int imgW_ = 0, imgH_ = 0;
-  clipmap::ResidencyPlan plan_;
-  std::vector<clipmap::TileKey> slotKey_;  ///< what each array slot holds; level -1 = empty
-  std::set<clipmap::TileKey> failed_;
-  uint64_t bytesUploaded_ = 0;
   // Streaming.
-  std::unique_ptr<clipmap::UploadSink> sink_;
-  std::unique_ptr<clipmap::ClipmapCache> cache_;
-  clipmap::FrameStats lastStats_;
+  clipmap::FrameStats lastStats_;  ///< the last frame's, every layer
   GLuint centrePbo_ = 0;
   GLsync centreFence_ = nullptr;
   double centreBaseCol_ = 0, centreBaseRow_ = 0;

@@ -1,0 +1,99 @@
+// What the ray-cast shader reads besides the tiles: the colour map's slices (an SSBO, uploaded
+// when the map changes) and the parameter block (shaders/params.glsl), filled here from the
+// camera, the options and the layers for every cast and uploaded only when its bytes changed.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "app/render/RayCaster.h"
+#include "layers/Colormap.h"
+
+namespace tc::render {
+
+namespace {
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+glm::vec3 toFloat(const glm::dvec3& v) { return {float(v.x), float(v.y), float(v.z)}; }
+}  // namespace
+
+void RayCaster::uploadColormap() {
+  const clipmap::Manifest& m = store_.manifest();
+  const layers::Colormap cm =
+      layers::resolveColormap(opt_.colormap, m.hMaxM).fitted(opt_.colormapRange, m.hMinM, m.hMaxM);
+  std::vector<float> data;  // std430: vec4 z, vec4 c0, vec4 c1 per slice
+  for (const layers::ColorSlice& sl : cm.slices)
+    data.insert(data.end(),
+                {float(sl.z0), float(sl.z1), 0, 0, sl.c0[0], sl.c0[1], sl.c0[2], 0, sl.c1[0], sl.c1[1], sl.c1[2], 0});
+  if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
+  glCreateBuffers(1, &cmapBuffer_);
+  glNamedBufferStorage(cmapBuffer_, GLsizeiptr(std::max<size_t>(data.size(), 12) * sizeof(float)),
+                       data.empty() ? nullptr : data.data(), 0);
+  cmapCount_ = int(cm.slices.size());
+  cmapModel_ = int(cm.model);
+  cmapBelow_ = cm.below;
+  cmapAbove_ = cm.above;
+}
+
+ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
+  const clipmap::Manifest& m = store_.manifest();
+  ShaderParams p;
+  heights_->fillParams(p.heightLayer);
+  p.heightScale = float(opt_.heightScale);
+  p.boxZ = {float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
+  // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  p.camBase = {int(bx), int(by)};
+  p.camFrac = {float(cam.posGrid.x - bx), float(cam.posGrid.y - by), float(cam.posGrid.z)};
+  p.right = toFloat(cam.right);
+  p.up = toFloat(cam.up);
+  p.fwd = toFloat(cam.forward);
+  p.tanHalf = {float(cam.tanHalfFovY() * cam.aspect()), float(cam.tanHalfFovY())};
+  p.metresPerCell = {float(cam.metresPerColumn), float(cam.metresPerRow)};
+  p.imageSize = {cam.width, cam.height};
+  p.lodMode = int(opt_.lod);
+  p.lodBias = float(opt_.lodBias);
+  p.stepCap = stepCap();
+  // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
+  // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
+  // A > 4^(bias - l) / (W H) for the pixel rule.
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const double e = opt_.lodBias - double(l);
+    p.lodThreshold[l] = opt_.lod == LodMode::Pixel
+                            ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
+                            : float(std::exp2(e) / (double(m.tileW) * double(m.tileH)));
+  }
+  auto camStep = [&](glm::dvec3 v) {  // a local-frame step expressed in (right, up, forward)
+    return glm::vec3(float(glm::dot(v, cam.right)), float(glm::dot(v, cam.up)), float(glm::dot(v, cam.forward)));
+  };
+  p.camStepX = camStep({cam.metresPerColumn, 0, 0});
+  p.camStepY = camStep({0, -cam.metresPerRow, 0});
+  p.camStepZ = camStep({0, 0, 1});
+  p.cmapCount = cmapCount_;
+  p.cmapModel = cmapModel_;
+  p.cmapBelow = {cmapBelow_[0], cmapBelow_[1], cmapBelow_[2]};
+  p.cmapAbove = {cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]};
+  p.shade = opt_.shade ? 1 : 0;
+  p.mode = int(opt_.mode);
+  p.refine = int(opt_.refine);
+  p.refineSteps = std::max(1, opt_.refineSteps);
+  const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
+  p.sunDir = {float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)), float(std::sin(el))};
+  p.ambient = float(opt_.ambient);
+  colorParams(cam, p);
+  return p;
+}
+
+void RayCaster::colorParams(const geo::Camera& cam, ShaderParams& p) const {
+  p.hasColor = color_ ? 1 : 0;
+  if (!color_) return;
+  color_->fillParams(p.colorLayer);
+  // Relative to the camera's integer cell, in double on the host (as the heights).
+  const ColorAlignment& a = colorAlign_;
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  p.colorAffine = {float(a.ax), float(a.ax * bx + a.bx), float(a.ay), float(a.ay * by + a.by)};
+  p.colorWrap = a.wrapX ? 1 : 0;
+  p.colorTexelMetres = float(a.texelMetres);
+  p.pixelAngle = float(2.0 * cam.tanHalfFovY() / double(cam.height));
+}
+
+}  // namespace tc::render

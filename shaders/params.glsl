@@ -1,0 +1,65 @@
+// Every shader parameter in one std140 uniform block, mirrored member for member by
+// app/render/ShaderParams.h (whose static_asserts pin each offset written here). The host fills
+// it per frame and uploads it only when its bytes changed; samplers and images keep their own
+// bindings. Enumerations come from ShaderEnums.h (TC_MODE_*, TC_LOD_*, TC_REFINE_*, TC_CMAP_*).
+//
+// Grid space: x = column, y = row (level-0 samples, relative to the integer cell u_camBase so
+// floats stay small near the camera), z = height in metres times the height scale.
+const int MAX_LEVELS = 32;
+const float BIG = 3.0e38;
+
+// One level of a tiled layer (heights or colour): its size and where its active area sits in
+// the layer's texture array (toroidal slots, §3.1).
+struct LevelParams {
+  ivec2 size;    // texels of this level
+  ivec2 area;    // active area in tiles: the toroidal modulus (`active` is reserved)
+  int slotBase;  // first array slot of the active area
+};  // std140: 32 bytes (a struct rounds up to 16)
+
+// A tiled layer's pyramid as resident now (app/render/GpuLayer fills it).
+struct LayerParams {
+  ivec2 grid;        // level-0 texels (W, H)
+  ivec2 tile;        // texels per tile (n, m)
+  int levels;        // L
+  bool allResident;  // every tile resident: the residency checks can be skipped
+  LevelParams level[MAX_LEVELS];
+};  // 1056 bytes
+
+layout(std140, binding = 0) uniform Params {
+  LayerParams u_heightLayer;  // the height pyramid (texture unit 0, tile map unit 1)
+  LayerParams u_colorLayer;   // the draped colour layer (units 2 and 3) when u_hasColor
+  // §3.4 descent thresholds T_l, four levels per vec4 (a scalar array would take 16 bytes a
+  // level): T_l = u_lodThreshold4[l >> 2][l & 3] (lod.glsl's lodThreshold).
+  vec4 u_lodThreshold4[MAX_LEVELS / 4];
+  vec3 u_camFrac;   // camera position relative to u_camBase (z in metres)
+  float u_heightScale;
+  vec3 u_right;     // local frame (x east, y north, z up), unit
+  float u_lodBias;
+  vec3 u_up;
+  float u_ambient;  // shade.glsl: ambient light fraction
+  vec3 u_fwd;
+  float u_colorTexelMetres;  // colour level-0 texel in metres
+  vec3 u_camStepX;  // (right, up, forward) . one cell / unit along x, y, z
+  float u_pixelAngle;  // radians per pixel (vertical)
+  vec3 u_camStepY;
+  int u_stepCap;
+  vec3 u_camStepZ;
+  int u_lodMode;    // TC_LOD_*
+  vec3 u_sunDir;    // local frame, unit, towards the sun
+  int u_mode;       // TC_MODE_*
+  vec3 u_cmapBelow; // linear light
+  int u_cmapCount;  // colour map slices (the SSBO at binding 0)
+  vec3 u_cmapAbove;
+  int u_cmapModel;  // TC_CMAP_*
+  vec4 u_colorAffine;  // colour texel u = x * p.x + y, v = z * p.y + w (p relative to u_camBase)
+  ivec2 u_camBase;     // integer part of the camera's (col, row)
+  vec2 u_tanHalf;      // tan(fov/2) * aspect, tan(fov/2)
+  vec2 u_metresPerCell;  // Rx, Ry
+  ivec2 u_imageSize;
+  vec2 u_boxZ;         // H_min * S, H_max * S
+  int u_refine;        // TC_REFINE_*
+  int u_refineSteps;
+  bool u_shade;        // hillshade on (else flat albedo)
+  bool u_hasColor;     // a colour layer is bound
+  bool u_colorWrap;    // the colour layer spans 360 degrees of longitude
+};

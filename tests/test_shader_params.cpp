@@ -1,0 +1,129 @@
+// The shader parameter block (issue 10): app/render/ShaderParams.h against what the driver
+// says shaders/params.glsl's `Params` looks like (every member's offset and the block's size),
+// the block uploaded only when its bytes change, and a streamed view settling.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/render/DisplayTransform.h"
+#include "app/render/EglContext.h"
+#include "app/render/RayCaster.h"
+#include "app/render/ShaderParams.h"
+#include "app/render/ShaderProgram.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+
+using namespace tc;
+using render::LayerParams;
+using render::LevelParams;
+using render::ShaderParams;
+
+namespace {
+
+GLint uniformOffset(GLuint prog, const std::string& name) {
+  const GLuint i = glGetProgramResourceIndex(prog, GL_UNIFORM, name.c_str());
+  if (i == GL_INVALID_INDEX) return -1;
+  const GLenum prop = GL_OFFSET;
+  GLint off = -1;
+  glGetProgramResourceiv(prog, GL_UNIFORM, i, 1, &prop, 1, nullptr, &off);
+  return off;
+}
+
+std::vector<std::pair<std::string, size_t>> layerMembers(const std::string& name, size_t base) {
+  std::vector<std::pair<std::string, size_t>> v = {{name + ".grid", base + offsetof(LayerParams, grid)},
+                                                   {name + ".tile", base + offsetof(LayerParams, tile)},
+                                                   {name + ".levels", base + offsetof(LayerParams, levels)},
+                                                   {name + ".allResident", base + offsetof(LayerParams, allResident)}};
+  for (int l = 0; l < render::kMaxLevels; ++l) {
+    const size_t lb = base + offsetof(LayerParams, level) + size_t(l) * sizeof(LevelParams);
+    const std::string ln = name + ".level[" + std::to_string(l) + "]";
+    v.push_back({ln + ".size", lb + offsetof(LevelParams, size)});
+    v.push_back({ln + ".area", lb + offsetof(LevelParams, area)});
+    v.push_back({ln + ".slotBase", lb + offsetof(LevelParams, slotBase)});
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
+  render::EglContext ctx;
+  const render::DisplayTransform display({});
+  const render::GlProgram prog = render::buildComputeProgram("raycast.comp", {{"ocio_display.glsl", display.glsl()}});
+  const GLuint block = glGetUniformBlockIndex(prog.get(), "Params");
+  ASSERT_NE(block, GL_INVALID_INDEX);
+  GLint bytes = 0;
+  glGetActiveUniformBlockiv(prog.get(), block, GL_UNIFORM_BLOCK_DATA_SIZE, &bytes);
+  EXPECT_EQ(size_t(bytes), sizeof(ShaderParams));
+  GLint members = 0;
+  glGetActiveUniformBlockiv(prog.get(), block, GL_UNIFORM_BLOCK_ACTIVE_UNIFORMS, &members);
+#define TC_MEMBER(m) {"u_" #m, offsetof(ShaderParams, m)}
+  std::vector<std::pair<std::string, size_t>> expected = {
+      TC_MEMBER(camFrac),     TC_MEMBER(heightScale),
+      TC_MEMBER(right),       TC_MEMBER(lodBias),
+      TC_MEMBER(up),          TC_MEMBER(ambient),
+      TC_MEMBER(fwd),         TC_MEMBER(colorTexelMetres),
+      TC_MEMBER(camStepX),    TC_MEMBER(pixelAngle),
+      TC_MEMBER(camStepY),    TC_MEMBER(stepCap),
+      TC_MEMBER(camStepZ),    TC_MEMBER(lodMode),
+      TC_MEMBER(sunDir),      TC_MEMBER(mode),
+      TC_MEMBER(cmapBelow),   TC_MEMBER(cmapCount),
+      TC_MEMBER(cmapAbove),   TC_MEMBER(cmapModel),
+      TC_MEMBER(colorAffine), TC_MEMBER(camBase),
+      TC_MEMBER(tanHalf),     TC_MEMBER(metresPerCell),
+      TC_MEMBER(imageSize),   TC_MEMBER(boxZ),
+      TC_MEMBER(refine),      TC_MEMBER(refineSteps),
+      TC_MEMBER(shade),       TC_MEMBER(hasColor),
+      TC_MEMBER(colorWrap),   {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
+#undef TC_MEMBER
+  for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);
+  for (auto& m : layerMembers("u_colorLayer", offsetof(ShaderParams, colorLayer))) expected.push_back(m);
+  // Every member of the block is listed here (the array u_lodThreshold4 is one uniform).
+  EXPECT_EQ(size_t(members), expected.size());
+  for (const auto& [name, offset] : expected) EXPECT_EQ(uniformOffset(prog.get(), name), GLint(offset)) << name;
+}
+
+TEST(ShaderParams, UploadedOnlyWhenTheyChange) {
+  render::EglContext ctx;
+  const clipmap::Store store = clipmap::Store::open(std::string(TC_STORE_DIR) + "/olinda.tcs");
+  const geo::Georef g = store.manifest().georef();
+  render::RenderOptions ro;
+  ro.width = 64;
+  ro.height = 48;
+  render::RayCaster caster(store, ro);
+  const geo::Camera cam = geo::makeCamera(g, {-8.05, -34.88, 2500, 20, -35, 0}, 50, 64, 48);
+  caster.render(cam);
+  EXPECT_EQ(caster.params().uploads(), 1);
+  caster.render(cam);
+  caster.timeDispatches(cam, 3);
+  EXPECT_EQ(caster.params().uploads(), 1);  // the same camera and options: the same bytes
+  EXPECT_EQ(caster.params().skipped(), 2);
+  caster.render(geo::makeCamera(g, {-8.05, -34.88, 2400, 20, -35, 0}, 50, 64, 48));
+  EXPECT_EQ(caster.params().uploads(), 2);
+  ro.mode = render::ViewMode::Steps;
+  caster.setOptions(ro);
+  caster.render(cam);
+  EXPECT_EQ(caster.params().uploads(), 3);
+}
+
+TEST(ShaderParams, StreamedViewSettles) {
+  render::EglContext ctx;
+  const clipmap::Store store = clipmap::Store::open(std::string(TC_STORE_DIR) + "/olinda.tcs");
+  render::RenderOptions ro;
+  ro.streaming = true;
+  ro.mode = render::ViewMode::Textured;  // both layers stream
+  ro.clip.activeTiles = 3;
+  ro.clip.clipTiles = 5;
+  render::RayCaster caster(store, ro);
+  const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {-8.05, -34.88, 2500, 20, -35, 0}, 50, 64, 48);
+  const int frames = caster.settle(cam, 2000);
+  EXPECT_GE(frames, 4);
+  EXPECT_LT(frames, 2000);
+  const render::FrameTiming ft = caster.step(cam);
+  EXPECT_EQ(ft.residency.pending, 0u);
+  EXPECT_EQ(ft.residency.tilesUploaded, 0);
+  EXPECT_GT(caster.colorCache()->tilesResident(), 0u);
+}
