@@ -1,14 +1,12 @@
 // Colour maps (layers/Colormap.h): slices [z0, z1) with a colour at each end, interpolated in
-// the table's model (0 linear RGB, 1 sRGB RGB as GMT does, 2 HSV), heights in metres.
+// the table's model (TC_CMAP_*: linear RGB, sRGB RGB as GMT does, HSV), heights in metres; the
+// count, model and the colours below and above the table are in the params block.
 struct CmapSlice {
   vec4 z;   // z0, z1
   vec4 c0;  // rgb / hsv
   vec4 c1;
 };
 layout(std430, binding = 0) readonly buffer ColormapSlices { CmapSlice u_slices[]; };
-uniform int u_cmapCount;
-uniform int u_cmapModel;
-uniform vec3 u_cmapBelow, u_cmapAbove;  // linear light
 
 vec3 srgbToLinear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
@@ -33,8 +31,8 @@ vec3 colormap(float hM) {
   CmapSlice s = u_slices[lo];
   float f = s.z.y > s.z.x ? clamp((hM - s.z.x) / (s.z.y - s.z.x), 0.0, 1.0) : 0.0;
   vec3 c = mix(s.c0.rgb, s.c1.rgb, f);
-  if (u_cmapModel == 1) return srgbToLinear(clamp(c, 0.0, 1.0));
-  if (u_cmapModel == 2) return srgbToLinear(clamp(hsvToRgb(c), 0.0, 1.0));
+  if (u_cmapModel == TC_CMAP_SRGB_RGB) return srgbToLinear(clamp(c, 0.0, 1.0));
+  if (u_cmapModel == TC_CMAP_HSV) return srgbToLinear(clamp(hsvToRgb(c), 0.0, 1.0));
   return c;
 }
 

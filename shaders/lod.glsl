@@ -15,7 +15,7 @@ float cross2(vec2 a, vec2 b) { return abs(a.x * b.y - a.y * b.x); }
 // Corner kappa = (floor col, floor row, z); lambda, mu, nu one cell along x, y and one unit up.
 // Paper: 2^l_opt = P / A with P = 1/(n m); pixel rule: a cell's area of about one pixel.
 int lodOptimal(vec3 p) {
-  if (u_lodMode == 2) return 0;
+  if (u_lodMode == TC_LOD_EXACT) return 0;
   vec3 k = vec3(floor(p.xy), p.z);
   vec2 a, b, c, f;
   if (!projectToScreen(k, a) || !projectToScreen(k + vec3(1, 0, 0), b) ||
@@ -23,21 +23,20 @@ int lodOptimal(vec3 p) {
     return 0;
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  if (A <= 0.0) return u_levels - 1;
-  float raw = u_lodMode == 0 ? -log2(A * float(u_tileSize.x) * float(u_tileSize.y))
-                             : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
-  return clamp(int(floor(raw + u_lodBias)), 0, u_levels - 1);
+  if (A <= 0.0) return u_heightLayer.levels - 1;
+  float raw = u_lodMode == TC_LOD_PAPER ? -log2(A * float(u_heightLayer.tile.x) * float(u_heightLayer.tile.y))
+                                        : 0.5 * log2(1.0 / (A * float(u_imageSize.x) * float(u_imageSize.y)));
+  return clamp(int(floor(raw + u_lodBias)), 0, u_heightLayer.levels - 1);
 }
 
 // The descent test of §3.4 without the logarithm: l > l_opt  <=>  raw + bias < l  <=>  A > T_l,
 // with T_l = 2^(bias - l) / (n m) (paper) or 2^(2 (bias - l)) / (W H) (pixel) precomputed per
-// level on the host (u_lodThreshold). The three neighbours' camera-space positions are the
+// level on the host (u_lodThreshold4). The three neighbours' camera-space positions are the
 // corner's plus a constant per axis (u_camStepX/Y/Z), so one full projection is enough.
-uniform float u_lodThreshold[MAX_LEVELS];
-uniform vec3 u_camStepX, u_camStepY, u_camStepZ;  // (right, up, forward) . one cell / unit along x, y, z
+float lodThreshold(int l) { return u_lodThreshold4[l >> 2][l & 3]; }
 
 bool lodAllowsDescent(vec3 p, int l) {
-  if (u_lodMode == 2) return true;
+  if (u_lodMode == TC_LOD_EXACT) return true;
   vec3 k = vec3(floor(p.xy), p.z);
   vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
                   k.z - u_camFrac.z);
@@ -49,5 +48,5 @@ bool lodAllowsDescent(vec3 p, int l) {
   // Screen [0,1]^2 is half of these normalised-device units per axis: areas scale by 1/4.
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  return A > u_lodThreshold[l];
+  return A > lodThreshold(l);
 }

@@ -71,3 +71,5 @@ add_dependencies(test_render_options terracast)
 tc_test(test_orientation gpu test_orientation.cpp)  # south-up rasters, the antimeridian
 target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap PkgConfig::OIIO PkgConfig::GDAL)
 add_dependencies(test_orientation terracast)
+tc_test(test_shader_params gpu test_shader_params.cpp)
+target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)

@@ -45,10 +45,7 @@ int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPos
   if (ro.streaming) {
     // A still over a store too large to keep resident: stream until the clipmap has settled
     // around this view (the frames in between are not written).
-    for (int i = 0; i < 100000; ++i) {
-      const render::FrameTiming ft = caster.step(cam);
-      if (i > 2 && ft.residency.pending == 0 && ft.residency.tilesUploaded == 0 && ft.residency.tilesLoaded == 0) break;
-    }
+    caster.settle(cam);
   }
   const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);
