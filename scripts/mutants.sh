@@ -52,9 +52,9 @@ mutant 10 geo/Goto.cpp 's|rangeM \* f\.|0.5 * rangeM * f.|g' \
   "test_goto" '^test_goto$' "geo::lookAtPose at half the range"
 mutant 11 app/viewer/Script.cpp 's|c.m.gotoText(where, range, cmd == "flyto");|c.m.gotoText(where, 2000, cmd == "flyto");|' \
   "test_viewer terracast" '^test_viewer$' "viewer script 'goto P @ RANGE' ignores RANGE"
-mutant 12 app/render/RenderOptions.cpp 's|o.shade = v == "on";|o.shade = true;|' \
+mutant 12 app/render/OptionTable.cpp 's|o.shade = v == "on";|o.shade = true;|' \
   "test_render_options terracast" '^test_render_options$' "render ignores --shade off"
-mutant 13 app/render/RenderOptions.cpp 's/o\.sun\(Azimuth\|Elevation\)Deg = p\.\(first\|second\);/(void)p;/' \
+mutant 13 app/render/OptionTable.cpp 's/o\.sun\(Azimuth\|Elevation\)Deg = p\.\(first\|second\);/(void)p;/' \
   "test_render_options terracast" '^test_render_options$' "render ignores --sun AZ,EL"
 mutant 14 app/cli/RenderCommand.cpp 's|a.number("--range", 2000)|2000.0|' \
   "test_render_options terracast" '^test_render_options$' "render --goto ignores --range"
@@ -62,7 +62,7 @@ mutant 15 clipmap/ClipmapCache.cpp 's|return slotOwner_\[size_t(plan_.levels\[si
   "test_streaming" '^test_streaming$' "tile map claims tiles that are not resident"
 mutant 16 shaders/lod.glsl '0,/vec3 k = vec3(floor(p.xy), p.z);/s//vec3 k = p;/' \
   "test_golden" '^test_golden$' "GPU lodOptimal (l_opt view): kappa not floored"
-mutant 17 shaders/tiles.glsl 's|return int(texelFetch(u_tileMap, a / u_tileSize, 0).r);|return 0;|' \
+mutant 17 shaders/tiles.glsl 's|return int(texelFetch(u_tileMap, a / u_heightLayer.tile, 0).r);|return 0;|' \
   "test_streaming" '^test_streaming$' "shader ignores the tile map (l_low = 0 everywhere)"
 
 selected=("$@")
