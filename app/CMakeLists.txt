@@ -1,5 +1,5 @@
 add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/RayCasterParams.cpp
-                             render/ShaderParams.cpp render/GpuLayer.cpp render/RenderOptions.cpp render/OptionTable.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
+                             render/ShaderParams.cpp render/GpuLayer.cpp render/RenderOptions.cpp render/OptionTable.cpp render/Sidecar.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
                              render/ImageFiles.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
@@ -31,11 +31,11 @@ target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}
 target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
 
 # The commands (CLI11 command line, the options model's CLI/JSON faces) and the viewer (app/viewer:
-# model, script, HUD, window loop; Sidecar.h depends on app/render and geo only): linked by the binary
+# model, script, HUD, window loop; app/viewer includes app/cli headers, never the reverse): linked by the binary
 # and the tests.
 add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
                           cli/RenderCommand.cpp cli/FlightCommands.cpp viewer/ViewCommand.cpp
-                          viewer/ViewerModel.cpp viewer/Script.cpp viewer/Hud.cpp viewer/Sidecar.cpp)
+                          viewer/ViewerModel.cpp viewer/Script.cpp viewer/Hud.cpp)
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,5 +1,7 @@
 #include "geo/Flight.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -79,6 +81,15 @@ CameraPose Flight::at(double t) const {
   p.pitchDeg = a.pose.pitchDeg + (b.pose.pitchDeg - a.pose.pitchDeg) * f;
   p.rollDeg = lerpAngle(a.pose.rollDeg, b.pose.rollDeg, f);
   return p;
+}
+
+std::string Flight::csvHeader() { return "t,lat,lon,alt,heading,pitch,roll\n"; }
+
+std::string Flight::csvRow(double t, const CameraPose& p) {
+  char row[256];
+  std::snprintf(row, sizeof row, "%.4f,%.9f,%.9f,%.3f,%.4f,%.4f,%.4f\n", t, p.latDeg, p.lonDeg, p.altM, p.headingDeg,
+                p.pitchDeg, p.rollDeg);
+  return row;
 }
 
 }  // namespace tc::geo

@@ -28,6 +28,10 @@ class Flight {
   /// angles along their shortest arc. Clamped to the first and last keyframe.
   CameraPose at(double t) const;
 
+  /// The format's writing side (what load reads): the header line, and one keyframe's row.
+  static std::string csvHeader();
+  static std::string csvRow(double t, const CameraPose& p);
+
  private:
   std::vector<Keyframe> keys_;
 };

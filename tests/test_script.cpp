@@ -15,7 +15,7 @@
 #include "app/cli/CommandLine.h"
 #include "app/render/EglContext.h"
 #include "app/viewer/Script.h"
-#include "app/viewer/Sidecar.h"
+#include "app/render/Sidecar.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
 #include "tests/TestSupport.h"
@@ -189,8 +189,8 @@ TEST_F(ScriptTest, BadValuesGiveTheOptionsModelsErrorAndChangeNothing) {
       EXPECT_EQ(allOptions(), before);
       // The next line ran (the script goes on), with the options as they were.
       ASSERT_TRUE(fs::exists(tmp_ / "shot.png.json"));
-      EXPECT_EQ(viewer::optionsToJson(viewer::readSidecar(tmp_ / "shot.png.json").options),
-                viewer::optionsToJson(model_->options()));
+      EXPECT_EQ(render::optionsToJson(render::readSidecar(tmp_ / "shot.png.json").options),
+                render::optionsToJson(model_->options()));
       fs::remove(tmp_ / "shot.png.json");
     }
   }
@@ -217,7 +217,7 @@ TEST_F(ScriptTest, BadLinesWriteNoScreenshotAndTheScriptGoesOn) {
   for (const auto& e : fs::directory_iterator(tmp_.path())) files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"good.png", "good.png.json"}));
-  EXPECT_EQ(viewer::readSidecar(tmp_ / "good.png.json").options.lodBias, 2.0);
+  EXPECT_EQ(render::readSidecar(tmp_ / "good.png.json").options.lodBias, 2.0);
 }
 
 TEST_F(ScriptTest, UnknownNamesSuggestTheNearest) {

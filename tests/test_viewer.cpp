@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/viewer/Sidecar.h"
+#include "app/render/Sidecar.h"
 #include "geo/Flight.h"
 #include "geo/Goto.h"
 #include "tests/GpuSupport.h"
@@ -80,7 +80,7 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
     EXPECT_LE(mx, 8);
     EXPECT_LE(frac, 0.001);
     // The goto target on the centre of the screenshot's camera (within 0.5 px).
-    const viewer::Sidecar sc = viewer::readSidecar(shot + ".json");
+    const render::Sidecar sc = render::readSidecar(shot + ".json");
     const clipmap::Store st = clipmap::Store::open(store);
     const geo::Georef g = st.manifest().georef();
     const geo::LatLon ll = geo::parseGoto(places[k]);
@@ -134,7 +134,7 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
   const std::string view = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
                            "' --size 120x72 --height-scale 20 --script ";
   ASSERT_EQ(sh(view + "'" + tmp / "fly.txt" + "' > /dev/null"), 0);
-  const viewer::Sidecar end = viewer::readSidecar(tmp / "end.png.json");
+  const render::Sidecar end = render::readSidecar(tmp / "end.png.json");
   const clipmap::Store st = clipmap::Store::open(store);
   const geo::Georef g = st.manifest().georef();
   const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
@@ -152,7 +152,7 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
   EXPECT_NEAR(f.keyframes().back().pose.latDeg, end.pose.latDeg, 1e-6);
   EXPECT_NEAR(f.keyframes().back().pose.lonDeg, end.pose.lonDeg, 1e-6);
   ASSERT_EQ(sh(view + "'" + tmp / "play.txt" + "' > /dev/null"), 0);
-  const viewer::Sidecar played = viewer::readSidecar(tmp / "played.png.json");
+  const render::Sidecar played = render::readSidecar(tmp / "played.png.json");
   EXPECT_NEAR(played.pose.latDeg, end.pose.latDeg, 1e-6);
   EXPECT_NEAR(played.pose.lonDeg, end.pose.lonDeg, 1e-6);
   EXPECT_NEAR(played.pose.altM, end.pose.altM, 0.01);
@@ -221,7 +221,7 @@ TEST(Viewer, ScriptSetAndGetGoThroughTheOptionsModel) {
                 ": line 4: --mode: 'fancy' is not one of colormap, textured, split, l_low, l_opt, l_tex, steps\n"),
             std::string::npos)
       << stderrText;
-  const viewer::Sidecar sc = viewer::readSidecar(tmp / "a.png.json");
+  const render::Sidecar sc = render::readSidecar(tmp / "a.png.json");
   EXPECT_EQ(sc.options.lodBias, 1.5);
   EXPECT_EQ(sc.options.sunAzimuthDeg, 300);
   EXPECT_EQ(render::toString(sc.options.mode), std::string("colormap"));
@@ -246,7 +246,7 @@ TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
   const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
   const glm::dvec3 target{gp.x, gp.y, double(st.cellHeight(0, int64_t(gp.x), int64_t(gp.y))) * 5};
   auto centreOf = [&](const std::string& shot, glm::dvec2& s) {
-    const viewer::Sidecar sc = viewer::readSidecar(tmp / shot);
+    const render::Sidecar sc = render::readSidecar(tmp / shot);
     const geo::Camera cam = geo::makeCamera(g, sc.pose, sc.options.fovDeg, sc.options.width, sc.options.height);
     return cam.projectGrid(target, s);
   };
@@ -254,17 +254,17 @@ TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
   ASSERT_TRUE(centreOf("0.png.json", s0));
   ASSERT_TRUE(centreOf("1.png.json", s1));
   // Zoom keeps the point under the cursor (the centre) where it was, twice as close.
-  const viewer::Sidecar v0 = viewer::readSidecar(tmp / "0.png.json"), v1 = viewer::readSidecar(tmp / "1.png.json");
+  const render::Sidecar v0 = render::readSidecar(tmp / "0.png.json"), v1 = render::readSidecar(tmp / "1.png.json");
   EXPECT_LT(glm::length((s1 - s0) * glm::dvec2(160, 120)), 1.0);
   EXPECT_NEAR(v1.pose.altM - target.z, 0.5 * (v0.pose.altM - target.z), 0.05 * (v0.pose.altM - target.z));
   // Orbit turned the heading by 60 degrees and kept the pivot near the centre.
-  const viewer::Sidecar v2 = viewer::readSidecar(tmp / "2.png.json");
+  const render::Sidecar v2 = render::readSidecar(tmp / "2.png.json");
   EXPECT_NEAR(std::remainder(v2.pose.headingDeg - v1.pose.headingDeg, 360.0), 60.0, 1.0);
   glm::dvec2 s2;
   ASSERT_TRUE(centreOf("2.png.json", s2));
   EXPECT_LT(glm::length((s2 - glm::dvec2(0.5)) * glm::dvec2(160, 120)), 2.0);
   // Flying down for 30 s ends above the ground, not under it.
-  const viewer::Sidecar v3 = viewer::readSidecar(tmp / "3.png.json");
+  const render::Sidecar v3 = render::readSidecar(tmp / "3.png.json");
   const glm::dvec2 c3 = g.geoToGrid({v3.pose.latDeg, v3.pose.lonDeg});
   const float ground = st.cellHeight(0, int64_t(c3.x), int64_t(c3.y));
   EXPECT_GE(v3.pose.altM, double(ground) * 5);

@@ -8,7 +8,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
-#include "app/viewer/Sidecar.h"
+#include "app/render/Sidecar.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
@@ -50,7 +50,7 @@ int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPos
   const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
-  if (a.has("--sidecar")) viewer::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
+  if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
   if (!a.has("--quiet")) {
     size_t hits = 0;
     double steps = 0;
@@ -72,7 +72,7 @@ int renderFromSidecar(const Args& a, const std::string& json) {
   for (const render::OptionSpec& s : render::optionTable())
     if (a.has(std::string("--") + s.name))
       throw Error(std::string("--") + s.name + ": the sidecar " + json + " sets every option; edit it instead");
-  const viewer::Sidecar sc = viewer::readSidecar(json);
+  const render::Sidecar sc = render::readSidecar(json);
   const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
   return renderStill(a, store, sc.pose, sc.options);
 }

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "app/render/ImageFiles.h"
-#include "app/viewer/Sidecar.h"
+#include "app/render/Sidecar.h"
 #include "geo/Error.h"
 
 namespace tc::viewer {
@@ -181,10 +181,7 @@ void ViewerModel::advance(double dt) {
     if (playT_ >= playback_->duration()) playback_.reset();
   }
   if (record_.is_open()) {
-    char row[256];
-    std::snprintf(row, sizeof row, "%.4f,%.9f,%.9f,%.3f,%.4f,%.4f,%.4f\n", recordT_, pose_.latDeg, pose_.lonDeg,
-                  pose_.altM, pose_.headingDeg, pose_.pitchDeg, pose_.rollDeg);
-    record_ << row;
+    record_ << geo::Flight::csvRow(recordT_, pose_);
     recordT_ += dt;
   }
 }
@@ -196,7 +193,7 @@ bool ViewerModel::toggleRecording(const std::string& path) {
   }
   record_.open(path);
   if (!record_) throw fileError(path, "cannot write the flight");
-  record_ << "# recorded by terracast view on " << store_.path() << "\nt,lat,lon,alt,heading,pitch,roll\n";
+  record_ << "# recorded by terracast view on " << store_.path() << "\n" << geo::Flight::csvHeader();
   recordPath_ = path;
   recordT_ = 0;
   return true;
@@ -212,7 +209,7 @@ void ViewerModel::screenshot(const std::string& png) {
   if (!caster_) throw Error("screenshot: nothing is rendered yet");
   const render::Frame f = caster_->render(camera());
   render::writePng(png, f);
-  writeSidecar(png + ".json", store_.path(), pose_, ro_);
+  render::writeSidecar(png + ".json", store_.path(), pose_, ro_);
 }
 
 }  // namespace tc::viewer

@@ -1,4 +1,4 @@
-#include "app/viewer/Sidecar.h"
+#include "app/render/Sidecar.h"
 
 #include <sys/stat.h>
 
@@ -10,17 +10,17 @@
 
 #include "geo/Error.h"
 
-namespace tc::viewer {
+namespace tc::render {
 
 namespace {
 
-using render::OptionType;
+using OptionType = tc::render::OptionType;
 constexpr const char* kFormat = "terracast-screenshot-1";
 constexpr long kMaxBytes = 1 << 20;
 
 /// The JSON value as the option's text (what the command line would carry), or "" with ok=false
 /// for a value of the wrong JSON type.
-std::string asText(const render::OptionSpec& s, const nlohmann::json& v, bool& ok) {
+std::string asText(const OptionSpec& s, const nlohmann::json& v, bool& ok) {
   ok = true;
   switch (s.type) {
     case OptionType::Real:
@@ -47,10 +47,10 @@ std::string asText(const render::OptionSpec& s, const nlohmann::json& v, bool& o
 
 }  // namespace
 
-nlohmann::json optionsToJson(const render::RenderOptions& o) {
+nlohmann::json optionsToJson(const RenderOptions& o) {
   nlohmann::json j = nlohmann::json::object();
-  for (const render::OptionSpec& s : render::optionTable()) {
-    if (!(s.scope & render::kJson)) continue;
+  for (const OptionSpec& s : optionTable()) {
+    if (!(s.scope & kJson)) continue;
     const std::string v = s.get(o);
     switch (s.type) {
       case OptionType::Real:
@@ -70,15 +70,15 @@ nlohmann::json optionsToJson(const render::RenderOptions& o) {
   return j;
 }
 
-void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const std::string& context) {
+void optionsFromJson(RenderOptions& o, const nlohmann::json& obj, const std::string& context) {
   if (!obj.is_object()) throw Error(context + "\"options\" is not an object");
   for (const auto& [key, value] : obj.items()) {
-    const render::OptionSpec* s = render::findOption(key);
-    if (!s || !(s->scope & render::kJson) || key != s->jsonKey()) {
+    const OptionSpec* s = findOption(key);
+    if (!s || !(s->scope & kJson) || key != s->jsonKey()) {
       std::vector<std::string> keys;
-      for (const render::OptionSpec& t : render::optionTable())
-        if (t.scope & render::kJson) keys.push_back(t.jsonKey());
-      const std::string near = render::nearestName(key, keys);
+      for (const OptionSpec& t : optionTable())
+        if (t.scope & kJson) keys.push_back(t.jsonKey());
+      const std::string near = nearestName(key, keys);
       throw Error(context + "unknown option \"" + key + "\"" +
                   (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
     }
@@ -92,14 +92,13 @@ void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const 
     }
   }
   try {
-    render::validate(o);
+    validate(o);
   } catch (const Error& e) {
     throw Error(context + e.what());
   }
 }
 
-void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& p,
-                  const render::RenderOptions& o) {
+void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& p, const RenderOptions& o) {
   std::error_code ec;
   const std::string abs = std::filesystem::absolute(store, ec).lexically_normal().string();
   nlohmann::json j;
@@ -108,7 +107,7 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
   j["camera"] = {{"lat", p.latDeg},         {"lon", p.lonDeg},     {"alt", p.altM},
                  {"heading", p.headingDeg}, {"pitch", p.pitchDeg}, {"roll", p.rollDeg}};
   // Paths an option names are made absolute too, so the sidecar works from any directory.
-  render::RenderOptions opts = o;
+  RenderOptions opts = o;
   auto absolute = [&](std::string& file) {
     if (!file.empty() && std::filesystem::is_regular_file(file, ec))
       file = std::filesystem::absolute(file, ec).lexically_normal().string();
@@ -175,4 +174,4 @@ Sidecar readSidecar(const std::string& path) {
   return s;
 }
 
-}  // namespace tc::viewer
+}  // namespace tc::render

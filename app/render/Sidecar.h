@@ -10,24 +10,24 @@
 #include "app/render/RenderOptions.h"
 #include "geo/Camera.h"
 
-namespace tc::viewer {
+namespace tc::render {
 
 struct Sidecar {
   std::string store;  ///< absolute
   geo::CameraPose pose;
-  render::RenderOptions options;  ///< image size and field of view included
+  RenderOptions options;  ///< image size and field of view included
 };
 
 /// Every JSON-scoped option, keyed by OptionSpec::jsonKey(): numbers, booleans, strings.
-nlohmann::json optionsToJson(const render::RenderOptions& o);
+nlohmann::json optionsToJson(const RenderOptions& o);
 /// Sets the options an object names (others keep their defaults). A wrong type, a bad value or an
 /// unknown key throws the options model's one-line error prefixed by `context` ("FILE: ").
-void optionsFromJson(render::RenderOptions& o, const nlohmann::json& obj, const std::string& context);
+void optionsFromJson(RenderOptions& o, const nlohmann::json& obj, const std::string& context);
 
 /// Written atomically (temporary name, then rename); tc::Error naming the file on failure.
 void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& pose,
-                  const render::RenderOptions& options);
+                  const RenderOptions& options);
 /// tc::Error "PATH: problem" for a missing file, malformed JSON, a missing camera field or a bad option.
 Sidecar readSidecar(const std::string& path);
 
-}  // namespace tc::viewer
+}  // namespace tc::render
