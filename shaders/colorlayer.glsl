@@ -23,7 +23,7 @@ ivec2 colorClamp(int l, ivec2 c) { return clamp(colorWrapX(l, c), ivec2(0), u_co
 // Beyond the layer's grid (imagery smaller than the heights) nothing is covered: alpha 0.
 vec4 colorTexel(int l, ivec2 c) {
   c = colorWrapX(l, c);
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_colorLayer.level[l].size))) return vec4(0.0);
+  if (outsideGrid(c, u_colorLayer.level[l].size)) return vec4(0.0);
   ivec2 t = c / u_colorLayer.tile;
   return texelFetch(u_colorTex, ivec3(c - t * u_colorLayer.tile, toroidalSlot(u_colorLayer.level[l], t)), 0);
 }

@@ -3,6 +3,12 @@
 // it per frame and uploads it only when its bytes changed; samplers and images keep their own
 // bindings. Enumerations come from ShaderEnums.h (TC_MODE_*, TC_LOD_*, TC_REFINE_*, TC_CMAP_*).
 //
+// Where a ?: or a short-circuit would read a parameter on one side only, pass it in as an
+// argument (outsideGrid) or select with mix() (cellHeight): Mesa flattens such a small branch
+// into a select when it reads a loose uniform but keeps the branch when it reads a block member
+// (reading it into a local first does not help: the load sinks back into the branch), and those
+// branches in the traversal loop cost llvmpipe about a tenth of a frame.
+//
 // Grid space: x = column, y = row (level-0 samples, relative to the integer cell u_camBase so
 // floats stay small near the camera), z = height in metres times the height scale.
 const int MAX_LEVELS = 32;

@@ -8,7 +8,7 @@
 // Height of level-l cell c for refinement; false outside the grid, for nodata, not resident.
 bool refineHeight(int l, ivec2 c, out float h) {
   h = 0.0;
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return false;
+  if (outsideGrid(c, u_heightLayer.level[l].size)) return false;
   if (!u_heightLayer.allResident && lowLevelAt(c << l) > l) return false;
   h = cellHeight(l, c);
   return h > -1e37;

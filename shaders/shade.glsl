@@ -2,7 +2,7 @@
 // app/render/RenderOptions.h's ViewMode (TC_MODE_*).
 
 float neighbourHeight(int l, ivec2 c, float fallback) {
-  if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return fallback;
+  if (outsideGrid(c, u_heightLayer.level[l].size)) return fallback;
   if (!u_heightLayer.allResident && lowLevelAt(c << l) > l) return fallback;
   float h = cellHeight(l, c);
   return h < -1e37 ? fallback : h;

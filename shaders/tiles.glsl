@@ -8,6 +8,9 @@ int toroidalSlot(LevelParams lv, ivec2 tile) {
   return lv.slotBase + (tile.y % lv.area.y) * lv.area.x + (tile.x % lv.area.x);
 }
 
+// Whether c lies outside a grid of `size` cells (size read by the caller: see params.glsl).
+bool outsideGrid(ivec2 c, ivec2 size) { return any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, size)); }
+
 // Max height (scaled metres) of level-l cell c; -BIG for nodata. c must be inside the level
 // grid and its tile resident.
 float cellHeight(int l, ivec2 c) {
@@ -15,7 +18,7 @@ float cellHeight(int l, ivec2 c) {
   ivec2 texel = c - tile * u_heightLayer.tile;
   int slot = toroidalSlot(u_heightLayer.level[l], tile);
   float h = texelFetch(u_heights, ivec3(texel, slot), 0).r;
-  return isnan(h) ? -BIG : h * u_heightScale;
+  return mix(h * u_heightScale, -BIG, isnan(h));  // a select, not a branch (params.glsl)
 }
 
 // l_low at level-0 sample a (absolute, clamped into the grid).

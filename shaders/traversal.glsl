@@ -109,7 +109,7 @@ Hit traverse(vec3 o, vec3 d) {
     ivec2 prev = c;
     if (tx <= ty) c.x += dir.x;
     if (ty <= tx) c.y += dir.y;
-    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, u_heightLayer.level[l].size))) return r;
+    if (outsideGrid(c, u_heightLayer.level[l].size)) return r;
     // Climb while the ray has left the level-(l+1) cell it was in.
     while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
       l += 1;
