@@ -12,9 +12,11 @@ struct Hit {
 };
 
 // Ray/box slab test; returns false on a miss. A zero direction component has no boundary.
-bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, out float tIn, out float tOut) {
+// zOut: the z slab sets tOut (the ray leaves through the top or bottom face there).
+bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, out float tIn, out float tOut, out bool zOut) {
   tIn = 0.0;
   tOut = BIG;
+  float tzFar = BIG;
   for (int i = 0; i < 3; ++i) {
     if (d[i] == 0.0) {
       if (o[i] < lo[i] || o[i] > hi[i]) return false;
@@ -23,8 +25,10 @@ bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, out float tIn, out float tOu
       float t0 = (lo[i] - o[i]) * inv, t1 = (hi[i] - o[i]) * inv;
       tIn = max(tIn, min(t0, t1));
       tOut = min(tOut, max(t0, t1));
+      if (i == 2) tzFar = max(t0, t1);
     }
   }
+  zOut = d.z != 0.0 && tOut == tzFar;
   return tIn <= tOut;  // equal: a DSM with H_min == H_max is a box of zero thickness
 }
 
@@ -46,7 +50,11 @@ Hit traverse(vec3 o, vec3 d) {
   r.level = -1;
   vec3 lo = vec3(-vec2(u_camBase), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - u_camBase), u_boxZ.y);
   float tIn, tOut;
-  if (!intersectBox(o, d, lo, hi, tIn, tOut)) return r;
+  bool zOut;
+  if (!intersectBox(o, d, lo, hi, tIn, tOut, zOut)) return r;
+  // Leaving through the bottom face, z at t_out is H_min exactly: o.z + t_out * d.z rounds to
+  // either side of it, and above it every box at H_min (sea level, flat ground) was missed.
+  bool bottomOut = zOut && d.z < 0.0;
 
   // Direction sign bits (§3.3): bit 0 x, bit 1 y. dir = +1 / -1 per axis; zero axes never step.
   int signs = (d.x < 0.0 ? 1 : 0) | (d.y < 0.0 ? 2 : 0);
@@ -69,6 +77,7 @@ Hit traverse(vec3 o, vec3 d) {
     // bottom face then meets boxes at exactly H_min (sea level, flat ground) at z = H_min
     // instead of a rounding of o.z + t_out * d.z deciding it.
     float zEn = clamp(o.z + t * d.z, lo.z, hi.z), zEx = clamp(o.z + tExit * d.z, lo.z, hi.z);
+    zEx = bottomOut && tExit >= tOut ? lo.z : zEx;
     if (min(zEn, zEx) <= h) {
       if (zEn > h) t += (h - zEn) / d.z;  // enters through the top face (d.z < 0 here)
       vec3 p = o + t * d;

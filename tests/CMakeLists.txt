@@ -73,3 +73,5 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+tc_test(test_extremes gpu test_extremes.cpp)  # issue 11: extreme cameras against the CPU reference
+target_link_libraries(test_extremes PRIVATE tc_bench tc_render tc_refcast tc_clipmap tc_layers)

@@ -75,8 +75,8 @@ double bruteForceT(const TestStore& ts, glm::dvec3 o, glm::dvec3 d, double scale
 
 // --- 1: flat plane, straight down --------------------------------------------------------------
 
-// A plane at 100 m with one sample at 0 m in a far corner (a DSM whose H_min == H_max has a box
-// of no thickness, which the contract treats as a miss).
+// A plane at 100 m with one sample at 0 m in a far corner (the DSM box has a thickness; a DSM with
+// H_min == H_max is tested in test_extremes).
 std::unique_ptr<TestStore> planeStore() {
   return makeStore(64, 64, filled(64, 64, [](int64_t c, int64_t r) { return c == 0 && r == 0 ? 0.f : 100.f; }), 16);
 }

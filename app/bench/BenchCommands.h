@@ -1,5 +1,5 @@
 #pragma once
-// `terracast bench views|shading|refine`: per-view benchmarks of stores with every tile resident,
+// `terracast bench views|shading|refine|extremes|soak`: per-view benchmarks of stores with every tile resident,
 // each from the store's camera set (app/bench/BenchViewSet.h). Declared with their options here,
 // run from the command line (app/cli/CommandLine.h).
 
@@ -13,5 +13,9 @@ cli::CommandDecl benchViewsCommand();
 cli::CommandDecl benchShadingCommand();
 /// Surface refinement (issue 5): none, linear, bicubic; cost and quality against a dense reference.
 cli::CommandDecl benchRefineCommand();
+/// Extreme cameras against the CPU reference (issue 11): NaN pixels, refused cameras, hit masks.
+cli::CommandDecl benchExtremesCommand();
+/// A looped streamed flight with memory sampled (issue 11's soak): RSS, VRAM, RAM cache, a verdict.
+cli::CommandDecl benchSoakCommand();
 
 }  // namespace tc::bench

@@ -51,7 +51,8 @@ CommandDecl benchCommand() {
           render::kCli,
           runBench,
           "Per view, every tile resident: terracast bench views|shading|refine NAME=STORE ... (see their --help).",
-          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand()}};
+          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand(),
+           bench::benchExtremesCommand(), bench::benchSoakCommand()}};
 }
 
 int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }

@@ -73,7 +73,10 @@ class Caster {
       zOutExact_ = tOut_ == bz.b;
       zOut_ = d_.z > 0 ? zHi_ : zLo_;
     }
-    if (!(tIn_ < tOut_) || !(tOut_ > 0)) return out;
+    // A DSM with H_min == H_max (flat) is a box of zero thickness: the ray meets it in one
+    // point, where it crosses the plane, and that point is a hit like any other (as in the shader).
+    const bool flat = zLo_ == zHi_;
+    if (!(tIn_ < tOut_ || (flat && tIn_ == tOut_)) || !(tOut_ > 0)) return out;
 
     // Top level L-1: walk its cells in ray order (2D DDA over the top grid). The DDA only
     // enumerates candidates; each cell's interval comes from the same slab arithmetic as every
@@ -87,7 +90,7 @@ class Caster {
     const int64_t sx = d_.x > 0 ? 1 : -1, sy = d_.y > 0 ? 1 : -1;
     for (;;) {
       const Interval iv = footprint(top, ix, iy, tIn_, tOut_);
-      if (iv.a < iv.b) {
+      if (iv.a < iv.b || (flat && iv.a == iv.b)) {
         const bool hit = visit(top, ix, iy, iv, out);
         if (aborted_) return missAfterCap();
         if (hit) break;
