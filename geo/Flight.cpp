@@ -14,6 +14,11 @@ namespace tc::geo {
 namespace {
 double wrap180(double a) { return a - 360.0 * std::floor((a + 180.0) / 360.0); }
 double lerpAngle(double a, double b, double f) { return a + wrap180(b - a) * f; }
+std::string fmtNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 }  // namespace
 
 Flight Flight::fromKeyframes(std::vector<Keyframe> k, const std::string& name) {
@@ -28,6 +33,10 @@ Flight Flight::fromKeyframes(std::vector<Keyframe> k, const std::string& name) {
 Flight Flight::load(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw fileError(path, "no such flight file");
+  return parse(in, path);
+}
+
+Flight Flight::parse(std::istream& in, const std::string& path) {
   std::vector<Keyframe> keys;
   std::string line;
   int lineNo = 0;
@@ -59,15 +68,21 @@ Flight Flight::load(const std::string& path) {
                                 std::to_string(v.size()));
     if (std::abs(v[1]) > 90 || std::abs(v[5]) > 90)
       throw fileError(path, "line " + std::to_string(lineNo) + ": latitude or pitch outside [-90, 90]");
+    // The sidecar's camera ranges (and a time span of ~30 years): beyond them the interpolation
+    // overflows (1e308 - -1e308) and the poses become NaN.
+    if (std::abs(v[0]) > 1e9 || std::abs(v[2]) > 1e3 || v[3] < -1e5 || v[3] > 1e9 || std::abs(v[4]) > 1e4 ||
+        std::abs(v[6]) > 1e4)
+      throw fileError(path, "line " + std::to_string(lineNo) +
+                                ": t, lon, alt, heading or roll outside +-1e9 s, +-1000 deg, -1e5..1e9 m, +-1e4 deg");
     if (!keys.empty() && !(v[0] > keys.back().t))
-      throw fileError(path, "line " + std::to_string(lineNo) + ": time " + item + " does not increase");
+      throw fileError(path, "line " + std::to_string(lineNo) + ": time " + fmtNumber(v[0]) + " does not increase");
     keys.push_back({v[0], {v[1], v[2], v[3], v[4], v[5], v[6]}});
   }
   return fromKeyframes(std::move(keys), path);
 }
 
 CameraPose Flight::at(double t) const {
-  if (t <= keys_.front().t) return keys_.front().pose;
+  if (!(t > keys_.front().t)) return keys_.front().pose;  // NaN too (upper_bound needs an order)
   if (t >= keys_.back().t) return keys_.back().pose;
   const auto it = std::upper_bound(keys_.begin(), keys_.end(), t, [](double x, const Keyframe& k) { return x < k.t; });
   const Keyframe& b = *it;

@@ -2,6 +2,7 @@
 // Camera flights: keyframes from a CSV file (t,lat,lon,alt,heading,pitch,roll; seconds,
 // degrees, metres; a header line and # comments allowed), sampled at any time by interpolation.
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ class Flight {
   /// Throws tc::Error "FILE: line N: problem" (missing file, bad numbers, t not increasing,
   /// fewer than two keyframes, latitude or pitch out of range).
   static Flight load(const std::string& path);
+  /// load's parser on an open stream; `path` names it in messages.
+  static Flight parse(std::istream& in, const std::string& path);
   static Flight fromKeyframes(std::vector<Keyframe> k, const std::string& name = "flight");
 
   double duration() const { return keys_.back().t - keys_.front().t; }

@@ -20,9 +20,14 @@ LatLon parseGoto(const std::string& text) {
   if (first == std::string::npos) throw Error("--goto: empty position");
   try {
     const GeographicLib::GeoCoords g(s);
+    // GeoCoords reads "nan" as a number (an MGRS/UTM "NAN 448252411933" gives a NaN latitude).
+    if (!std::isfinite(g.Latitude()) || !std::isfinite(g.Longitude()))
+      throw Error("--goto: '" + text + "' is not a position (not a finite latitude and longitude)");
     double lon = GeographicLib::Math::AngNormalize(g.Longitude());
     if (lon >= 180) lon -= 360;
     return {g.Latitude(), lon};
+  } catch (const Error&) {
+    throw;
   } catch (const std::exception& e) {
     throw Error("--goto: '" + text + "' is not a position (" + e.what() + ")");
   }

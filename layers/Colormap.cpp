@@ -23,7 +23,7 @@ float linearToSrgb(float v) {
 
 Rgb hsvToRgb(const Rgb& hsv) {
   const float h = std::fmod(std::fmod(hsv[0], 360.f) + 360.f, 360.f) / 60.f, s = hsv[1], v = hsv[2];
-  const int i = std::min(int(h), 5);
+  const int i = std::isfinite(h) ? std::min(int(h), 5) : 0;  // int(NaN) is undefined; NaN hue: red's sector
   const float f = h - float(i), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   switch (i) {
     case 0:
@@ -133,8 +133,10 @@ Rgb parseColour(const Ctx& c, const std::vector<std::string>& tok, size_t& i, Co
     std::stringstream ss(s);
     for (std::string part; std::getline(ss, part, '-');) p.push_back(part);
     if (p.size() != 3) c.fail("'" + s + "' is not h-s-v");
-    const Rgb hsv{float(number(c, p[0], "hue")), float(number(c, p[1], "saturation")), float(number(c, p[2], "value"))};
-    if (hsv[1] < 0 || hsv[1] > 1 || hsv[2] < 0 || hsv[2] > 1) c.fail("'" + s + "': saturation and value are 0..1");
+    // Checked and the hue wrapped to [0, 360) while doubles (1e95 does not fit a float).
+    const double h = number(c, p[0], "hue"), sat = number(c, p[1], "saturation"), val = number(c, p[2], "value");
+    if (sat < 0 || sat > 1 || val < 0 || val > 1) c.fail("'" + s + "': saturation and value are 0..1");
+    const Rgb hsv{float(std::fmod(std::fmod(h, 360.0) + 360.0, 360.0)), float(sat), float(val)};
     if (model == ColorModel::Hsv) return hsv;
     return hsvToRgb(hsv);
   }
@@ -268,6 +270,10 @@ Colormap builtinTopoColormap(double hMaxM) {
 Colormap loadCpt(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw fileError(path, "cannot open the colour table");
+  return parseCpt(in, path);
+}
+
+Colormap parseCpt(std::istream& in, const std::string& path) {
   Colormap m;
   m.name = std::filesystem::path(path).stem().string();
   m.model = ColorModel::SrgbRgb;
@@ -301,6 +307,7 @@ Colormap loadCpt(const std::string& path) {
       continue;
     }
     const std::vector<std::string> t = tokens(line);
+    if (t.empty()) continue;  // only other white space (form feed, vertical tab)
     auto colour = [&](std::vector<std::string> one) {
       size_t i = 0;
       return parseColour(c, one, i, m.model);

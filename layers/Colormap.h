@@ -7,6 +7,7 @@
 // level, colour names GMT's own tables use.
 
 #include <array>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,6 +53,8 @@ Colormap builtinTopoColormap(double hMaxM);
 
 /// Parses a GMT colour table; tc::Error "PATH: line N: ..." on anything it cannot read.
 Colormap loadCpt(const std::string& path);
+/// loadCpt's parser on an open stream (`path` names it in messages and gives the map its name).
+Colormap parseCpt(std::istream& in, const std::string& path);
 
 /// `--colormap` argument -> a map: "default" (or empty) is the built-in; an existing path is
 /// read; otherwise NAME[.cpt] is looked up in $TERRACAST_CPT_PATH (':'-separated), the repository's

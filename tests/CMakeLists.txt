@@ -73,3 +73,5 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+# The fuzz targets' corpus replays (fuzz_corpus_*, label unit); the libFuzzer binaries with -DTC_FUZZ=ON.
+add_subdirectory(fuzz)

@@ -136,6 +136,10 @@ Sidecar readSidecar(const std::string& path) {
   if (st.st_size > kMaxBytes) throw fileError(path, "is larger than 1 MiB: not a screenshot sidecar");
   std::ifstream f(path);
   if (!f) throw fileError(path, "cannot open the sidecar");
+  return parseSidecar(f, path);
+}
+
+Sidecar parseSidecar(std::istream& f, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(f);

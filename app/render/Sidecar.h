@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <iosfwd>
 #include <string>
 
 #include "app/render/RenderOptions.h"
@@ -29,5 +30,7 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
                   const RenderOptions& options);
 /// tc::Error "PATH: problem" for a missing file, malformed JSON, a missing camera field or a bad option.
 Sidecar readSidecar(const std::string& path);
+/// readSidecar's parser on an open stream (at most 1 MiB is the caller's check); `path` names it.
+Sidecar parseSidecar(std::istream& in, const std::string& path);
 
 }  // namespace tc::render
