@@ -13,6 +13,7 @@ PKGS=(
   libgtest-dev googletest
   libimgui-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth time file
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do

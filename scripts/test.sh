@@ -14,4 +14,7 @@ ctest --test-dir build --output-on-failure -j 2
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_SANITIZE=thread -DTC_WERROR=ON
 cmake --build build-tsan -j "$(nproc)" --target test_clipmap_cache test_pyramid
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-tsan --output-on-failure -R '^(test_clipmap_cache|test_pyramid)$'
-
+# The readers of hostile input under libFuzzer (clang, ASan + UBSan), 15 s each from
+# tests/corpus/ (scripts/fuzz.sh; the viewer-script target is not in CI yet: its clang build
+# needs the whole viewer).
+bash scripts/fuzz.sh --short manifest tile cpt flight goto sidecar
