@@ -75,3 +75,5 @@ tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
 tc_test(test_extremes gpu test_extremes.cpp)  # issue 11: extreme cameras against the CPU reference
 target_link_libraries(test_extremes PRIVATE tc_bench tc_render tc_refcast tc_clipmap tc_layers)
+# The fuzz targets' corpus replays (fuzz_corpus_*, label unit); the libFuzzer binaries with -DTC_FUZZ=ON.
+add_subdirectory(fuzz)
