@@ -7,11 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include "clipmap/Crc32.h"
 #include "clipmap/Manifest.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
 
@@ -31,22 +29,6 @@ const std::array<float, 256>& decodeLut() {
 }
 
 uint8_t encode(float linear) { return uint8_t(std::lround(layers::linearToSrgb(linear) * 255.f)); }
-
-void writeFile(const std::string& path, const void* data, size_t bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw fileError(path, std::string("cannot create: ") + std::strerror(errno));
-  const auto* p = static_cast<const char*>(data);
-  size_t done = 0;
-  while (done < bytes) {
-    const ssize_t w = ::write(fd, p + done, bytes - done);
-    if (w <= 0) {
-      ::close(fd);
-      throw fileError(path, std::string("write failed: ") + std::strerror(errno));
-    }
-    done += size_t(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw fileError(path, "fsync failed");
-}
 
 }  // namespace
 
@@ -87,7 +69,8 @@ void reduceLinear2x2(const uint8_t* child, int64_t cw, int64_t rows, uint8_t* pa
     }
 }
 
-BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDir, int tileSize, bool force) {
+BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDir, int tileSize, bool force,
+                           const std::atomic<bool>* cancel) {
   if (tileSize < 16 || tileSize > 8192 || tileSize % 2) throw Error("--tile-size must be even and in 16..8192");
   std::error_code ec;
   fs::create_directories(fs::path(outDir).parent_path(), ec);
@@ -106,6 +89,7 @@ BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& out
     std::vector<uint8_t> level = img.rgba, next;
     int64_t w = img.width, h = img.height;
     for (int l = 0; l < L; ++l) {
+      if (cancel && cancel->load()) throw Error(outDir + ": build interrupted");
       const LevelInfo li = levelInfoFor(img.width, img.height, tileSize, tileSize, l);
       m.levels.push_back(li);
       std::vector<TileInfo> infos(size_t(li.tilesX) * size_t(li.tilesY));
@@ -124,7 +108,8 @@ BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& out
           t.minM = t.maxM = NAN;
           t.crc = crc32(tile, tileBytes);
         }
-      writeFile(tmp + "/" + levelFileName(l, m.texel), file.data(), file.size());
+      geo::writeFileAtomically(tmp + "/" + levelFileName(l, m.texel),
+                               std::string_view(reinterpret_cast<const char*>(file.data()), file.size()));
       m.tiles.push_back(std::move(infos));
       st.tiles += int64_t(li.tilesX) * li.tilesY;
       st.bytes += file.size();
@@ -138,7 +123,7 @@ BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& out
     }
     st.levels = L;
     const std::string text = m.serialize();
-    writeFile(tmp + "/" + kManifestName, text.data(), text.size());
+    geo::writeFileAtomically(tmp + "/" + kManifestName, text);
     return st;
   });
 }

@@ -18,8 +18,10 @@ std::string colorLayerDir(const std::string& storeDir, const std::string& name);
 std::vector<std::string> listColorLayers(const std::string& storeDir);
 
 /// Builds the pyramid of `image` at outDir (atomically, as buildStore). In memory: the image and
-/// its levels (4/3 of width * height * 4 bytes).
-BuildStats buildColorLayer(const layers::ColorImage& image, const std::string& outDir, int tileSize, bool force);
+/// its levels (4/3 of width * height * 4 bytes). `cancel` (may be null) is polled per level, as
+/// BuildOptions::cancel.
+BuildStats buildColorLayer(const layers::ColorImage& image, const std::string& outDir, int tileSize, bool force,
+                           const std::atomic<bool>* cancel = nullptr);
 
 /// One 2x2 reduction of sRGB RGBA8 rows: each parent texel is the coverage-weighted mean of its
 /// (up to four) children in linear light, re-encoded to sRGB; its alpha is their mean coverage.

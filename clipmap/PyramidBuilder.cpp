@@ -13,12 +13,15 @@
 #include <cerrno>
 #include <cstring>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <vector>
 
 #include "clipmap/Crc32.h"
 #include "clipmap/Manifest.h"
+#include "clipmap/StoreDirectory.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 
 namespace tc::clipmap {
@@ -215,12 +218,8 @@ class Builder {
     m_.hMaxM = top.maxM;
     for (Level& lv : levels_)
       if (::fsync(lv.fd.get()) != 0) throw fileError(lv.path, "fsync failed");
-    const std::string mpath = dir_ + "/" + kManifestName;
     const std::string text = m_.serialize();
-    ScopedFd mf(::open(mpath.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (mf.get() < 0) throw fileError(mpath, "cannot create");
-    writeAll(mf.get(), text.data(), text.size(), 0, mpath);
-    if (::fsync(mf.get()) != 0) throw fileError(mpath, "fsync failed");
+    geo::writeFileAtomically(dir_ + "/" + kManifestName, text);
     BuildStats st;
     st.levels = m_.levelCount();
     for (const auto& t : m_.tiles) st.tiles += int64_t(t.size());
@@ -287,7 +286,17 @@ class Builder {
 
 void publishDirectory(const std::string& tmp, const std::string& outDir, bool replace) {
   std::error_code ec;
+  const std::string parent = fs::path(outDir).parent_path().empty() ? "." : fs::path(outDir).parent_path().string();
   if (replace) {
+    // One atomic swap: at every moment outDir is a complete store, the old or the new one; tmp
+    // (a *.partial-* name, never opened) then holds the old store and is removed.
+    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, outDir.c_str(), RENAME_EXCHANGE) == 0) {
+      fs::remove_all(tmp, ec);
+      geo::syncDirectory(parent);
+      return;
+    }
+    // A file system without RENAME_EXCHANGE: the old store aside, the new one in, and the old
+    // one back if that fails (it was removed even then before issue 11).
     const std::string old = outDir + ".old-" + std::to_string(::getpid());
     fs::rename(outDir, old, ec);
     if (ec) {
@@ -295,14 +304,22 @@ void publishDirectory(const std::string& tmp, const std::string& outDir, bool re
       throw fileError(outDir, "cannot replace: " + ec.message());
     }
     fs::rename(tmp, outDir, ec);
-    fs::remove_all(old);
+    if (ec) {
+      std::error_code ec2;
+      fs::rename(old, outDir, ec2);
+      fs::remove_all(tmp, ec2);
+      throw fileError(outDir, "cannot move the finished store into place (the old one is kept): " + ec.message());
+    }
+    fs::remove_all(old, ec);
   } else {
     fs::rename(tmp, outDir, ec);
+    if (ec) {
+      std::error_code ec2;
+      fs::remove_all(tmp, ec2);
+      throw fileError(outDir, "cannot move the finished store into place: " + ec.message());
+    }
   }
-  if (ec) {
-    fs::remove_all(tmp);
-    throw fileError(outDir, "cannot move the finished store into place: " + ec.message());
-  }
+  geo::syncDirectory(parent);
 }
 
 BuildStats buildAtomically(const std::string& outDirIn, bool force,
@@ -310,8 +327,9 @@ BuildStats buildAtomically(const std::string& outDirIn, bool force,
   std::string outDir = outDirIn;
   while (outDir.size() > 1 && outDir.back() == '/') outDir.pop_back();
   std::error_code ec;
-  const bool exists = fs::exists(outDir, ec);
+  const bool exists = fs::exists(fs::symlink_status(outDir, ec));
   if (exists && !force) throw fileError(outDir, "already exists (use --force to replace it)");
+  if (exists) requireReplaceableStore(outDir);  // --force never deletes what is not a store
   const std::string tmp = outDir + ".partial-" + std::to_string(::getpid());
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) throw fileError(tmp, "cannot create directory: " + ec.message());
@@ -329,9 +347,19 @@ BuildStats buildAtomically(const std::string& outDirIn, bool force,
 BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, const BuildOptions& opt) {
   if (opt.tileSize < 16 || opt.tileSize > 8192 || opt.tileSize % 2)
     throw Error("--tile-size must be even and in 16..8192");
+  std::error_code ec;
+  const bool replacing = opt.force && fs::exists(fs::symlink_status(outDir, ec));
+  if (replacing) checkColorLayersFit(outDir, source.georef().crs());  // before the work, not after
   return buildAtomically(outDir, opt.force, [&](const std::string& tmp) {
-    Builder b(source, tmp, opt);
-    return b.run();
+    BuildStats st;
+    {
+      Builder b(source, tmp, opt);
+      st = b.run();
+    }
+    if (replacing) carryColorLayers(outDir, tmp);  // a --force rebuild keeps the colour layers
+    if (opt.beforePublish) opt.beforePublish(tmp);
+    if (opt.cancel && opt.cancel->load()) throw Error(outDir + ": build interrupted");
+    return st;
   });
 }
 

@@ -22,6 +22,9 @@ struct BuildOptions {
   /// Polled between bands; when it becomes true the build stops, removes its partial output
   /// and throws tc::Error("... interrupted").
   const std::atomic<bool>* cancel = nullptr;
+  /// Called with the working directory once the heights (and, with force, the colour layers kept
+  /// from the old store) are in it, before it is published; may add to it (a new colour layer).
+  std::function<void(const std::string& tmp)> beforePublish;
 };
 
 struct BuildStats {
@@ -32,13 +35,16 @@ struct BuildStats {
 };
 
 /// Throws tc::Error naming the file for bad input or I/O failure; leaves nothing at outDir then.
+/// With force, outDir must be a store (anything else is refused, untouched); its colour layers
+/// are kept if they are in the new heights' CRS, else the build is refused before it starts.
 BuildStats buildStore(layers::RasterSource& source, const std::string& outDir, const BuildOptions& options = {});
 
 /// Moves a finished directory `tmp` to `outDir` (replacing an existing one when `replace`),
 /// removing `tmp` on failure; tc::Error naming outDir if it cannot.
 void publishDirectory(const std::string& tmp, const std::string& outDir, bool replace);
 
-/// The atomic build every store uses: refuses an existing outDir without `force`, runs `build`
+/// The atomic build every store uses: refuses an existing outDir without `force` (and, with it,
+/// one that is not a store: requireReplaceableStore), runs `build`
 /// into a fresh OUTDIR.partial-PID, removes it if `build` throws, else publishes it in place.
 BuildStats buildAtomically(const std::string& outDir, bool force,
                            const std::function<BuildStats(const std::string& tmp)>& build);

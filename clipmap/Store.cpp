@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "clipmap/Crc32.h"
+#include "clipmap/StoreDirectory.h"
 #include "geo/Error.h"
 
 namespace tc::clipmap {
@@ -28,6 +29,7 @@ const char* toString(TileStatus s) {
 }
 
 Store Store::open(const std::string& dir) {
+  if (isPartialPath(dir)) throw fileError(dir, "is an unfinished build (*.partial-*), not a store; build it again");
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0) throw fileError(dir, "no such store");
   if (!S_ISDIR(st.st_mode)) throw fileError(dir, "not a terracast store (not a directory)");

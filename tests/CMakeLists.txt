@@ -73,3 +73,8 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+tc_test(test_hostile_files unit test_hostile_files.cpp)  # issue 11, the writing side (runs the binary)
+target_link_libraries(test_hostile_files PRIVATE tc_clipmap)
+add_dependencies(test_hostile_files terracast)
+tc_test(test_hostile_files_gpu gpu test_hostile_files_gpu.cpp)  # issue 11: full disk while rendering (llvmpipe)
+add_dependencies(test_hostile_files_gpu terracast)

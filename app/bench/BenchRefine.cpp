@@ -99,6 +99,7 @@ int runBenchRefine(const cli::Args& a) {
     }
   }
   printQuality(qw, qh, quality);
+  b.finish();
   return 0;
 }
 

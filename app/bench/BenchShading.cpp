@@ -70,6 +70,7 @@ int runBenchShading(const cli::Args& a) {
   std::printf(
       "\nratios = this mode's time / the colour-mapped time (> 1: slower); gpu ms where the driver times compute, else "
       "wall\n");
+  b.finish();
   return 0;
 }
 

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "app/cli/Args.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 
 namespace tc::bench {
@@ -123,13 +125,15 @@ BenchSetup setUpBench(const cli::Args& a, int warmupDefault, const char* csvHead
   if (b.repeats < 1) throw Error("--repeats: '" + *a.get("--repeats") + "' must be at least 1");
   b.warmup = a.integer("--warmup", warmupDefault);
   if (b.warmup < 0) throw Error("--warmup: '" + *a.get("--warmup") + "' must not be negative");
+  b.csvPath = a.get("--csv");
+  if (b.csvPath) geo::checkCanWrite(*b.csvPath, "--csv");
   for (const std::string& spec : a.positional) b.stores.push_back(openBenchStore(spec, a));
-  if (auto c = a.get("--csv")) {
-    b.csv.open(*c);
-    if (!b.csv) throw fileError(*c, "cannot write");
-    b.csv << csvHeader << "\n";
-  }
+  b.csv << csvHeader << "\n";
   return b;
+}
+
+void BenchSetup::finish() const {
+  if (csvPath) geo::writeFileAtomically(*csvPath, csv.str());
 }
 
 double median(std::vector<double> v) {

@@ -3,7 +3,8 @@
 // camera sets (CSV files, assets/bench/views_NAME.csv), their common options, and the
 // interleaved timing of several option sets on one camera. Main (GL) thread only.
 
-#include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,11 +47,14 @@ BenchStore openBenchStore(const std::string& spec, const cli::Args& a);
 std::vector<cli::OptionDecl> benchViewOptions(std::vector<cli::OptionDecl> own, const char* warmupDefault);
 
 /// What a per-view bench starts from: the stores of its NAME=STORE arguments, --repeats and
-/// --warmup (checked: >= 1, >= 0), and the --csv file (if asked for) with its header written.
+/// --warmup (checked: >= 1, >= 0), and the --csv rows (its directory checked up front, the rows
+/// kept in memory and written atomically by finish(), so a failed run leaves no CSV).
 struct BenchSetup {
   std::vector<BenchStore> stores;
   int repeats = 5, warmup = 0;
-  std::ofstream csv;
+  std::ostringstream csv;
+  std::optional<std::string> csvPath;
+  void finish() const;  ///< writes --csv (tc::Error naming it if that fails)
 };
 BenchSetup setUpBench(const cli::Args& a, int warmupDefault, const char* csvHeader);
 

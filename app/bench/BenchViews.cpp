@@ -42,7 +42,7 @@ RayCounts countRays(const render::Frame& f) {
 
 /// One view: counts from one read-back frame per rule, then the interleaved timing; a row per rule.
 void benchView(render::RayCaster& caster, const std::string& storeName, const View& v, const geo::Camera& cam,
-               int warmup, int repeats, const std::string& renderer, std::ofstream& csv) {
+               int warmup, int repeats, const std::string& renderer, std::ostream& csv) {
   std::vector<render::RenderOptions> sets;
   for (render::LodMode lod : kLods) {
     render::RenderOptions ro;
@@ -97,6 +97,7 @@ int runBenchViews(const cli::Args& a) {
   }
   std::printf(
       "\nvs exact = exact-mode time / this row's time (gpu ms where the driver measures compute, else wall ms)\n");
+  b.finish();
   return 0;
 }
 

@@ -6,7 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <optional>
+#include <sstream>
 
 #include <sys/resource.h>
 
@@ -20,6 +21,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 #include "geo/Flight.h"
 
@@ -65,6 +67,13 @@ int runBench(const Args& a) {
   const double step = a.number("--step", 1.0 / 60.0);
   const int warmups = std::max(1, a.integer("--warmup", 200));
   if (!(step > 0)) throw Error("--step must be positive (seconds)");
+  // The outputs are checked up front (a missing directory fails before the flights, issue 11),
+  // kept in memory and written atomically at the end: a failed run leaves none of them.
+  const std::optional<std::string> csvPath = a.get("--csv"), jsonPath = a.get("--json"),
+                                   framesPath = a.get("--frames-csv");
+  if (csvPath) geo::checkCanWrite(*csvPath, "--csv");
+  if (jsonPath) geo::checkCanWrite(*jsonPath, "--json");
+  if (framesPath) geo::checkCanWrite(*framesPath, "--frames-csv");
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
   const double fov = ro.fovDeg;
@@ -79,21 +88,12 @@ int runBench(const Args& a) {
                                                   : reference::LodRule::Exact;
   lodOpt.lodBias = ro.lodBias;
   lodOpt.heightScale = ro.heightScale;
-  std::ofstream csv, json;
-  if (auto c = a.get("--csv")) csv.open(*c);
-  if (auto j = a.get("--json")) {
-    json.open(*j);
-    if (!json) throw fileError(*j, "cannot write");
-  }
+  std::ostringstream csv, frames;  // frames: one row per frame: where the time went, what moved, the stall test
   nlohmann::json runs = nlohmann::json::array();  // one object per resolution
-  std::ofstream frames;                           // one row per frame: where the time went, what moved, the stall test
-  if (auto fc = a.get("--frames-csv")) {
-    frames.open(*fc);
-    if (!frames) throw Error(*fc + ": cannot write");
+  if (framesPath)
     frames << "width,height,frame,wall_ms,host_ms,gpu_ms,tiles_loaded,tiles_uploaded,pending,l_low_centre,l_want,stall,"
               "centre_col,centre_row,centre_from_hit\n";
-  }
-  if (csv)
+  if (csvPath)
     csv << "store,flight,width,height,frames,min_fps,avg_fps,p50_ms,p99_ms,max_ms,gpu_p50_ms,gpu_p99_ms,tiles_loaded,"
            "mib_uploaded,stall_frames,stall_pct,failed_tiles,host_p99_ms,host_max_ms,gpu_max_ms,jumps,centre_from_hit,"
            "renderer\n";
@@ -134,7 +134,7 @@ int runBench(const Args& a) {
       const glm::dvec3 p{ft.centreCol, ft.centreRow, ft.centreZ};
       const int want = reference::lodOptimal(cam, p, m, lodOpt);
       stalls += ft.lowAtCentre > want ? 1 : 0;
-      if (frames)
+      if (framesPath)
         frames << w << "," << h << "," << i << "," << ft.wallMs << "," << ft.hostMs << "," << ft.gpuMs << ","
                << ft.residency.tilesLoaded << "," << ft.residency.tilesUploaded << "," << ft.residency.pending << ","
                << ft.lowAtCentre << "," << want << "," << (ft.lowAtCentre > want ? 1 : 0) << "," << ft.centreCol << ","
@@ -174,7 +174,7 @@ int runBench(const Args& a) {
         percentile(gpu, 0.99), gpuMax, tilesLoaded, double(bytes) / 1048576.0, stalls,
         100.0 * double(stalls) / double(n));
     std::fflush(stdout);
-    if (csv)
+    if (csvPath)
       csv << store.path() << "," << *a.get("--flight") << "," << w << "," << h << "," << n << "," << minFps << ","
           << avgFps << "," << percentile(wall, 0.5) << "," << percentile(wall, 0.99) << "," << maxMs << ","
           << percentile(gpu, 0.5) << "," << percentile(gpu, 0.99) << "," << tilesLoaded << ","
@@ -196,7 +196,10 @@ int runBench(const Args& a) {
                     {"failed_tiles", failed},
                     {"renderer", ctx.renderer()}});
   }
-  if (json) json << runs.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  if (csvPath) geo::writeFileAtomically(*csvPath, csv.str());
+  if (framesPath) geo::writeFileAtomically(*framesPath, frames.str());
+  if (jsonPath)
+    geo::writeFileAtomically(*jsonPath, runs.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   std::printf(
       "\nframe time = residency update + uploads + cast, ending with glFinish (wall clock); %d unmeasured warm-up "
       "casts first\n",

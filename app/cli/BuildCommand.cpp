@@ -1,6 +1,7 @@
 // terracast build SRC -o STORE: a source raster -> max-pyramid tile store, out of core.
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "clipmap/ColorLayer.h"
 #include "clipmap/PyramidBuilder.h"
 #include "clipmap/Store.h"
+#include "clipmap/StoreDirectory.h"
 #include "geo/Error.h"
 #include "layers/ColorImage.h"
 #include "layers/Colormap.h"
@@ -21,9 +23,7 @@ namespace tc::cli {
 
 namespace {
 
-bool sameCrs(const geo::Crs& a, const geo::Crs& b) {
-  return a.kind == b.kind && (a.kind == geo::CrsKind::Geographic || (a.zone == b.zone && a.north == b.north));
-}
+using clipmap::sameCrs;
 
 /// --color IMG and its options -> the colour image, read and checked before anything is built.
 layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
@@ -70,13 +70,39 @@ layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
   return ci;
 }
 
+/// The colour layer's name: --color-name, else the image's file name. It becomes a directory
+/// name (STORE/color/NAME.tcs), so it is checked before anything is read or built.
 std::string colorName(const Args& a) {
-  std::string name = a.get("--color-name").value_or(std::filesystem::path(*a.get("--color")).stem().string());
+  const bool given = a.get("--color-name").has_value();
+  const std::string name = a.get("--color-name").value_or(std::filesystem::path(*a.get("--color")).stem().string());
+  std::string shown;  // control bytes are never echoed to the terminal
+  for (char c : name.substr(0, 80)) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", unsigned(static_cast<unsigned char>(c)));
+    shown += std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c) : std::string(hex);
+  }
+  if (name.size() > 80) shown += "...";
+  const std::string what = given
+                               ? "--color-name: '" + shown + "'"
+                               : "the colour layer name '" + shown + "' (from the image's file name; set --color-name)";
+  constexpr size_t kMaxName = 64;
+  if (name.empty())
+    throw Error(given ? "--color-name: empty; give a name (letters, digits, '-' and '_')" : what + " is empty");
+  if (name.size() > kMaxName) throw Error(what + " is longer than 64 characters");
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
-      throw Error("--color-name: '" + name + "' may use letters, digits, '-' and '_' only");
+      throw Error(what + " may use letters, digits, '-' and '_' only");
   return name;
 }
+
+/// Removes a directory tree when it goes out of scope (a colour layer's working directory).
+struct RemoveOnExit {
+  std::string dir;
+  ~RemoveOnExit() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+};
 
 }  // namespace
 
@@ -89,11 +115,13 @@ int runBuild(const Args& a) {
         "without SRC, --color adds a layer to an existing STORE");
   const std::string out = *a.get("-o");
   const int colorTile = a.integer("--color-tile-size", 512);
+  const std::atomic<bool>* cancel = catchBuildSignals();
   if (colorOnly) {
+    const std::string name = colorName(a);
     const clipmap::Store store = clipmap::Store::open(out);
     const layers::ColorImage ci = readColorOption(a, store.manifest().crs);
-    const std::string dir = clipmap::colorLayerDir(out, colorName(a));
-    const clipmap::BuildStats cs = clipmap::buildColorLayer(ci, dir, colorTile, a.has("--force"));
+    const std::string dir = clipmap::colorLayerDir(out, name);
+    const clipmap::BuildStats cs = clipmap::buildColorLayer(ci, dir, colorTile, a.has("--force"), cancel);
     if (!a.has("--quiet"))
       std::printf("%s: colour layer %lld x %lld texels, %d levels, %lld tiles, %.1f MiB\n", dir.c_str(),
                   (long long)ci.width, (long long)ci.height, cs.levels, (long long)cs.tiles,
@@ -106,47 +134,41 @@ int runBuild(const Args& a) {
   so.zFactor = a.number("--z-factor", 1.0);
   if (a.has("--band") && so.band < 1) throw Error("--band must be >= 1");
   if (!(so.zFactor > 0)) throw Error("--z-factor must be positive");
+  const std::string colorDirName = a.get("--color") ? colorName(a) : "";
   std::unique_ptr<layers::RasterSource> source = openSyntheticSpec(src);
   if (!source) source = layers::openGdalSource(src, so);
   // The colour layer is read and checked before the heights are built, so bad colour input
   // leaves nothing behind.
   std::optional<layers::ColorImage> color;
-  std::string colorDirName;
-  if (a.get("--color")) {
-    color = readColorOption(a, source->georef().crs());
-    colorDirName = colorName(a);
-  }
-  // The colour layer first, in a sibling directory: if it fails, the destination is untouched.
+  if (a.get("--color")) color = readColorOption(a, source->georef().crs());
+  // The colour layer first, in a sibling working directory (removed whatever happens: it never
+  // opens as a store, clipmap::isPartialPath), then moved into the heights' working directory
+  // before that is published: the store appears with its colour layer at once, or not at all.
+  RemoveOnExit colorWork;
   std::string colorTmp;
   clipmap::BuildStats colorStats;
   if (color) {
     std::string base = out;
     while (base.size() > 1 && base.back() == '/') base.pop_back();
-    colorTmp = base + ".color-partial-" + std::to_string(::getpid()) + "/" + colorDirName + ".tcs";
-    colorStats = clipmap::buildColorLayer(*color, colorTmp, colorTile, true);
+    colorWork.dir = base + ".color-partial-" + std::to_string(::getpid());
+    colorTmp = colorWork.dir + "/" + colorDirName + ".tcs";
+    colorStats = clipmap::buildColorLayer(*color, colorTmp, colorTile, true, cancel);
   }
-  try {
-    buildHeights(*source, a);
-  } catch (...) {
-    if (color) {
-      std::error_code ec;
-      std::filesystem::remove_all(std::filesystem::path(colorTmp).parent_path(), ec);
-    }
-    throw;
-  }
-  if (color) {
-    // Built beside the heights' destination first, moved in once the heights are in place.
-    const std::string dir = clipmap::colorLayerDir(out, colorDirName);
+  buildHeights(*source, a, [&](const std::string& tmp) {
+    if (!color) return;
+    const std::string dir = clipmap::colorLayerDir(tmp, colorDirName);
     std::error_code ec;
+    std::filesystem::remove_all(dir, ec);  // a layer of that name kept from the old store
     std::filesystem::create_directories(std::filesystem::path(dir).parent_path(), ec);
     std::filesystem::rename(colorTmp, dir, ec);
-    std::filesystem::remove_all(std::filesystem::path(colorTmp).parent_path());
-    if (ec) throw fileError(dir, "cannot move the colour layer into place: " + ec.message());
-    if (!a.has("--quiet"))
-      std::printf("%s: colour layer %lld x %lld texels, %d levels, %lld tiles, %.1f MiB\n", dir.c_str(),
-                  (long long)color->width, (long long)color->height, colorStats.levels, (long long)colorStats.tiles,
-                  double(colorStats.bytes) / 1048576.0);
-  }
+    if (ec)
+      throw fileError(clipmap::colorLayerDir(out, colorDirName),
+                      "cannot move the colour layer into place: " + ec.message());
+  });
+  if (color && !a.has("--quiet"))
+    std::printf("%s: colour layer %lld x %lld texels, %d levels, %lld tiles, %.1f MiB\n",
+                clipmap::colorLayerDir(out, colorDirName).c_str(), (long long)color->width, (long long)color->height,
+                colorStats.levels, (long long)colorStats.tiles, double(colorStats.bytes) / 1048576.0);
   return 0;
 }
 

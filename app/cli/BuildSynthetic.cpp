@@ -36,14 +36,21 @@ std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec)
   return layers::isSyntheticSpec(spec) ? layers::openSyntheticSource(spec) : nullptr;
 }
 
-clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a) {
+const std::atomic<bool>* catchBuildSignals() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::signal(SIGHUP, onSignal);  // the terminal closed: as Ctrl-C
+  return &gCancel;
+}
+
+clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
+                                 const std::function<void(const std::string& tmp)>& beforePublish) {
   const std::string out = *a.get("-o");
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512);
   bo.force = a.has("--force");
-  bo.cancel = &gCancel;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  bo.cancel = catchBuildSignals();
+  bo.beforePublish = beforePublish;
   const bool bar = !a.has("--quiet") && ::isatty(2);
   const auto t0 = std::chrono::steady_clock::now();
   if (bar)

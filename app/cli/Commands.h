@@ -1,5 +1,7 @@
 #pragma once
 // The commands' entry points (declared with their options in Commands.cpp).
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,7 +31,11 @@ const std::vector<OptionDecl>& buildHeightOptions();
 std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec);
 /// Builds the heights of `source` into -o with --tile-size and --force: a progress bar on a
 /// terminal, Ctrl-C stops cleanly, a summary line unless --quiet. Throws tc::Error.
-clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a);
+clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
+                                 const std::function<void(const std::string& tmp)>& beforePublish = {});
+/// From now on SIGINT, SIGTERM and SIGHUP only set the returned flag, which the builders poll:
+/// an interrupted build removes its working directories and fails with "... interrupted".
+const std::atomic<bool>* catchBuildSignals();
 /// Frames of a flight sampled every `step` seconds, both ends included.
 int flightFrameCount(const geo::Flight& f, double step);
 }  // namespace tc::cli

@@ -1,5 +1,6 @@
 // `terracast render STORE --flight F -o frames/frame_%05d.png`: a flight's frames as PNGs.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 #include "geo/Flight.h"
 
@@ -20,14 +22,40 @@ namespace tc::cli {
 
 namespace {
 
-std::string framePath(const std::string& pattern, int i) {
-  char buf[4096];
-  if (pattern.find('%') != std::string::npos) {
-    std::snprintf(buf, sizeof buf, pattern.c_str(), i);
-    return buf;
+/// Where a flight's frames go: -o DIR (DIR/frame_00000.png, ...) or -o PATTERN.png with exactly
+/// one %d or %0Nd, the frame number (zero-padded to N digits). The pattern is parsed here and
+/// never handed to printf: %s or %n there read or write memory, %% made every frame one file.
+struct FramePattern {
+  std::string prefix, suffix;
+  size_t digits = 0;
+  std::string path(int i) const {
+    std::string n = std::to_string(i);
+    if (n.size() < digits) n.insert(0, digits - n.size(), '0');
+    return prefix + n + suffix;
   }
-  std::snprintf(buf, sizeof buf, "%s/frame_%05d.png", pattern.c_str(), i);
-  return buf;
+};
+
+FramePattern parseFramePattern(const std::string& o) {
+  const size_t p = o.find('%');
+  if (p == std::string::npos) return {o + "/frame_", ".png", 5};
+  const auto bad = [&](const std::string& why) {
+    return Error("-o: '" + o + "' " + why + "; give a directory or a PNG name with one %d or %0Nd (frames/f_%05d.png)");
+  };
+  size_t q = p + 1, digits = 0;
+  if (q < o.size() && o[q] == '0') {
+    size_t k = q + 1;
+    while (k < o.size() && std::isdigit(static_cast<unsigned char>(o[k]))) ++k;
+    if (k == q + 1 || k - q - 1 > 2) throw bad("has a '%0' without a width of 1 to 99 digits");
+    digits = size_t(std::stoi(o.substr(q + 1, k - q - 1)));
+    q = k;
+  }
+  if (q >= o.size() || o[q] != 'd') throw bad("has a '%' that is not %d or %0Nd");
+  FramePattern f{o.substr(0, p), o.substr(q + 1), digits};
+  if (f.suffix.find('%') != std::string::npos) throw bad("has more than one '%'");
+  const std::string png = ".png";
+  if (f.suffix.size() < png.size() || f.suffix.compare(f.suffix.size() - png.size(), png.size(), png) != 0)
+    throw bad("does not end in .png");
+  return f;
 }
 
 }  // namespace
@@ -43,7 +71,13 @@ int runRenderFlight(const Args& a) {
   const int w = ro.width, h = ro.height;
   const double fov = ro.fovDeg;
   const std::string pattern = *a.get("-o");
-  if (pattern.find('%') == std::string::npos) std::filesystem::create_directories(pattern);
+  const FramePattern frames = parseFramePattern(pattern);
+  if (pattern.find('%') == std::string::npos) {
+    std::error_code ec;
+    std::filesystem::create_directories(pattern, ec);
+    if (ec) throw fileError(pattern, "cannot create the frames' directory: " + ec.message());
+  }
+  geo::checkCanWrite(frames.path(0), "-o");  // before anything is rendered
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const geo::Georef g = store.manifest().georef();
   render::EglContext ctx;
@@ -53,7 +87,7 @@ int runRenderFlight(const Args& a) {
     const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);
     caster.step(cam);  // residency for this frame, as in a live flight
     const render::Frame f = caster.render(cam);
-    render::writePng(framePath(pattern, i), f);
+    render::writePng(frames.path(i), f);
   }
   if (!a.has("--quiet")) std::printf("%d frames written (%s)\n", n, pattern.c_str());
   return 0;

@@ -10,6 +10,7 @@
 #include "app/render/RayCaster.h"
 #include "app/render/Sidecar.h"
 #include "clipmap/Store.h"
+#include "geo/AtomicFile.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
 #include "geo/Goto.h"
@@ -89,6 +90,10 @@ int runRender(const Args& a) {
   if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
   if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
   if (a.has("--sidecar") && !a.get("-o")) throw Error("--sidecar writes PNG.json beside -o PNG: give -o");
+  // Where the outputs go is checked before anything is rendered (issue 11).
+  if (auto o = a.get("-o")) geo::checkCanWrite(*o, "-o");
+  if (auto e = a.get("--exr")) geo::checkCanWrite(*e, "--exr");
+  if (a.has("--sidecar")) geo::checkCanWrite(*a.get("-o") + ".json", "--sidecar");
   if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
   if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
     throw Error("give STORE and either --camera or --goto (see terracast render --help)");

@@ -1,47 +1,35 @@
 #include "app/render/ImageFiles.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <string_view>
+#include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 
 namespace tc::render {
 
 namespace {
 
-std::string tempNameFor(const std::string& path) {
-  // Same directory (so the rename is atomic), same extension (OIIO picks the writer by it).
-  const std::filesystem::path p(path);
-  std::string name = ".";
-  name += p.filename().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += p.extension().string();
-  return (p.parent_path() / name).string();
-}
-
+/// Encodes the image in memory (OIIO's IOVecOutput) and writes the bytes through an AtomicFile:
+/// OIIO's own file writes do not report a full disk (a truncated PNG came out with exit 0), ours
+/// check every write, fsync and rename (issue 11).
 void writeImage(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
-  const std::string tmp = tempNameFor(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw fileError(path, "no image writer for this file type (" + OIIO::geterror() + ")");
-  bool ok = out->open(tmp, spec) && out->write_image(type, data);
+  if (!out->supports("ioproxy"))
+    throw fileError(path, std::string(out->format_name()) + " writer cannot write to memory");
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  bool ok = out->set_ioproxy(&proxy) && out->open(path, spec) && out->write_image(type, data);
   std::string err = ok ? "" : out->geterror();
   ok = out->close() && ok;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw fileError(path, "cannot write image: " + (err.empty() ? out->geterror() : err));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw fileError(path, "cannot write image: " + ec.message());
-  }
+  if (!ok) throw fileError(path, "cannot encode the image: " + (err.empty() ? out->geterror() : err));
+  geo::writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace

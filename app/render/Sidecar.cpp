@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 
 namespace tc::render {
@@ -115,18 +116,7 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
   absolute(opts.colormap);
   absolute(opts.display.config);
   j["options"] = optionsToJson(opts);
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << '\n';
-    f.close();
-    if (!f) {
-      std::filesystem::remove(tmp, ec);
-      throw fileError(path, "cannot write the sidecar");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw fileError(path, "cannot write the sidecar: " + ec.message());
+  geo::writeFileAtomically(path, j.dump(2) + "\n");
 }
 
 Sidecar readSidecar(const std::string& path) {

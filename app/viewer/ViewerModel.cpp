@@ -35,7 +35,15 @@ ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions opti
   ro_.streaming = true;
 }
 
-ViewerModel::~ViewerModel() = default;
+ViewerModel::~ViewerModel() {
+  if (record_) {  // quit while recording: the flight so far is kept, as it was recorded
+    try {
+      record_->commit();
+    } catch (const Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+    }
+  }
+}
 
 void ViewerModel::startRendering() { caster_ = std::make_unique<render::RayCaster>(store_, ro_); }
 
@@ -180,20 +188,26 @@ void ViewerModel::advance(double dt) {
     pose_ = playback_->at(playback_->startTime() + playT_);
     if (playT_ >= playback_->duration()) playback_.reset();
   }
-  if (record_.is_open()) {
-    record_ << geo::Flight::csvRow(recordT_, pose_);
+  if (record_) {
+    try {
+      record_->write(geo::Flight::csvRow(recordT_, pose_));
+    } catch (const Error& e) {  // e.g. the disk is full: the recording stops, its temporary is gone
+      std::fprintf(stderr, "%s (recording stopped, nothing written)\n", e.what());
+      record_.reset();
+    }
     recordT_ += dt;
   }
 }
 
 bool ViewerModel::toggleRecording(const std::string& path) {
-  if (record_.is_open()) {
-    record_.close();
+  if (record_) {
+    const std::unique_ptr<geo::AtomicFile> f = std::move(record_);
+    f->commit();  // tc::Error naming the file if it cannot be completed
     return false;
   }
-  record_.open(path);
-  if (!record_) throw fileError(path, "cannot write the flight");
-  record_ << "# recorded by terracast view on " << store_.path() << "\n" << geo::Flight::csvHeader();
+  auto f = std::make_unique<geo::AtomicFile>(path);
+  f->write("# recorded by terracast view on " + store_.path() + "\n" + geo::Flight::csvHeader());
+  record_ = std::move(f);
   recordPath_ = path;
   recordT_ = 0;
   return true;

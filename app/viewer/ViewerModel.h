@@ -6,7 +6,6 @@
 // render::RayCaster, so every method that renders or probes runs on the GL thread; without a
 // caster (before startRendering) the options and the pose still work, and probing finds nothing.
 
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +14,7 @@
 #include "app/render/RayCaster.h"
 #include "app/render/RenderOptions.h"
 #include "clipmap/Store.h"
+#include "geo/AtomicFile.h"
 #include "geo/Camera.h"
 #include "geo/Flight.h"
 #include "geo/Goto.h"
@@ -90,7 +90,7 @@ class ViewerModel {
   /// Starts recording the flight to `path` (the flight CSV format), or stops a recording; true
   /// when recording now.
   bool toggleRecording(const std::string& path);
-  bool recording() const { return record_.is_open(); }
+  bool recording() const { return record_ != nullptr; }
   const std::string& recordPath() const { return recordPath_; }
   /// Plays a flight file (tc::Error if it cannot be read).
   void play(const std::string& path);
@@ -110,7 +110,7 @@ class ViewerModel {
   glm::dvec3 pivot_{0};
   std::optional<geo::GotoPath> anim_;  // an animated goto in progress
   double animT_ = 0;
-  std::ofstream record_;  // one row per frame
+  std::unique_ptr<geo::AtomicFile> record_;  // one row per frame; appears under its name when stopped
   std::string recordPath_;
   double recordT_ = 0;
   std::optional<geo::Flight> playback_;
