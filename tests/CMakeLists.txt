@@ -77,3 +77,8 @@ tc_test(test_extremes gpu test_extremes.cpp)  # issue 11: extreme cameras agains
 target_link_libraries(test_extremes PRIVATE tc_bench tc_render tc_refcast tc_clipmap tc_layers)
 # The fuzz targets' corpus replays (fuzz_corpus_*, label unit); the libFuzzer binaries with -DTC_FUZZ=ON.
 add_subdirectory(fuzz)
+tc_test(test_hostile_files unit test_hostile_files.cpp)  # issue 11, the writing side (runs the binary)
+target_link_libraries(test_hostile_files PRIVATE tc_clipmap)
+add_dependencies(test_hostile_files terracast)
+tc_test(test_hostile_files_gpu gpu test_hostile_files_gpu.cpp)  # issue 11: full disk while rendering (llvmpipe)
+add_dependencies(test_hostile_files_gpu terracast)
