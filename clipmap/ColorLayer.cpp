@@ -2,17 +2,20 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "clipmap/Crc32.h"
 #include "clipmap/Manifest.h"
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 #include "layers/Colormap.h"
 
 namespace fs = std::filesystem;
@@ -56,10 +59,33 @@ std::string colorLayerDir(const std::string& storeDir, const std::string& name) 
 
 std::vector<std::string> listColorLayers(const std::string& storeDir) {
   std::vector<std::string> out;
+  const std::string dir = storeDir + "/color";
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) {
+    if (errno == ENOENT) return out;  // no colour layers
+    throw openError(dir, "directory of colour layers", errno);
+  }
+  if (!S_ISDIR(st.st_mode)) return out;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(storeDir + "/color", ec))
-    if (e.is_directory() && e.path().extension() == ".tcs" && fs::exists(e.path() / kManifestName))
-      out.push_back(e.path().stem().string());
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::directory_entry& e = *it;
+    if (e.path().extension() != ".tcs") continue;
+    // A layer is a directory with a manifest; a link loop (or an unreadable entry) where a layer
+    // would be is an error, not an absent layer.
+    const std::string p = e.path().string();
+    if (::stat(p.c_str(), &st) != 0) {
+      if (errno == ENOENT) continue;  // a dangling link: no layer
+      throw openError(p, "colour layer", errno);
+    }
+    if (!S_ISDIR(st.st_mode)) continue;
+    const std::string mp = p + "/" + kManifestName;
+    if (::stat(mp.c_str(), &st) != 0) {
+      if (errno == ENOENT) continue;  // not a layer (yet)
+      throw openError(mp, "store manifest", errno);
+    }
+    out.push_back(e.path().stem().string());
+  }
+  if (ec) throw fileError(dir, "cannot list the colour layers: " + ec.message());
   std::sort(out.begin(), out.end());
   return out;
 }

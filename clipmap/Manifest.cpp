@@ -1,27 +1,39 @@
 #include "clipmap/Manifest.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+#include <string_view>
 
 #include "geo/Error.h"
 
 namespace tc::clipmap {
 
+namespace {
+
+/// ceil(v / 2^shift) for v >= 0, without the overflow of (v + 2^shift - 1) >> shift.
+int64_t ceilShift(int64_t v, int shift) {
+  if (shift >= 63) return v > 0 ? 1 : 0;
+  const int64_t q = v >> shift;
+  return q + ((v & ((int64_t(1) << shift) - 1)) != 0 ? 1 : 0);
+}
+
+}  // namespace
+
 int levelCountFor(int64_t width, int64_t height, int tileW, int tileH) {
   int levels = 1;
-  while ((width + (int64_t(1) << (levels - 1)) - 1) >> (levels - 1) > tileW ||
-         (height + (int64_t(1) << (levels - 1)) - 1) >> (levels - 1) > tileH)
-    ++levels;
+  while (levels < 64 && (ceilShift(width, levels - 1) > tileW || ceilShift(height, levels - 1) > tileH)) ++levels;
   return levels;
 }
 
 LevelInfo levelInfoFor(int64_t width, int64_t height, int tileW, int tileH, int level) {
   LevelInfo li;
-  const int64_t s = int64_t(1) << level;
-  li.width = (width + s - 1) / s;
-  li.height = (height + s - 1) / s;
+  li.width = ceilShift(width, level);
+  li.height = ceilShift(height, level);
   li.tilesX = int((li.width + tileW - 1) / tileW);
   li.tilesY = int((li.height + tileH - 1) / tileH);
   return li;
@@ -62,10 +74,12 @@ std::string Manifest::serialize() const {
   std::ostringstream o;
   o << "terracast-store " << version << "\n";
   if (texel != Texel::F32) o << "texel " << toString(texel) << "\n";
-  o << "source " << source << "\n";
+  // Free text is written printable() and cut to what parse reads back: a source path with a
+  // newline in it cannot break the record structure.
+  o << "source " << printable(source).substr(0, kMaxManifestTextBytes) << "\n";
   o << "crs " << crsToken(crs) << "\n";
   o << "epsg " << crs.epsg << "\n";
-  o << "crs-name " << crs.name << "\n";
+  o << "crs-name " << printable(crs.name).substr(0, kMaxManifestTextBytes) << "\n";
   o << "geotransform " << fmt(transform.x0) << " " << fmt(transform.dx) << " " << fmt(transform.y0) << " "
     << fmt(transform.dy) << "\n";
   o << "size " << width << " " << height << "\n";
@@ -88,161 +102,257 @@ std::string Manifest::serialize() const {
   return o.str();
 }
 
-Manifest Manifest::parse(const std::string& path, const std::string& text) {
-  Manifest m;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
-  auto fail = [&](const std::string& why) -> Error {
-    return fileError(path, "line " + std::to_string(lineNo) + ": " + why);
-  };
-  auto next = [&](const char* key) -> std::istringstream {
-    if (!std::getline(in, line)) throw fail(std::string("unexpected end, expected '") + key + "'");
-    ++lineNo;
-    std::istringstream ls(line);
-    std::string k;
-    ls >> k;
-    if (k != key) throw fail(std::string("expected '") + key + "', found '" + k + "'");
-    return ls;
-  };
-  auto num = [&](std::istringstream& ls, auto& v, const char* what) {
-    std::string tok;
-    if (!(ls >> tok)) throw fail(std::string("missing ") + what);
-    try {
-      size_t used = 0;
-      if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
-        v = static_cast<std::decay_t<decltype(v)>>(tok == "nan" ? NAN : std::stod(tok, &used));
-      else
-        v = static_cast<std::decay_t<decltype(v)>>(std::stoll(tok, &used));
-      if (tok != "nan" && used != tok.size()) throw std::invalid_argument(tok);
-    } catch (const std::exception&) {
-      throw fail(std::string("bad ") + what + " '" + tok + "'");
+
+namespace {
+
+// Bounds on the records (docs/STORE.md "Reading"): a record is at most kMaxLineBytes, a tile
+// record at least kMinTileRecordBytes ("t 0 0 nan nan 00000000\n") and, as written, at most
+// kMaxTileRecordBytes (two 10-digit indices, two %.17g floats, the CRC); a level record at most
+// kMaxLevelRecordBytes.
+constexpr size_t kMaxLineBytes = kMaxManifestTextBytes + 64;
+constexpr uint64_t kMinTileRecordBytes = 23, kMaxTileRecordBytes = 100, kMaxLevelRecordBytes = 160;
+constexpr int64_t kMaxGridSide = std::numeric_limits<int32_t>::max();  // what GDAL can address
+constexpr int kMaxTileSize = 8192;
+
+std::string quoted(std::string_view s) { return "'" + printable(s.substr(0, 64)) + (s.size() > 64 ? "...'" : "'"); }
+
+/// The manifest's text a record (line) at a time, with the errors "PATH: line N: problem".
+/// Reads nothing it has not checked; allocates nothing from a count the text has not yet proven.
+class Records {
+ public:
+  Records(const std::string& path, std::string_view text) : path_(path), text_(text) {}
+
+  Error fail(const std::string& why) const { return fileError(path_, "line " + std::to_string(line_) + ": " + why); }
+  size_t consumed() const { return pos_; }
+  size_t remaining() const { return text_.size() - pos_; }
+  /// Whether the next record starts with "KEY ".
+  bool peek(std::string_view key) const {
+    const std::string_view rest = text_.substr(pos_);
+    return rest.size() > key.size() && rest.substr(0, key.size()) == key && rest[key.size()] == ' ';
+  }
+
+  /// The next record, which must be `key` followed by exactly `count` fields (single spaces).
+  const std::vector<std::string_view>& next(std::string_view key, size_t count) {
+    const std::string_view l = line(key);
+    fields_.clear();
+    size_t p = 0;
+    while (true) {
+      const size_t q = l.find(' ', p);
+      fields_.push_back(l.substr(p, q == std::string_view::npos ? std::string_view::npos : q - p));
+      if (q == std::string_view::npos) break;
+      p = q + 1;
     }
-  };
+    if (fields_[0] != key) throw fail("expected '" + std::string(key) + "', found " + quoted(fields_[0]));
+    for (const std::string_view f : fields_)
+      if (f.empty()) throw fail("fields must be separated by single spaces");
+    if (fields_.size() != count + 1)
+      throw fail("'" + std::string(key) + "' takes " + std::to_string(count) + " field" + (count == 1 ? "" : "s") +
+                 ", found " + std::to_string(fields_.size() - 1));
+    fields_.erase(fields_.begin());
+    return fields_;
+  }
+  /// The next record, `key` and then free text (the rest of the line, possibly empty).
+  std::string nextText(std::string_view key) {
+    const std::string_view l = line(key);
+    if (l == key) return {};
+    if (l.size() <= key.size() || l.substr(0, key.size()) != key || l[key.size()] != ' ')
+      throw fail("expected '" + std::string(key) + "', found " + quoted(l.substr(0, l.find(' '))));
+    const std::string_view rest = l.substr(key.size() + 1);
+    if (rest.size() > kMaxManifestTextBytes)
+      throw fail("'" + std::string(key) + "' is longer than " + std::to_string(kMaxManifestTextBytes) + " bytes");
+    return std::string(rest);
+  }
+
+  template <class T>
+  T integer(std::string_view tok, const char* what, T lo, T hi) const {
+    T v{};
+    const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+    if (ec == std::errc::result_out_of_range || (ec == std::errc() && end == tok.data() + tok.size() && (v < lo || v > hi)))
+      throw fail(std::string(what) + " " + quoted(tok) + " is out of range " + std::to_string(lo) + " .. " +
+                 std::to_string(hi));
+    if (ec != std::errc() || end != tok.data() + tok.size()) throw fail(std::string("bad ") + what + " " + quoted(tok));
+    return v;
+  }
+  /// A number as written by %.17g, or nan; finite unless allowNan (then finite or NaN).
+  double real(std::string_view tok, const char* what, bool allowNan = false) const {
+    double v = 0;
+    const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+    if (ec != std::errc() || end != tok.data() + tok.size()) throw fail(std::string("bad ") + what + " " + quoted(tok));
+    if (!(std::isfinite(v) || (allowNan && std::isnan(v))))
+      throw fail(std::string(what) + " " + quoted(tok) + " is not a finite number");
+    return v;
+  }
+
+ private:
+  /// The next line without its '\n'; throws at the end of the text.
+  std::string_view line(std::string_view key) {
+    if (pos_ >= text_.size()) throw fail("unexpected end, expected '" + std::string(key) + "'");
+    ++line_;
+    size_t e = text_.find('\n', pos_);
+    if (e == std::string_view::npos) e = text_.size();
+    if (e - pos_ > kMaxLineBytes) throw fail("longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    const std::string_view l = text_.substr(pos_, e - pos_);
+    pos_ = std::min(e + 1, text_.size());
+    return l;
+  }
+
+  const std::string& path_;
+  std::string_view text_;
+  size_t pos_ = 0;
+  int line_ = 0;
+  std::vector<std::string_view> fields_;
+};
+
+/// The records before the first `level`, each checked on its own and against the others.
+void parseHeader(Records& r, Manifest& m) {
   {
-    auto ls = next("terracast-store");
-    num(ls, m.version, "format version");
+    const auto& f = r.next("terracast-store", 1);
+    m.version = r.integer(f[0], "format version", 0, std::numeric_limits<int>::max());
     if (m.version != kStoreFormatVersion)
-      throw fail("format version " + std::to_string(m.version) + " is not supported (this build reads " +
-                 std::to_string(kStoreFormatVersion) + ")");
+      throw r.fail("format version " + std::to_string(m.version) + " is not supported (this build reads " +
+                   std::to_string(kStoreFormatVersion) + ")");
   }
-  {
-    // Optional: "texel rgba8-srgb" (colour layers); absent = float32 heights.
-    const auto pos = in.tellg();
-    std::string peek;
-    if (std::getline(in, peek) && peek.rfind("texel ", 0) == 0) {
-      ++lineNo;
-      const std::string t = peek.substr(6);
-      if (t == "rgba8-srgb")
-        m.texel = Texel::Rgba8Srgb;
-      else if (t == "f32")
-        m.texel = Texel::F32;
-      else
-        throw fail("unknown texel type '" + t + "'");
-    } else {
-      in.clear();
-      in.seekg(pos);
-    }
+  if (r.peek("texel")) {  // optional: "texel rgba8-srgb" (colour layers); absent = float32 heights
+    const auto& f = r.next("texel", 1);
+    if (f[0] == "rgba8-srgb")
+      m.texel = Texel::Rgba8Srgb;
+    else if (f[0] == "f32")
+      m.texel = Texel::F32;
+    else
+      throw r.fail("unknown texel type " + quoted(f[0]));
   }
+  m.source = r.nextText("source");
   {
-    auto ls = next("source");
-    std::getline(ls >> std::ws, m.source);
-  }
-  {
-    auto ls = next("crs");
-    std::string kind;
-    ls >> kind;
-    if (kind == "geographic") {
-      m.crs.kind = geo::CrsKind::Geographic;
-    } else if (kind == "utm" || kind == "ups") {
-      m.crs.kind = kind == "utm" ? geo::CrsKind::Utm : geo::CrsKind::Ups;
-      if (kind == "utm") num(ls, m.crs.zone, "UTM zone");
-      std::string h;
-      ls >> h;
-      if (h != "N" && h != "S") throw fail("bad hemisphere '" + h + "'");
+    const std::string kind = r.peek("crs utm") ? "utm" : r.peek("crs ups") ? "ups" : "geographic";
+    const auto& f = r.next("crs", kind == "utm" ? 3 : kind == "ups" ? 2 : 1);
+    if (f[0] != kind) throw r.fail("unknown crs " + quoted(f[0]) + " (geographic, utm ZONE N|S or ups N|S)");
+    m.crs.kind = kind == "utm" ? geo::CrsKind::Utm : kind == "ups" ? geo::CrsKind::Ups : geo::CrsKind::Geographic;
+    if (kind == "utm") m.crs.zone = r.integer(f[1], "UTM zone", 1, 60);
+    if (kind != "geographic") {
+      const std::string_view h = f.back();
+      if (h != "N" && h != "S") throw r.fail("bad hemisphere " + quoted(h) + " (N or S)");
       m.crs.north = h == "N";
-      if (kind == "utm" && (m.crs.zone < 1 || m.crs.zone > 60)) throw fail("bad UTM zone");
-    } else {
-      throw fail("unknown crs '" + kind + "'");
+    }
+  }
+  m.crs.epsg = r.integer(r.next("epsg", 1)[0], "EPSG code", 0, std::numeric_limits<int>::max());
+  m.crs.name = r.nextText("crs-name");
+  {
+    const auto& f = r.next("geotransform", 4);
+    m.transform = {r.real(f[0], "x0"), r.real(f[1], "dx"), r.real(f[2], "y0"), r.real(f[3], "dy")};
+  }
+  {
+    const auto& f = r.next("size", 2);
+    m.width = r.integer(f[0], "width", int64_t(1), kMaxGridSide);
+    m.height = r.integer(f[1], "height", int64_t(1), kMaxGridSide);
+    try {
+      (void)m.georef();
+    } catch (const std::exception& e) {
+      throw r.fail(std::string("bad georeference: ") + e.what());
     }
   }
   {
-    auto ls = next("epsg");
-    num(ls, m.crs.epsg, "EPSG code");
+    const auto& f = r.next("tile-size", 2);
+    m.tileW = r.integer(f[0], "tile width", 2, kMaxTileSize);
+    m.tileH = r.integer(f[1], "tile height", 2, kMaxTileSize);
+    if (m.tileW % 2 || m.tileH % 2) throw r.fail("tile sizes must be even");
   }
   {
-    auto ls = next("crs-name");
-    std::getline(ls >> std::ws, m.crs.name);
+    const int levels = r.integer(r.next("levels", 1)[0], "level count", 1, 64);
+    if (levels != levelCountFor(m.width, m.height, m.tileW, m.tileH))
+      throw r.fail("level count " + std::to_string(levels) + " does not match the grid and tile size (" +
+                   std::to_string(levelCountFor(m.width, m.height, m.tileW, m.tileH)) + ")");
+    // The level grids follow from the size and the tile size; the level records must repeat them.
+    for (int l = 0; l < levels; ++l) m.levels.push_back(levelInfoFor(m.width, m.height, m.tileW, m.tileH, l));
   }
   {
-    auto ls = next("geotransform");
-    num(ls, m.transform.x0, "x0");
-    num(ls, m.transform.dx, "dx");
-    num(ls, m.transform.y0, "y0");
-    num(ls, m.transform.dy, "dy");
+    const auto& f = r.next("height-range", 2);
+    m.hMinM = r.real(f[0], "H_min");
+    m.hMaxM = r.real(f[1], "H_max");
+    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    if (std::abs(m.hMinM) > kFloatMax || std::abs(m.hMaxM) > kFloatMax)
+      throw r.fail("height range beyond float32 (the texels' type)");
+    if (!(m.hMinM <= m.hMaxM)) throw r.fail("H_min " + quoted(f[0]) + " is above H_max " + quoted(f[1]));
   }
-  {
-    auto ls = next("size");
-    num(ls, m.width, "width");
-    num(ls, m.height, "height");
-  }
-  {
-    auto ls = next("tile-size");
-    num(ls, m.tileW, "tile width");
-    num(ls, m.tileH, "tile height");
-    if (m.tileW < 2 || m.tileH < 2 || m.tileW % 2 || m.tileH % 2 || m.tileW > 8192 || m.tileH > 8192)
-      throw fail("bad tile size");
-  }
-  int levelCount = 0;
-  {
-    auto ls = next("levels");
-    num(ls, levelCount, "level count");
-  }
-  if (m.width <= 0 || m.height <= 0) throw fail("empty grid");
-  if (levelCount != levelCountFor(m.width, m.height, m.tileW, m.tileH))
-    throw fail("level count does not match the grid and tile size");
-  {
-    auto ls = next("height-range");
-    num(ls, m.hMinM, "H_min");
-    num(ls, m.hMaxM, "H_max");
-  }
-  for (int l = 0; l < levelCount; ++l) {
-    auto ls = next("level");
-    int idx = -1;
-    LevelInfo li;
-    num(ls, idx, "level index");
-    num(ls, li.width, "level width");
-    num(ls, li.height, "level height");
-    num(ls, li.tilesX, "tiles across");
-    num(ls, li.tilesY, "tiles down");
-    const LevelInfo want = levelInfoFor(m.width, m.height, m.tileW, m.tileH, l);
-    if (idx != l || li.width != want.width || li.height != want.height || li.tilesX != want.tilesX ||
-        li.tilesY != want.tilesY)
-      throw fail("level " + std::to_string(l) + " does not match the grid");
-    m.levels.push_back(li);
-    std::vector<TileInfo> tiles(size_t(li.tilesX) * size_t(li.tilesY));
-    for (int ty = 0; ty < li.tilesY; ++ty)
-      for (int tx = 0; tx < li.tilesX; ++tx) {
-        auto ts = next("t");
-        int x = -1, y = -1;
-        TileInfo& t = tiles[size_t(ty) * size_t(li.tilesX) + size_t(tx)];
-        num(ts, x, "tile x");
-        num(ts, y, "tile y");
-        num(ts, t.minM, "tile min");
-        num(ts, t.maxM, "tile max");
-        std::string crc;
-        ts >> crc;
-        char* end = nullptr;
-        t.crc = uint32_t(std::strtoul(crc.c_str(), &end, 16));
-        if (x != tx || y != ty || crc.size() != 8 || *end) throw fail("bad tile entry");
+}
+
+uint64_t tileCount(const Manifest& m) {
+  uint64_t n = 0;
+  for (const LevelInfo& li : m.levels) n += uint64_t(li.tilesX) * uint64_t(li.tilesY);
+  return n;
+}
+
+}  // namespace
+
+uint64_t Manifest::sizeLimit(const std::string& path, const std::string& head) {
+  Records r(path, head);
+  Manifest m;
+  parseHeader(r, m);
+  const uint64_t tiles = tileCount(m);  // < 2^61 (W, H < 2^31, tiles >= 2 x 2)
+  if (tiles > (kMaxManifestBytes - r.consumed()) / kMaxTileRecordBytes) return kMaxManifestBytes;
+  return std::min(kMaxManifestBytes, r.consumed() + m.levels.size() * kMaxLevelRecordBytes +
+                                         tiles * kMaxTileRecordBytes + sizeof("end\n"));
+}
+
+Manifest Manifest::parse(const std::string& path, const std::string& text) {
+  if (text.size() > kMaxManifestBytes)
+    throw fileError(path, "is " + std::to_string(text.size()) + " bytes, more than any store's manifest (at most " +
+                              std::to_string(kMaxManifestBytes) + ")");
+  Records r(path, text);
+  Manifest m;
+  parseHeader(r, m);
+  const bool heights = m.texel == Texel::F32;
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const LevelInfo& want = m.levels[size_t(l)];
+    const auto& f = r.next("level", 6);
+    const int idx = r.integer(f[0], "level index", 0, 63);
+    const int64_t w = r.integer(f[1], "level width", int64_t(0), kMaxGridSide);
+    const int64_t h = r.integer(f[2], "level height", int64_t(0), kMaxGridSide);
+    const int tx = r.integer(f[3], "tiles across", 0, std::numeric_limits<int>::max());
+    const int ty = r.integer(f[4], "tiles down", 0, std::numeric_limits<int>::max());
+    if (idx != l || w != want.width || h != want.height || tx != want.tilesX || ty != want.tilesY)
+      throw r.fail("level " + std::to_string(l) + " does not match the grid (expected level " + std::to_string(l) +
+                   " " + std::to_string(want.width) + " " + std::to_string(want.height) + " " +
+                   std::to_string(want.tilesX) + " " + std::to_string(want.tilesY) + ")");
+    if (f[5] != levelFileName(l, m.texel))
+      throw r.fail("level file " + quoted(f[5]) + " is not " + levelFileName(l, m.texel));
+    // Never allocate from a count before the text proves it: the tile records must be there.
+    const uint64_t n = uint64_t(want.tilesX) * uint64_t(want.tilesY);
+    if (n > r.remaining() / kMinTileRecordBytes)
+      throw r.fail("level " + std::to_string(l) + " has " + std::to_string(n) + " tiles, but the manifest ends " +
+                   std::to_string(r.remaining()) + " bytes later (truncated or not a store's manifest)");
+    std::vector<TileInfo> tiles(static_cast<size_t>(n));
+    for (int y = 0; y < want.tilesY; ++y)
+      for (int x = 0; x < want.tilesX; ++x) {
+        const auto& t = r.next("t", 5);
+        if (r.integer(t[0], "tile x", 0, std::numeric_limits<int>::max()) != x ||
+            r.integer(t[1], "tile y", 0, std::numeric_limits<int>::max()) != y)
+          throw r.fail("expected the record of tile " + std::to_string(x) + " " + std::to_string(y) + " of level " +
+                       std::to_string(l));
+        const double lo = r.real(t[2], "tile min", true), hi = r.real(t[3], "tile max", true);
+        if (std::isnan(lo) != std::isnan(hi)) throw r.fail("tile min and max must both be nan (an empty tile) or not");
+        if (!std::isnan(lo) && !(m.hMinM <= lo && lo <= hi && hi <= m.hMaxM))
+          throw r.fail("tile min/max " + quoted(t[2]) + " / " + quoted(t[3]) + " are not within the height range");
+        const std::string_view crc = t[4];
+        if (crc.size() != 8 || crc.find_first_not_of("0123456789abcdefABCDEF") != std::string_view::npos)
+          throw r.fail("bad CRC " + quoted(crc) + " (8 hex digits)");
+        TileInfo& ti = tiles[size_t(y) * size_t(want.tilesX) + size_t(x)];
+        ti.minM = float(lo);  // exact: within the float32 height range (or NaN)
+        ti.maxM = float(hi);
+        std::from_chars(crc.data(), crc.data() + crc.size(), ti.crc, 16);
       }
     m.tiles.push_back(std::move(tiles));
   }
-  next("end");
-  try {
-    (void)m.georef();
-  } catch (const std::exception& e) {
-    throw fileError(path, std::string("bad georeference: ") + e.what());
+  r.next("end", 0);
+  if (r.remaining() > 0) throw r.fail("text after 'end'");
+  if (heights) {
+    // H_min is the minimum of level 0, H_max the top tile's max (docs/STORE.md).
+    double lo = std::numeric_limits<double>::infinity();
+    for (const TileInfo& t : m.tiles[0])
+      if (!std::isnan(t.minM)) lo = std::min(lo, double(t.minM));
+    const double top = double(m.tiles.back()[0].maxM);
+    if (lo != m.hMinM || top != m.hMaxM)
+      throw fileError(path, "height-range " + fmt(m.hMinM) + " " + fmt(m.hMaxM) + " does not match the tiles' " +
+                                fmt(lo) + " " + fmt(top));
   }
   return m;
 }

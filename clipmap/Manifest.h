@@ -11,6 +11,12 @@ namespace tc::clipmap {
 
 constexpr int kStoreFormatVersion = 1;
 constexpr const char* kManifestName = "manifest.txt";
+/// A manifest's `source` and `crs-name` are at most this long (longer ones are cut on writing).
+constexpr size_t kMaxManifestTextBytes = 4096;
+/// Every record before the first `level` fits in this many bytes (Manifest::sizeLimit reads them).
+constexpr uint64_t kManifestHeadBytes = 16384;
+/// No manifest is longer (about 45 million tiles); a store that needs more is refused.
+constexpr uint64_t kMaxManifestBytes = uint64_t(4) << 30;
 
 struct LevelInfo {
   int64_t width = 0, height = 0;  ///< texels: ceil(W / 2^l) x ceil(H / 2^l)
@@ -53,8 +59,13 @@ struct Manifest {
   }
 
   std::string serialize() const;
-  /// Throws tc::Error "PATH: line N: problem" for anything malformed or inconsistent.
+  /// Throws tc::Error "PATH: line N: problem" for anything malformed or inconsistent: every
+  /// number range-checked, every record checked against the others (docs/STORE.md "Reading").
+  /// Takes any bytes: nothing but tc::Error leaves it, and it allocates no more than the text's size.
   static Manifest parse(const std::string& path, const std::string& text);
+  /// The most bytes a manifest can hold whose first kManifestHeadBytes (or fewer) are `head`:
+  /// what its grid's level and tile records can take. Throws as parse for a bad head.
+  static uint64_t sizeLimit(const std::string& path, const std::string& head);
 };
 
 }  // namespace tc::clipmap

@@ -7,7 +7,11 @@ namespace tc::clipmap {
 
 LevelWindow centredWindow(const Manifest& m, int level, int size, double col, double row) {
   const double s = std::ldexp(1.0, level);
-  return windowAround(m, level, size, int(std::floor(col / s / m.tileW)), int(std::floor(row / s / m.tileH)));
+  const LevelInfo& li = m.levels[size_t(level)];
+  // Clamped in double before the conversion: a far-off or NaN centre (an extreme camera) is no
+  // undefined int conversion; windowAround clamps the window into the level anyway.
+  auto tile = [](double t, int tiles) { return std::isnan(t) ? 0 : int(std::clamp(std::floor(t), -1.0, double(tiles))); };
+  return windowAround(m, level, size, tile(col / s / m.tileW, li.tilesX), tile(row / s / m.tileH, li.tilesY));
 }
 
 LevelWindow windowAround(const Manifest& m, int level, int size, int ctx, int cty) {
@@ -15,8 +19,8 @@ LevelWindow windowAround(const Manifest& m, int level, int size, int ctx, int ct
   LevelWindow w;
   w.ax = std::min(size, li.tilesX);
   w.ay = std::min(size, li.tilesY);
-  w.x0 = std::clamp(ctx - (w.ax - 1) / 2, 0, li.tilesX - w.ax);
-  w.y0 = std::clamp(cty - (w.ay - 1) / 2, 0, li.tilesY - w.ay);
+  w.x0 = int(std::clamp(int64_t(ctx) - (w.ax - 1) / 2, int64_t(0), int64_t(li.tilesX - w.ax)));
+  w.y0 = int(std::clamp(int64_t(cty) - (w.ay - 1) / 2, int64_t(0), int64_t(li.tilesY - w.ay)));
   return w;
 }
 
@@ -32,12 +36,13 @@ void computeLowLevels(ResidencyPlan& plan, const std::function<bool(int, int, in
     const LevelWindow& w = plan.levels[size_t(l)];
     for (int ty = w.y0; ty < w.y0 + w.ay; ++ty)
       for (int tx = w.x0; tx < w.x0 + w.ax; ++tx) {
-        const int bx0 = tx << l, by0 = ty << l;
+        // In int64: tx << l overflows int on a grid of 2^31 samples in tiles of 2.
+        const int64_t bx0 = int64_t(tx) << l, by0 = int64_t(ty) << l;
         if (bx0 >= W || by0 >= H) continue;
         uint8_t* first = plan.lLow.data() + size_t(by0) * size_t(W) + size_t(bx0);
         if (*first != uint8_t(l + 1) || !resident(l, tx, ty)) continue;
-        const int bx1 = std::min((tx + 1) << l, W), by1 = std::min((ty + 1) << l, H);
-        for (int y = by0; y < by1; ++y)
+        const int64_t bx1 = std::min(int64_t(tx + 1) << l, int64_t(W)), by1 = std::min(int64_t(ty + 1) << l, int64_t(H));
+        for (int64_t y = by0; y < by1; ++y)
           std::fill_n(plan.lLow.data() + size_t(y) * size_t(W) + size_t(bx0), size_t(bx1 - bx0), uint8_t(l));
       }
   }

@@ -1,5 +1,6 @@
 #include "clipmap/Store.h"
 
+#include <cerrno>
 #include <cmath>
 
 #include <fcntl.h>
@@ -7,11 +8,10 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "clipmap/Crc32.h"
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::clipmap {
 
@@ -27,31 +27,57 @@ const char* toString(TileStatus s) {
   return "?";
 }
 
-Store Store::open(const std::string& dir) {
+namespace {
+
+/// "open X and choose it with --color-layer NAME" for a colour layer's directory STORE/color/NAME.tcs.
+std::string parentAdvice(std::string dir) {
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  const size_t c = dir.rfind("/color/");
+  const size_t slash = dir.rfind('/');
+  if (c != std::string::npos && c + 6 == slash && dir.size() > 4 && dir.compare(dir.size() - 4, 4, ".tcs") == 0) {
+    const std::string name = dir.substr(slash + 1, dir.size() - slash - 5);
+    return "open the store it belongs to, " + (c == 0 ? std::string("/") : dir.substr(0, c)) +
+           ", and choose it with --color-layer " + name;
+  }
+  return "open the height store it was built for (and choose the layer with --color-layer NAME)";
+}
+
+}  // namespace
+
+Store Store::open(const std::string& dir, Texel texel) {
   struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0) throw fileError(dir, "no such store");
+  if (::stat(dir.c_str(), &st) != 0) throw openError(dir, "store", errno);
   if (!S_ISDIR(st.st_mode)) throw fileError(dir, "not a terracast store (not a directory)");
   const std::string mpath = dir + "/" + kManifestName;
-  std::ifstream f(mpath, std::ios::binary);
-  if (!f) throw fileError(dir, std::string("not a terracast store (no ") + kManifestName + ")");
-  std::stringstream ss;
-  ss << f.rdbuf();
+  if (::lstat(mpath.c_str(), &st) != 0 && errno == ENOENT)
+    throw fileError(dir, std::string("not a terracast store (no ") + kManifestName + ")");
+  // The manifest's size is checked against what its grid can hold before the rest is read:
+  // a manifest that is a link to a huge file, or one padded past its records, is never read in.
+  InputFile mf(mpath, "store manifest", kMaxManifestBytes);
+  std::string text = mf.read(kManifestHeadBytes);
+  const uint64_t limit = Manifest::sizeLimit(mpath, text);
+  if (mf.size() > limit)
+    throw fileError(mpath, "is " + std::to_string(mf.size()) + " bytes, more than the records of its grid take (at most " +
+                               std::to_string(limit) + "): not a store's manifest");
+  text += mf.read(mf.size() - text.size());
   Store s;
   s.dir_ = dir;
-  s.manifest_ = Manifest::parse(mpath, ss.str());
-  s.bytesOnDisk_ = uint64_t(ss.str().size());
+  s.manifest_ = Manifest::parse(mpath, text);
+  s.bytesOnDisk_ = uint64_t(text.size());
   const Manifest& m = s.manifest_;
+  if (m.texel != texel) {
+    if (m.texel == Texel::Rgba8Srgb)
+      throw fileError(dir, "is a colour layer (rgba8-srgb texels), not a height store; " + parentAdvice(dir));
+    throw fileError(dir, "is a height store (f32 texels), not a colour layer");
+  }
   for (int l = 0; l < m.levelCount(); ++l) {
-    const std::string p = dir + "/" + levelFileName(l, s.manifest_.texel);
-    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw fileError(p, "missing level file");
-    s.fds_.push_back(fd);
-    struct stat ls {};
-    ::fstat(fd, &ls);
+    const std::string p = dir + "/" + levelFileName(l, m.texel);
     const uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) * uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
-    if (uint64_t(ls.st_size) != want)
-      throw fileError(p, "truncated or wrong size (" + std::to_string(ls.st_size) + " bytes, expected " +
+    InputFile lf(p, "level file");
+    if (lf.size() != want)
+      throw fileError(p, "truncated or wrong size (" + std::to_string(lf.size()) + " bytes, expected " +
                              std::to_string(want) + ")");
+    s.fds_.push_back(lf.release());
     s.bytesOnDisk_ += want;
   }
   return s;

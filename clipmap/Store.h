@@ -19,9 +19,10 @@ const char* toString(TileStatus s);
 
 class Store {
  public:
-  /// Opens and validates dir (manifest, level files of the expected sizes). Throws tc::Error
-  /// "DIR: problem" if it is not a complete store.
-  static Store open(const std::string& dir);
+  /// Opens and validates dir (manifest, level files of the expected sizes) as a store of `texel`s:
+  /// heights unless told otherwise, so that a colour layer given as a height store is refused.
+  /// Throws tc::Error "DIR: problem" if it is not a complete store of that kind.
+  static Store open(const std::string& dir, Texel texel = Texel::F32);
 
   Store(Store&&) noexcept;
   Store& operator=(Store&&) noexcept;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::geo {
 
@@ -26,8 +27,8 @@ Flight Flight::fromKeyframes(std::vector<Keyframe> k, const std::string& name) {
 }
 
 Flight Flight::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "no such flight file");
+  // A flight of a million keyframes is about 60 MiB of CSV.
+  std::istringstream in(readInputFile(path, "flight file", uint64_t(256) << 20));
   std::vector<Keyframe> keys;
   std::string line;
   int lineNo = 0;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace tc::geo {
@@ -36,8 +37,38 @@ Crs Crs::utm(int zone, bool north, std::string name) {
 Georef::Georef(Crs crs, GeoTransform gt, int64_t width, int64_t height)
     : crs_(std::move(crs)), gt_(gt), width_(width), height_(height) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("empty grid");
-  if (!(gt.dx > 0) || !(gt.dy < 0) || !std::isfinite(gt.x0) || !std::isfinite(gt.y0))
+  if (!(gt.dx > 0) || !(gt.dy < 0) || !std::isfinite(gt.x0) || !std::isfinite(gt.y0) || !std::isfinite(gt.dx) ||
+      !std::isfinite(gt.dy))
     throw std::invalid_argument("geotransform is not north-up with positive pixel size");
+  const double east = gt.x0 + gt.dx * double(width), south = gt.y0 + gt.dy * double(height);
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.10g", v);
+    return std::string(b);
+  };
+  if (crs_.kind == CrsKind::Geographic) {
+    // Half a cell of slack at each edge: a pixel-is-point grid with samples on the poles and the
+    // seam (ETOPO5: 90.0417 .. -90.0417) is a whole-globe grid, not an impossible one.
+    const double slackY = 0.5 * -gt.dy + 1e-9, slackX = 0.5 * gt.dx + 1e-9;
+    if (gt.y0 > 90 + slackY || south < -90 - slackY || gt.y0 < -90 || south > 90)
+      throw std::invalid_argument("impossible extent: latitudes " + num(south) + " .. " + num(gt.y0) +
+                                  " are not within -90 .. 90");
+    if (east - gt.x0 > 360 + 2 * slackX)
+      throw std::invalid_argument("impossible extent: it spans " + num(east - gt.x0) +
+                                  " degrees of longitude, more than 360");
+    if (gt.x0 < -360 - slackX || east > 360 + slackX)
+      throw std::invalid_argument("impossible extent: longitudes " + num(gt.x0) + " .. " + num(east) +
+                                  " are not within -360 .. 360");
+    if (gt.dx < 1e-12 || -gt.dy < 1e-12) throw std::invalid_argument("cell size below 1e-12 degrees");
+  } else {
+    // UTM and UPS coordinates are thousands of kilometres at most; anything beyond 100,000 km
+    // (or a cell below a nanometre) is not a place on the Earth.
+    constexpr double kMaxM = 1e8, kMinCellM = 1e-9;
+    if (!(std::abs(gt.x0) <= kMaxM && std::abs(east) <= kMaxM && std::abs(gt.y0) <= kMaxM && std::abs(south) <= kMaxM))
+      throw std::invalid_argument("impossible extent: x " + num(gt.x0) + " .. " + num(east) + ", y " + num(south) +
+                                  " .. " + num(gt.y0) + " m are beyond any place on the Earth");
+    if (gt.dx < kMinCellM || -gt.dy < kMinCellM) throw std::invalid_argument("cell size below a nanometre");
+  }
   if (crs_.kind == CrsKind::Geographic) {
     const auto& e = GeographicLib::Ellipsoid::WGS84();
     const double spanLon = gt.dx * double(width);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::layers {
 
@@ -266,8 +267,8 @@ Colormap builtinTopoColormap(double hMaxM) {
 }
 
 Colormap loadCpt(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "cannot open the colour table");
+  // The largest tables in cpt-city are a few hundred KiB.
+  std::istringstream in(readInputFile(path, "colour table", uint64_t(16) << 20));
   Colormap m;
   m.name = std::filesystem::path(path).stem().string();
   m.model = ColorModel::SrgbRgb;
@@ -368,7 +369,13 @@ std::pair<double, double> parseRange(const std::string& s, const std::string& wh
 Colormap resolveColormap(const std::string& nameOrPath, double hMaxM) {
   if (nameOrPath.empty() || nameOrPath == "default") return builtinTopoColormap(hMaxM);
   namespace fs = std::filesystem;
-  if (fs::exists(nameOrPath)) return loadCpt(nameOrPath);
+  // Anything at the path, a dangling link or a link loop included, is the table meant: loadCpt
+  // then says what is wrong with it (fs::exists throws on a loop).
+  auto present = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::symlink_status(p, ec).type() != fs::file_type::not_found && !ec;
+  };
+  if (present(nameOrPath)) return loadCpt(nameOrPath);
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("TERRACAST_CPT_PATH")) {
     std::stringstream ss(env);
@@ -381,7 +388,7 @@ Colormap resolveColormap(const std::string& nameOrPath, double hMaxM) {
       nameOrPath.size() > 4 && nameOrPath.substr(nameOrPath.size() - 4) == ".cpt" ? nameOrPath : nameOrPath + ".cpt";
   for (const fs::path& d : dirs)
     for (const fs::path& p : {d / file, d / "gmt" / file})
-      if (fs::exists(p)) return loadCpt(p.string());
+      if (present(p)) return loadCpt(p.string());
   throw Error("--colormap: no colour table '" + nameOrPath +
               "' (not a file; not found in $TERRACAST_CPT_PATH, data/cpt or /usr/share/gmt/cpt)");
 }

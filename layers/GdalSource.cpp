@@ -14,6 +14,7 @@
 #include <ogr_spatialref.h>
 
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 #include "layers/ColorImage.h"
 
 namespace tc::layers {
@@ -48,6 +49,8 @@ bool isWgs84LikeEllipsoid(const OGRSpatialReference& srs) {
 /// GDALOpen with one-line errors naming the file; never null.
 GDALDatasetH openRaster(const std::string& path) {
   initGdalOnce();
+  // Before GDAL opens it: a FIFO would block GDALOpen, a device would be read without end.
+  checkInputPath(path, "raster");
   CPLErrorReset();
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   if (!ds) {
@@ -267,6 +270,11 @@ ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt)
     flipped = gt[5] > 0;
     img.transform = flipped ? geo::GeoTransform{gt[0], gt[1], gt[3] + gt[5] * double(img.height), -gt[5]}
                             : geo::GeoTransform{gt[0], gt[1], gt[3], gt[5]};
+  }
+  try {  // an impossible extent (latitude 95, 400 degrees of longitude) is refused here, not at open
+    (void)geo::Georef(img.crs, img.transform, img.width, img.height);
+  } catch (const std::exception& e) {
+    throw fileError(opt.extent ? std::string("--color-extent") : path, e.what());
   }
   const size_t n = size_t(img.width) * size_t(img.height);
   img.rgba.assign(n * 4, 255);

@@ -73,3 +73,6 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+tc_test(test_hostile_stores gpu test_hostile_stores.cpp)  # hostile files through the binary (two cases open EGL)
+target_link_libraries(test_hostile_stores PRIVATE tc_clipmap PkgConfig::GDAL)
+add_dependencies(test_hostile_stores terracast)

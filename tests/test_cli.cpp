@@ -69,7 +69,7 @@ TEST(Cli, ColourLayersBuildTheirOwnPyramidOrFailWithOneLine) {
   r = run("info e5.tcs", tmp.path());
   EXPECT_NE(r.out.find("colour layer  L7_ETMs: 351 x 353 texels (0.000258"), std::string::npos) << r.out;
   {
-    const tc::clipmap::Store c = tc::clipmap::Store::open(tmp / "e5.tcs/color/L7_ETMs.tcs");
+    const tc::clipmap::Store c = tc::clipmap::Store::open(tmp / "e5.tcs/color/L7_ETMs.tcs", tc::clipmap::Texel::Rgba8Srgb);
     EXPECT_EQ(c.manifest().crs.kind, tc::geo::CrsKind::Geographic);
     EXPECT_NEAR(c.manifest().transform.x0, -34.90, 0.02);  // the scene's west edge near Olinda
     EXPECT_NEAR(c.manifest().transform.y0, -7.94, 0.02);

@@ -59,7 +59,7 @@ TEST(ColorLayer, BuiltPyramidIsAColourStoreWithLinearMeans) {
   const clipmap::BuildStats st = clipmap::buildColorLayer(img, dir, 64, false);
   EXPECT_EQ(st.levels, clipmap::levelCountFor(300, 200, 64, 64));
   EXPECT_EQ(clipmap::listColorLayers(tmp.path()), std::vector<std::string>{"chk"});
-  const clipmap::Store s = clipmap::Store::open(dir);
+  const clipmap::Store s = clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb);
   EXPECT_EQ(s.manifest().texel, clipmap::Texel::Rgba8Srgb);
   EXPECT_EQ(s.manifest().width, 300);
   EXPECT_DOUBLE_EQ(s.manifest().transform.x0, -30);

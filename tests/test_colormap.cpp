@@ -177,5 +177,5 @@ TEST(Colormap, MalformedTablesGiveOneLineNamingFileAndLine) {
     EXPECT_NE(e.find(c.want), std::string::npos) << "got: " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
-  EXPECT_NE(errorOf(d / "missing.cpt").find("cannot open the colour table"), std::string::npos);
+  EXPECT_NE(errorOf(d / "missing.cpt").find("missing.cpt: no such colour table"), std::string::npos);
 }

@@ -112,7 +112,7 @@ TEST(Viewer, BadStoreAndBadScriptAreOneLineErrors) {
             1);
   std::ifstream e2(tmp / "e2.txt");
   std::getline(e2, line);
-  EXPECT_NE(line.find("none.txt: cannot open the script"), std::string::npos) << line;
+  EXPECT_NE(line.find("none.txt: no such script"), std::string::npos) << line;
 }
 
 TEST(Viewer, AnimatedGotoRecordingAndPlayback) {

@@ -8,6 +8,7 @@
 
 #include "app/cli/Args.h"
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::bench {
 
@@ -61,8 +62,7 @@ View viewFromRow(const std::vector<std::string>& row, bool gridFractions, const 
 }  // namespace
 
 std::vector<View> loadViews(const std::string& path, const geo::Georef& georef) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "no such camera set");
+  std::istringstream in(readInputFile(path, "camera set", uint64_t(16) << 20));
   std::vector<View> views;
   int lineNo = 0;
   bool header = false, gridFractions = false;

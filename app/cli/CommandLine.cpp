@@ -158,7 +158,8 @@ void checkPositionals(const Node& n, const std::vector<std::string>& positional)
     std::vector<std::string> names;
     for (const CommandDecl& s : c.subcommands) names.push_back(s.name);
     const std::string near = render::nearestName(positional[0], names);
-    if (!near.empty() && !std::filesystem::exists(positional[0]))
+    std::error_code ec;
+    if (!near.empty() && !std::filesystem::exists(positional[0], ec))
       throw Error("unknown subcommand '" + positional[0] + "'; did you mean " + near + "? (see " + n.path + " --help)");
   }
   if (int(positional.size()) > c.maxPositionals)
@@ -189,7 +190,7 @@ int runNode(const Node& n) {
     std::fprintf(stderr, "%s: %s\n", n.path.c_str(), e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: internal error: %s\n", n.path.c_str(), e.what());
+    std::fprintf(stderr, "%s: internal error: %s\n", n.path.c_str(), printable(e.what()).c_str());
     return 3;
   }
 }
@@ -240,7 +241,7 @@ int runCommandLine(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);  // the help of the command given (CLI11 delegates), exit 0
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), printable(e.what()).c_str());
     return 1;
   }
   if (showVersion) {
@@ -254,7 +255,7 @@ int runCommandLine(int argc, char** argv) {
     std::vector<std::string> names;
     for (const CommandDecl& c : commands()) names.push_back(c.name);
     const std::string near = render::nearestName(first, names);
-    std::fprintf(stderr, "%s: unknown command '%s'%s (see %s --help)\n", prog.c_str(), first.c_str(),
+    std::fprintf(stderr, "%s: unknown command '%s'%s (see %s --help)\n", prog.c_str(), printable(first).c_str(),
                  near.empty() ? "" : ("; did you mean " + near + "?").c_str(), prog.c_str());
     return 1;
   }

@@ -17,9 +17,10 @@ int runInfo(const Args& a) {
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const clipmap::Manifest& m = store.manifest();
   const geo::Georef g = m.georef();
-  std::printf("store         %s (format %d)\n", store.path().c_str(), m.version);
-  std::printf("source        %s\n", m.source.c_str());
-  std::printf("crs           %s  [%s%s]\n", m.crs.describe().c_str(), m.crs.name.c_str(),
+  // Text from the files goes out printable(): a manifest cannot send escape codes to the terminal.
+  std::printf("store         %s (format %d)\n", printable(store.path()).c_str(), m.version);
+  std::printf("source        %s\n", printable(m.source).c_str());
+  std::printf("crs           %s  [%s%s]\n", m.crs.describe().c_str(), printable(m.crs.name).c_str(),
               m.crs.epsg ? (", EPSG:" + std::to_string(m.crs.epsg)).c_str() : "");
   std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width, (long long)m.height,
               m.tileW, m.tileH, m.levelCount());
@@ -58,14 +59,14 @@ int runInfo(const Args& a) {
   std::printf("bytes on disk %llu (%.1f MiB)\n", (unsigned long long)store.bytesOnDisk(),
               double(store.bytesOnDisk()) / 1048576.0);
   for (const std::string& name : clipmap::listColorLayers(store.path())) {
-    const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name));
+    const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name), clipmap::Texel::Rgba8Srgb);
     const clipmap::Manifest& cm = c.manifest();
     std::printf(
         "colour layer  %s: %lld x %lld texels (%.6g x %.6g per texel, %.3g x %.3g texels per sample), %d levels of %d "
         "x %d tiles, %.1f MiB, from %s\n",
-        name.c_str(), (long long)cm.width, (long long)cm.height, cm.transform.dx, -cm.transform.dy,
+        printable(name).c_str(), (long long)cm.width, (long long)cm.height, cm.transform.dx, -cm.transform.dy,
         m.transform.dx / cm.transform.dx, m.transform.dy / cm.transform.dy, cm.levelCount(), cm.tileW, cm.tileH,
-        double(c.bytesOnDisk()) / 1048576.0, cm.source.c_str());
+        double(c.bytesOnDisk()) / 1048576.0, printable(cm.source).c_str());
   }
   return 0;
 }

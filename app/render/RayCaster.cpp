@@ -60,10 +60,11 @@ void RayCaster::openColorLayer() {
     name = layers.front();
   }
   const std::string dir = clipmap::colorLayerDir(store_.path(), name);
-  if (!std::filesystem::exists(dir)) throw Error(store_.path() + ": no colour layer '" + name + "'");
-  colorStore_ = std::make_unique<clipmap::Store>(clipmap::Store::open(dir));
+  std::error_code ec;
+  if (std::filesystem::symlink_status(dir, ec).type() == std::filesystem::file_type::not_found)
+    throw Error(store_.path() + ": no colour layer '" + name + "'");
+  colorStore_ = std::make_unique<clipmap::Store>(clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb));
   const clipmap::Manifest& cm = colorStore_->manifest();
-  if (cm.texel != clipmap::Texel::Rgba8Srgb) throw Error(dir + ": not a colour layer");
   ColorAlignment& a = colorAlign_;
   a.ax = hm.transform.dx / cm.transform.dx;
   a.bx = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;

@@ -1,6 +1,5 @@
 #include "app/render/Sidecar.h"
 
-#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include <sstream>
 
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::render {
 
@@ -16,7 +16,7 @@ namespace {
 
 using OptionType = tc::render::OptionType;
 constexpr const char* kFormat = "terracast-screenshot-1";
-constexpr long kMaxBytes = 1 << 20;
+constexpr uint64_t kMaxBytes = 1 << 20;
 
 /// The JSON value as the option's text (what the command line would carry), or "" with ok=false
 /// for a value of the wrong JSON type.
@@ -130,15 +130,10 @@ void writeSidecar(const std::string& path, const std::string& store, const geo::
 }
 
 Sidecar readSidecar(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw fileError(path, "cannot open the sidecar (no such file)");
-  if (!S_ISREG(st.st_mode)) throw fileError(path, "is not a regular file");
-  if (st.st_size > kMaxBytes) throw fileError(path, "is larger than 1 MiB: not a screenshot sidecar");
-  std::ifstream f(path);
-  if (!f) throw fileError(path, "cannot open the sidecar");
+  const std::string text = readInputFile(path, "screenshot sidecar", kMaxBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(f);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     if (const size_t k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);

@@ -10,6 +10,7 @@
 #include "app/render/RenderOptions.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace tc::viewer {
 
@@ -220,8 +221,7 @@ void runCommand(ViewerModel& model, const std::string& line, ScriptRequests& req
 }
 
 Script Script::load(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw fileError(path, "cannot open the script");
+  std::istringstream f(readInputFile(path, "script", uint64_t(16) << 20));
   std::vector<std::string> lines;
   for (std::string line; std::getline(f, line);) lines.push_back(line);
   return Script(path, std::move(lines));

@@ -48,7 +48,7 @@ class Script {
  public:
   Script() = default;
   Script(std::string name, std::vector<std::string> lines) : name_(std::move(name)), lines_(std::move(lines)) {}
-  /// tc::Error "FILE: cannot open the script".
+  /// tc::Error "FILE: no such script" (or why it is not a regular file to read).
   static Script load(const std::string& path);
 
   /// Runs lines until one asks for frames or to quit, or the script ends. A bad line is reported
