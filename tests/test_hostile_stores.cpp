@@ -175,10 +175,16 @@ TEST(HostileStores, FifosAndDevicesAreRefusedNotWaitedOn) {
 TEST(HostileStores, FifoAsColourTableIsRefused) {  // defect 6: the CPT (opens an EGL context)
   TempDir tmp;
   mkfifo(tmp / "t.cpt");
-  const Result r = terracast("render '" + tc::test::storeDir() +
+  Result r = terracast("render '" + tc::test::storeDir() +
                               "/olinda.tcs' --goto -7.99,-34.85 --range 3000 --colormap t.cpt -o a.png --size 64x48",
                           tmp.path());
   expectOneLine(r, {"t.cpt", "is a FIFO"});
+  EXPECT_FALSE(fs::exists(tmp / "a.png"));
+  mkfifo(tmp / "c.ocio");  // and the OCIO config
+  r = terracast("render '" + tc::test::storeDir() +
+                    "/olinda.tcs' --goto -7.99,-34.85 --range 3000 --ocio-config c.ocio -o a.png --size 64x48",
+                tmp.path());
+  expectOneLine(r, {"c.ocio", "is a FIFO"});
   EXPECT_FALSE(fs::exists(tmp / "a.png"));
 }
 

@@ -5,6 +5,7 @@
 #include <OpenColorIO/OpenColorIO.h>
 
 #include "geo/Error.h"
+#include "geo/InputFile.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -50,6 +51,7 @@ DisplayTransform::DisplayTransform(const DisplayOptions& opt) : impl_(std::make_
     if (const char* env = std::getenv("OCIO"); env && *env) path = env;
   OCIO::ConstConfigRcPtr cfg;
   const std::string where = path.empty() ? "built-in OCIO config" : path;
+  if (!path.empty()) checkInputPath(path, "OCIO config");  // a FIFO would block CreateFromFile
   try {
     cfg = path.empty() ? builtinConfig() : OCIO::Config::CreateFromFile(path.c_str());
     const std::string display = !opt.display.empty() ? opt.display : cfg->getDefaultDisplay();
