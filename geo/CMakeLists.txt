@@ -1,3 +1,3 @@
-add_library(tc_geo STATIC Georef.cpp Camera.cpp Flight.cpp Goto.cpp)
+add_library(tc_geo STATIC Georef.cpp Camera.cpp Flight.cpp Goto.cpp Number.cpp)
 tc_target_defaults(tc_geo)
 target_link_libraries(tc_geo PUBLIC glm::glm PRIVATE PkgConfig::GEOGRAPHICLIB)

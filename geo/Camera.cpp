@@ -14,26 +14,26 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 
 CameraPose parseCameraPose(const std::string& text) {
-  std::vector<double> v;
+  std::vector<std::string> items;
   std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw std::invalid_argument("camera '" + text + "': '" + item + "' is not a number");
-    }
-    if (used != item.size() || !std::isfinite(x))
-      throw std::invalid_argument("camera '" + text + "': '" + item + "' is not a number");
-    v.push_back(x);
+  for (std::string item; std::getline(ss, item, ',');) {  // "1, 2, 3": spaces beside the commas are fine
+    const size_t a = item.find_first_not_of(" \t"), b = item.find_last_not_of(" \t");
+    items.push_back(a == std::string::npos ? "" : item.substr(a, b - a + 1));
   }
-  if (v.size() != 5 && v.size() != 6)
+  if (!text.empty() && text.back() == ',') items.emplace_back();  // "1,2,3,4,5," has an empty sixth
+  if (items.size() != 5 && items.size() != 6)
     throw std::invalid_argument("camera '" + text + "': expected LAT,LON,ALT,HEADING,PITCH[,ROLL] (5 or 6 numbers)");
-  if (v[0] < -90 || v[0] > 90) throw std::invalid_argument("camera '" + text + "': latitude outside [-90, 90]");
-  if (v[4] < -90 || v[4] > 90) throw std::invalid_argument("camera '" + text + "': pitch outside [-90, 90]");
-  return {v[0], v[1], v[2], v[3], v[4], v.size() > 5 ? v[5] : 0.0};
+  static constexpr const char* kNames[] = {"LAT", "LON", "ALT", "HEADING", "PITCH", "ROLL"};
+  static constexpr NumberRange kRanges[] = {kLatRange, kLonRange, kAltRange, kHeadingRange, kPitchRange, kRollRange};
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::optional<double> x = parseFinite(items[i]);
+    if (!x || !(*x >= kRanges[i].lo && *x <= kRanges[i].hi))
+      throw std::invalid_argument("camera '" + text + "': " + kNames[i] + " '" + items[i] + "' is not " +
+                                  kRanges[i].describe());
+    v[i] = *x;
+  }
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
 double Camera::tanHalfFovY() const { return std::tan(0.5 * fovYDeg * kDegToRad); }

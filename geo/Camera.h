@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "geo/Georef.h"
+#include "geo/Number.h"
 
 namespace tc::geo {
 
@@ -19,7 +20,13 @@ struct CameraPose {
   double headingDeg = 0, pitchDeg = 0, rollDeg = 0;
 };
 
-/// Parses "LAT,LON,ALT,HEADING,PITCH[,ROLL]"; throws std::invalid_argument with a message.
+/// What a typed pose's numbers may be (--camera, --heading, --pitch, the viewer's `camera`): the
+/// altitude from below the Dead Sea's floor to far beyond the Moon (--range's 1e9 m).
+inline constexpr NumberRange kLatRange{-90, 90, "deg"}, kLonRange{-360, 360, "deg"}, kAltRange{-1e5, 1e9, "m"},
+    kHeadingRange{-360, 360, "deg"}, kPitchRange{-90, 90, "deg"}, kRollRange{-360, 360, "deg"};
+
+/// Parses "LAT,LON,ALT,HEADING,PITCH[,ROLL]", each number strict (geo/Number.h) and within the
+/// ranges above; throws std::invalid_argument "camera 'TEXT': ALT 'X' is not a number in ...".
 CameraPose parseCameraPose(const std::string& text);
 
 /// The camera in the local frame of one store. posGrid is (column, row, height in metres);

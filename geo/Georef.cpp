@@ -3,13 +3,77 @@
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Ellipsoid.hpp>
 #include <GeographicLib/Math.hpp>
-#include <GeographicLib/UTMUPS.hpp>
+#include <GeographicLib/PolarStereographic.hpp>
+#include <GeographicLib/TransverseMercator.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include "geo/Error.h"
+
 namespace tc::geo {
+
+namespace {
+
+// UTM and UPS as projections, not as GeographicLib::UTMUPS's zones: UTMUPS refuses a point
+// beyond its zone's easting limits (a camera 5 degrees outside a UTM store's zone, or a goto
+// seen from 2000 km), yet the projection is defined well beyond it. The series of
+// TransverseMercator is exact to 5 nm within 35 degrees of the central meridian (its header);
+// the store's frame reaches that far, and a point farther is a tc::Error naming it.
+constexpr double kUtmReachDeg = 35;
+constexpr double kUtmFalseEasting = 500'000, kUtmFalseNorthingSouth = 10'000'000, kUpsFalseOrigin = 2'000'000;
+
+double centralMeridianDeg(int zone) { return 6.0 * zone - 183.0; }
+
+/// "LAT, LON WHY" (a place the store's frame cannot hold).
+Error outsideFrame(LatLon p, const std::string& why) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6f, %.6f ", p.latDeg, p.lonDeg);
+  return Error(b + why);
+}
+
+/// A WGS84 point in the store's projected CRS (metres), with the convergence (degrees).
+glm::dvec2 project(const Crs& crs, LatLon p, double& gammaDeg) {
+  if (!(std::abs(p.latDeg) <= 90) || !std::isfinite(p.lonDeg)) throw outsideFrame(p, "is not a place on the Earth");
+  double x = 0, y = 0, k = 1;
+  if (crs.kind == CrsKind::Ups) {
+    if (crs.north ? p.latDeg < 0 : p.latDeg > 0) throw outsideFrame(p, "is beyond the equator, outside " + crs.describe());
+    GeographicLib::PolarStereographic::UPS().Forward(crs.north, p.latDeg, p.lonDeg, x, y, gammaDeg, k);
+    return {x + kUpsFalseOrigin, y + kUpsFalseOrigin};
+  }
+  const double lon0 = centralMeridianDeg(crs.zone);
+  if (!(std::abs(std::remainder(p.lonDeg - lon0, 360.0)) <= kUtmReachDeg))
+    throw outsideFrame(p, "is more than 35 degrees of longitude from the central meridian of " + crs.describe() + " (" +
+                              std::to_string(int(lon0)) + "), beyond what its frame reaches");
+  GeographicLib::TransverseMercator::UTM().Forward(lon0, p.latDeg, p.lonDeg, x, y, gammaDeg, k);
+  return {x + kUtmFalseEasting, y + (crs.north ? 0.0 : kUtmFalseNorthingSouth)};
+}
+
+/// The inverse of project(); a tc::Error for coordinates beyond the frame's reach.
+LatLon unproject(const Crs& crs, glm::dvec2 xy) {
+  LatLon p{NAN, NAN};
+  double gamma = 0, k = 1;
+  if (crs.kind == CrsKind::Ups) {
+    GeographicLib::PolarStereographic::UPS().Reverse(crs.north, xy.x - kUpsFalseOrigin, xy.y - kUpsFalseOrigin,
+                                                     p.latDeg, p.lonDeg, gamma, k);
+    if (std::isfinite(p.latDeg) && std::isfinite(p.lonDeg) && (crs.north ? p.latDeg >= 0 : p.latDeg <= 0)) return p;
+    throw outsideFrame(p, "is beyond the equator, outside " + crs.describe());
+  }
+  const double lon0 = centralMeridianDeg(crs.zone);
+  if (std::abs(xy.x - kUtmFalseEasting) < 1e8 && std::abs(xy.y) < 1e8)  // farther is garbage, not a place
+    GeographicLib::TransverseMercator::UTM().Reverse(lon0, xy.x - kUtmFalseEasting,
+                                                     xy.y - (crs.north ? 0.0 : kUtmFalseNorthingSouth), p.latDeg,
+                                                     p.lonDeg, gamma, k);
+  if (std::isfinite(p.latDeg) && std::abs(std::remainder(p.lonDeg - lon0, 360.0)) <= kUtmReachDeg) return p;
+  char b[96];
+  std::snprintf(b, sizeof b, "easting %.0f m, northing %.0f m", xy.x, xy.y);
+  throw Error(b + std::string(" is more than 35 degrees of longitude from the central meridian of ") + crs.describe() +
+              ", beyond what its frame reaches");
+}
+
+}  // namespace
 
 std::string Crs::describe() const {
   switch (kind) {
@@ -70,10 +134,7 @@ glm::dvec2 Georef::nativeToGrid(glm::dvec2 xy) const { return {(xy.x - gt_.x0) /
 LatLon Georef::gridToGeo(glm::dvec2 g) const {
   glm::dvec2 n = gridToNative(g);
   if (crs_.kind == CrsKind::Geographic) return {std::clamp(n.y, -90.0, 90.0), GeographicLib::Math::AngNormalize(n.x)};
-  double lat = 0, lon = 0;
-  GeographicLib::UTMUPS::Reverse(crs_.kind == CrsKind::Ups ? 0 : crs_.zone, crs_.north, n.x, n.y, lat, lon,
-                                 /*mgrslimits=*/false);
-  return {lat, lon};
+  return unproject(crs_, n);
 }
 
 glm::dvec2 Georef::geoToGrid(LatLon p) const {
@@ -83,24 +144,14 @@ glm::dvec2 Georef::geoToGrid(LatLon p) const {
     lon = gt_.x0 + std::fmod(std::fmod(lon - gt_.x0, 360.0) + 360.0, 360.0);
     return nativeToGrid({lon, p.latDeg});
   }
-  int zone = 0;
-  bool north = true;
-  double x = 0, y = 0;
-  GeographicLib::UTMUPS::Forward(p.latDeg, p.lonDeg, zone, north, x, y, crs_.kind == CrsKind::Ups ? 0 : crs_.zone);
-  if (north != crs_.north) {
-    // Same zone, other hemisphere: UTM's false northing differs by 10,000 km.
-    y += north ? 10'000'000.0 : -10'000'000.0;
-  }
-  return nativeToGrid({x, y});
+  double gamma = 0;
+  return nativeToGrid(project(crs_, p, gamma));
 }
 
 double Georef::gridConvergenceDeg(LatLon p) const {
   if (crs_.kind == CrsKind::Geographic) return 0;
-  int zone = 0;
-  bool north = true;
-  double x, y, gamma, k;
-  GeographicLib::UTMUPS::Forward(p.latDeg, p.lonDeg, zone, north, x, y, gamma, k,
-                                 crs_.kind == CrsKind::Ups ? 0 : crs_.zone);
+  double gamma = 0;
+  project(crs_, p, gamma);
   return gamma;
 }
 

@@ -6,6 +6,7 @@
 
 #include "geo/Camera.h"
 #include "geo/Georef.h"
+#include "geo/Number.h"
 
 namespace tc::geo {
 
@@ -14,6 +15,10 @@ namespace tc::geo {
 /// latitude band) and MGRS ("31UDQ4825111932"), through GeographicLib's GeoCoords. Longitudes are
 /// normalised to [-180, 180). Throws tc::Error "--goto: 'TEXT' is not a position (reason)".
 LatLon parseGoto(const std::string& text);
+
+/// A goto's distance from its target (--range, the viewer's `goto ... @ RANGE`): from a street to
+/// far beyond the Moon.
+inline constexpr NumberRange kGotoRange{0.01, 1e9, "m"};
 
 /// The pose whose optical axis passes through the grid point `target` (col, row, z in scaled
 /// metres as the renderer's boxes are) from `rangeM` metres away, looking with true heading

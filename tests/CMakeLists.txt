@@ -73,3 +73,6 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+tc_test(test_hostile_numbers gpu test_hostile_numbers.cpp)  # issue 11: numbers, cameras, the viewer's bad lines
+target_link_libraries(test_hostile_numbers PRIVATE tc_cli PkgConfig::GEOGRAPHICLIB)
+add_dependencies(test_hostile_numbers terracast)

@@ -8,6 +8,7 @@
 
 #include "app/cli/Args.h"
 #include "geo/Error.h"
+#include "geo/Number.h"
 
 namespace tc::bench {
 
@@ -41,9 +42,9 @@ View viewFromRow(const std::vector<std::string>& row, bool gridFractions, const 
   if (row[0].empty()) throw Error(where + ": the view has no name");
   double v[7];
   for (size_t i = 1; i < 8; ++i) {
-    char* end = nullptr;
-    v[i - 1] = std::strtod(row[i].c_str(), &end);
-    if (row[i].empty() || *end || !std::isfinite(v[i - 1])) throw Error(where + ": '" + row[i] + "' is not a number");
+    const std::optional<double> x = geo::parseFinite(row[i]);
+    if (!x) throw Error(where + ": '" + row[i] + "' is not a number");
+    v[i - 1] = *x;
   }
   View view{row[0], {v[0], v[1], v[2], v[3], v[4], v[5]}, v[6]};
   if (gridFractions) {
@@ -119,10 +120,8 @@ std::vector<cli::OptionDecl> benchViewOptions(std::vector<cli::OptionDecl> own, 
 
 BenchSetup setUpBench(const cli::Args& a, int warmupDefault, const char* csvHeader) {
   BenchSetup b;
-  b.repeats = a.integer("--repeats", 5);
-  if (b.repeats < 1) throw Error("--repeats: '" + *a.get("--repeats") + "' must be at least 1");
-  b.warmup = a.integer("--warmup", warmupDefault);
-  if (b.warmup < 0) throw Error("--warmup: '" + *a.get("--warmup") + "' must not be negative");
+  b.repeats = a.integer("--repeats", 5, 1, 100000, "rounds");
+  b.warmup = a.integer("--warmup", warmupDefault, 0, 1000000, "dispatches");
   for (const std::string& spec : a.positional) b.stores.push_back(openBenchStore(spec, a));
   if (auto c = a.get("--csv")) {
     b.csv.open(*c);

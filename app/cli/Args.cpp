@@ -14,24 +14,14 @@ std::optional<std::string> Args::get(const std::string& k) const {
   return it->second;
 }
 
-double Args::number(const std::string& k, double fallback) const {
-  auto v = get(k);
-  if (!v) return fallback;
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(*v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v->size() || !std::isfinite(x)) throw Error(k + ": '" + *v + "' is not a number");
-  return x;
+double Args::number(const std::string& k, double fallback, const geo::NumberRange& range) const {
+  const auto v = get(k);
+  return v ? geo::parseNumber(k + ":", *v, range) : fallback;
 }
 
-int Args::integer(const std::string& k, int fallback) const {
-  const double x = number(k, fallback);
-  if (x != std::floor(x) || std::abs(x) > 1e9) throw Error(k + ": '" + *get(k) + "' is not an integer");
-  return int(x);
+int Args::integer(const std::string& k, int fallback, int lo, int hi, const char* unit) const {
+  const auto v = get(k);
+  return v ? int(geo::parseInteger(k + ":", *v, lo, hi, unit)) : fallback;
 }
 
 Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>& valued,
@@ -66,11 +56,12 @@ Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>
 }
 
 std::pair<int, int> parseSize(const std::string& s, const std::string& option) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0 || w > 16384 || h > 16384)
-    throw Error(option + ": '" + s + "' is not WIDTHxHEIGHT (1..16384)");
-  return {w, h};
+  const size_t x = s.find('x');
+  const std::optional<double> w = geo::parseFinite(std::string_view(s).substr(0, x)),
+                              h = x == std::string::npos ? std::nullopt : geo::parseFinite(s.substr(x + 1));
+  auto side = [](std::optional<double> v) { return v && *v == std::floor(*v) && *v >= 1 && *v <= 16384; };
+  if (!side(w) || !side(h)) throw Error(option + ": '" + s + "' is not WIDTHxHEIGHT (1..16384)");
+  return {int(*w), int(*h)};
 }
 
 std::vector<std::pair<int, int>> parseSizes(const std::string& list, const std::string& option) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "geo/Number.h"
+
 namespace tc::cli {
 
 struct Args {
@@ -17,8 +19,11 @@ struct Args {
 
   bool has(const std::string& k) const { return values.count(k) || flags.count(k); }
   std::optional<std::string> get(const std::string& k) const;
-  double number(const std::string& k, double fallback) const;
-  int integer(const std::string& k, int fallback) const;
+  /// Option `k` as a number within `range` (geo::parseNumber: strict, finite; "" is not 0), or
+  /// `fallback` when not given; tc::Error "K: 'TEXT' is not a number in LO..HI UNIT".
+  double number(const std::string& k, double fallback, const geo::NumberRange& range) const;
+  /// The same for an integer option within [lo, hi].
+  int integer(const std::string& k, int fallback, int lo, int hi, const char* unit = "") const;
 };
 
 Args parseArgs(const std::vector<std::string>& argv, const std::set<std::string>& valued,

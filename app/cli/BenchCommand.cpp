@@ -54,7 +54,27 @@ CommandDecl benchCommand() {
           {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand()}};
 }
 
-int flightFrameCount(const geo::Flight& f, double step) { return int(std::floor(f.duration() / step + 1e-9)) + 1; }
+double flightStep(const Args& a, double fallback) {
+  const double step = a.number("--step", fallback, {0, 1e9, "s"});
+  if (!(step > 0)) throw Error("--step: '" + *a.get("--step") + "' is not a positive number of seconds");
+  return step;
+}
+
+int flightFrameCount(const geo::Flight& f, double step) {
+  // In double: a tiny step gives more frames than an int holds (1e-12 s made it wrap).
+  const double n = std::floor(f.duration() / step + 1e-9) + 1;
+  if (!(n <= double(kMaxFlightFrames))) {
+    // The smallest step that does, rounded up to three digits (so that it does).
+    const double least = f.duration() / double(kMaxFlightFrames - 1);
+    const double unit = std::pow(10.0, std::floor(std::log10(least)) - 2);
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "--step: %g s gives %.3g frames over the flight's %g s, more than %lld; give --step %.3g or more",
+                  step, n, f.duration(), (long long)kMaxFlightFrames, std::ceil(least / unit) * unit);
+    throw Error(b);
+  }
+  return int(n);
+}
 
 int runBench(const Args& a) {
   if (a.positional.size() != 1 || !a.get("--flight"))
@@ -62,9 +82,9 @@ int runBench(const Args& a) {
         "usage: terracast bench STORE --flight F.csv [--sizes 1024x768,1280x1024,1920x1080] [--step S] [--csv F] "
         "[--json F] [--frames-csv F] [--warmup N]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
-  const double step = a.number("--step", 1.0 / 60.0);
-  const int warmups = std::max(1, a.integer("--warmup", 200));
-  if (!(step > 0)) throw Error("--step must be positive (seconds)");
+  const double step = flightStep(a, 1.0 / 60.0);
+  const int warmups = std::max(1, a.integer("--warmup", 200, 0, 1000000, "casts"));
+  const int frameCount = flightFrameCount(flight, step);  // before anything is opened
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
   const double fov = ro.fovDeg;
@@ -111,7 +131,7 @@ int runBench(const Args& a) {
   std::vector<std::string> memoryLines, worstLines;
   for (const auto& [w, h] : sizes) {
     render::RayCaster caster(store, ro);  // a cold start per resolution, as in the paper's runs
-    const int n = flightFrameCount(flight, step);
+    const int n = frameCount;
     // Unmeasured casts of what is resident (the top tile) before the flight: the driver's
     // first-use and clock ramp-up costs (a one-time 1.5 ms stall about 40 ms in on NVIDIA) stay
     // out of the measured frames; residency starts cold as before.

@@ -1,6 +1,7 @@
 // terracast build SRC -o STORE: a source raster -> max-pyramid tile store, out of core.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +22,9 @@ namespace tc::cli {
 
 namespace {
 
+/// The most bands a raster may have (GDAL has no limit; a band number past this is a typo).
+constexpr int kMaxBand = 65535;
+
 bool sameCrs(const geo::Crs& a, const geo::Crs& b) {
   return a.kind == b.kind && (a.kind == geo::CrsKind::Geographic || (a.zone == b.zone && a.north == b.north));
 }
@@ -32,11 +36,12 @@ layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
   if (auto b = a.get("--color-bands")) {
     std::stringstream ss(*b);
     for (std::string item; std::getline(ss, item, ',');) {
-      char* end = nullptr;
-      const long v = std::strtol(item.c_str(), &end, 10);
-      if (item.empty() || *end || v < 1) throw Error("--color-bands: '" + *b + "' is not a list of band numbers");
-      co.bands.push_back(int(v));
+      const std::optional<double> v = geo::parseFinite(item);
+      if (!v || *v != std::floor(*v) || *v < 1 || *v > kMaxBand)
+        throw Error("--color-bands: '" + *b + "' is not a list of band numbers (1.." + std::to_string(kMaxBand) + ")");
+      co.bands.push_back(int(*v));
     }
+    if (b->empty() || b->back() == ',') throw Error("--color-bands: '" + *b + "' is not a list of band numbers");
   }
   const std::string stretch = a.get("--color-stretch").value_or("none");
   if (stretch == "none") {
@@ -54,11 +59,13 @@ layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
     std::stringstream ss(*e);
     int n = 0;
     for (std::string item; std::getline(ss, item, ',') && n < 5; ++n) {
-      char* end = nullptr;
-      if (n < 4) v[size_t(n)] = std::strtod(item.c_str(), &end);
-      if (n >= 4 || item.empty() || *end) n = 5;
+      const std::optional<double> x = geo::parseFinite(item);
+      if (n < 4 && x) v[size_t(n)] = *x;
+      if (n >= 4 || !x) n = 5;
     }
-    if (n != 4) throw Error("--color-extent: '" + *e + "' is not WEST,SOUTH,EAST,NORTH");
+    if (n != 4 || e->back() == ',') throw Error("--color-extent: '" + *e + "' is not WEST,SOUTH,EAST,NORTH");
+    if (!(v[0] < v[2] && v[1] < v[3]))
+      throw Error("--color-extent: '" + *e + "' needs WEST < EAST and SOUTH < NORTH");
     co.extent = v;
     co.extentCrs = heightCrs;
   }
@@ -88,7 +95,7 @@ int runBuild(const Args& a) {
         "[--color-name NAME] [--color-extent W,S,E,N] [--color-bands R,G,B] [--color-stretch none|auto|LO/HI]]; "
         "without SRC, --color adds a layer to an existing STORE");
   const std::string out = *a.get("-o");
-  const int colorTile = a.integer("--color-tile-size", 512);
+  const int colorTile = a.integer("--color-tile-size", 512, 16, 8192, "texels");
   if (colorOnly) {
     const clipmap::Store store = clipmap::Store::open(out);
     const layers::ColorImage ci = readColorOption(a, store.manifest().crs);
@@ -102,10 +109,9 @@ int runBuild(const Args& a) {
   }
   const std::string src = a.positional[0];
   layers::GdalSourceOptions so;
-  so.band = a.integer("--band", 0);
-  so.zFactor = a.number("--z-factor", 1.0);
-  if (a.has("--band") && so.band < 1) throw Error("--band must be >= 1");
-  if (!(so.zFactor > 0)) throw Error("--z-factor must be positive");
+  so.band = a.integer("--band", 0, 1, kMaxBand);
+  // Feet, centimetres, millimetres, kilometres and beyond: heights stay floats far from overflow.
+  so.zFactor = a.number("--z-factor", 1.0, {1e-6, 1e6});
   std::unique_ptr<layers::RasterSource> source = openSyntheticSpec(src);
   if (!source) source = layers::openGdalSource(src, so);
   // The colour layer is read and checked before the heights are built, so bad colour input

@@ -39,7 +39,7 @@ std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec)
 clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a) {
   const std::string out = *a.get("-o");
   clipmap::BuildOptions bo;
-  bo.tileSize = a.integer("--tile-size", 512);
+  bo.tileSize = a.integer("--tile-size", 512, 16, 8192, "samples");
   bo.force = a.has("--force");
   bo.cancel = &gCancel;
   std::signal(SIGINT, onSignal);

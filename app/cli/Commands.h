@@ -1,5 +1,6 @@
 #pragma once
 // The commands' entry points (declared with their options in Commands.cpp).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,11 @@ std::unique_ptr<layers::RasterSource> openSyntheticSpec(const std::string& spec)
 /// Builds the heights of `source` into -o with --tile-size and --force: a progress bar on a
 /// terminal, Ctrl-C stops cleanly, a summary line unless --quiet. Throws tc::Error.
 clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a);
-/// Frames of a flight sampled every `step` seconds, both ends included.
+/// The most frames one flight gives (render --flight, bench): ten million.
+inline constexpr int64_t kMaxFlightFrames = 10'000'000;
+/// --step S: seconds between a flight's frames (finite, > 0), `fallback` when not given; tc::Error.
+double flightStep(const Args& a, double fallback);
+/// Frames of a flight sampled every `step` seconds, both ends included; a tc::Error naming
+/// --step (and the step that would do) past kMaxFlightFrames.
 int flightFrameCount(const geo::Flight& f, double step);
 }  // namespace tc::cli

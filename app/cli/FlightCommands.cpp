@@ -36,8 +36,8 @@ int runRenderFlight(const Args& a) {
   if (a.positional.size() != 1 || !a.get("-o"))
     throw Error("usage: terracast render STORE --flight F.csv -o DIR|PATTERN.png [--step S]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
-  const double step = a.number("--step", 1.0 / 30.0);
-  if (!(step > 0)) throw Error("--step must be positive (seconds)");
+  const double step = flightStep(a, 1.0 / 30.0);
+  const int n = flightFrameCount(flight, step);  // before anything is written
   render::RenderOptions ro = renderOptionsFrom(a);
   ro.streaming = true;
   const int w = ro.width, h = ro.height;
@@ -48,7 +48,6 @@ int runRenderFlight(const Args& a) {
   const geo::Georef g = store.manifest().georef();
   render::EglContext ctx;
   render::RayCaster caster(store, ro);
-  const int n = flightFrameCount(flight, step);
   for (int i = 0; i < n; ++i) {
     const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);
     caster.step(cam);  // residency for this frame, as in a live flight

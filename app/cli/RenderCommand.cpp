@@ -5,6 +5,7 @@
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
+#include "app/render/CameraGround.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -17,27 +18,50 @@
 namespace tc::cli {
 
 namespace {
+
 /// --goto POSITION [--range M] [--heading DEG] [--pitch DEG]: the place (decimal, DMS, UTM or
 /// MGRS) on the screen centre, seen from --range metres.
 geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text, double heightScale) {
   const glm::dvec3 target = store.placeOnGround(geo::parseGoto(text), heightScale, "--goto");
-  const double range = a.number("--range", 2000), heading = a.number("--heading", 0), pitch = a.number("--pitch", -45);
-  if (!(range > 0 && range <= 1e9))
-    throw Error("--range: '" + *a.get("--range") + "' is not a number in 0..1e9 m (> 0)");
-  if (!(pitch >= -90 && pitch <= 90))
-    throw Error("--pitch: '" + *a.get("--pitch") + "' is not a number in -90..90 deg");
-  return geo::lookAtPose(store.manifest().georef(), target, range, heading, pitch);
+  const double range = a.number("--range", 2000, geo::kGotoRange), heading = a.number("--heading", 0, geo::kHeadingRange),
+               pitch = a.number("--pitch", -45, geo::kPitchRange);
+  try {
+    return geo::lookAtPose(store.manifest().georef(), target, range, heading, pitch);
+  } catch (const Error& e) {  // seen from so far that the camera is beyond the store's frame
+    throw Error("--goto: with --range " + *a.get("--range") + ": the camera at " + e.what());
+  }
 }
 
-/// One still: settled (when streaming), cast, written; the summary line unless --quiet.
-int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPose& pose,
-                const render::RenderOptions& ro) {
+/// The summary's GPU time: what the timer query measured, or that it measured nothing. llvmpipe
+/// answers GL_TIME_ELAPSED with microseconds (~0.002 ms) around a dispatch whose glFinish takes
+/// tens of ms: a timer reading under a thousandth of the wall time around the dispatch has not
+/// timed it (on a GPU the two are within a small factor even for a tiny image).
+std::string gpuTime(double gpuMs, double wallMs) {
+  char b[64];
+  if (gpuMs > 0 && gpuMs >= 1e-3 * wallMs)
+    std::snprintf(b, sizeof b, "%.2f ms gpu", gpuMs);
+  else if (gpuMs > 0)
+    std::snprintf(b, sizeof b, "gpu timer n/a (it read %.2g ms)", gpuMs);
+  else
+    std::snprintf(b, sizeof b, "gpu timer n/a");
+  return b;
+}
+
+/// One still: settled (when streaming), cast, written; the summary line unless --quiet. `source`
+/// names where the pose came from (--camera, --goto, the sidecar) in messages. A camera below the
+/// ground is lifted above it (CameraGround.h) with a warning; the sidecar holds the pose used.
+int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose, const render::RenderOptions& ro,
+                const std::string& source) {
   const geo::Georef georef = store.manifest().georef();
   geo::Camera cam;
   try {
     cam = geo::makeCamera(georef, pose, ro.fovDeg, ro.width, ro.height);
-  } catch (const std::invalid_argument& e) {
-    throw Error(e.what());
+    if (const std::string lifted = render::liftAboveGround(store, pose, ro.heightScale); !lifted.empty()) {
+      std::fprintf(stderr, "terracast render: warning: %s: %s\n", source.c_str(), lifted.c_str());
+      cam = geo::makeCamera(georef, pose, ro.fovDeg, ro.width, ro.height);
+    }
+  } catch (const std::exception& e) {  // a pose beyond a UTM store's frame (geo::Georef), a bad size
+    throw Error(source + ": " + e.what());
   }
   render::validateFor(ro, store.path());
   render::EglContext ctx;
@@ -59,9 +83,10 @@ int renderStill(const Args& a, const clipmap::Store& store, const geo::CameraPos
       hits += f.info[4 * i + 2] > 0.5f ? 1 : 0;
       steps += double(f.info[4 * i + 1]);
     }
-    std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %.2f ms gpu, %.2f ms wall [%s]\n",
+    std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
                 a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, render::toString(ro.lod),
-                100.0 * double(hits) / double(n), steps / double(n), f.gpuMs, f.wallMs, ctx.renderer().c_str());
+                100.0 * double(hits) / double(n), steps / double(n), gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs,
+                ctx.renderer().c_str());
   }
   return 0;
 }
@@ -74,7 +99,7 @@ int renderFromSidecar(const Args& a, const std::string& json) {
       throw Error(std::string("--") + s.name + ": the sidecar " + json + " sets every option; edit it instead");
   const render::Sidecar sc = render::readSidecar(json);
   const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
-  return renderStill(a, store, sc.pose, sc.options);
+  return renderStill(a, store, sc.pose, sc.options, json);
 }
 
 }  // namespace
@@ -104,7 +129,7 @@ int runRender(const Args& a) {
       throw Error(std::string("--camera: ") + e.what());
     }
   }
-  return renderStill(a, store, pose, ro);
+  return renderStill(a, store, pose, ro, a.get("--goto") ? "--goto" : "--camera");
 }
 
 }  // namespace tc::cli

@@ -10,12 +10,17 @@ namespace {
 
 constexpr double kMiB = 1048576.0;
 
-// Value parsers shared by the table's setters; each returns the parsed value of checked text.
-double real(const std::string& v) { return std::strtod(v.c_str(), nullptr); }
-int integer(const std::string& v) { return int(std::strtod(v.c_str(), nullptr)); }
+// Value parsers shared by the table's setters; each returns the parsed value of text that
+// checkValue accepted (so parseNumber succeeds: the same strict parser read it there).
+double real(const std::string& v) {
+  double x = 0;
+  parseNumber(v, x);
+  return x;
+}
+int integer(const std::string& v) { return int(real(v)); }
 std::pair<double, double> pair(const std::string& v, char sep) {
   const size_t k = v.find(sep);
-  return {std::strtod(v.substr(0, k).c_str(), nullptr), std::strtod(v.substr(k + 1).c_str(), nullptr)};
+  return {real(v.substr(0, k)), real(v.substr(k + 1))};
 }
 std::string onOff(bool b) { return b ? "on" : "off"; }
 std::string mib(uint64_t bytes) { return fmt(double(bytes) / kMiB); }
@@ -414,7 +419,7 @@ bool checkValue(const OptionSpec& s, const std::string& v) {
       if (s.type == T::Size)
         return x == std::floor(x) && y == std::floor(y) && x >= s.min && y >= s.min && x <= s.max && y <= s.max;
       if (s.type == T::Sun) return x >= s.min && x <= s.max && y >= -90 && y <= 90;
-      return x < y;
+      return x < y && std::abs(x) <= kMaxRangeM && std::abs(y) <= kMaxRangeM;
     }
   }
   return false;

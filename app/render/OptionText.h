@@ -20,6 +20,8 @@ int indexOf(const char* const (&names)[N], const std::string& s) {
   return -1;
 }
 
+/// A colour map range's ends (metres): beyond any height, scaled; (HI - LO) stays finite.
+inline constexpr double kMaxRangeM = 1e9;
 /// The shortest text that reads back to the same double ("1.5", "50", not "5e+01").
 std::string fmt(double v);
 /// Strict: the whole text is one finite number.

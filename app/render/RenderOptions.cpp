@@ -11,6 +11,7 @@
 #include "app/render/OptionText.h"
 #include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
+#include "geo/Number.h"
 #include "layers/Colormap.h"
 
 namespace tc::render {
@@ -35,10 +36,9 @@ std::string detail::fmt(double v) {
 }
 
 bool detail::parseNumber(const std::string& s, double& out) {
-  if (s.empty() || std::isspace(static_cast<unsigned char>(s[0]))) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end && *end == 0 && std::isfinite(out);
+  const std::optional<double> v = geo::parseFinite(s);  // the one strict parser (geo/Number.h)
+  if (v) out = *v;
+  return v.has_value();
 }
 
 namespace {
@@ -85,7 +85,7 @@ std::string OptionSpec::validRange() const {
     case T::Sun:
       return "AZIMUTH,ELEVATION in degrees (azimuth " + fmt(min) + ".." + fmt(max) + ", elevation -90..90)";
     case T::Range:
-      return "LO/HI in metres with LO < HI, or auto";
+      return "LO/HI in metres with LO < HI (each within +-" + fmt(kMaxRangeM) + "), or auto";
   }
   return "valid";
 }

@@ -10,6 +10,8 @@
 #include "app/render/RenderOptions.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
+#include "geo/Goto.h"
+#include "geo/Number.h"
 
 namespace tc::viewer {
 
@@ -27,28 +29,14 @@ std::string trim(const std::string& s) {
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
-/// One numeric argument: strict (the whole word a finite number) and in [lo, hi], else
-/// "CMD: ARG 'WORD' is not a number in LO..HI UNIT".
+/// One numeric argument: strict (geo::parseNumber: the whole word a finite number) and in its
+/// range, else "CMD: ARG 'WORD' is not a number in LO..HI UNIT".
 struct NumberArg {
   const char* name;
-  double lo, hi;
-  const char* unit = "";
-  bool integer = false;
+  geo::NumberRange range;
 
   double parse(const std::string& cmd, const std::string& word) const {
-    char* end = nullptr;
-    const double v = word.empty() ? NAN : std::strtod(word.c_str(), &end);
-    const bool ok = end && *end == 0 && std::isfinite(v) && v >= lo && v <= hi && (!integer || v == std::floor(v));
-    if (!ok)
-      throw Error(cmd + ": " + name + " '" + word + "' is not " + (integer ? "an integer" : "a number") + " in " +
-                  fmt(lo) + ".." + fmt(hi) + (*unit ? std::string(" ") + unit : ""));
-    return v;
+    return geo::parseNumber(cmd + ": " + name, word, range);
   }
 };
 
@@ -67,7 +55,7 @@ std::vector<double> numbers(const std::string& cmd, const std::string& rest, con
   return v;
 }
 
-const NumberArg kRange{"RANGE", 0.01, 1e9, "m"};
+const NumberArg kRange{"RANGE", geo::kGotoRange};
 
 /// "POSITION [@ RANGE]" -> the position's text and the range in metres.
 std::pair<std::string, double> positionAndRange(const std::string& cmd, const std::string& rest) {
@@ -112,18 +100,19 @@ void getCommand(Context& c, const std::string& cmd, const std::string& rest) {
 void navigationCommand(Context& c, const std::string& cmd, const std::string& rest) {
   if (cmd == "fly") {  // the keys' motion, 60 steps a second
     const auto v =
-        numbers(cmd, rest, {{"FORWARD", -10, 10}, {"RIGHT", -10, 10}, {"UP", -10, 10}, {"SECONDS", 0, 600, "s"}}, 4);
+        numbers(cmd, rest,
+                {{"FORWARD", {-10, 10}}, {"RIGHT", {-10, 10}}, {"UP", {-10, 10}}, {"SECONDS", {0, 600, "s"}}}, 4);
     for (double t = 0; t < v[3]; t += 1.0 / 60.0) c.m.fly(1.0 / 60.0, v[0], v[1], v[2], 1.0);
   } else if (cmd == "zoom") {  // the wheel at a pixel (default the centre)
     const render::RenderOptions& o = c.m.options();
     const auto v = numbers(
-        cmd, rest, {{"FACTOR", 1e-6, 100}, {"PX", 0, double(o.width - 1), "px"}, {"PY", 0, double(o.height - 1), "px"}},
+        cmd, rest, {{"FACTOR", {1e-6, 100}}, {"PX", {0, double(o.width - 1), "px"}}, {"PY", {0, double(o.height - 1), "px"}}},
         1);
     if (v.size() == 2) throw Error(cmd + ": expected FACTOR [PX PY]");
     if (!c.m.zoomTowards(v.size() > 1 ? v[1] : o.width / 2.0, v.size() > 1 ? v[2] : o.height / 2.0, v[0]))
       throw Error(cmd + ": nothing under that pixel");
   } else {  // orbit about the point under the centre (the left drag)
-    const auto v = numbers(cmd, rest, {{"DYAW", -360, 360, "deg"}, {"DPITCH", -360, 360, "deg"}}, 2);
+    const auto v = numbers(cmd, rest, {{"DYAW", {-360, 360, "deg"}}, {"DPITCH", {-360, 360, "deg"}}}, 2);
     if (!c.m.pickPivot(c.m.options().width / 2, c.m.options().height / 2))
       throw Error(cmd + ": nothing under the centre");
     c.m.orbit(v[0], v[1]);
@@ -132,11 +121,13 @@ void navigationCommand(Context& c, const std::string& cmd, const std::string& re
 
 void placeCommand(Context& c, const std::string& cmd, const std::string& rest) {
   if (cmd == "camera") {
+    std::string lifted;
     try {
-      c.m.setPose(geo::parseCameraPose(rest));
-    } catch (const std::invalid_argument& e) {
+      lifted = c.m.placeCamera(geo::parseCameraPose(rest));
+    } catch (const std::exception& e) {  // a bad pose, or one beyond a UTM store's frame
       throw Error(cmd + ": " + e.what());
     }
+    if (!lifted.empty()) c.out << cmd << ": " << lifted << "\n";
     return;
   }
   const auto [where, range] = positionAndRange(cmd, rest);
@@ -177,7 +168,7 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
       {"lod", [](Context& c, const std::string&, const std::string& r) { c.m.setOption("lod", r); }},
       {"frames",
        [](Context& c, const std::string& cmd, const std::string& r) {
-         c.req.frames = int(numbers(cmd, r, {{"N", 1, 1e6, "", true}}, 1)[0]);
+         c.req.frames = int(numbers(cmd, r, {{"N", {1, 1e6, "", true}}}, 1)[0]);
        }},
       {"screenshot", fileCommand},
       {"windowshot", fileCommand},

@@ -26,6 +26,7 @@
 #include "app/viewer/ViewerModel.h"
 #include "clipmap/Store.h"
 #include "geo/Error.h"
+#include "geo/Goto.h"
 
 namespace tc::cli {
 
@@ -195,6 +196,7 @@ void windowshot(const std::string& png, int width, int height) {
 /// The frame loop: input, the script's next lines, time, a frame; returns the exit status.
 int frameLoop(Window& w, viewer::Script& script) {
   viewer::ScriptRequests req;
+  bool shotFailed = false;  // a windowshot that could not be written (the exit status is then 1)
   auto t0 = std::chrono::steady_clock::now();
   while (!w.quit && !glfwWindowShouldClose(w.glfw)) {
     glfwPollEvents();
@@ -211,12 +213,17 @@ int frameLoop(Window& w, viewer::Script& script) {
     if (req.frames > 0) --req.frames;
     showCursor(w);
     if (!req.windowshot.empty()) {
-      windowshot(req.windowshot, w.model.options().width, w.model.options().height);
+      try {
+        windowshot(req.windowshot, w.model.options().width, w.model.options().height);
+      } catch (const std::exception& e) {  // a bad line of the script: reported, the viewer goes on
+        std::fprintf(stderr, "terracast view: windowshot: %s\n", e.what());
+        shotFailed = true;
+      }
       req.windowshot.clear();
     }
     glfwSwapBuffers(w.glfw);
   }
-  return script.failed() ? 1 : 0;
+  return script.failed() || shotFailed ? 1 : 0;
 }
 
 void openWindow(Window& w, const Args& a) {
@@ -249,17 +256,19 @@ int runView(const Args& a) {
   if (auto s = a.get("--script")) script = viewer::Script::load(*s);
   // The first view: --camera, --goto, or the whole store from above.
   if (auto c = a.get("--camera")) {
+    std::string lifted;
     try {
-      model.setPose(geo::parseCameraPose(*c));
-    } catch (const std::invalid_argument& e) {
+      lifted = model.placeCamera(geo::parseCameraPose(*c));
+    } catch (const std::exception& e) {  // a bad pose, or one beyond a UTM store's frame
       throw Error(std::string("--camera: ") + e.what());
     }
+    if (!lifted.empty()) std::fprintf(stderr, "terracast view: warning: --camera: %s\n", lifted.c_str());
   } else {
     model.overview();
   }
   if (auto go = a.get("--goto"))
-    model.gotoText(*go, a.number("--range", ViewerModel::kGotoRangeM), false, a.number("--heading", 0),
-                   a.number("--pitch", -45));
+    model.gotoText(*go, a.number("--range", ViewerModel::kGotoRangeM, geo::kGotoRange), false,
+                   a.number("--heading", 0, geo::kHeadingRange), a.number("--pitch", -45, geo::kPitchRange));
   if (auto pl = a.get("--play")) model.play(*pl);
   Window w(model);
   openWindow(w, a);

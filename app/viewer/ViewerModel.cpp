@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/render/CameraGround.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/Sidecar.h"
 #include "geo/Error.h"
@@ -33,6 +34,7 @@ Error unknownOption(std::string_view name, unsigned scope) {
 ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions options)
     : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)) {
   ro_.streaming = true;
+  render::validateFor(ro_, store_.path());
 }
 
 ViewerModel::~ViewerModel() = default;
@@ -92,13 +94,21 @@ void ViewerModel::overview() {
 double ViewerModel::groundAt(const geo::LatLon& ll) const { return store_.groundHeight(ll); }
 
 void ViewerModel::keepAboveGround() {
-  const double clearance = std::max(2.0, 0.05 * georef_.metresPerColumn());
-  pose_.altM = std::max(pose_.altM, groundAt({pose_.latDeg, pose_.lonDeg}) * ro_.heightScale + clearance);
+  pose_.altM = std::max(pose_.altM, render::lowestAltitudeM(store_, {pose_.latDeg, pose_.lonDeg}, ro_.heightScale));
+}
+
+std::string ViewerModel::placeCamera(const geo::CameraPose& p) {
+  geo::CameraPose q = p;
+  geo::makeCamera(georef_, q, ro_.fovDeg, ro_.width, ro_.height);  // beyond a UTM store's frame: its tc::Error
+  const std::string lifted = render::liftAboveGround(store_, q, ro_.heightScale);
+  pose_ = q;
+  return lifted;
 }
 
 void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate, std::optional<double> headingDeg,
                            double pitchDeg) {
-  if (!(std::isfinite(rangeM) && rangeM > 0)) throw Error("goto: the range must be a positive number of metres");
+  if (!(rangeM >= geo::kGotoRange.lo && rangeM <= geo::kGotoRange.hi))
+    throw Error("goto: the range must be " + geo::kGotoRange.describe());
   const glm::dvec3 place = store_.placeOnGround(geo::parseGoto(text), ro_.heightScale, "goto");
   const geo::CameraPose target = geo::lookAtPose(georef_, place, rangeM,
                                                  headingDeg.value_or(pose_.headingDeg), pitchDeg);
@@ -120,7 +130,12 @@ void ViewerModel::fly(double dt, double fwd, double right, double up, double boo
   const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
   const geo::Camera c = camera();
   const glm::dvec2 g{c.posGrid.x + de / georef_.metresPerColumn(), c.posGrid.y - dn / georef_.metresPerRow()};
-  const geo::LatLon ll = georef_.gridToGeo(g);
+  geo::LatLon ll;
+  try {
+    ll = georef_.gridToGeo(g);
+  } catch (const Error&) {  // the edge of a UTM store's frame (35 degrees from its meridian): stay
+    return;
+  }
   pose_.latDeg = ll.latDeg;
   pose_.lonDeg = ll.lonDeg;
   pose_.altM += v * up;

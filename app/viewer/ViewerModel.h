@@ -25,7 +25,9 @@ class ViewerModel {
  public:
   static constexpr double kGotoRangeM = 2000;  ///< goto's distance from the target unless given
 
-  /// `options` as the command line gave them; the viewer always streams.
+  /// `options` as the command line gave them, checked against the store (render::validateFor: a
+  /// mode that needs a colour layer the store lacks is a tc::Error now, not a sidecar that lies
+  /// later); the viewer always streams.
   ViewerModel(const clipmap::Store& store, render::RenderOptions options);
   ~ViewerModel();
   ViewerModel(const ViewerModel&) = delete;
@@ -55,17 +57,22 @@ class ViewerModel {
   // --- The camera.
   const geo::CameraPose& pose() const { return pose_; }
   void setPose(const geo::CameraPose& p) { pose_ = p; }
+  /// A pose the user typed (--camera, the script's `camera`): set, and lifted above the ground
+  /// when it is below it (render::liftAboveGround, as `render` does); the message saying so,
+  /// empty when the pose was left as it was.
+  std::string placeCamera(const geo::CameraPose& p);
   geo::Camera camera() const;
   /// Straight down over the store's centre, high enough to see all of it.
   void overview();
   /// Ground height (metres, unscaled) under a lat/lon; the data's minimum outside or for nodata.
   double groundAt(const geo::LatLon& ll) const;
-  /// Never below the surface: at least 2 m (or 5 % of a cell on coarse grids) above it, scaled.
+  /// Never below the surface: at least 2 m (or 5 % of a cell on coarse grids) above it, scaled
+  /// (render::lowestAltitudeM).
   void keepAboveGround();
 
   // --- Navigation. Angles in degrees, distances in metres, pixels from the top left.
   /// Puts a typed position (decimal, DMS, UTM, MGRS) on the screen centre, `rangeM` metres away
-  /// (positive and finite, else tc::Error), looking with `headingDeg` and `pitchDeg`; `animate`
+  /// (within geo::kGotoRange, else tc::Error), looking with `headingDeg` and `pitchDeg`; `animate`
   /// flies there along the geodesic (advance() moves it).
   void gotoText(const std::string& text, double rangeM, bool animate, std::optional<double> headingDeg = {},
                 double pitchDeg = -45);
