@@ -85,3 +85,6 @@ add_dependencies(test_hostile_files_gpu terracast)
 tc_test(test_hostile_stores gpu test_hostile_stores.cpp)  # hostile files through the binary (two cases open EGL)
 target_link_libraries(test_hostile_stores PRIVATE tc_clipmap PkgConfig::GDAL)
 add_dependencies(test_hostile_stores terracast)
+tc_test(test_hostile_numbers gpu test_hostile_numbers.cpp)  # issue 11: numbers, cameras, the viewer's bad lines
+target_link_libraries(test_hostile_numbers PRIVATE tc_cli PkgConfig::GEOGRAPHICLIB)
+add_dependencies(test_hostile_numbers terracast)

@@ -47,7 +47,7 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
                                  const std::function<void(const std::string& tmp)>& beforePublish) {
   const std::string out = *a.get("-o");
   clipmap::BuildOptions bo;
-  bo.tileSize = a.integer("--tile-size", 512);
+  bo.tileSize = a.integer("--tile-size", 512, 16, 8192, "samples");
   bo.force = a.has("--force");
   bo.cancel = catchBuildSignals();
   bo.beforePublish = beforePublish;

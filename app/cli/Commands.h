@@ -2,6 +2,7 @@
 // The commands' entry points (declared with their options in Commands.cpp).
 #include <atomic>
 #include <functional>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
 /// From now on SIGINT, SIGTERM and SIGHUP only set the returned flag, which the builders poll:
 /// an interrupted build removes its working directories and fails with "... interrupted".
 const std::atomic<bool>* catchBuildSignals();
-/// Frames of a flight sampled every `step` seconds, both ends included.
+/// The most frames one flight gives (render --flight, bench): ten million.
+inline constexpr int64_t kMaxFlightFrames = 10'000'000;
+/// --step S: seconds between a flight's frames (finite, > 0), `fallback` when not given; tc::Error.
+double flightStep(const Args& a, double fallback);
+/// Frames of a flight sampled every `step` seconds, both ends included; a tc::Error naming
+/// --step (and the step that would do) past kMaxFlightFrames.
 int flightFrameCount(const geo::Flight& f, double step);
 }  // namespace tc::cli
