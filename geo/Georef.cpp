@@ -79,8 +79,15 @@ LatLon Georef::gridToGeo(glm::dvec2 g) const {
 glm::dvec2 Georef::geoToGrid(LatLon p) const {
   if (crs_.kind == CrsKind::Geographic) {
     double lon = p.lonDeg;
-    // Wrap into [x0, x0 + 360): every longitude has exactly one column range.
-    lon = gt_.x0 + std::fmod(std::fmod(lon - gt_.x0, 360.0) + 360.0, 360.0);
+    if (wraps_) {
+      // Wrap into [x0, x0 + 360): every longitude has exactly one column range.
+      lon = gt_.x0 + std::fmod(std::fmod(lon - gt_.x0, 360.0) + 360.0, 360.0);
+    } else {
+      // A regional grid has edges: keep the longitude continuous, on the branch nearest the
+      // grid's centre (a point just west of the grid stays west of it, never 360 degrees east).
+      const double centre = gt_.x0 + 0.5 * gt_.dx * double(width_);
+      lon = centre + std::remainder(lon - centre, 360.0);
+    }
     return nativeToGrid({lon, p.latDeg});
   }
   int zone = 0;

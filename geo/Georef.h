@@ -3,6 +3,7 @@
 // (column, row), native CRS coordinates, WGS84 geographic coordinates and the projected local
 // frame. Double precision throughout. Any thread may call any const member.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -59,13 +60,18 @@ class Georef {
   double referenceLatitudeDeg() const { return refLatDeg_; }
   /// True for geographic grids spanning the full 360 degrees of longitude.
   bool wrapsLongitude() const { return wraps_; }
+  /// On a grid that wraps: the columns of one turn around the globe (360 / dx, rounded; W for a
+  /// grid of exactly 360 degrees, W - 1 for one whose last column repeats its first). Else 0.
+  int64_t wrapColumns() const { return wraps_ ? int64_t(std::llround(360.0 / gt_.dx)) : 0; }
 
   glm::dvec2 gridToNative(glm::dvec2 colRow) const;
   glm::dvec2 nativeToGrid(glm::dvec2 xy) const;
   /// Grid (col, row) to WGS84. Latitudes beyond the poles are clamped to +-90.
   LatLon gridToGeo(glm::dvec2 colRow) const;
-  /// WGS84 to grid (col, row). For geographic grids the longitude is wrapped into
-  /// [west edge, west edge + 360), so a 0..360 grid accepts -180..180 and the reverse.
+  /// WGS84 to grid (col, row). For geographic grids spanning 360 degrees the longitude is
+  /// wrapped into [west edge, west edge + 360), so a 0..360 grid accepts -180..180 and the
+  /// reverse; for regional ones it is taken within 180 degrees of the grid's centre (a point
+  /// west of the grid gets a negative column).
   glm::dvec2 geoToGrid(LatLon p) const;
   /// Bearing of grid north, clockwise from true north, in degrees (0 for geographic grids).
   double gridConvergenceDeg(LatLon p) const;

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <sstream>
 
 #include "geo/Error.h"
+#include "layers/X11Colours.h"
 
 namespace tc::layers {
 
@@ -55,25 +55,6 @@ Rgb toLinear(ColorModel m, const Rgb& c) {
     }
   }
   return c;
-}
-
-// The X11 names GMT's own tables use (Debian gmt-common 6.4), sRGB 0..255.
-const std::map<std::string, std::array<int, 3>>& colourNames() {
-  static const std::map<std::string, std::array<int, 3>> names = {
-      {"black", {0, 0, 0}},           {"white", {255, 255, 255}},
-      {"red", {255, 0, 0}},           {"green", {0, 255, 0}},
-      {"blue", {0, 0, 255}},          {"cyan", {0, 255, 255}},
-      {"magenta", {255, 0, 255}},     {"yellow", {255, 255, 0}},
-      {"gray", {190, 190, 190}},      {"grey", {190, 190, 190}},
-      {"snow", {255, 250, 250}},      {"ivory2", {238, 238, 224}},
-      {"bisque2", {238, 213, 183}},   {"burlywood", {222, 184, 135}},
-      {"saddlebrown", {139, 69, 19}}, {"darkorange1", {255, 127, 0}},
-      {"darkorange3", {205, 102, 0}}, {"mediumaquamarine", {102, 205, 170}},
-      {"orange", {255, 165, 0}},      {"mediumseagreen", {60, 179, 113}},
-      {"darkgreen", {0, 100, 0}},     {"brown", {165, 42, 42}},
-      {"navy", {0, 0, 128}},          {"purple", {160, 32, 240}},
-  };
-  return names;
 }
 
 struct Ctx {
@@ -144,17 +125,10 @@ Rgb parseColour(const Ctx& c, const std::vector<std::string>& tok, size_t& i, Co
     return toModel(rgb255(double((v >> 16) & 255), double((v >> 8) & 255), double(v & 255)));
   }
   if (std::isalpha(static_cast<unsigned char>(s[0]))) {
-    // grayN / greyN: N percent grey (X11).
-    if ((lower.rfind("gray", 0) == 0 || lower.rfind("grey", 0) == 0) && lower.size() > 4 &&
-        std::isdigit(static_cast<unsigned char>(lower[4]))) {
-      const double pct = number(c, lower.substr(4), "grey level");
-      if (pct > 100) c.fail("'" + s + "': grey levels are 0..100");
-      const double v = std::floor(pct * 2.55);  // X11: gray50 = 127, gray90 = 229
-      return toModel(rgb255(v, v, v));
-    }
-    auto it = colourNames().find(lower);
-    if (it == colourNames().end()) c.fail("unknown colour name '" + s + "'");
-    return toModel(rgb255(it->second[0], it->second[1], it->second[2]));
+    // Names as X11 spells them (grayN / greyN included), any case, spaces ignored.
+    const auto x11 = x11Colour(lower);
+    if (!x11) c.fail("unknown colour name '" + s + "' (not an X11 colour)");
+    return toModel(rgb255((*x11)[0], (*x11)[1], (*x11)[2]));
   }
   // A plain number: a grey level 0..255.
   const double a = number(c, s, "colour");

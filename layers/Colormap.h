@@ -4,7 +4,7 @@
 // GMT does (RGB in sRGB values, or HSV); the built-in map interpolates in linear light. GMT
 // `.cpt` tables are read by name or path: continuous and discrete slices, categorical keys,
 // B/F/N, COLOR_MODEL RGB/HSV, normalised "master" tables with their RANGE, HARD_HINGE at sea
-// level, colour names GMT's own tables use.
+// level, X11 colour names (layers/X11Colours.h).
 
 #include <array>
 #include <optional>

@@ -68,4 +68,6 @@ layout(std140, binding = 0) uniform Params {
   bool u_shade;        // hillshade on (else flat albedo)
   bool u_hasColor;     // a colour layer is bound
   bool u_colorWrap;    // the colour layer spans 360 degrees of longitude
+  int u_wrapCols;      // columns of one turn around the globe on a height grid spanning 360 degrees
+                       // of longitude (rays go on across its west and east edges), else 0
 };

@@ -16,9 +16,11 @@ vec3 shadeHit(Hit h, ivec2 px) {
   float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
   float s = float(1 << h.level);
   vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
-  if (u_refine != TC_REFINE_NONE) {
+  if (u_refine != TC_REFINE_NONE && !h.boxHit) {
     // A refined surface is smooth: its normal from the bilinear interpolant's gradient at the
-    // hit (per level-0 cell, rows grow southward), its colour from the hit's own height.
+    // hit (per level-0 cell, rows grow southward), its colour from the hit's own height. A hit
+    // the refinement left on the box (a wall: the ray was under the surface already, as at the
+    // store's edge) is shaded as without refinement: the box's top colour, the cells' gradient.
     vec2 g;
     bilinearRel(h.level, h.cell, h.p.xy, hc, g);
     grad = vec2(g.x / u_metresPerCell.x, -g.y / u_metresPerCell.y);
@@ -37,7 +39,7 @@ vec3 shadeHit(Hit h, ivec2 px) {
                                      : mix(colormap(hc / u_heightScale), tc.rgb, tc.a);
   } else {
     albedo = u_mode == TC_MODE_L_LOW   ? levelColour(lowLevelAt(h.cell << h.level))
-             : u_mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p))
+             : u_mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p + vec3(h.wrapCols, 0.0, 0.0)))  // l_opt where the ray is
                            : colormap(hc / u_heightScale);
   }
   return u_shade ? albedo * (u_ambient + (1.0 - u_ambient) * lambert) : albedo;

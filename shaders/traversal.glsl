@@ -1,14 +1,21 @@
 // §3.3-3.4 single-pass traversal of the max pyramid: analytic box entry, top-down cell-precise
-// walk, descend on a hit above l_min, climb when the ray leaves the parent cell.
+// walk, descend on a hit above l_min, climb when the ray leaves the parent cell. On a grid that
+// spans 360 degrees of longitude (u_wrapCols = 360 degrees in columns) a ray leaving through the
+// west or east edge goes on in the next copy of the grid (x - u_wrapCols east of the east edge),
+// from the top level again, at most MAX_WRAPS times.
+
+const int MAX_WRAPS = 2;
 
 struct Hit {
   bool hit;
   float t;      // metres along the ray
-  vec3 p;       // grid point relative to u_camBase
+  vec3 p;       // grid point relative to u_camBase, inside the grid (a wrapped ray's hit wrapped back)
+  float wrapCols;  // columns to add to p for the ray's own (unwrapped) position: 0, +-W, ...
   int level;
   ivec2 cell;   // cell at `level`
   int steps;
   int lowFetches;  // tile-map reads (l_low at box hits, residency checks)
+  bool boxHit;  // the hit is on the box (entry or top face), not on a refined surface inside it
 };
 
 // Ray/box slab test; returns false on a miss. A zero direction component has no boundary.
@@ -28,25 +35,51 @@ bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, out float tIn, out float tOu
   return tIn <= tOut;  // equal: a DSM with H_min == H_max is a box of zero thickness
 }
 
-// Level-l cell under relative point p, clamped into the level grid. On a border, the cell the
-// ray is entering (negative direction: the lower one).
-ivec2 cellAt(vec3 p, int l, int signs) {
+// Where the ray leaves the box's y and z slabs for good (BIG if it never does; -BIG if a zero
+// component lies outside its slab: it is never inside).
+float exitYZ(vec3 o, vec3 d, vec3 lo, vec3 hi) {
+  float tOut = BIG;
+  for (int i = 1; i < 3; ++i) {
+    if (d[i] == 0.0) {
+      if (o[i] < lo[i] || o[i] > hi[i]) return -BIG;
+    } else {
+      float inv = 1.0 / d[i];
+      tOut = min(tOut, max((lo[i] - o[i]) * inv, (hi[i] - o[i]) * inv));
+    }
+  }
+  return tOut;
+}
+
+// Level-l cell under point p (relative to the level-0 cell `base` of this copy of the grid),
+// clamped into the level grid. On a border, the cell the ray is entering (negative direction:
+// the lower one).
+ivec2 cellAt(vec3 p, int l, int signs, ivec2 base) {
   vec2 f = floor(p.xy);
-  ivec2 a = u_camBase + ivec2(f);
+  ivec2 a = base + ivec2(f);
   if ((signs & 1) != 0 && p.x == f.x) a.x -= 1;
   if ((signs & 2) != 0 && p.y == f.y) a.y -= 1;
   return clamp(a, ivec2(0), u_heightLayer.grid - 1) >> l;
 }
 
-Hit traverse(vec3 o, vec3 d) {
-  Hit r;
-  r.hit = false;
-  r.steps = 0;
-  r.lowFetches = 0;
-  r.level = -1;
-  vec3 lo = vec3(-vec2(u_camBase), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - u_camBase), u_boxZ.y);
+// One copy of the grid: relative point p is level-0 grid point base + p (base = u_camBase in
+// the grid itself, u_camBase -+ u_wrapCols in the copy east or west of it, so that p stays the
+// ray's own position, small near the camera), from t = tStart on. Steps count on from `step`.
+// Returns true when the ray, not having hit, left this copy through its west or east edge
+// (where a wrapping grid goes on), with tStart = where.
+bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, inout int step) {
+  vec3 lo = vec3(-vec2(base), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - base), u_boxZ.y);
+  // Where the ray leaves the box's x slab: computed as intersectBox does, so that "tOut is the
+  // x exit" is an exact comparison.
+  float txOut = d.x != 0.0 ? ((d.x > 0.0 ? hi.x : lo.x) - o.x) * (1.0 / d.x) : BIG;
   float tIn, tOut;
-  if (!intersectBox(o, d, lo, hi, tIn, tOut)) return r;
+  bool inBox = intersectBox(o, d, lo, hi, tIn, tOut);
+  tIn = max(tIn, tStart);  // a grid whose last column repeats the first overlaps the next copy
+  if (!inBox || tIn > tOut) {
+    // Past this copy without entering its box (above it, say, coming down beyond its edge): on
+    // to the next copy if the x slab ends first.
+    tStart = txOut;
+    return txOut <= exitYZ(o, d, lo, hi);
+  }
 
   // Direction sign bits (§3.3): bit 0 x, bit 1 y. dir = +1 / -1 per axis; zero axes never step.
   int signs = (d.x < 0.0 ? 1 : 0) | (d.y < 0.0 ? 2 : 0);
@@ -56,11 +89,11 @@ Hit traverse(vec3 o, vec3 d) {
 
   int l = u_heightLayer.levels - 1;
   float t = tIn;
-  ivec2 c = cellAt(o + t * d, l, signs);
-  for (int step = 0; step < u_stepCap; ++step) {
+  ivec2 c = cellAt(o + t * d, l, signs, base);
+  for (; step < u_stepCap; ++step) {
     r.steps = step + 1;
     // Exit of the cell's footprint: the next x or y border in the direction of travel.
-    ivec2 border = ((c + far) << l) - u_camBase;
+    ivec2 border = ((c + far) << l) - base;
     float tx = d.x != 0.0 ? (float(border.x) - o.x) * inv.x : BIG;
     float ty = d.y != 0.0 ? (float(border.y) - o.y) * inv.y : BIG;
     float tExit = max(min(min(tx, ty), tOut), t);
@@ -79,7 +112,7 @@ Hit traverse(vec3 o, vec3 d) {
       if (l > 0) {
         int low = 0;
         if (!u_heightLayer.allResident) {
-          low = lowLevelAt(u_camBase + ivec2(floor(p.xy)));
+          low = lowLevelAt(base + ivec2(floor(p.xy)));
           r.lowFetches += 1;
         }
         descend = l > low && lodAllowsDescent(p, l);
@@ -87,29 +120,46 @@ Hit traverse(vec3 o, vec3 d) {
       if (descend) {
         ivec2 parent = c;
         l -= 1;
-        c = clamp(cellAt(p, l, signs), parent * 2, parent * 2 + 1);
+        c = clamp(cellAt(p, l, signs, base), parent * 2, parent * 2 + 1);
         continue;
       }
       // §3.6: refine the box hit; no crossing of the refined surface here = on to the next box.
+      // The refinement reads cells by their grid index and positions relative to u_camBase, so
+      // it gets the ray in the grid's own copy (o shifted by whole columns, base - u_camBase).
+      vec3 shift = vec3(vec2(base - u_camBase), 0.0);
       float tr = t;
       bool refined = u_refine == TC_REFINE_NONE ||
-                     (u_refine == TC_REFINE_LINEAR ? refineLinear(o, d, l, c, h, t, tr)
-                                                   : refineBicubic(o, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+                     (u_refine == TC_REFINE_LINEAR ? refineLinear(o + shift, d, l, c, h, t, tr)
+                                                   : refineBicubic(o + shift, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+      // Never a refined hit beyond the store's edge (where the samples outside the grid are
+      // stand-ins): there the box hit, on the edge wall, stands.
+      vec2 q = o.xy + tr * d.xy;
+      if (any(lessThan(q, lo.xy)) || any(greaterThan(q, hi.xy))) tr = t;
       if (refined) {
         r.hit = true;
         r.t = tr;
-        r.p = tr == t ? p : o + tr * d;
+        r.p = (tr == t ? p : o + tr * d) + shift;
+        r.wrapCols = -shift.x;
         r.level = l;
         r.cell = c;
-        return r;
+        r.boxHit = tr == t;
+        return false;
       }
     }
     t = tExit;
-    if (t >= tOut) return r;
+    if (t >= tOut) {
+      ++step;  // this cell was a step; the next copy's first is the next one
+      tStart = tOut;
+      return txOut <= tOut;
+    }
     ivec2 prev = c;
     if (tx <= ty) c.x += dir.x;
     if (ty <= tx) c.y += dir.y;
-    if (outsideGrid(c, u_heightLayer.level[l].size)) return r;
+    if (outsideGrid(c, u_heightLayer.level[l].size)) {
+      ++step;
+      tStart = t;
+      return c.y >= 0 && c.y < u_heightLayer.level[l].size.y;  // out in x only: the west or east edge
+    }
     // Climb while the ray has left the level-(l+1) cell it was in.
     while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
       l += 1;
@@ -128,5 +178,21 @@ Hit traverse(vec3 o, vec3 d) {
       }
     }
   }
-  return r;  // step cap: discarded
+  return false;  // step cap: discarded
+}
+
+Hit traverse(vec3 o, vec3 d) {
+  Hit r;
+  r.hit = false;
+  r.steps = 0;
+  r.lowFetches = 0;
+  r.level = -1;
+  r.wrapCols = 0.0;
+  r.boxHit = true;
+  int step = 0;
+  float tStart = 0.0;
+  ivec2 base = u_camBase;
+  for (int wrap = 0; traverseCopy(o, d, base, tStart, r, step) && u_wrapCols > 0 && wrap < MAX_WRAPS; ++wrap)
+    base.x += d.x > 0.0 ? -u_wrapCols : u_wrapCols;  // east of the east edge is x - u_wrapCols
+  return r;
 }

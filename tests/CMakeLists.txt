@@ -73,3 +73,8 @@ target_link_libraries(test_orientation PRIVATE tc_render tc_refcast tc_clipmap P
 add_dependencies(test_orientation terracast)
 tc_test(test_shader_params gpu test_shader_params.cpp)
 target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
+tc_test(test_x11_colours unit test_x11_colours.cpp)  # issue 11 #14: every X11 colour name
+target_link_libraries(test_x11_colours PRIVATE tc_layers)
+set_tests_properties(test_x11_colours PROPERTIES FIXTURES_REQUIRED "")
+tc_test(test_ray_geometry gpu test_ray_geometry.cpp)  # issue 11 #14-#16, #18: seams, regional edges, active area, walls
+target_link_libraries(test_ray_geometry PRIVATE tc_render tc_refcast tc_clipmap)

@@ -161,12 +161,9 @@ TEST_F(Antimeridian, GpuAgreesWithTheReferenceAcrossIt) {
   }
 }
 
-// DISABLED: the renderer and the reference treat the grid's west and east edges as the end of the
-// DSM box (shaders/traversal.glsl intersectBox, app/reference CpuRayCaster run()), so every ray
-// that crosses 180 degrees leaves the grid and shows sky: a seam where the view crosses it. Enable
-// this once rays wrap around a grid with Georef::wrapsLongitude() (or the globe model of
-// DESIGN.md "Frames and precision" exists).
-TEST_F(Antimeridian, DISABLED_TerrainOnBothSidesAndNoSkySeam) {
+// Rays go on across the seam of a grid that wraps in longitude (traversal.glsl, the reference's
+// run()): terrain on both sides of 180 degrees and no sky below the horizon (issue 11 #14).
+TEST_F(Antimeridian, TerrainOnBothSidesAndNoSkySeam) {
   for (const View& v : kViews) {
     SCOPED_TRACE(v.what);
     const auto [f, ref] = render(v);

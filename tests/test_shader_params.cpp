@@ -77,7 +77,8 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
       TC_MEMBER(imageSize),   TC_MEMBER(boxZ),
       TC_MEMBER(refine),      TC_MEMBER(refineSteps),
       TC_MEMBER(shade),       TC_MEMBER(hasColor),
-      TC_MEMBER(colorWrap),   {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
+      TC_MEMBER(colorWrap),   TC_MEMBER(wrapCols),
+      {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
 #undef TC_MEMBER
   for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);
   for (auto& m : layerMembers("u_colorLayer", offsetof(ShaderParams, colorLayer))) expected.push_back(m);

@@ -56,8 +56,32 @@ class Caster {
     S_ = opt.heightScale;
   }
 
+  /// The first hit along the ray. On a grid that wraps in longitude (Georef::wrapColumns() = C
+  /// columns make 360 degrees) a ray leaving through the east edge goes on at x - C (the west
+  /// edge at x + C), from the top level again, at most kMaxWraps times: the origin moves by
+  /// -+C, so hits land in the grid, and lodOptimal gets the ray's own position back.
   CastHit run() {
     CastHit out;
+    const int64_t wrapCols = m_.georef().wrapColumns();
+    double tStart = 0;
+    for (int wrap = 0;; ++wrap) {
+      const bool acrossX = runCopy(tStart, out);
+      if (out.hit || aborted_ || !acrossX || wrapCols == 0 || wrap >= kMaxWraps) break;
+      const double c = d_.x > 0 ? double(wrapCols) : -double(wrapCols);
+      o_.x -= c;
+      shiftX_ += c;
+    }
+    if (aborted_) return missAfterCap();
+    out.steps = steps_;
+    return out;
+  }
+
+ private:
+  static constexpr int kMaxWraps = 2;  // as traversal.glsl's MAX_WRAPS
+
+  /// One copy of the grid, from t = tStart on. Returns true when the ray left it through its
+  /// west or east edge without a hit (tStart = there).
+  bool runCopy(double& tStart, CastHit& out) {
     // DSM box [0,W] x [0,H] x [H_min*S, H_max*S]: slabs. A zero component misses if the origin
     // is outside that slab (closed).
     const Interval bx = axisBox(o_.x, d_.x, 0, W_);
@@ -65,15 +89,22 @@ class Caster {
     zLo_ = m_.hMinM * S_;
     zHi_ = m_.hMaxM * S_;
     const Interval bz = axisBox(o_.z, d_.z, zLo_, zHi_);
-    tIn_ = std::max({bx.a, by.a, bz.a, 0.0});
+    tIn_ = std::max({bx.a, by.a, bz.a, tStart});
     tOut_ = std::min({bx.b, by.b, bz.b});
+    zInExact_ = zOutExact_ = false;
     if (d_.z != 0) {
       zInExact_ = tIn_ == bz.a && tIn_ > 0;
       zIn_ = d_.z > 0 ? zLo_ : zHi_;
       zOutExact_ = tOut_ == bz.b;
       zOut_ = d_.z > 0 ? zHi_ : zLo_;
     }
-    if (!(tIn_ < tOut_) || !(tOut_ > 0)) return out;
+    const bool exitsX = bx.b <= std::min(by.b, bz.b);  // leaves through the west or east face
+    if (!(tIn_ < tOut_) || !(tOut_ > 0)) {
+      // Not into this copy's box (above it, say, coming down beyond its edge): on to the next
+      // copy if the ray leaves the x slab first.
+      tStart = bx.b;
+      return exitsX;
+    }
 
     // Top level L-1: walk its cells in ray order (2D DDA over the top grid). The DDA only
     // enumerates candidates; each cell's interval comes from the same slab arithmetic as every
@@ -89,8 +120,7 @@ class Caster {
       const Interval iv = footprint(top, ix, iy, tIn_, tOut_);
       if (iv.a < iv.b) {
         const bool hit = visit(top, ix, iy, iv, out);
-        if (aborted_) return missAfterCap();
-        if (hit) break;
+        if (aborted_ || hit) return false;
       }
       const double tnx = d_.x == 0 ? kInf : (border(top, ix + (d_.x > 0), W_) - o_.x) / d_.x;
       const double tny = d_.y == 0 ? kInf : (border(top, iy + (d_.y > 0), H_) - o_.y) / d_.y;
@@ -100,11 +130,10 @@ class Caster {
       if (tny <= tn) iy += sy;
       if (ix < 0 || iy < 0 || ix >= li.width || iy >= li.height) break;
     }
-    out.steps = steps_;
-    return out;
+    tStart = tOut_;
+    return exitsX;
   }
 
- private:
   /// z of the ray at t in [t_in, t_out]. Where the DSM box's top or bottom face sets t_in or
   /// t_out, z there is that face's height exactly, not o.z + t * d.z rounded: boxes at H_min
   /// (whose top is the box bottom) and at H_max are then touched where the ray crosses those
@@ -153,12 +182,16 @@ class Caster {
     double te = iv.a;
     if (za > h) te = std::clamp((h - o_.z) / d_.z, iv.a, iv.b);
     const glm::dvec3 pe{o_.x + te * d_.x, o_.y + te * d_.y, zAt(te)};
-    const int lMin = std::max(lowLevel(pe), lodOptimal(cam_, pe, m_, opt_));
+    const int lMin = std::max(lowLevel(pe), lodOptimal(cam_, pe + glm::dvec3(shiftX_, 0, 0), m_, opt_));
     if (l <= lMin) {
       // §3.6: refine the box hit; no crossing of the refined surface here = no hit, the walk
       // goes on with the next box.
       double tr = te;
       if (opt_.refine != Refine::None && !refineHit(l, cx, cy, h, te, iv.b, tr)) return false;
+      // Never a refined hit beyond the store's edge (the samples outside the grid are stand-ins):
+      // there the box hit, on the edge wall, stands.
+      const double qx = o_.x + tr * d_.x, qy = o_.y + tr * d_.y;
+      if (qx < 0 || qy < 0 || qx > W_ || qy > H_) tr = te;
       out.hit = true;
       out.t = tr;
       out.col = o_.x + tr * d_.x;
@@ -287,6 +320,7 @@ class Caster {
   int cap_ = 0, L_ = 1, steps_ = 0;
   double W_ = 0, H_ = 0, S_ = 1, zLo_ = 0, zHi_ = 0, tIn_ = 0, tOut_ = 0;
   double zIn_ = 0, zOut_ = 0;
+  double shiftX_ = 0;  ///< columns the origin moved by wrapping: the ray's own x = x + shiftX_
   bool zInExact_ = false, zOutExact_ = false, aborted_ = false;
 };
 

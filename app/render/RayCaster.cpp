@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/render/CentreHit.h"
 #include "app/render/ShaderProgram.h"
 #include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
@@ -190,6 +191,13 @@ void RayCaster::makeResident(const geo::Camera& cam) {
     cr = cam.posGrid.y + t * d.y;
   }
   if (!opt_.streaming) {
+    // A static active area: on the centre ray's first hit (a CPU cast through the tiles it
+    // crosses, coarse to fine), where the view needs level 0 most; mid height if it misses.
+    glm::dvec3 hit;
+    if (opt_.activeTiles > 0 && centreRayHit(store_, cam.posGrid, d, opt_.heightScale, hit)) {
+      cc = hit.x;
+      cr = hit.y;
+    }
     heights_->makeResident(opt_.activeTiles, cc, cr, kStaticHint);
     return;
   }

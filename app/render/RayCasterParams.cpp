@@ -40,6 +40,7 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   heights_->fillParams(p.heightLayer);
   p.heightScale = float(opt_.heightScale);
   p.boxZ = {float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
+  p.wrapCols = int(m.georef().wrapColumns());
   // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
   const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
   p.camBase = {int(bx), int(by)};

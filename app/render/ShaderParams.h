@@ -71,8 +71,8 @@ struct ShaderParams {
   int32_t refineSteps = 1;
   int32_t shade = 0;      ///< bool
   int32_t hasColor = 0;   ///< bool
-  int32_t colorWrap = 0;  ///< bool
-  int32_t pad_ = 0;       ///< the block's size rounds up to 16
+  int32_t colorWrap = 0;   ///< bool
+  int32_t wrapCols = 0;    ///< Georef::wrapColumns() of the heights (traversal.glsl)
 };
 
 // std140 offsets, as params.glsl lays them out.
@@ -101,7 +101,7 @@ static_assert(offsetof(ShaderParams, metresPerCell) == 2432 && offsetof(ShaderPa
 static_assert(offsetof(ShaderParams, boxZ) == 2448 && offsetof(ShaderParams, refine) == 2456 &&
               offsetof(ShaderParams, refineSteps) == 2460);
 static_assert(offsetof(ShaderParams, shade) == 2464 && offsetof(ShaderParams, hasColor) == 2468 &&
-              offsetof(ShaderParams, colorWrap) == 2472);
+              offsetof(ShaderParams, colorWrap) == 2472 && offsetof(ShaderParams, wrapCols) == 2476);
 static_assert(sizeof(ShaderParams) == 2480);
 static_assert(std::is_trivially_copyable_v<ShaderParams>);  // memcmp and memcpy are its comparison and copy
 
