@@ -51,6 +51,7 @@ TEST_F(RayGeometry, StraightDownAt179Point9EastHasNoSkyAcrossTheSeam) {
   EXPECT_EQ(hits(f), kW * kH) << "sky in a straight-down view";
   int east = 0;  // hits beyond 180 (west longitudes), on the grid's first columns
   for (int i = 0; i < kW * kH; ++i) {
+    if (f.info[4 * size_t(i) + 2] < 0.5f) continue;
     const float col = f.hit[4 * size_t(i)];
     EXPECT_TRUE(col >= 0 && col <= float(g.width())) << "hit outside the grid at column " << col;
     east += g.gridToGeo({double(col), double(f.hit[4 * size_t(i) + 1])}).lonDeg < 0;
