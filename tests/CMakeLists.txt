@@ -88,3 +88,8 @@ add_dependencies(test_hostile_stores terracast)
 tc_test(test_hostile_numbers gpu test_hostile_numbers.cpp)  # issue 11: numbers, cameras, the viewer's bad lines
 target_link_libraries(test_hostile_numbers PRIVATE tc_cli PkgConfig::GEOGRAPHICLIB)
 add_dependencies(test_hostile_numbers terracast)
+tc_test(test_x11_colours unit test_x11_colours.cpp)  # issue 11 #14: every X11 colour name
+target_link_libraries(test_x11_colours PRIVATE tc_layers)
+set_tests_properties(test_x11_colours PROPERTIES FIXTURES_REQUIRED "")
+tc_test(test_ray_geometry gpu test_ray_geometry.cpp)  # issue 11 #14-#16, #18: seams, regional edges, active area, walls
+target_link_libraries(test_ray_geometry PRIVATE tc_render tc_refcast tc_clipmap)
