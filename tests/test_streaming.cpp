@@ -87,9 +87,13 @@ TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {
   render::RenderOptions allOpt = streamingOptions();
   allOpt.streaming = false;
   render::RayCaster reference(store, allOpt);  // every tile resident: what the view must show
-  // West to east along 30 N: the clip area sweeps over every level-0 tile column.
-  const geo::Flight flight =
-      geo::Flight::fromKeyframes({{0, {30, -170, 2000000, 90, -40, 0}}, {10, {30, 170, 2000000, 90, -40, 0}}});
+  // West to east along 30 N: the clip area sweeps over every level-0 tile column (keyframes
+  // less than 180 degrees apart: a flight takes the short way, and -170 -> 170 would be 20
+  // degrees west across the antimeridian, where rays now wrap and the damaged tiles stay far).
+  const geo::Flight flight = geo::Flight::fromKeyframes({{0, {30, -170, 2000000, 90, -40, 0}},
+                                                         {10.0 / 3, {30, -56.67, 2000000, 90, -40, 0}},
+                                                         {20.0 / 3, {30, 56.67, 2000000, 90, -40, 0}},
+                                                         {10, {30, 170, 2000000, 90, -40, 0}}});
   int frames = 0, holes = 0, wrong = 0, hitsRef = 0, coarser = 0;
   bool damaged = false;
   for (double t = 0; t <= 10.0; t += 0.05, ++frames) {
