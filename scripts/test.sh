@@ -14,6 +14,17 @@ ctest --test-dir build --output-on-failure -j 2
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_SANITIZE=thread -DTC_WERROR=ON
 cmake --build build-tsan -j "$(nproc)" --target test_clipmap_cache test_pyramid
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-tsan --output-on-failure -R '^(test_clipmap_cache|test_pyramid)$'
+# The unit and GPU tests (and the terracast binary the stores fixture and the CLI tests run) under
+# AddressSanitizer + UndefinedBehaviorSanitizer (gcc; halting on the first report, with a stack).
+# Reports inside system libraries (Mesa llvmpipe, GDAL, ...) are suppressed by library name in
+# tests/sanitizers/ (its README says what and why); nothing of ours is.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_SANITIZE=address,undefined -DTC_WERROR=ON
+cmake --build build-asan -j "$(nproc)"
+SAN="$ROOT/tests/sanitizers"
+ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1" \
+LSAN_OPTIONS="suppressions=$SAN/lsan.supp:print_suppressions=0" \
+UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SAN/ubsan.supp" \
+  ctest --test-dir build-asan --output-on-failure -j 2
 # The readers of hostile input under libFuzzer (clang, ASan + UBSan), 15 s each from
 # tests/corpus/ (scripts/fuzz.sh; the viewer-script target is not in CI yet: its clang build
 # needs the whole viewer).
