@@ -402,7 +402,7 @@ TEST(Residency, LowLevelsMatchThePerTileDefinition) {
     }
     const unsigned salt = unsigned(rng());
     auto resident = [&](int l, int tx, int ty) {
-      return (unsigned(l * 73856093 ^ tx * 19349663 ^ ty * 83492791) ^ salt) % 5 != 0;
+      return ((unsigned(l) * 73856093u ^ unsigned(tx) * 19349663u ^ unsigned(ty) * 83492791u) ^ salt) % 5 != 0;
     };
     clipmap::computeLowLevels(plan, resident);
     const int top = int(plan.levels.size()) - 1;
