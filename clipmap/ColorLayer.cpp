@@ -47,7 +47,7 @@ std::vector<std::string> listColorLayers(const std::string& storeDir) {
   const std::string dir = storeDir + "/color";
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0) {
-    if (errno == ENOENT) return out;  // no colour layers
+    if (errno == ENOENT || errno == ENOTDIR) return out;  // no colour layers (or STORE is not a directory)
     throw openError(dir, "directory of colour layers", errno);
   }
   if (!S_ISDIR(st.st_mode)) return out;

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <sstream>
 
 #include "clipmap/ColorLayer.h"
@@ -44,9 +43,18 @@ bool sameCrs(const geo::Crs& a, const geo::Crs& b) {
 }
 
 bool isPartialPath(const std::string& path) {
-  static const std::regex partial(R"(.+\.(color-)?partial-[0-9]+)");
+  // A component "NAME.partial-PID" or "NAME.color-partial-PID" (NAME not empty, PID digits).
+  auto isPartial = [](const std::string& c) {
+    const size_t dash = c.rfind("partial-");
+    if (dash == std::string::npos || dash + 8 == c.size()) return false;
+    for (size_t i = dash + 8; i < c.size(); ++i)
+      if (c[i] < '0' || c[i] > '9') return false;
+    size_t dot = dash;
+    if (dot >= 6 && c.compare(dot - 6, 6, "color-") == 0) dot -= 6;
+    return dot >= 2 && c[dot - 1] == '.';
+  };
   for (const fs::path& c : fs::path(path))
-    if (std::regex_match(c.string(), partial)) return true;
+    if (isPartial(c.string())) return true;
   return false;
 }
 

@@ -186,8 +186,8 @@ TEST(HostileFiles, ForceRebuildKeepsTheColourLayers) {
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(tc::clipmap::Store::open(d / "s.tcs").manifest().tileW, 64);
   EXPECT_EQ(slurp(d / "s.tcs/color/landsat.tcs/manifest.txt"), before);
-  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/landsat.tcs"));
-  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/other.tcs"));
+  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/landsat.tcs", tc::clipmap::Texel::Rgba8Srgb));
+  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/other.tcs", tc::clipmap::Texel::Rgba8Srgb));
   r = runLimited({"info", "s.tcs"}, d.path());
   EXPECT_NE(r.out.find("colour layer  landsat:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("colour layer  other:"), std::string::npos) << r.out;
@@ -196,8 +196,8 @@ TEST(HostileFiles, ForceRebuildKeepsTheColourLayers) {
                   "3,2,1", "--color-name", "landsat", "--color-tile-size", "64"},
                  d.path());
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(tc::clipmap::Store::open(d / "s.tcs/color/landsat.tcs").manifest().tileW, 64);
-  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/other.tcs"));
+  EXPECT_EQ(tc::clipmap::Store::open(d / "s.tcs/color/landsat.tcs", tc::clipmap::Texel::Rgba8Srgb).manifest().tileW, 64);
+  EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/other.tcs", tc::clipmap::Texel::Rgba8Srgb));
   EXPECT_TRUE(leftovers(d.path()).empty());
   // Heights in another CRS (geographic N57E011 onto the UTM 25S layers): refused before the
   // build, the store untouched.
@@ -343,7 +343,7 @@ TEST(HostileFiles, KilledAtAnyMomentABuildLeavesACompleteStoreOrNone) {
     if (fs::exists(d / "s.tcs")) {
       ++complete;
       EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs")) << k;
-      EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/l7.tcs")) << k;
+      EXPECT_NO_THROW(tc::clipmap::Store::open(d / "s.tcs/color/l7.tcs", tc::clipmap::Texel::Rgba8Srgb)) << k;
     } else {
       ++absent;
     }

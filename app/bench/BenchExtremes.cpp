@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <optional>
+#include <sstream>
 
 #include "app/bench/BenchCommands.h"
 #include "app/bench/Extremes.h"
 #include "app/cli/Args.h"
 #include "app/render/EglContext.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 
 namespace tc::bench {
@@ -37,16 +39,15 @@ void printFailure(const std::string& store, const CameraResult& r) {
 
 int runBenchExtremes(const cli::Args& a) {
   const auto [w, h] = cli::parseSize(a.get("--size").value_or("64x36"));
-  const int count = a.integer("--cameras", 1000);
-  if (count < 1) throw Error("--cameras: '" + *a.get("--cameras") + "' must be at least 1");
-  const int seed = a.integer("--seed", 1);
-  if (seed < 0) throw Error("--seed: '" + *a.get("--seed") + "' must not be negative");
-  const int maxListed = a.integer("--failures", 40);
-  const int only = a.integer("--only", -1);
-  std::ofstream csv;
-  if (auto c = a.get("--csv")) {
-    csv.open(*c);
-    if (!csv) throw fileError(*c, "cannot write");
+  const int count = a.integer("--cameras", 1000, 1, 10'000'000, "cameras");
+  const int seed = a.integer("--seed", 1, 0, 2'000'000'000);
+  const int maxListed = a.integer("--failures", 40, 0, 10'000'000, "cameras");
+  const int only = a.integer("--only", -1, -1, 10'000'000);
+  // Kept in memory and written atomically at the end (checked up front): a failed run leaves none.
+  const std::optional<std::string> csvPath = a.get("--csv");
+  if (csvPath) geo::checkCanWrite(*csvPath, "--csv");
+  std::ostringstream csv;
+  if (csvPath) {
     csv << "store,kind,camera,category,owner,lod,fov,lat,lon,alt,heading,pitch,roll,pixels,nan_pixels,mask_agree,"
            "gpu_hits,cpu_hits,both_hit,pos_within_cell,misplaced,error\n";
   }
@@ -82,7 +83,7 @@ int runBenchExtremes(const cli::Args& a) {
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const CameraResult& r : run.results) {
       const ExtremeCamera& c = r.camera;
-      if (csv)
+      if (csvPath)
         csv << name << "," << toString(run.kind) << "," << c.index << "," << c.category << "," << c.owner << ","
             << render::toString(c.lod) << "," << c.fovDeg << "," << poseText(c.pose) << "," << r.pixels << ","
             << r.nanPixels << "," << r.maskAgree << "," << r.gpuHits << "," << r.cpuHits << "," << r.bothHit << ","
@@ -157,6 +158,7 @@ int runBenchExtremes(const cli::Args& a) {
                   ownFailed ? ", expected to be fixed by " : "", owners.c_str());
     std::printf("\n");
   }
+  if (csvPath) geo::writeFileAtomically(*csvPath, csv.str());
   return 0;
 }
 

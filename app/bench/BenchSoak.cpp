@@ -52,13 +52,12 @@ struct Sample {
 int runBenchSoak(const cli::Args& a) {
   if (!a.get("--flight")) throw Error("bench soak: needs --flight F.csv");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
-  const double duration = a.number("--duration", 1800), sample = a.number("--sample", 60);
-  const double step = a.number("--step", 1.0 / 30.0), flatMiB = a.number("--flat-mib", 8);
-  const int warmSamples = a.integer("--warm-samples", 2);
-  if (!(duration > 0)) throw Error("--duration must be positive (seconds)");
-  if (!(sample > 0 && sample <= duration)) throw Error("--sample must be positive and at most --duration (seconds)");
-  if (!(step > 0)) throw Error("--step must be positive (seconds)");
-  if (warmSamples < 0) throw Error("--warm-samples must not be negative");
+  const double duration = a.number("--duration", 1800, {1, 7 * 86400.0, "s"});
+  const double sample = a.number("--sample", 60, {1, 86400, "s"});
+  const double step = a.number("--step", 1.0 / 30.0, {1e-4, 3600, "s"});
+  const double flatMiB = a.number("--flat-mib", 8, {0, 1e6, "MiB"});
+  const int warmSamples = a.integer("--warm-samples", 2, 0, 100000, "samples");
+  if (sample > duration) throw Error("--sample: must be at most --duration (seconds)");
   render::RenderOptions ro = cli::renderOptionsFrom(a);
   ro.streaming = true;
   // The render options' --size, with a soak's small default.
