@@ -93,3 +93,9 @@ target_link_libraries(test_x11_colours PRIVATE tc_layers)
 set_tests_properties(test_x11_colours PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_ray_geometry gpu test_ray_geometry.cpp)  # issue 11 #14-#16, #18: seams, regional edges, active area, walls
 target_link_libraries(test_ray_geometry PRIVATE tc_render tc_refcast tc_clipmap)
+if(TC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # gcc 12's -Wmaybe-uninitialized gives false positives inside libstdc++'s <regex> when the
+  # sanitizers change inlining; the same files are clean, warnings as errors, in the normal build.
+  set_source_files_properties(test_render_options.cpp test_hostile_stores.cpp PROPERTIES COMPILE_OPTIONS
+                                                                                          -Wno-maybe-uninitialized)
+endif()
