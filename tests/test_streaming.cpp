@@ -139,7 +139,9 @@ TEST(Streaming, TilesDamagedDuringAFlightFallBackToACoarserLevel) {
   EXPECT_GT(hitsRef, 1000);
   EXPECT_LE(holes, hitsRef / 200) << "holes where damaged tiles were";
   EXPECT_LE(wrong, hitsRef / 200) << "ground shown that the store does not have";
-  EXPECT_GT(coarser, hitsRef / 20);  // streaming did serve coarser levels
+  // Streaming did serve coarser levels (how many depends on the frames' timing against the readers:
+  // 1469 of 15360 in a normal build, 720 under ASan): at least 1 %.
+  EXPECT_GT(coarser, hitsRef / 100);
   std::printf("flight: %d hits in the full store, %d holes, %d inconsistent, %d at a coarser level\n", hitsRef, holes,
               wrong, coarser);
   const auto& failed = caster.cache()->failedTiles();
