@@ -16,6 +16,11 @@ find_path(TC_IMGUI_BACKENDS imgui_impl_glfw.cpp PATHS /usr/share/doc/libimgui-de
 add_library(tc_imgui STATIC ${TC_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${TC_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(tc_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
 target_link_libraries(tc_imgui PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+if(TC_SANITIZE)
+  # Dear ImGui's OpenGL loader (imgui_impl_opengl3_loader.h, Debian's copy, not ours) indexes one
+  # past its function table by design: UBSan's bounds check stops the viewer there.
+  target_compile_options(tc_imgui PRIVATE -fno-sanitize=undefined)
+endif()
 
 # The version (git describe), regenerated each build, rewritten only when it changes.
 add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h

@@ -92,9 +92,12 @@ struct Fixture {
 
 /// Runs frames at a fixed centre until nothing is pending and nothing changes.
 void settle(clipmap::ClipmapCache& c, double col, double row, int maxFrames = 2000) {
-  for (int i = 0; i < maxFrames; ++i) {
+  // Settled: 10 quiet frames in a row (one quiet frame can fall between a reader finishing a tile
+  // and posting it, which a slow sanitizer build on a loaded machine makes likely).
+  for (int i = 0, quiet = 0; i < maxFrames; ++i) {
     const clipmap::FrameStats fs = c.update(col, row);
-    if (fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0) return;
+    quiet = fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0 ? quiet + 1 : 0;
+    if (quiet == 10) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   FAIL() << "did not settle";

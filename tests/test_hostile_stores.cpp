@@ -286,7 +286,13 @@ TEST(HostileStores, HugeGridInAShortManifestAllocatesNothing) {
                        " " + std::to_string(li.tilesY) + " level_00.f32\nt 0 0 nan nan 00000000\n";
     spit(p, head);
     EXPECT_LT(head.size(), 400u);
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer reserves terabytes of shadow address space at start: no -v limit there (its
+    // allocator still aborts on an absurd allocation, and the time limit below still holds).
+    const Result r = terracast("info x.tcs", tmp.path(), "");
+#else
     const Result r = terracast("info x.tcs", tmp.path(), "ulimit -v 2097152");
+#endif
     expectOneLine(r, {"x.tcs/manifest.txt: line ", "tiles, but the manifest ends"});
     EXPECT_LT(r.seconds, 5.0);
   }
