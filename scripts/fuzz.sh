@@ -50,6 +50,9 @@ if [ -z "$bin" ]; then
   bin=build-fuzz/tests/fuzz
 fi
 
+# The tile and script targets write small stores into TMPDIR: in memory where there is /dev/shm
+# (3-4 times the executions a second of a disk).
+[ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=/dev/shm
 # LeakSanitizer on (a leak is a finding); UBSan halts and prints a stack.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"

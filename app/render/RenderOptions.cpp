@@ -133,8 +133,12 @@ std::string nearestName(std::string_view name, const std::vector<std::string>& c
   for (const std::string& c : candidates) {
     std::string_view cv = c;
     while (!cv.empty() && cv.front() == '-') cv.remove_prefix(1);
-    const size_t d = editDistance(name, cv);
     const bool prefix = name.size() >= 3 && cv.substr(0, name.size()) == name;
+    // The distance is at least the difference of the lengths: a word far longer than every name
+    // (a hostile script line) costs no quadratic comparison.
+    const size_t lengthGap = name.size() > cv.size() ? name.size() - cv.size() : cv.size() - name.size();
+    if (!prefix && lengthGap >= bestD) continue;
+    const size_t d = editDistance(name, cv);
     if (d < bestD || (prefix && bestD > 1)) {
       bestD = prefix ? 1 : d;
       best = c;

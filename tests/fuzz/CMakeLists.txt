@@ -14,7 +14,12 @@ set(TC_FUZZ_LIBS_flight tc_geo)
 set(TC_FUZZ_LIBS_sidecar tc_clipmap)
 set(TC_FUZZ_SOURCES_sidecar ${PROJECT_SOURCE_DIR}/app/render/Sidecar.cpp ${PROJECT_SOURCE_DIR}/app/render/RenderOptions.cpp
                             ${PROJECT_SOURCE_DIR}/app/render/OptionTable.cpp)
-set(TC_FUZZ_LIBS_script tc_cli)
+# The viewer model and its script language over the render library, without the window, GLFW
+# or OpenImageIO (NoImageFiles.cpp; --as-needed drops the unused libraries), so the binary runs
+# on the GPU device: scripts/fuzz.sh --bin there.
+set(TC_FUZZ_LIBS_script tc_bench)
+set(TC_FUZZ_SOURCES_script ${PROJECT_SOURCE_DIR}/app/viewer/ViewerModel.cpp ${PROJECT_SOURCE_DIR}/app/viewer/Script.cpp
+                           NoImageFiles.cpp)
 set(TC_FUZZ_LIBS_goto tc_geo)
 
 add_library(tc_fuzz_support STATIC FuzzStore.cpp)
@@ -40,6 +45,9 @@ if(TC_FUZZ)
     target_compile_definitions(fuzz_${t} PRIVATE TC_FUZZ_LIBFUZZER)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_${t} PRIVATE ${TC_FUZZ_LIBS_${t}})
+    if(t STREQUAL script)
+      target_link_options(fuzz_${t} PRIVATE -Wl,--as-needed)
+    endif()
     if(t STREQUAL tile OR t STREQUAL script)
       target_link_libraries(fuzz_${t} PRIVATE tc_fuzz_support)  # they write small stores
     endif()
