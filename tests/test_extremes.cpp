@@ -34,7 +34,7 @@ std::vector<bench::CameraResult> check(const std::string& name, const clipmap::S
   render::RayCaster caster(store, {});
   const std::vector<bench::ExtremeCamera> cams = bench::extremeCameras(pyr, kCameras, kSeed);
   EXPECT_EQ(int(cams.size()), kCameras);
-  const std::vector<bench::CameraResult> res = bench::runExtremeCameras(caster, pyr, cams, kW, kH);
+  const std::vector<bench::CameraResult> res = bench::runExtremeCameras(caster, store, pyr, cams, kW, kH);
   std::vector<bench::CameraResult> mine;
   for (const bench::CameraResult& r : res) {
     const bool bad = !r.error.empty() || r.nanPixels || r.misplaced || r.agreement() < bench::kMinMaskAgreement;

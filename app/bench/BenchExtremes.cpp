@@ -49,7 +49,7 @@ int runBenchExtremes(const cli::Args& a) {
   std::ostringstream csv;
   if (csvPath) {
     csv << "store,kind,camera,category,owner,lod,fov,lat,lon,alt,heading,pitch,roll,pixels,nan_pixels,mask_agree,"
-           "gpu_hits,cpu_hits,both_hit,pos_within_cell,misplaced,error\n";
+           "gpu_hits,cpu_hits,both_hit,pos_within_cell,misplaced,lifted,error\n";
   }
   std::vector<std::pair<std::string, std::string>> specs;
   for (const std::string& s : a.positional) {
@@ -79,7 +79,7 @@ int runBenchExtremes(const cli::Args& a) {
                                      std::to_string(count) + " (--cameras)");
       cams = {cams[size_t(only)]};
     }
-    StoreRun run{name, storeKind(store.manifest().georef()), runExtremeCameras(caster, pyr, cams, w, h), 0};
+    StoreRun run{name, storeKind(store.manifest().georef()), runExtremeCameras(caster, store, pyr, cams, w, h), 0};
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const CameraResult& r : run.results) {
       const ExtremeCamera& c = r.camera;
@@ -87,13 +87,13 @@ int runBenchExtremes(const cli::Args& a) {
         csv << name << "," << toString(run.kind) << "," << c.index << "," << c.category << "," << c.owner << ","
             << render::toString(c.lod) << "," << c.fovDeg << "," << poseText(c.pose) << "," << r.pixels << ","
             << r.nanPixels << "," << r.maskAgree << "," << r.gpuHits << "," << r.cpuHits << "," << r.bothHit << ","
-            << r.posWithinCell << "," << (r.misplaced ? 1 : 0) << ",\"" << r.error << "\"\n";
+            << r.posWithinCell << "," << (r.misplaced ? 1 : 0) << "," << (r.lifted ? 1 : 0) << ",\"" << r.error << "\"\n";
     }
     runs.push_back(std::move(run));
   }
   std::printf(
-      "| store | kind | cameras | refused | pixels | NaN pixels | misplaced | mask min | mask mean | worst camera | s |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|\n");
+      "| store | kind | cameras | refused | lifted | pixels | NaN pixels | misplaced | mask min | mask mean | worst camera | s |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n");
   for (const StoreRun& run : runs) {
     const ExtremeSummary s = summarise(run.results);
     std::string worst = "-";
@@ -101,11 +101,14 @@ int runBenchExtremes(const cli::Args& a) {
       const ExtremeCamera& c = run.results[size_t(s.worst)].camera;
       worst = "#" + std::to_string(c.index) + " " + c.category + " (" + poseText(c.pose) + ")";
     }
-    std::printf("| %s | %s | %d | %d | %lld | %lld | %d | %.4f | %.5f | %s | %.0f |\n", run.name.c_str(),
-                toString(run.kind), s.cameras, s.refused, (long long)s.pixels, (long long)s.nanPixels, s.misplaced,
+    int lifted = 0;
+    for (const CameraResult& r : run.results) lifted += r.lifted ? 1 : 0;
+    std::printf("| %s | %s | %d | %d | %d | %lld | %lld | %d | %.4f | %.5f | %s | %.0f |\n", run.name.c_str(),
+                toString(run.kind), s.cameras, s.refused, lifted, (long long)s.pixels, (long long)s.nanPixels, s.misplaced,
                 100 * s.minAgreement, 100 * s.meanAgreement(), worst.c_str(), run.seconds);
   }
-  std::printf("\nmask min / mean: per-camera / pixel-weighted %% of pixels where GPU and reference agree on hit\n\n");
+  std::printf("\nmask min / mean: per-camera / pixel-weighted %% of pixels where GPU and reference agree on hit;"
+              " lifted: cameras below the ground, lifted above it first as render and view do\n\n");
   std::printf("| store | category | owner | cameras | refused | NaN pixels | misplaced | mask min | mask mean |\n");
   std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const StoreRun& run : runs) {

@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "app/reference/Pinhole.h"
+#include "app/render/CameraGround.h"
 
 namespace tc::bench {
 
@@ -251,7 +252,8 @@ void compare(const render::Frame& f, const reference::HeightPyramid& pyr, const 
 
 }  // namespace
 
-std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const reference::HeightPyramid& pyr,
+std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const clipmap::Store& store,
+                                            const reference::HeightPyramid& pyr,
                                             const std::vector<ExtremeCamera>& cameras, int width, int height) {
   const geo::Georef g = pyr.manifest().georef();
   std::vector<CameraResult> out;
@@ -259,13 +261,15 @@ std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const ref
     CameraResult res;
     res.camera = ec;
     try {
-      const geo::Camera cam = geo::makeCamera(g, ec.pose, ec.fovDeg, width, height);
+      geo::CameraPose pose = ec.pose;
+      res.lifted = !render::liftAboveGround(store, pose, 1.0).empty();
+      const geo::Camera cam = geo::makeCamera(g, pose, ec.fovDeg, width, height);
       // (Where the pose has no grid position, NaN: the renderer must have refused it.)
       double dc = cam.posGrid.x - ec.col;
       if (g.wrapsLongitude()) dc = std::remainder(dc, double(g.width()));
       res.misplaced = std::isnan(dc) || std::abs(dc) > 1e-6 * double(g.width()) + 1e-6 ||
                       std::abs(cam.posGrid.y - ec.row) > 1e-6 * double(g.height()) + 1e-6;
-      const reference::Pinhole ref = reference::Pinhole::fromPose(g, ec.pose, ec.fovDeg, width, height);
+      const reference::Pinhole ref = reference::Pinhole::fromPose(g, pose, ec.fovDeg, width, height);
       render::RenderOptions ro;
       ro.lod = ec.lod;
       caster.setOptions(ro);

@@ -53,6 +53,7 @@ struct CameraResult {
   int gpuHits = 0, cpuHits = 0;
   int bothHit = 0, posWithinCell = 0;  ///< of both hit: col and row within one cell of the coarser level
   bool misplaced = false;  ///< the renderer's camera is not where the pose was meant to be (col, row)
+  bool lifted = false;     ///< below the ground: lifted above it first, as `render` and `view` do
   std::string error;
   double agreement() const { return pixels ? double(maskAgree) / double(pixels) : 1.0; }
 };
@@ -60,7 +61,11 @@ struct CameraResult {
 /// Renders each camera with `caster` (the store's, options set per camera) at width x height and
 /// casts the same pose with the reference. Never throws for a camera: an exception becomes its
 /// `error`.
-std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const reference::HeightPyramid& pyr,
+/// A camera below the ground is lifted above it first (render::liftAboveGround), as `render` and
+/// `view` do, and both casts see the lifted camera: the ray caster itself does not define rays
+/// that start inside the terrain.
+std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const clipmap::Store& store,
+                                            const reference::HeightPyramid& pyr,
                                             const std::vector<ExtremeCamera>& cameras, int width, int height);
 
 /// A row of the table: the results of one store (or one category of it).
