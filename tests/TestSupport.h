@@ -58,6 +58,14 @@ class TempDir {
   std::string path_;
 };
 
+/// The start of a command line that runs a windowed program on a virtual X server (Mesa GLX):
+/// `xvfb-run` with its X authority file in `dir` (one of the test's TempDirs), so that xvfb-run
+/// makes and removes no temporary directory of its own (its cleanup can fail after the program,
+/// exit 5, hiding the program's exit status).
+inline std::string xvfbRun(const TempDir& dir) {
+  return "xvfb-run -a -f '" + dir / "Xauthority" + "' -s '-screen 0 1280x1024x24' ";
+}
+
 /// Root of the fetched real data (scripts/fetch_data.sh) and of the test stores.
 /// $TC_DATA_DIR / $TC_STORE_DIR override the build-time paths (e.g. on the GPU device).
 inline std::string dataDir() {

@@ -2,8 +2,8 @@
 // extremes`'s set (seed 1) at 64 x 36 on the real stores (ETOPO5 global, SRTM3 regional, Olinda
 // UTM), a SYNTHETIC city and the special DSMs (flat, 1 x 1, one 8 km spike, all below the datum,
 // nodata holes): no camera refused, no NaN in the output, every camera where its pose puts it,
-// hit masks >= 99.9 % equal to the CPU reference. Cameras meeting a known defect that other work
-// fixes (owner "geom" / "numbers") are run too and printed, and only held to "no crash" here.
+// hit masks >= 99.9 % equal to the CPU reference. The only refusal allowed: a camera further from
+// a UTM zone than its frame reaches (bench::refusedAsDesigned).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,14 +39,14 @@ std::vector<bench::CameraResult> check(const std::string& name, const clipmap::S
   for (const bench::CameraResult& r : res) {
     const bool bad = !r.error.empty() || r.nanPixels || r.misplaced || r.agreement() < bench::kMinMaskAgreement;
     if (bad)
-      std::printf("  %s #%d %s%s lod %s fov %g --camera %s: mask %.4f gpu %d cpu %d nan %d%s %s\n", name.c_str(),
-                  r.camera.index, r.camera.category.c_str(), r.camera.owner.empty() ? "" : (" [" + r.camera.owner + "]").c_str(),
+      std::printf("  %s #%d %s lod %s fov %g --camera %s: mask %.4f gpu %d cpu %d nan %d%s %s\n", name.c_str(),
+                  r.camera.index, r.camera.category.c_str(),
                   render::toString(r.camera.lod), r.camera.fovDeg, bench::poseText(r.camera.pose).c_str(),
                   r.agreement(), r.gpuHits, r.cpuHits, r.nanPixels, r.misplaced ? " misplaced" : "", r.error.c_str());
-    if (r.camera.owner.empty()) mine.push_back(r);
+    if (!bench::refusedAsDesigned(r)) mine.push_back(r);
   }
   const bench::ExtremeSummary s = bench::summarise(mine);
-  std::printf("%-9s %s: %d cameras (%zu of known defects), %lld pixels, mask min %.4f mean %.5f\n", name.c_str(),
+  std::printf("%-9s %s: %d cameras (%zu more refused as designed), %lld pixels, mask min %.4f mean %.5f\n", name.c_str(),
               bench::toString(bench::storeKind(store.manifest().georef())), s.cameras, res.size() - mine.size(),
               (long long)s.pixels, s.minAgreement, s.meanAgreement());
   EXPECT_GT(s.cameras, kCameras / 2) << name;

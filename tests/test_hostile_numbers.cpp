@@ -409,7 +409,7 @@ TEST(HostileViewerWindow, AWindowshotThatCannotBeWrittenIsReportedAndTheViewerGo
   test::TempDir tmp;
   std::ofstream(tmp / "s.txt") << "frames 2\nwindowshot " << tmp / "no/such/dir/w.png" << "\nframes 2\nscreenshot "
                                << tmp / "after.png" << "\n";
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" +
+  const std::string cmd = test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" +
                           olinda() + "' --size 64x48 --script '" + tmp / "s.txt" + "' > '" + tmp / "out.txt" +
                           "' 2> '" + tmp / "err.txt" + "'";
   const int rc = std::system(cmd.c_str());

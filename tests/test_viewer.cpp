@@ -64,7 +64,7 @@ TEST(Viewer, ScriptedScreenshotsAreReproducedHeadlessAndGotoLandsOnTheCentre) {
       << "\nquit\n";
   }
   const std::string log = tmp / "view.log";
-  const int rc = sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+  const int rc = sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + store +
                     "' --size 320x180 --height-scale 5 --script '" + tmp / "script.txt" + "' > '" + log + "' 2>&1");
   std::ifstream lf(log);
   const std::string out((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
@@ -131,7 +131,7 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
       << "\nframes 230\nscreenshot " << tmp / "played.png"
       << "\nquit\n";
   }
-  const std::string view = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+  const std::string view = test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + store +
                            "' --size 120x72 --height-scale 20 --script ";
   ASSERT_EQ(sh(view + "'" + tmp / "fly.txt" + "' > /dev/null"), 0);
   const render::Sidecar end = render::readSidecar(tmp / "end.png.json");
@@ -166,7 +166,7 @@ TEST(Viewer, HudIsDrawnOverTheImageAndCanBeHidden) {
       << "\nhud off\nframes 2\nwindowshot " << tmp / "off.png"
       << "\nquit\n";
   }
-  ASSERT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
+  ASSERT_EQ(sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
                "/olinda.tcs' --size 640x480 --height-scale 5 --script '" + tmp / "hud.txt" + "' > /dev/null 2>&1"),
             0);
   OIIO::ImageBuf on(tmp / "on.png"), off(tmp / "off.png");
@@ -204,7 +204,7 @@ TEST(Viewer, ScriptSetAndGetGoThroughTheOptionsModel) {
       << "\nquit\n";
   }
   const std::string out = tmp / "out.txt", err = tmp / "err.txt";
-  EXPECT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
+  EXPECT_EQ(sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
                "/olinda.tcs' --size 96x64 --script '" + tmp / "set.txt" + "' > '" + out + "' 2> '" + err + "'"),
             1);
   std::ifstream o(out), e(err);
@@ -238,7 +238,7 @@ TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
       << "\nfly 0 0 -1 30\nframes 2\nscreenshot " << tmp / "3.png"  // straight down for 30 s
       << "\nquit\n";
   }
-  ASSERT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(TC_TERRACAST) + " view '" + store +
+  ASSERT_EQ(sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + store +
                "' --size 160x120 --height-scale 5 --script '" + tmp / "nav.txt" + "' > /dev/null 2>&1"),
             0);
   const clipmap::Store st = clipmap::Store::open(store);

@@ -1,8 +1,8 @@
 // `terracast bench extremes NAME=STORE ...`: extreme cameras per store (app/bench/Extremes.h),
 // each rendered on the GPU and cast by the CPU reference; a row per store (cameras, pixels, NaN
 // pixels, hit-mask agreement min and mean, the worst camera), a row per category, every failing
-// camera with the pose that reproduces it, and a verdict that keeps the cameras of known defects
-// owned by other work (`owner`) apart without leaving them out.
+// camera with the pose that reproduces it, and a verdict over every camera (the only refusal
+// allowed: a camera further from a UTM zone than its frame reaches).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -26,8 +26,7 @@ bool failed(const CameraResult& r) {
 
 void printFailure(const std::string& store, const CameraResult& r) {
   const ExtremeCamera& c = r.camera;
-  std::printf("  %s #%d %s%s%s, lod %s, fov %g, --camera %s: ", store.c_str(), c.index, c.category.c_str(),
-              c.owner.empty() ? "" : " [owner ", c.owner.empty() ? "" : (c.owner + "]").c_str(),
+  std::printf("  %s #%d %s, lod %s, fov %g, --camera %s: ", store.c_str(), c.index, c.category.c_str(),
               render::toString(c.lod), c.fovDeg, poseText(c.pose).c_str());
   if (!r.error.empty()) {
     std::printf("refused: %s\n", r.error.c_str());
@@ -48,7 +47,7 @@ int runBenchExtremes(const cli::Args& a) {
   if (csvPath) geo::checkCanWrite(*csvPath, "--csv");
   std::ostringstream csv;
   if (csvPath) {
-    csv << "store,kind,camera,category,owner,lod,fov,lat,lon,alt,heading,pitch,roll,pixels,nan_pixels,mask_agree,"
+    csv << "store,kind,camera,category,lod,fov,lat,lon,alt,heading,pitch,roll,pixels,nan_pixels,mask_agree,"
            "gpu_hits,cpu_hits,both_hit,pos_within_cell,misplaced,lifted,error\n";
   }
   std::vector<std::pair<std::string, std::string>> specs;
@@ -84,7 +83,7 @@ int runBenchExtremes(const cli::Args& a) {
     for (const CameraResult& r : run.results) {
       const ExtremeCamera& c = r.camera;
       if (csvPath)
-        csv << name << "," << toString(run.kind) << "," << c.index << "," << c.category << "," << c.owner << ","
+        csv << name << "," << toString(run.kind) << "," << c.index << "," << c.category << ","
             << render::toString(c.lod) << "," << c.fovDeg << "," << poseText(c.pose) << "," << r.pixels << ","
             << r.nanPixels << "," << r.maskAgree << "," << r.gpuHits << "," << r.cpuHits << "," << r.bothHit << ","
             << r.posWithinCell << "," << (r.misplaced ? 1 : 0) << "," << (r.lifted ? 1 : 0) << ",\"" << r.error << "\"\n";
@@ -109,19 +108,15 @@ int runBenchExtremes(const cli::Args& a) {
   }
   std::printf("\nmask min / mean: per-camera / pixel-weighted %% of pixels where GPU and reference agree on hit;"
               " lifted: cameras below the ground, lifted above it first as render and view do\n\n");
-  std::printf("| store | category | owner | cameras | refused | NaN pixels | misplaced | mask min | mask mean |\n");
-  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| store | category | cameras | refused | NaN pixels | misplaced | mask min | mask mean |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const StoreRun& run : runs) {
     std::vector<std::string> cats;
     for (const CameraResult& r : run.results)
       if (std::find(cats.begin(), cats.end(), r.camera.category) == cats.end()) cats.push_back(r.camera.category);
     for (const std::string& cat : cats) {
       const ExtremeSummary s = summarise(run.results, cat);
-      std::string owner;
-      for (const CameraResult& r : run.results)
-        if (r.camera.category == cat && !r.camera.owner.empty()) owner = r.camera.owner;
-      std::printf("| %s | %s | %s | %d | %d | %lld | %d | %.4f | %.5f |\n", run.name.c_str(), cat.c_str(),
-                  owner.empty() ? "-" : owner.c_str(), s.cameras, s.refused, (long long)s.nanPixels, s.misplaced,
+      std::printf("| %s | %s | %d | %d | %lld | %d | %.4f | %.5f |\n", run.name.c_str(), cat.c_str(), s.cameras, s.refused, (long long)s.nanPixels, s.misplaced,
                   100 * s.minAgreement, 100 * s.meanAgreement());
     }
   }
@@ -137,28 +132,23 @@ int runBenchExtremes(const cli::Args& a) {
   }
   std::printf("\nverdict:\n");
   for (const StoreRun& run : runs) {
-    int own = 0, ownFailed = 0;
-    std::vector<CameraResult> mine;
-    std::string owners;
+    // Every camera counts but those refused as designed (refusedAsDesigned).
+    std::vector<CameraResult> counted;
+    int designedRefusals = 0;
     for (const CameraResult& r : run.results) {
-      if (r.camera.owner.empty()) {
-        mine.push_back(r);
+      if (refusedAsDesigned(r)) {
+        ++designedRefusals;
         continue;
       }
-      ++own;
-      if (failed(r)) {
-        ++ownFailed;
-        if (owners.find(r.camera.owner) == std::string::npos) owners += (owners.empty() ? "" : "/") + r.camera.owner;
-      }
+      counted.push_back(r);
     }
-    const ExtremeSummary s = summarise(mine);
+    const ExtremeSummary s = summarise(counted);
     const bool pass = s.refused == 0 && s.nanPixels == 0 && s.misplaced == 0 && s.meanAgreement() >= kMinMaskAgreement;
     std::printf("  %s: %s (%d cameras: %d refused, %lld NaN pixels, %d misplaced, mask mean %.5f %%)", run.name.c_str(),
                 pass ? "PASS" : "FAIL", s.cameras, s.refused, (long long)s.nanPixels, s.misplaced,
                 100 * s.meanAgreement());
-    if (own > 0)
-      std::printf("; %d of %d cameras of known defects fail%s%s", ownFailed, own,
-                  ownFailed ? ", expected to be fixed by " : "", owners.c_str());
+    if (designedRefusals > 0)
+      std::printf("; %d more refused as designed (over 35 degrees from the UTM zone)", designedRefusals);
     std::printf("\n");
   }
   if (csvPath) geo::writeFileAtomically(*csvPath, csv.str());

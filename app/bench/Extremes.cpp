@@ -130,7 +130,6 @@ std::vector<ExtremeCamera> extremeCameras(const reference::HeightPyramid& pyr, i
       clearance = r.logIn(kMinClearanceM, 1e6);
     } else if (cat == "below ground") {
       belowGround = true;
-      c.owner = "numbers";
     } else if (cat == "pole") {
       c.pose.latDeg = r.pick<double>({90.0, -90.0, 90 - 1e-7, -90 + 1e-7});
       c.pose.lonDeg = r.in(-180, 180);
@@ -144,7 +143,6 @@ std::vector<ExtremeCamera> extremeCameras(const reference::HeightPyramid& pyr, i
       geoGiven = true;
       pitch = r.pick<double>({-90.0, r.in(-89, -1)});
       heading = r.pick<double>({90.0, 270.0, heading});
-      c.owner = "geom";
     } else if (cat == "far above") {
       clearance = r.logIn(1e6, kMaxClearanceM);
       pitch = r.in(-90, -5);
@@ -169,13 +167,11 @@ std::vector<ExtremeCamera> extremeCameras(const reference::HeightPyramid& pyr, i
       if (kind == StoreKind::Utm) heading = std::atan2(W / 2 - col, row - H / 2) * 180 / M_PI;  // grid bearing
       pitch = -std::atan2(clearance, 0.5 * spanM) * 180 / M_PI;
       // West of a geographic regional grid geoToGrid wraps the longitude by 360 (item 15).
-      if (kind == StoreKind::Regional && side == 0) c.owner = "geom";
     } else if (cat == "outside the UTM zone") {
       const geo::LatLon centre = g.gridToGeo({W / 2, H / 2});
       c.pose.latDeg = centre.latDeg;
       c.pose.lonDeg = centre.lonDeg + r.pick<double>({-1.0, 1.0}) * r.in(4, 40);
       geoGiven = true;
-      c.owner = "numbers";  // item 10: an internal error today
     }
     if (!geoGiven) {
       const geo::LatLon ll = g.gridToGeo({col, row});
@@ -286,6 +282,10 @@ std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const cli
     out.push_back(std::move(res));
   }
   return out;
+}
+
+bool refusedAsDesigned(const CameraResult& r) {
+  return r.camera.category == "outside the UTM zone" && r.error.find("beyond what its frame reaches") != std::string::npos;
 }
 
 ExtremeSummary summarise(const std::vector<CameraResult>& results, const std::string& category) {

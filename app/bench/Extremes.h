@@ -23,17 +23,13 @@ enum class StoreKind { Global, Regional, Utm };
 StoreKind storeKind(const geo::Georef& g);
 const char* toString(StoreKind k);
 
-/// One extreme camera. `owner` names the helper of issue 11 whose known defect the camera meets
-/// ("geom": seam and regional-longitude wrap; "numbers": camera validation, e.g. below the
-/// ground or outside the UTM zone), "" for none: such cameras are run and reported like every
-/// other, and listed apart so that a failure among them is not mistaken for a new one.
+/// One extreme camera.
 struct ExtremeCamera {
   int index = 0;
   std::string category;
   geo::CameraPose pose;
   double fovDeg = 50;
   render::LodMode lod = render::LodMode::Paper;
-  std::string owner;
   double col = 0, row = 0;  ///< where the pose was meant to be on the grid (level-0 columns, rows)
 };
 
@@ -67,6 +63,10 @@ struct CameraResult {
 std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const clipmap::Store& store,
                                             const reference::HeightPyramid& pyr,
                                             const std::vector<ExtremeCamera>& cameras, int width, int height);
+
+/// The one refusal that is the right answer: a camera further from a UTM zone than its frame
+/// reaches (35 degrees of longitude from the central meridian), refused with one line saying so.
+bool refusedAsDesigned(const CameraResult& r);
 
 /// A row of the table: the results of one store (or one category of it).
 struct ExtremeSummary {
