@@ -25,10 +25,12 @@ ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_a
 LSAN_OPTIONS="suppressions=$SAN/lsan.supp:print_suppressions=0" \
 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SAN/ubsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j 2 -E '^(test_viewer|test_hostile_numbers)$'
-# Not yet under ASan (issue 11, open): the two programs that open a GLFW window under Xvfb (GLX),
-# where LeakSanitizer reports leaks not yet traced to a library (test_viewer), and
-# test_hostile_numbers (never built under ASan yet). Both run in the normal build above.
+# The two programs that open a GLFW window under Xvfb (Mesa GLX) run without LeakSanitizer: every
+# windowed run ends with the same 112 bytes in 2 callocs from a library unloaded before exit
+# ("<unknown module>": no suppression can name it); ASan's memory checks and UBSan stay on.
+ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=0:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1" \
+UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SAN/ubsan.supp" \
+  ctest --test-dir build-asan --output-on-failure -R '^(test_viewer|test_hostile_numbers)$'
 # The readers of hostile input under libFuzzer (clang, ASan + UBSan), 15 s each from
-# tests/corpus/ (scripts/fuzz.sh; the viewer-script target is not in CI yet: its clang build
-# needs the whole viewer).
-bash scripts/fuzz.sh --short manifest tile cpt flight goto sidecar
+# tests/corpus/ (scripts/fuzz.sh): all seven, the viewer's script language included.
+bash scripts/fuzz.sh --short
