@@ -70,4 +70,12 @@ layout(std140, binding = 0) uniform Params {
   bool u_colorWrap;    // the colour layer spans 360 degrees of longitude
   int u_wrapCols;      // columns of one turn around the globe on a height grid spanning 360 degrees
                        // of longitude (rays go on across its west and east edges), else 0
+  // The globe (globe.glsl): the camera's axes in ECEF (its position is the Globe buffer's, in
+  // double); u_globe 0 = the flat local frame.
+  vec3 u_globeRight;
+  int u_globe;
+  vec3 u_globeUp;
+  float u_globePad0;
+  vec3 u_globeFwd;
+  float u_globePad1;
 };

@@ -8,6 +8,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "lod.glsl"
 #include "refine.glsl"
 #include "traversal.glsl"
+#include "globe.glsl"
 #include "colormap.glsl"
 #include "colorlayer.glsl"
 #include "shade.glsl"
@@ -25,8 +26,13 @@ void main() {
   // Image row 0 is the top of the picture.
   vec2 s = (2.0 * (vec2(px) + 0.5) / vec2(u_imageSize) - 1.0) * vec2(1.0, -1.0) * u_tanHalf;
   vec3 dLocal = normalize(u_fwd + s.x * u_right + s.y * u_up);
-  vec3 d = vec3(dLocal.x / u_metresPerCell.x, -dLocal.y / u_metresPerCell.y, dLocal.z);
-  Hit h = traverse(u_camFrac, d);
+  Hit h;
+  if (u_globe != 0) {
+    h = traverseGlobe(u_globeFwd + s.x * u_globeRight + s.y * u_globeUp);
+  } else {
+    vec3 d = vec3(dLocal.x / u_metresPerCell.x, -dLocal.y / u_metresPerCell.y, dLocal.z);
+    h = traverse(u_camFrac, d);
+  }
   float nan = uintBitsToFloat(0x7fc00000u);
   if (h.hit) {
     imageStore(o_hit, px, vec4(h.p.xy, h.p.z / u_heightScale, h.t));

@@ -1,5 +1,7 @@
 #include "app/render/RayCaster.h"
 
+#include "app/render/GlobeFrame.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/render/GlobeFrame.h"
 #include "app/render/CentreHit.h"
 #include "app/render/ShaderProgram.h"
 #include "clipmap/ColorLayer.h"
@@ -48,6 +51,14 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
     glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
   }
   if (needsColorLayer(opt_.mode)) openColorLayer();
+  ensureGlobe();
+}
+
+void RayCaster::ensureGlobe() {
+  if (opt_.earth != EarthModel::Globe || globeBuffer_) return;
+  const std::vector<double> data = globeBuffer(store_.manifest().georef());  // throws for a projected store
+  glCreateBuffers(1, &globeBuffer_);
+  glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
 }
 
 void RayCaster::openColorLayer() {
@@ -97,12 +108,14 @@ void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
   opt_ = o;
   if (cmapChanged) uploadColormap();
+  ensureGlobe();
 }
 
 RayCaster::~RayCaster() {
   color_.reset();  // joins the loaders; releases slots through the sinks
   heights_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
+  if (globeBuffer_) glDeleteBuffers(1, &globeBuffer_);
   if (centreFence_) glDeleteSync(centreFence_);
   if (centrePbo_) glDeleteBuffers(1, &centrePbo_);
 }
@@ -228,6 +241,13 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   display_->bind(program_.get(), 4);
   params_.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
+  if (opt_.earth == EarthModel::Globe) {
+    // The camera in double (globe.glsl's g_cam): the only per-frame part of the buffer.
+    const GlobeFrame g = globeFrame(store_.manifest().georef(), cam);
+    const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};
+    glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, camEcef);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);
+  }
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(2, colorImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);

@@ -106,6 +106,8 @@ class RayCaster {
   /// centre ray d (cc, cr hold the mid-height estimate, midZ that height).
   void clipCentre(const geo::Camera& cam, const glm::dvec3& d, double midZ, double& cc, double& cr);
   void openColorLayer();
+  /// --earth globe: the level-0 edges buffer of globe.glsl (once; throws for a projected store).
+  void ensureGlobe();
   void updateColor(double centreCol, double centreRow);
   void ensureImages(int w, int h);
   // The shader's inputs (RayCasterParams.cpp): the colour map's slices, every parameter.
@@ -124,6 +126,7 @@ class RayCaster {
   std::unique_ptr<DisplayTransform> display_;
   ParamsBuffer params_;
   GLuint cmapBuffer_ = 0;
+  GLuint globeBuffer_ = 0;  ///< globe.glsl's Globe buffer (--earth globe)
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
   std::unique_ptr<GpuLayer> heights_;

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/render/RayCaster.h"
+#include "app/render/GlobeFrame.h"
 #include "layers/Colormap.h"
 
 namespace tc::render {
@@ -41,6 +42,13 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.heightScale = float(opt_.heightScale);
   p.boxZ = {float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
   p.wrapCols = int(m.georef().wrapColumns());
+  if (opt_.earth == EarthModel::Globe) {
+    const GlobeFrame g = globeFrame(m.georef(), cam);
+    p.globe = 1;
+    p.globeRight = toFloat(g.rightEcef);
+    p.globeUp = toFloat(g.upEcef);
+    p.globeFwd = toFloat(g.forwardEcef);
+  }
   // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
   const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
   p.camBase = {int(bx), int(by)};

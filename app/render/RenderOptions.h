@@ -35,13 +35,18 @@ enum class ViewMode {
 };
 /// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
 enum class RefineMode { None = TC_REFINE_NONE, Linear = TC_REFINE_LINEAR, Bicubic = TC_REFINE_BICUBIC };
+/// The earth model (issue 12, docs/GLOBE.md): the flat local frame, or rays on the WGS84
+/// ellipsoid (shaders/globe.glsl; geographic stores).
+enum class EarthModel { Flat = 0, Globe = 1 };
 
 LodMode parseLodMode(const std::string& s);  ///< throws tc::Error naming the choices
 ViewMode parseViewMode(const std::string& s);
 RefineMode parseRefineMode(const std::string& s);
+EarthModel parseEarthModel(const std::string& s);
 const char* toString(LodMode m);
 const char* toString(ViewMode m);
 const char* toString(RefineMode m);
+const char* toString(EarthModel m);
 /// The view modes that need a colour layer.
 bool needsColorLayer(ViewMode m);
 
@@ -58,6 +63,7 @@ struct RenderOptions {
   int activeTiles = 0;  ///< static renders: 0 = every tile resident; else an N x N active area per level
   RefineMode refine = RefineMode::None;
   int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
+  EarthModel earth = EarthModel::Flat;  ///< globe: geographic stores only (not yet the default)
   // Shading and colour.
   ViewMode mode = ViewMode::Colormap;
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;

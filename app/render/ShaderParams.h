@@ -73,6 +73,12 @@ struct ShaderParams {
   int32_t hasColor = 0;   ///< bool
   int32_t colorWrap = 0;   ///< bool
   int32_t wrapCols = 0;    ///< Georef::wrapColumns() of the heights (traversal.glsl)
+  glm::vec3 globeRight{0};  ///< the camera's axes in ECEF (globe.glsl)
+  int32_t globe = 0;        ///< bool: the ellipsoidal traversal
+  glm::vec3 globeUp{0};
+  float globePad0 = 0;
+  glm::vec3 globeFwd{0};
+  float globePad1 = 0;
 };
 
 // std140 offsets, as params.glsl lays them out.
@@ -102,7 +108,9 @@ static_assert(offsetof(ShaderParams, boxZ) == 2448 && offsetof(ShaderParams, ref
               offsetof(ShaderParams, refineSteps) == 2460);
 static_assert(offsetof(ShaderParams, shade) == 2464 && offsetof(ShaderParams, hasColor) == 2468 &&
               offsetof(ShaderParams, colorWrap) == 2472 && offsetof(ShaderParams, wrapCols) == 2476);
-static_assert(sizeof(ShaderParams) == 2480);
+static_assert(offsetof(ShaderParams, globeRight) == 2480 && offsetof(ShaderParams, globe) == 2492 &&
+              offsetof(ShaderParams, globeUp) == 2496 && offsetof(ShaderParams, globeFwd) == 2512);
+static_assert(sizeof(ShaderParams) == 2528);
 static_assert(std::is_trivially_copyable_v<ShaderParams>);  // memcmp and memcpy are its comparison and copy
 
 /// The uniform buffer behind `Params`: holds the last bytes uploaded and uploads a new

@@ -1,0 +1,251 @@
+// The globe (issue 12, docs/GLOBE.md): the max-pyramid walk of traversal.glsl on WGS84 wedges.
+// Rays are straight in the earth-centred frame (ECEF); a level-l cell is bounded by two meridian
+// half-planes, two cones of constant geodetic latitude (apex on the axis at z = -e^2 N sin(phi))
+// and the shell of its max height above the ellipsoid (the ellipsoid of semi-axes a + H, b + H:
+// within 1.3 cm of the true height-H surface at 9 km). The geometry runs in double: ECEF
+// magnitudes are 6.4e6 m and the plane, cone and shell terms cancel to metres near the camera.
+//
+// g_edge holds the level-0 cell edges, in double, from the host: g_edge[i], i = 0..W, the column
+// edges (sin lon, cos lon, 0, 0); g_edge[W + 1 + j], j = 0..H, the row edges (sin lat, cos lat,
+// N(lat), 0), row 0 the north edge of the grid. A level-l cell's edges are every 2^l-th.
+
+layout(std430, binding = 1) readonly buffer Globe {
+  dvec4 g_cam;    // camera position, ECEF metres
+  dvec4 g_axes;   // a, b (metres), e^2, unused
+  dvec4 g_edge[];
+};
+
+const double DBIG = 1.0e30;
+
+// Column edge i (level-0 units, clamped into the grid): the meridian's unit normal (east is +).
+dvec2 colEdge(int i) { return g_edge[clamp(i, 0, u_heightLayer.grid.x)].xy; }
+dvec3 rowEdge(int j) { return g_edge[u_heightLayer.grid.x + 1 + clamp(j, 0, u_heightLayer.grid.y)].xyz; }
+
+// Signed distance-like value of ECEF point p against meridian edge i: > 0 east of it.
+double eastOf(dvec3 p, int i) {
+  dvec2 sc = colEdge(i);
+  return -sc.x * p.x + sc.y * p.y;
+}
+
+// > 0 north of the latitude cone of row edge j (sign of (z - z0) cos(phi) - sin(phi) rho).
+double northOf(dvec3 p, int j) {
+  dvec3 e = rowEdge(j);  // sin, cos, N
+  double z0 = -g_axes.z * e.z * e.x;
+  return (p.z - z0) * e.y - e.x * sqrt(p.x * p.x + p.y * p.y);
+}
+
+// Where the ray cam + t d crosses meridian edge i, after tMin (DBIG: never).
+double crossMeridian(dvec3 d, int i, double tMin) {
+  dvec2 sc = colEdge(i);
+  double nd = -sc.x * d.x + sc.y * d.y;
+  if (nd == 0.0) return DBIG;
+  double t = -(-sc.x * g_cam.x + sc.y * g_cam.y) / nd;
+  return t > tMin ? t : DBIG;
+}
+
+// Where the ray crosses the latitude cone of row edge j (its own nappe) after tMin.
+double crossCone(dvec3 d, int j, double tMin) {
+  dvec3 e = rowEdge(j);
+  double s = e.x, c = e.y;
+  if (abs(s) >= 1.0 - 1e-15) return DBIG;  // a pole: the cone is the axis, never crossed
+  double z0 = -g_axes.z * e.z * s;
+  dvec3 o = dvec3(g_cam.x, g_cam.y, g_cam.z - z0);
+  if (s == 0.0) {  // the equatorial plane
+    if (d.z == 0.0) return DBIG;
+    double t = -o.z / d.z;
+    return t > tMin ? t : DBIG;
+  }
+  // (oz + t dz)^2 c^2 = s^2 ((ox + t dx)^2 + (oy + t dy)^2), on the nappe where (z - z0) s > 0.
+  double c2 = c * c, s2 = s * s;
+  double A = d.z * d.z * c2 - s2 * (d.x * d.x + d.y * d.y);
+  double B = 2.0 * (o.z * d.z * c2 - s2 * (o.x * d.x + o.y * d.y));
+  double C = o.z * o.z * c2 - s2 * (o.x * o.x + o.y * o.y);
+  double r0 = DBIG, r1 = DBIG;
+  if (A == 0.0) {
+    if (B != 0.0) r0 = -C / B;
+  } else {
+    double disc = B * B - 4.0 * A * C;
+    if (disc < 0.0) return DBIG;
+    double q = -0.5 * (B + (B >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+    r0 = q / A;
+    r1 = q != 0.0 ? C / q : DBIG;
+    if (r0 > r1) { double x = r0; r0 = r1; r1 = x; }
+  }
+  if (r0 > tMin && r0 < DBIG && (o.z + r0 * d.z) * s > 0.0) return r0;
+  if (r1 > tMin && r1 < DBIG && (o.z + r1 * d.z) * s > 0.0) return r1;
+  return DBIG;
+}
+
+// The t interval where the ray is inside the shell of height hM: false if it never is.
+bool shellInterval(dvec3 d, double hM, out double t0, out double t1) {
+  double A = g_axes.x + hM, Bz = g_axes.y + hM;
+  dvec3 inv = dvec3(1.0 / A, 1.0 / A, 1.0 / Bz);
+  dvec3 o = g_cam.xyz * inv, v = d * inv;
+  double a = dot(v, v), b = dot(o, v), c = dot(o, o) - 1.0;
+  double disc = b * b - a * c;
+  if (disc < 0.0) return false;
+  double r = sqrt(disc);
+  double q = -(b + (b >= 0.0 ? r : -r));
+  double x0 = q / a, x1 = q != 0.0 ? c / q : -b / a;
+  t0 = min(x0, x1);
+  t1 = max(x0, x1);
+  return true;
+}
+
+// The level-0 column or row edge index under p among [lo, hi] (binary search by sign tests).
+int findCol(dvec3 p, int lo, int hi) {  // largest i in [lo, hi) with p east of edge i
+  while (hi - lo > 1) {
+    int m = (lo + hi) / 2;
+    if (eastOf(p, m) >= 0.0) lo = m; else hi = m;
+  }
+  return lo;
+}
+int findRow(dvec3 p, int lo, int hi) {  // largest j in [lo, hi) with p south of edge j
+  while (hi - lo > 1) {
+    int m = (lo + hi) / 2;
+    if (northOf(p, m) <= 0.0) lo = m; else hi = m;
+  }
+  return lo;
+}
+
+// §3.4 l_opt on the globe: the projected faces of the level-0 box at (col0, row0) and height hM.
+vec3 camSpace(dvec3 p) {
+  vec3 rel = vec3(p - g_cam.xyz);
+  return vec3(dot(rel, u_globeRight), dot(rel, u_globeUp), dot(rel, u_globeFwd));
+}
+dvec3 ecefAt(int i, int j, double hM) {
+  dvec2 l = colEdge(i);
+  dvec3 e = rowEdge(j);
+  double r = (e.z + hM) * e.y;
+  return dvec3(r * l.y, r * l.x, (e.z * (1.0 - g_axes.z) + hM) * e.x);
+}
+bool globeLodAllowsDescent(int col0, int row0, double hM, int l) {
+  if (u_lodMode == TC_LOD_EXACT) return true;
+  vec3 ca = camSpace(ecefAt(col0, row0, hM)), cb = camSpace(ecefAt(col0 + 1, row0, hM));
+  vec3 cc = camSpace(ecefAt(col0, row0 + 1, hM)), cf = camSpace(ecefAt(col0, row0, hM + 1.0));
+  if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;
+  vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
+  vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
+  vec2 pp = b - a, q = c - a, r = f - a;
+  float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
+  return A > lodThreshold(l);
+}
+
+// Whether ECEF point p lies on the grid's footprint (a 360-degree grid: in its rows).
+bool insideFootprint(dvec3 p) {
+  ivec2 W = u_heightLayer.grid;
+  bool rows = northOf(p, 0) <= 0.0 && northOf(p, W.y) >= 0.0;
+  return rows && (u_wrapCols > 0 || (eastOf(p, 0) >= 0.0 && eastOf(p, W.x) <= 0.0));
+}
+
+Hit traverseGlobe(vec3 dF) {
+  Hit r;
+  r.hit = false;
+  r.steps = 0;
+  r.lowFetches = 0;
+  r.level = -1;
+  r.wrapCols = 0.0;
+  r.boxHit = true;
+  dvec3 d = normalize(dvec3(dF));
+  ivec2 W = u_heightLayer.grid;
+  double tTop0, tTop1;
+  if (!shellInterval(d, double(u_boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;
+  double t = max(tTop0, 0.0);
+  // Longitude is monotone along a straight line (its projection on the equatorial plane sweeps
+  // one way round the axis): the sign of (cam x d).z says which way.
+  bool eastward = g_cam.x * d.y - g_cam.y * d.x > 0.0;
+  dvec3 p = g_cam.xyz + t * d;
+  if (!insideFootprint(p)) {
+    // A regional grid seen from outside: the ray enters its footprint through one of its four
+    // walls (the first crossing whose point lies on the grid), below the top shell.
+    double best = DBIG;
+    double cand[4] = double[4](u_wrapCols > 0 ? DBIG : crossMeridian(d, 0, t),
+                               u_wrapCols > 0 ? DBIG : crossMeridian(d, W.x, t), crossCone(d, 0, t), crossCone(d, W.y, t));
+    for (int k = 0; k < 4; ++k) {
+      if (cand[k] >= best || cand[k] > tTop1) continue;
+      dvec3 q = g_cam.xyz + cand[k] * d;
+      // On the wall itself the sign test of that wall is rounding: nudge a millimetre inside.
+      if (insideFootprint(q + 1e-3 * d)) best = cand[k];
+    }
+    if (best >= DBIG) return r;
+    t = best;
+    p = g_cam.xyz + (t + 1e-3) * d;
+  }
+  int l = u_heightLayer.levels - 1;
+  ivec2 c0 = ivec2(findCol(p, 0, W.x), findRow(p, 0, W.y));
+  ivec2 c = c0 >> l;
+  for (int step = 0; step < u_stepCap; ++step) {
+    r.steps = step + 1;
+    ivec2 size = u_heightLayer.level[l].size;
+    int west = c.x << l, east = min((c.x + 1) << l, W.x);
+    int north = c.y << l, south = min((c.y + 1) << l, W.y);
+    double tx = crossMeridian(d, eastward ? east : west, t);
+    double tn = crossCone(d, north, t), ts = crossCone(d, south, t);
+    double tExit = min(tx, min(tn, ts));
+    float h = cellHeight(l, c);
+    double s0, s1;
+    if (h > -1e37 && shellInterval(d, double(h), s0, s1) && s1 >= t && s0 <= tExit) {
+      double th = max(t, s0);
+      dvec3 ph = g_cam.xyz + th * d;
+      bool descend = false;
+      if (l > 0) {
+        int low = 0;
+        if (!u_heightLayer.allResident) {
+          low = lowLevelAt(ivec2(findCol(ph, west, east), findRow(ph, north, south)));
+          r.lowFetches += 1;
+        }
+        descend = l > low && globeLodAllowsDescent(findCol(ph, west, east), findRow(ph, north, south), double(h), l);
+      }
+      if (descend) {
+        int halfSpan = 1 << (l - 1);
+        ivec2 child = c * 2;
+        if (west + halfSpan < east && eastOf(ph, west + halfSpan) >= 0.0) child.x += 1;
+        if (north + halfSpan < south && northOf(ph, north + halfSpan) <= 0.0) child.y += 1;
+        l -= 1;
+        c = child;
+        t = th;
+        continue;
+      }
+      // A box hit: its place within the cell from the level-0 edges around it, the fraction
+      // between them from the plane and cone distances (the cell is small: nearly linear).
+      int i = findCol(ph, west, east), j = findRow(ph, north, south);
+      double ew = eastOf(ph, i), ee = eastOf(ph, i + 1);
+      double nn = northOf(ph, j), ns = northOf(ph, j + 1);
+      double fx = ew - ee != 0.0 ? clamp(ew / (ew - ee), 0.0, 1.0) : 0.5;
+      double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
+      r.hit = true;
+      r.t = float(th);
+      r.p = vec3(float(i - u_camBase.x) + float(fx), float(j - u_camBase.y) + float(fy), h);
+      r.level = l;
+      r.cell = c;
+      return r;
+    }
+    if (tExit >= DBIG) return r;  // leaves the shell of the store for good
+    t = tExit;
+    ivec2 prev = c;
+    if (tExit == tx) {
+      c.x += eastward ? 1 : -1;
+      if (u_wrapCols > 0) c.x = (c.x + size.x) % size.x;
+    } else if (tExit == tn) {
+      c.y -= 1;
+    } else {
+      c.y += 1;
+    }
+    if (outsideGrid(c, size)) return r;
+    if (t > tTop1) return r;  // past the top shell: nothing beyond can be hit
+    while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
+      l += 1;
+      c >>= 1;
+      prev >>= 1;
+    }
+    if (!u_heightLayer.allResident) {
+      int low = lowLevelAt(c << l);
+      r.lowFetches += 1;
+      while (l < low) {
+        l += 1;
+        c >>= 1;
+      }
+    }
+  }
+  return r;  // step cap
+}
