@@ -305,8 +305,14 @@ TEST(HostileStores, ManifestParserTakesAnyBytes) {
   const tc::clipmap::Manifest m = tc::clipmap::Manifest::parse("m", text);
   EXPECT_EQ(m.serialize(), text);
   EXPECT_GE(tc::clipmap::Manifest::sizeLimit("m", text.substr(0, tc::clipmap::kManifestHeadBytes)), text.size());
-  // Every prefix, and every single-byte change to a few bytes, is an error or a manifest.
-  for (size_t n = 0; n < text.size(); n += 7) {
+  // Every prefix is an error, but the whole text without its final newline (the same manifest:
+  // "end" is its last line); every single-byte change to a few bytes is an error or a manifest.
+  ASSERT_EQ(text.back(), '\n');
+  EXPECT_EQ(tc::clipmap::Manifest::parse("m", text.substr(0, text.size() - 1)).serialize(), text);
+  std::vector<size_t> prefixes;
+  for (size_t n = 0; n + 1 < text.size(); n += 7) prefixes.push_back(n);
+  prefixes.push_back(text.size() - 2);  // "en" of "end"
+  for (const size_t n : prefixes) {
     try {
       (void)tc::clipmap::Manifest::parse("m", text.substr(0, n));
       ADD_FAILURE() << "a prefix of " << n << " bytes parsed";
