@@ -99,3 +99,5 @@ if(TC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(test_render_options.cpp test_hostile_stores.cpp PROPERTIES COMPILE_OPTIONS
                                                                                           -Wno-maybe-uninitialized)
 endif()
+tc_test(test_globe_reference unit test_globe_reference.cpp)  # issue 12: the globe's CPU reference
+target_link_libraries(test_globe_reference PRIVATE tc_refcast tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)

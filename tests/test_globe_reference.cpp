@@ -1,0 +1,304 @@
+// The globe reference (geo/Globe, app/reference/GlobeCaster): the camera against closed
+// formulas, and casts against the geometry of the WGS84 ellipsoid (horizon depression, the
+// disc's apparent size, the visibility of a peak over the bulge), the aspect of Svalbard on the
+// real ETOPO5 store against GeographicLib's geodesics (and the flat frame's 5x error there),
+// and cameras 1 m above the ground at the poles and the antimeridian. No GPU.
+//
+// Pixel measurements search a tall image for the row (or column) where the answer changes, so
+// that an edge is found to a fraction of a pixel of the small image it is reported in.
+
+#include <GeographicLib/Constants.hpp>
+#include <GeographicLib/Geodesic.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "app/reference/GlobeCaster.h"
+#include "app/reference/Pinhole.h"
+#include "geo/Globe.h"
+#include "tests/GlobeSupport.h"
+#include "tests/RefcastSupport.h"
+
+namespace {
+
+using namespace tc::test;
+using tc::geo::CameraPose;
+using tc::geo::GlobeCamera;
+using tc::geo::makeGlobeCamera;
+using tc::reference::castGlobePixel;
+using tc::reference::castGlobeRay;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const double kA = GeographicLib::Constants::WGS84_a(), kF = GeographicLib::Constants::WGS84_f();
+const double kE2 = kF * (2 - kF), kB = kA * (1 - kF);
+
+// --- formulas, written apart from geo/Globe ------------------------------------------------------
+
+double primeVertical(double latDeg) { return kA / std::sqrt(1 - kE2 * std::pow(std::sin(latDeg * kDeg), 2)); }
+double meridional(double latDeg) {
+  return kA * (1 - kE2) / std::pow(1 - kE2 * std::pow(std::sin(latDeg * kDeg), 2), 1.5);
+}
+/// Euler: the radius of curvature of the normal section in azimuth alpha.
+double eulerRadius(double latDeg, double azimuthDeg) {
+  const double c = std::cos(azimuthDeg * kDeg), s = std::sin(azimuthDeg * kDeg);
+  return 1 / (c * c / meridional(latDeg) + s * s / primeVertical(latDeg));
+}
+glm::dvec3 ecefFormula(double latDeg, double lonDeg, double h) {
+  const double n = primeVertical(latDeg), p = latDeg * kDeg, l = lonDeg * kDeg;
+  return {(n + h) * std::cos(p) * std::cos(l), (n + h) * std::cos(p) * std::sin(l), (n * (1 - kE2) + h) * std::sin(p)};
+}
+glm::dvec3 upFormula(double latDeg, double lonDeg) {
+  const double p = latDeg * kDeg, l = lonDeg * kDeg;
+  return {std::cos(p) * std::cos(l), std::cos(p) * std::sin(l), std::sin(p)};
+}
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+/// SYNTHETIC: the whole globe at 0 m, 1 degree cells, 16-texel tiles (6 levels).
+const HeightPyramid& zeroGlobe() {
+  static const auto p = syntheticGeographicStore(360, 180, {-180, 1, 90, -1}, 16, [](int64_t, int64_t) { return 0.f; });
+  return *p;
+}
+
+/// Real data: ETOPO5 as the stores fixture builds it.
+const HeightPyramid& etopo5() {
+  static const auto p = std::make_unique<HeightPyramid>(tc::clipmap::Store::open(storeDir() + "/etopo5.tcs"));
+  return *p;
+}
+
+// --- the camera ----------------------------------------------------------------------------------
+
+TEST(GlobeCamera, EcefRoundTripsAgainstTheFormula) {
+  for (double lat : {-90.0, -89.9, -45.0, 0.0, 12.5, 78.5, 90.0})
+    for (double lon : {-180.0, -179.99, 0.0, 16.0, 179.99, 180.0})
+      for (double h : {-10000.0, 0.0, 1.0, 4e7}) {
+        const glm::dvec3 p = tc::geo::ecefFromGeodetic(lat, lon, h), q = ecefFormula(lat, lon, h);
+        EXPECT_LT(glm::length(p - q), 1e-6 * std::max(1.0, glm::length(q) / 6.4e6)) << lat << " " << lon << " " << h;
+        const tc::geo::Geodetic g = tc::geo::geodeticFromEcef(p);
+        EXPECT_NEAR(g.latDeg, lat, 1e-12);
+        EXPECT_NEAR(g.heightM, h, 1e-6);
+        if (std::abs(lat) < 90) {
+          EXPECT_NEAR(std::remainder(g.lonDeg - lon, 360.0), 0, 1e-12);
+        }
+      }
+}
+
+TEST(GlobeCamera, AxesFollowHeadingPitchAndRoll) {
+  for (double lat : {-60.0, 0.0, 45.0, 78.5})
+    for (double lon : {-179.99, 16.0, 180.0}) {
+      const glm::dvec3 up = upFormula(lat, lon), east{-std::sin(lon * kDeg), std::cos(lon * kDeg), 0};
+      const glm::dvec3 north = glm::cross(up, east);
+      const GlobeCamera down = makeGlobeCamera({lat, lon, 1000, 30, -90, 0}, 45, 64, 48);
+      EXPECT_LT(glm::length(down.forward + up), 1e-12);
+      const GlobeCamera e = makeGlobeCamera({lat, lon, 1000, 90, 0, 0}, 45, 64, 48);
+      EXPECT_LT(glm::length(e.forward - east), 1e-12);
+      EXPECT_LT(glm::length(e.up - up), 1e-12);
+      const GlobeCamera n = makeGlobeCamera({lat, lon, 1000, 0, 20, 0}, 45, 64, 48);
+      EXPECT_LT(glm::length(n.forward - (std::cos(20 * kDeg) * north + std::sin(20 * kDeg) * up)), 1e-12);
+      EXPECT_LT(glm::length(n.right - east), 1e-12);
+      // Roll 90 banks right: the image's right points down.
+      const GlobeCamera r = makeGlobeCamera({lat, lon, 1000, 0, 0, 90}, 45, 64, 48);
+      EXPECT_LT(glm::length(r.right + up), 1e-12);
+      EXPECT_LT(glm::length(e.posEcef - ecefFormula(lat, lon, 1000)), 1e-6);
+    }
+}
+
+TEST(GlobeCamera, PolesAndAntimeridianAreFiniteAndConsistent) {
+  for (double lat : {-90.0, 90.0, 89.9999999})
+    for (double lon : {-180.0, 180.0, 0.0, 73.0})
+      for (double heading : {0.0, 90.0, 225.0}) {
+        const GlobeCamera c = makeGlobeCamera({lat, lon, 500, heading, -30, 10}, 60, 64, 48);
+        ASSERT_TRUE(finite(c.posEcef) && finite(c.forward) && finite(c.right) && finite(c.up));
+        EXPECT_NEAR(glm::dot(c.forward, c.right), 0, 1e-12);
+        EXPECT_NEAR(glm::dot(c.forward, c.up), 0, 1e-12);
+        EXPECT_NEAR(glm::length(glm::cross(c.right, c.up) + c.forward), 0, 1e-12);  // (right, up, -forward) right-handed, as makeCamera
+        EXPECT_NEAR(glm::dot(c.forward, upFormula(lat, lon)), -0.5, 1e-9);          // pitch -30
+        EXPECT_LT(glm::length(c.ray(32, 24) - c.forward), 1e-12);
+        glm::dvec2 s;
+        ASSERT_TRUE(c.project(c.posEcef + 1000.0 * c.ray(10.5, 7.5), s));
+        EXPECT_NEAR(s.x * 64, 10.5, 1e-9);
+        EXPECT_NEAR((1 - s.y) * 48, 7.5, 1e-9);
+      }
+  // The pole's basis is the limit along the longitude.
+  for (double lon : {-180.0, 0.0, 73.0}) {
+    const auto p = tc::geo::enuBasis(90, lon), q = tc::geo::enuBasis(90 - 1e-9, lon);
+    EXPECT_LT(glm::length(p.north - q.north) + glm::length(p.east - q.east) + glm::length(p.up - q.up), 1e-9);
+    const auto s = tc::geo::enuBasis(-90, lon), t = tc::geo::enuBasis(-90 + 1e-9, lon);
+    EXPECT_LT(glm::length(s.north - t.north) + glm::length(s.east - t.east) + glm::length(s.up - t.up), 1e-9);
+  }
+}
+
+// --- casts against geometry ----------------------------------------------------------------------
+
+TEST(GlobeReference, RefusesAProjectedStore) {
+  auto ts = makeStore(16, 16, filled(16, 16, [](int64_t, int64_t) { return 1.f; }), 16);
+  const GlobeCamera c = makeGlobeCamera({0, 0, 100, 0, -90, 0}, 45, 8, 8);
+  EXPECT_THROW(castGlobePixel(*ts->pyramid, c, 4, 4, opts(LodRule::Paper)), std::invalid_argument);
+}
+
+TEST(GlobeReference, SkyMissesFarCameraHitsSynthetic) {
+  const auto o = opts(LodRule::Paper, kNoCap);
+  const CastHit sky = castGlobePixel(zeroGlobe(), makeGlobeCamera({10, 20, 1000, 0, 30, 0}, 45, 8, 8), 4, 4, o);
+  EXPECT_FALSE(sky.hit);
+  EXPECT_EQ(sky.steps, 0);  // never meets the store's top shell: no box visited
+  const CastHit far = castGlobePixel(zeroGlobe(), makeGlobeCamera({0, 0.5, 4e7, 0, -90, 0}, 10, 9, 9), 4, 4, o);
+  ASSERT_TRUE(far.hit);
+  EXPECT_NEAR(far.t, 4e7, 1e-6);
+  EXPECT_NEAR(far.col, 180.5, 1e-9);
+  EXPECT_NEAR(far.row, 90, 1e-9);
+  EXPECT_EQ(far.heightM, 0);
+}
+
+/// First image row (fine rows) whose centre ray hits, looking level: above it the sky.
+TEST(GlobeReference, HorizonDepressionSynthetic) {
+  const int kReportRows = 48, kFineRows = 4800;
+  const auto o = opts(LodRule::Paper, kNoCap);
+  for (double h : {100.0, 1e4, 4e5}) {
+    double worst = 0;
+    for (double lat : {0.0, 45.0, -70.0})
+      for (double heading : {0.0, 90.0}) {
+        const double R = eulerRadius(lat, heading), dip = std::acos(R / (R + h));
+        const double fovDeg = 4 * dip / kDeg;
+        const GlobeCamera c = makeGlobeCamera({lat, 10.3, h, heading, 0, 0}, fovDeg, 65, kFineRows);
+        const int lastSky = lastTrue(0, kFineRows - 1, [&](int py) { return !castGlobePixel(zeroGlobe(), c, 32, py, o).hit; });
+        const double measured = lastSky + 1;  // between the last sky centre and the first ground centre
+        const double expected = kFineRows / 2.0 * (1 + std::tan(dip) / c.tanHalfFovY());
+        const double errReport = std::abs(measured - expected) * kReportRows / kFineRows;
+        EXPECT_LT(errReport, 0.5) << "h " << h << " lat " << lat << " heading " << heading;
+        worst = std::max(worst, errReport);
+      }
+    std::printf("horizon at %g m: worst row error %.4f px of a %d-row image\n", h, worst, kReportRows);
+  }
+}
+
+TEST(GlobeReference, DiscFromTwentyThousandKmSynthetic) {
+  const int n = 1001, mid = 500;  // pixel centre 500.5 = the image centre
+  const auto o = opts(LodRule::Paper, kNoCap);
+  struct Case {
+    double latDeg, halfXRad, halfYRad;
+  };
+  const double h = 2e7, rEq = kA + h, rPole = kB + h;
+  // From the equator: the equator's circle across (sin = a / r), the meridian ellipse up and down
+  // (the tangent from (r, 0) to x^2/a^2 + z^2/b^2 = 1: tan = b / sqrt(r^2 - a^2)). From the pole
+  // the silhouette is a circle, tan = a / sqrt(r^2 - b^2).
+  const Case cases[] = {{0, std::asin(kA / rEq), std::atan(kB / std::sqrt(rEq * rEq - kA * kA))},
+                        {90, std::atan(kA / std::sqrt(rPole * rPole - kB * kB)),
+                         std::atan(kA / std::sqrt(rPole * rPole - kB * kB))}};
+  for (const Case& k : cases) {
+    const GlobeCamera c = makeGlobeCamera({k.latDeg, 0, h, 0, -90, 0}, 32, n, n);
+    auto hit = [&](int px, int py) { return castGlobePixel(zeroGlobe(), c, px, py, o).hit; };
+    const double sx = n / 2.0 * std::tan(k.halfXRad) / c.tanHalfFovY(), sy = n / 2.0 * std::tan(k.halfYRad) / c.tanHalfFovY();
+    const double right = lastTrue(mid, n, [&](int px) { return hit(px, mid); }) + 1;
+    const double left = lastTrue(-1, mid, [&](int px) { return px < 0 || !hit(px, mid); }) + 1;
+    const double bottom = lastTrue(mid, n, [&](int py) { return hit(mid, py); }) + 1;
+    const double top = lastTrue(-1, mid, [&](int py) { return py < 0 || !hit(mid, py); }) + 1;
+    const double errs[] = {right - (n / 2.0 + sx), left - (n / 2.0 - sx), bottom - (n / 2.0 + sy), top - (n / 2.0 - sy)};
+    for (double e : errs) EXPECT_LT(std::abs(e), 1.0) << "lat " << k.latDeg;
+    std::printf("disc from lat %g: edge errors r %.3f l %.3f b %.3f t %.3f px of %d; a sphere of radius a would be "
+                "off by %.2f px up and down\n",
+                k.latDeg, errs[0], errs[1], errs[2], errs[3], n, sy - sx);
+  }
+}
+
+/// A 1 x 1 degree box at 78.5 N 16 E seen straight down from 2,000 km: its extents in pixels
+/// along the image's centre row and column, found where the hits' longitude (latitude) passes
+/// the box's edges. lonLatAt(px, py) is the hit's (lon, lat).
+template <class At>
+glm::dvec2 boxExtentPx(int n, At lonLatAt) {
+  const int mid = n / 2;
+  auto colWhere = [&](double lon) { return lastTrue(0, n - 1, [&](int px) { return lonLatAt(px, mid).x < lon; }) + 1; };
+  auto rowWhere = [&](double lat) { return lastTrue(0, n - 1, [&](int py) { return lonLatAt(mid, py).y > lat; }) + 1; };
+  return {colWhere(16.5) - colWhere(15.5), rowWhere(78) - rowWhere(79)};
+}
+
+TEST(GlobeReference, SvalbardAspectOnEtopo5) {
+  const HeightPyramid& pyr = etopo5();
+  const tc::geo::Georef g = pyr.manifest().georef();
+  const int n = 4001;
+  const CameraPose pose{78.5, 16, 2e6, 0, -90, 0};
+  const auto o = opts(LodRule::Exact, kNoCap);
+  auto lonLatOf = [&](const CastHit& h) {
+    EXPECT_TRUE(h.hit);
+    const tc::geo::LatLon ll = g.gridToGeo({h.col, h.row});
+    return glm::dvec2(ll.lonDeg, ll.latDeg);
+  };
+  const GlobeCamera c = makeGlobeCamera(pose, 5, n, n);
+  const glm::dvec2 globe = boxExtentPx(n, [&](int px, int py) { return lonLatOf(castGlobePixel(pyr, c, px, py, o)); });
+  const tc::reference::Pinhole flat = tc::reference::Pinhole::fromPose(g, pose, 5, n, n);
+  const glm::dvec2 plate = boxExtentPx(n, [&](int px, int py) { return lonLatOf(castPixel(pyr, flat, px, py, o)); });
+  double ew = 0, ns = 0;
+  GeographicLib::Geodesic::WGS84().Inverse(78.5, 15.5, 78.5, 16.5, ew);
+  GeographicLib::Geodesic::WGS84().Inverse(78, 16, 79, 16, ns);
+  const double truth = ew / ns, onGlobe = globe.x / globe.y, onFlat = plate.x / plate.y;
+  EXPECT_NEAR(onGlobe / truth, 1, 0.01);
+  EXPECT_GT(onFlat / truth, 3);  // the plate-carree frame: a degree of longitude as wide as at the equator
+  std::printf("Svalbard 1x1 deg box: globe %.0f x %.0f px, E-W/N-S %.4f, geodesics %.4f (ratio %.4f); flat frame %.4f "
+              "(%.2fx)\n",
+              globe.x, globe.y, onGlobe, truth, onGlobe / truth, onFlat, onFlat / truth);
+}
+
+/// SYNTHETIC: 0 m with one 3,000 m cell, 0.01 degree cells along the equator. A camera 2 m up,
+/// aimed at the top of the peak from D along the equator, sees it iff the straight line clears
+/// the bulge: D < sqrt(2 R 3000) + sqrt(2 R 2), R = N(0) = a looking east.
+TEST(GlobeReference, PeakVisibilityOverTheBulgeSynthetic) {
+  const int64_t peakCol = 250, peakRow = 50;
+  const auto pyr = syntheticGeographicStore(300, 100, {0, 0.01, 0.5, -0.01}, 32, [&](int64_t c, int64_t r) {
+    return c == peakCol && r == peakRow ? 3000.f : 0.f;
+  });
+  const double latDeg = -0.005, peakLonDeg = 2.505, R = eulerRadius(latDeg, 90);
+  const double limit = std::sqrt(2 * R * 3000) + std::sqrt(2 * R * 2);
+  const double cellM = 0.01 * kDeg * kA, margin = cellM;  // the target is the cell's centre; half a cell either way
+  const auto o = opts(LodRule::Exact, kNoCap);
+  auto sees = [&](double d) {
+    const GlobeCamera c = makeGlobeCamera({latDeg, peakLonDeg - d / R / kDeg, 2, 90, 0, 0}, 10, 64, 48);
+    const glm::dvec3 target = tc::geo::ecefFromGeodetic(latDeg, peakLonDeg, 3000);
+    const CastHit h = castGlobeRay(*pyr, c, glm::normalize(target - c.posEcef), o);
+    return h.hit && h.col >= double(peakCol) - 1e-9 && h.col <= double(peakCol + 1) + 1e-9 &&
+           h.row >= double(peakRow) - 1e-9 && h.row <= double(peakRow + 1) + 1e-9 && h.heightM > 0;
+  };
+  EXPECT_TRUE(sees(limit - margin));
+  EXPECT_FALSE(sees(limit + margin));
+  double lo = limit - 5000, hi = limit + 5000;
+  ASSERT_TRUE(sees(lo));
+  ASSERT_FALSE(sees(hi));
+  while (hi - lo > 1) (sees(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  std::printf("peak: visible to %.0f m, the formula says %.0f m (%+.0f m; margin %.0f m)\n", lo, limit, lo - limit,
+              margin);
+}
+
+TEST(GlobeReference, OneMetreAboveGroundAtPolesAndAntimeridianOnEtopo5) {
+  const HeightPyramid& pyr = etopo5();
+  const tc::geo::Georef g = pyr.manifest().georef();
+  const auto o = opts(LodRule::Paper);
+  int hits = 0, misses = 0;
+  for (double lat : {89.9, -89.9})
+    for (double lon : {179.99, -179.99})
+      for (double heading : {0.0, 135.0}) {
+        const glm::dvec2 cr = g.geoToGrid({lat, lon});
+        const double ground = pyr.at(0, int64_t(cr.x), int64_t(cr.y));
+        ASSERT_TRUE(std::isfinite(ground));
+        const GlobeCamera c = makeGlobeCamera({lat, lon, ground + 1, heading, -10, 0}, 60, 16, 12);
+        for (int py = 0; py < c.height; ++py)
+          for (int px = 0; px < c.width; ++px) {
+            const CastHit h = castGlobePixel(pyr, c, px, py, o);
+            EXPECT_GE(h.steps, 0);
+            if (!h.hit) {
+              ++misses;
+              continue;
+            }
+            ++hits;
+            EXPECT_TRUE(std::isfinite(h.t) && h.t >= 0 && std::isfinite(h.col) && std::isfinite(h.row) &&
+                        std::isfinite(h.heightM))
+                << lat << " " << lon << " pixel " << px << "," << py;
+            EXPECT_GE(h.level, 0);
+          }
+      }
+  EXPECT_GT(hits, 0);
+  std::printf("1 m above ground at +-89.9, +-179.99: %d hits, %d misses\n", hits, misses);
+}
+
+}  // namespace
