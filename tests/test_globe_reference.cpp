@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
@@ -198,10 +199,86 @@ TEST(GlobeReference, DiscFromTwentyThousandKmSynthetic) {
     const double top = lastTrue(-1, mid, [&](int py) { return py < 0 || !hit(mid, py); }) + 1;
     const double errs[] = {right - (n / 2.0 + sx), left - (n / 2.0 - sx), bottom - (n / 2.0 + sy), top - (n / 2.0 - sy)};
     for (double e : errs) EXPECT_LT(std::abs(e), 1.0) << "lat " << k.latDeg;
-    std::printf("disc from lat %g: edge errors r %.3f l %.3f b %.3f t %.3f px of %d; a sphere of radius a would be "
-                "off by %.2f px up and down\n",
+    std::printf("disc from lat %g: edge errors r %.3f l %.3f b %.3f t %.3f px of %d; north-south minus east-west "
+                "half-extent %.2f px (a sphere's 0)\n",
                 k.latDeg, errs[0], errs[1], errs[2], errs[3], n, sy - sx);
   }
+}
+
+/// Brute force, written apart from the caster: march the ray; a point is in the terrain when its
+/// geodetic height is within [H_min, H(its level-0 cell)] * scale. Steps of stepM inside the
+/// store's shell; above it a step of the height above H_max (h changes by at most 1 m per metre
+/// of ray). The first sample inside, then bisection against the last one outside. +inf for none
+/// up to tMaxM. A sliver of a box thinner than stepM along the ray can be stepped over.
+double bruteForceT(const HeightPyramid& pyr, glm::dvec3 o, glm::dvec3 d, double scale, double tMaxM, double stepM) {
+  const auto& m = pyr.manifest();
+  const auto& gt = m.transform;
+  const double top = m.hMaxM * scale;
+  auto inside = [&](double t, double& above) {
+    const tc::geo::Geodetic g = tc::geo::geodeticFromEcef(o + t * d);
+    above = g.heightM - top;
+    const int64_t col = (int64_t(std::floor((g.lonDeg - gt.x0) / gt.dx)) % m.width + m.width) % m.width;
+    const int64_t row = std::clamp<int64_t>(int64_t(std::floor((g.latDeg - gt.y0) / gt.dy)), 0, m.height - 1);
+    const float h = pyr.at(0, col, row);
+    return !std::isnan(h) && g.heightM >= m.hMinM * scale && g.heightM <= double(h) * scale;
+  };
+  double above = 0, ignored = 0;
+  if (inside(0, above)) return 0;
+  for (double t = 0; t < tMaxM;) {
+    const double next = t + std::max(stepM, above);
+    if (!inside(next, above)) {
+      t = next;
+      continue;
+    }
+    double lo = t, hi = next;
+    while (hi - lo > 1e-5) (inside(0.5 * (lo + hi), ignored) ? hi : lo) = 0.5 * (lo + hi);
+    return hi;
+  }
+  return kInf;
+}
+
+/// SYNTHETIC: a global 5-degree grid of random heights (a few nodata cells) exaggerated 50x, so
+/// that walls, wedge edges, the poles' cells and the antimeridian are all met; rays from random
+/// cameras, Exact LOD, against the brute-force march.
+TEST(GlobeReference, ExactAgreesWithBruteForceSynthetic) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const auto pyr = syntheticGeographicStore(72, 36, {-180, 5, 90, -5}, 16, [&](int64_t c, int64_t r) {
+    return (c * 7 + r * 3) % 23 == 0 ? kNaN : float(3000 * u01(rng));
+  });
+  auto o = opts(LodRule::Exact, kNoCap, 50);
+  int hits = 0, checked = 0;
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    // Every fifth camera over a pole, every fifth looking across the antimeridian, every fifth
+    // low (inside the exaggerated shell) and looking near the horizon.
+    const double lat = k % 5 == 0 ? (k % 10 == 0 ? 89.99 : -89.99) : 180 * u01(rng) - 90;
+    const double lon = k % 5 == 1 ? 179.5 : 360 * u01(rng) - 180;
+    const bool low = k % 5 == 2;
+    const double alt = low ? 1.6e5 + 1e4 * u01(rng) : 2e5 + 3e6 * u01(rng);
+    const double pitch = low ? -2 - 5 * u01(rng) : -5 - 80 * u01(rng);
+    const GlobeCamera c = makeGlobeCamera({lat, lon, alt, 360 * u01(rng), pitch, 0}, 60, 64, 48);
+    const int px = int(64 * u01(rng)), py = int(48 * u01(rng));
+    const glm::dvec3 d = c.ray(px + 0.5, py + 0.5);
+    const CastHit h = castGlobeRay(*pyr, c, d, o);
+    const double tb = bruteForceT(*pyr, c.posEcef, d, 50, 3e7, 20);
+    ++checked;
+    if (std::isinf(tb)) {
+      EXPECT_FALSE(h.hit) << "camera " << k << ": brute force misses, the caster hits at " << h.t;
+      continue;
+    }
+    ASSERT_TRUE(h.hit) << "camera " << k << ": brute force hits at " << tb;
+    EXPECT_NEAR(h.t, tb, 1e-3) << "camera " << k << " lat " << lat << " lon " << lon << " alt " << alt << " hit col "
+                               << h.col << " row " << h.row << " h " << h.heightM << " level " << h.level << " at "
+                               << tc::geo::geodeticFromEcef(c.posEcef + h.t * d).latDeg << ","
+                               << tc::geo::geodeticFromEcef(c.posEcef + h.t * d).lonDeg << ","
+                               << tc::geo::geodeticFromEcef(c.posEcef + h.t * d).heightM << " cell max "
+                               << pyr->at(0, int64_t(h.col), int64_t(h.row)) << " hmin " << pyr->manifest().hMinM;
+    worst = std::max(worst, std::abs(h.t - tb));
+    ++hits;
+  }
+  EXPECT_GT(hits, 80);
+  std::printf("brute force: %d rays, %d hits, worst |t - t_brute| %.2e m\n", checked, hits, worst);
 }
 
 /// A 1 x 1 degree box at 78.5 N 16 E seen straight down from 2,000 km: its extents in pixels
