@@ -10,6 +10,7 @@
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Geodesic.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -116,8 +117,9 @@ TEST(GlobeCamera, PolesAndAntimeridianAreFiniteAndConsistent) {
         ASSERT_TRUE(finite(c.posEcef) && finite(c.forward) && finite(c.right) && finite(c.up));
         EXPECT_NEAR(glm::dot(c.forward, c.right), 0, 1e-12);
         EXPECT_NEAR(glm::dot(c.forward, c.up), 0, 1e-12);
-        EXPECT_NEAR(glm::length(glm::cross(c.right, c.up) + c.forward), 0, 1e-12);  // (right, up, -forward) right-handed, as makeCamera
-        EXPECT_NEAR(glm::dot(c.forward, upFormula(lat, lon)), -0.5, 1e-9);          // pitch -30
+        EXPECT_NEAR(glm::length(glm::cross(c.right, c.up) + c.forward), 0,
+                    1e-12);  // (right, up, -forward) right-handed, as makeCamera
+        EXPECT_NEAR(glm::dot(c.forward, upFormula(lat, lon)), -0.5, 1e-9);  // pitch -30
         EXPECT_LT(glm::length(c.ray(32, 24) - c.forward), 1e-12);
         glm::dvec2 s;
         ASSERT_TRUE(c.project(c.posEcef + 1000.0 * c.ray(10.5, 7.5), s));
@@ -165,11 +167,12 @@ TEST(GlobeReference, HorizonDepressionSynthetic) {
         const double R = eulerRadius(lat, heading), dip = std::acos(R / (R + h));
         const double fovDeg = 4 * dip / kDeg;
         const GlobeCamera c = makeGlobeCamera({lat, 10.3, h, heading, 0, 0}, fovDeg, 65, kFineRows);
-        const int lastSky = lastTrue(0, kFineRows - 1, [&](int py) { return !castGlobePixel(zeroGlobe(), c, 32, py, o).hit; });
+        const int lastSky =
+            lastTrue(0, kFineRows - 1, [&](int py) { return !castGlobePixel(zeroGlobe(), c, 32, py, o).hit; });
         const double measured = lastSky + 1;  // between the last sky centre and the first ground centre
         const double expected = kFineRows / 2.0 * (1 + std::tan(dip) / c.tanHalfFovY());
         const double errReport = std::abs(measured - expected) * kReportRows / kFineRows;
-        EXPECT_LT(errReport, 0.5) << "h " << h << " lat " << lat << " heading " << heading;
+        EXPECT_LT(errReport, 0.05) << "h " << h << " lat " << lat << " heading " << heading;
         worst = std::max(worst, errReport);
       }
     std::printf("horizon at %g m: worst row error %.4f px of a %d-row image\n", h, worst, kReportRows);
@@ -186,22 +189,25 @@ TEST(GlobeReference, DiscFromTwentyThousandKmSynthetic) {
   // From the equator: the equator's circle across (sin = a / r), the meridian ellipse up and down
   // (the tangent from (r, 0) to x^2/a^2 + z^2/b^2 = 1: tan = b / sqrt(r^2 - a^2)). From the pole
   // the silhouette is a circle, tan = a / sqrt(r^2 - b^2).
-  const Case cases[] = {{0, std::asin(kA / rEq), std::atan(kB / std::sqrt(rEq * rEq - kA * kA))},
-                        {90, std::atan(kA / std::sqrt(rPole * rPole - kB * kB)),
-                         std::atan(kA / std::sqrt(rPole * rPole - kB * kB))}};
+  const Case cases[] = {
+      {0, std::asin(kA / rEq), std::atan(kB / std::sqrt(rEq * rEq - kA * kA))},
+      {90, std::atan(kA / std::sqrt(rPole * rPole - kB * kB)), std::atan(kA / std::sqrt(rPole * rPole - kB * kB))}};
   for (const Case& k : cases) {
     const GlobeCamera c = makeGlobeCamera({k.latDeg, 0, h, 0, -90, 0}, 32, n, n);
     auto hit = [&](int px, int py) { return castGlobePixel(zeroGlobe(), c, px, py, o).hit; };
-    const double sx = n / 2.0 * std::tan(k.halfXRad) / c.tanHalfFovY(), sy = n / 2.0 * std::tan(k.halfYRad) / c.tanHalfFovY();
+    const double sx = n / 2.0 * std::tan(k.halfXRad) / c.tanHalfFovY(),
+                 sy = n / 2.0 * std::tan(k.halfYRad) / c.tanHalfFovY();
     const double right = lastTrue(mid, n, [&](int px) { return hit(px, mid); }) + 1;
     const double left = lastTrue(-1, mid, [&](int px) { return px < 0 || !hit(px, mid); }) + 1;
     const double bottom = lastTrue(mid, n, [&](int py) { return hit(mid, py); }) + 1;
     const double top = lastTrue(-1, mid, [&](int py) { return py < 0 || !hit(mid, py); }) + 1;
-    const double errs[] = {right - (n / 2.0 + sx), left - (n / 2.0 - sx), bottom - (n / 2.0 + sy), top - (n / 2.0 - sy)};
+    const double errs[] = {right - (n / 2.0 + sx), left - (n / 2.0 - sx), bottom - (n / 2.0 + sy),
+                           top - (n / 2.0 - sy)};
     for (double e : errs) EXPECT_LT(std::abs(e), 1.0) << "lat " << k.latDeg;
-    std::printf("disc from lat %g: edge errors r %.3f l %.3f b %.3f t %.3f px of %d; north-south minus east-west "
-                "half-extent %.2f px (a sphere's 0)\n",
-                k.latDeg, errs[0], errs[1], errs[2], errs[3], n, sy - sx);
+    std::printf(
+        "disc from lat %g: edge errors r %.3f l %.3f b %.3f t %.3f px of %d; north-south minus east-west "
+        "half-extent %.2f px (a sphere's 0)\n",
+        k.latDeg, errs[0], errs[1], errs[2], errs[3], n, sy - sx);
   }
 }
 
@@ -313,9 +319,10 @@ TEST(GlobeReference, SvalbardAspectOnEtopo5) {
   const double truth = ew / ns, onGlobe = globe.x / globe.y, onFlat = plate.x / plate.y;
   EXPECT_NEAR(onGlobe / truth, 1, 0.01);
   EXPECT_GT(onFlat / truth, 3);  // the plate-carree frame: a degree of longitude as wide as at the equator
-  std::printf("Svalbard 1x1 deg box: globe %.0f x %.0f px, E-W/N-S %.4f, geodesics %.4f (ratio %.4f); flat frame %.4f "
-              "(%.2fx)\n",
-              globe.x, globe.y, onGlobe, truth, onGlobe / truth, onFlat, onFlat / truth);
+  std::printf(
+      "Svalbard 1x1 deg box: globe %.0f x %.0f px, E-W/N-S %.4f, geodesics %.4f (ratio %.4f); flat frame %.4f "
+      "(%.2fx)\n",
+      globe.x, globe.y, onGlobe, truth, onGlobe / truth, onFlat, onFlat / truth);
 }
 
 /// SYNTHETIC: 0 m with one 3,000 m cell, 0.01 degree cells along the equator. A camera 2 m up,
@@ -376,6 +383,69 @@ TEST(GlobeReference, OneMetreAboveGroundAtPolesAndAntimeridianOnEtopo5) {
       }
   EXPECT_GT(hits, 0);
   std::printf("1 m above ground at +-89.9, +-179.99: %d hits, %d misses\n", hits, misses);
+}
+
+/// l_opt on the globe equals the flat reference's where the flat frame is right: at the equator,
+/// looking straight down at the nadir cell (there the plate-carree frame's cell is the true one
+/// to 0.2 %), at altitudes from 50 km to 30,000 km; and it coarsens with distance.
+TEST(GlobeReference, LodMatchesTheFlatFrameAtTheEquatorOnEtopo5) {
+  const HeightPyramid& pyr = etopo5();
+  const auto& m = pyr.manifest();
+  const tc::geo::Georef g = m.georef();
+  int previous = -1;
+  for (double alt : {5e4, 3e5, 2e6, 8e6, 3e7}) {
+    const CameraPose pose{0.01, 10.01, alt, 0, -90, 0};
+    const GlobeCamera c = makeGlobeCamera(pose, 30, 64, 48);
+    const tc::reference::Pinhole flat = tc::reference::Pinhole::fromPose(g, pose, 30, 64, 48);
+    for (LodRule rule : {LodRule::Paper, LodRule::Pixel}) {
+      const auto o = opts(rule);
+      const glm::dvec2 grid = g.geoToGrid({0.01, 10.01});
+      const int lFlat = lodOptimal(flat, {grid.x, grid.y, 0}, m, o);
+      const int lGlobe = tc::reference::lodOptimalGlobe(c, {0.01, 10.01, 0}, m, o);
+      EXPECT_EQ(lGlobe, lFlat) << "altitude " << alt;
+      std::printf("l_opt at %g km, %s: globe %d, flat %d\n", alt / 1000, rule == LodRule::Paper ? "Paper" : "Pixel",
+                  lGlobe, lFlat);
+      if (rule == LodRule::Pixel) {
+        EXPECT_GE(lGlobe, previous);
+        previous = lGlobe;
+        const CastHit h = castGlobePixel(pyr, c, 32, 24, o);
+        ASSERT_TRUE(h.hit);
+        EXPECT_EQ(h.level, lGlobe) << "altitude " << alt;
+      }
+    }
+  }
+  EXPECT_GT(previous, 0);
+}
+
+/// What the exact method costs: a 64 x 48 image of ETOPO5 from 1,000 km over the Alps, each LOD
+/// rule, beside the flat reference on the same pose (printed; the time is not asserted).
+TEST(GlobeReference, Etopo5ImageCost) {
+  const HeightPyramid& pyr = etopo5();
+  const CameraPose pose{46.5, 9, 1e6, 0, -60, 0};
+  const GlobeCamera c = makeGlobeCamera(pose, 45, 64, 48);
+  const tc::reference::Pinhole flat = tc::reference::Pinhole::fromPose(pyr.manifest().georef(), pose, 45, 64, 48);
+  for (LodRule rule : {LodRule::Paper, LodRule::Exact}) {
+    const auto o = opts(rule);
+    int hits = 0;
+    long steps = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    for (int py = 0; py < 48; ++py)
+      for (int px = 0; px < 64; ++px) {
+        const CastHit h = castGlobePixel(pyr, c, px, py, o);
+        hits += h.hit;
+        steps += h.steps;
+        EXPECT_TRUE(!h.hit || (std::isfinite(h.t) && h.heightM > -11000 && h.heightM < 9000));
+      }
+    const double globeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t0 = std::chrono::steady_clock::now();
+    for (int py = 0; py < 48; ++py)
+      for (int px = 0; px < 64; ++px) castPixel(pyr, flat, px, py, o);
+    const double flatMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_GT(hits, 64 * 48 / 2);
+    std::printf("ETOPO5 64x48 from 1,000 km, %s: %d hits, %.1f steps/ray, globe %.1f ms (%.1f us/ray), flat %.1f ms\n",
+                rule == LodRule::Paper ? "Paper" : "Exact", hits, double(steps) / (64 * 48), globeMs,
+                globeMs * 1000 / (64 * 48), flatMs);
+  }
 }
 
 }  // namespace

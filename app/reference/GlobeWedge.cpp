@@ -56,8 +56,10 @@ double GlobeLine::rootIn(double heightM, double t0, double t1, Inside insideSide
   for (int i = 0; i < 200 && std::abs(in - out) > tolAt(t); ++i) {
     const geo::Geodetic g = geodeticAt(t);
     const double f = g.heightM - heightM;
-    if (insideSide(f)) in = t;
-    else out = t;
+    if (insideSide(f))
+      in = t;
+    else
+      out = t;
     if (!(std::abs(in - out) > tolAt(t))) break;
     const double slope = glm::dot(d_, geo::enuBasis(g.latDeg, g.lonDeg).up);
     double tn = slope != 0 ? t - f / slope : 0.5 * (in + out);
@@ -153,8 +155,10 @@ void GlobeLine::footprint(const Footprint& f, double lo, double hi, std::vector<
   for (size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double a = cuts[i], b = cuts[i + 1];
     if (!(b > a) || !inside(f, 0.5 * (a + b))) continue;
-    if (out.size() > first && out.back().b == a) out.back().b = b;  // pieces on either side of a cut that is no edge
-    else out.push_back({a, b});
+    if (out.size() > first && out.back().b == a)
+      out.back().b = b;  // pieces on either side of a cut that is no edge
+    else
+      out.push_back({a, b});
   }
 }
 
