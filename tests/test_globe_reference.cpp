@@ -156,6 +156,43 @@ TEST(GlobeReference, SkyMissesFarCameraHitsSynthetic) {
   EXPECT_EQ(far.heightM, 0);
 }
 
+/// On the zero globe every hit is where the ray meets the ellipsoid x^2/a^2 + y^2/a^2 + z^2/b^2 = 1,
+/// a quadratic in t: random cameras from 1 m to 40,000 km up (the poles, the seam), random pixels.
+TEST(GlobeReference, ZeroGlobeHitsTheEllipsoidQuadricSynthetic) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const auto o = opts(LodRule::Paper, kNoCap);
+  int hits = 0, misses = 0;
+  double worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double lat = k % 7 == 0 ? (k % 14 == 0 ? 90.0 : -90.0) : 180 * u01(rng) - 90;
+    const double lon = k % 7 == 1 ? (k % 14 == 1 ? 180.0 : -179.9999) : 360 * u01(rng) - 180;
+    const double alt = std::pow(10.0, 7.6 * u01(rng));  // 1 m .. 40,000 km
+    const GlobeCamera c = makeGlobeCamera({lat, lon, alt, 360 * u01(rng), 180 * u01(rng) - 90, 0}, 60, 64, 48);
+    const glm::dvec3 d = c.ray(64 * u01(rng), 48 * u01(rng));
+    const glm::dvec3 os{c.posEcef.x / kA, c.posEcef.y / kA, c.posEcef.z / kB}, ds{d.x / kA, d.y / kA, d.z / kB};
+    const double A = glm::dot(ds, ds), B = 2 * glm::dot(os, ds), C = glm::dot(os, os) - 1;
+    const double disc = B * B - 4 * A * C;
+    if (std::abs(disc) < 1e-9 * B * B) continue;  // tangent to the last bits: either answer is right
+    const CastHit h = castGlobeRay(zeroGlobe(), c, d, o);
+    const double q = -0.5 * (B + std::copysign(std::sqrt(std::max(disc, 0.0)), B));
+    const double t1 = std::min(q / A, C / q), t2 = std::max(q / A, C / q);
+    const double t = t1 >= 0 ? t1 : t2;
+    if (disc < 0 || t < 0) {
+      EXPECT_FALSE(h.hit) << "camera " << k;
+      ++misses;
+      continue;
+    }
+    ASSERT_TRUE(h.hit) << "camera " << k << " at " << lat << ", " << lon << ", " << alt << " m; the quadric at " << t;
+    EXPECT_NEAR(h.t, t, 1e-6 + 1e-12 * t) << "camera " << k;
+    worst = std::max(worst, std::abs(h.t - t));
+    ++hits;
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 30);
+  std::printf("zero globe vs the quadric: %d hits, %d misses, worst |t - t_quadric| %.2e m\n", hits, misses, worst);
+}
+
 /// First image row (fine rows) whose centre ray hits, looking level: above it the sky.
 TEST(GlobeReference, HorizonDepressionSynthetic) {
   const int kReportRows = 48, kFineRows = 4800;

@@ -23,7 +23,9 @@ namespace tc::reference {
 /// level-0 grid coordinates of the hit (on a global grid within [0, wrap columns)), heightM the
 /// geodetic height of the hit / heightScale. Steps count the real boxes visited (the levels
 /// above the top level that join its cells into one root are not counted, as castPixel's walk
-/// over the top level is not). Throws std::invalid_argument for a store that is not geographic.
+/// over the top level is not; a cell the ray enters twice, leaving its latitude band and coming
+/// back, counts twice). Exact, not fast: ~100 us a ray on ETOPO5 (the flat caster: ~4). Throws std::invalid_argument
+/// for a store that is not geographic.
 CastHit castGlobePixel(const HeightPyramid& pyramid, const geo::GlobeCamera& cam, int px, int py,
                        const CastOptions& options);
 
