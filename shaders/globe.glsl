@@ -108,7 +108,9 @@ int findRow(dvec3 p, int lo, int hi) {  // largest j in [lo, hi) with p south of
   return lo;
 }
 
-// §3.4 l_opt on the globe: the projected faces of the level-0 box at (col0, row0) and height hM.
+// §3.4 l_opt on the globe: the projected faces of the level-0 wedge (col0, row0) at height hM,
+// from its south-west corner (one cell east, one cell north, one metre up), as the CPU
+// reference's lodOptimalGlobe.
 vec3 camSpace(dvec3 p) {
   vec3 rel = vec3(p - g_cam.xyz);
   return vec3(dot(rel, u_globeRight), dot(rel, u_globeUp), dot(rel, u_globeFwd));
@@ -121,8 +123,8 @@ dvec3 ecefAt(int i, int j, double hM) {
 }
 bool globeLodAllowsDescent(int col0, int row0, double hM, int l) {
   if (u_lodMode == TC_LOD_EXACT) return true;
-  vec3 ca = camSpace(ecefAt(col0, row0, hM)), cb = camSpace(ecefAt(col0 + 1, row0, hM));
-  vec3 cc = camSpace(ecefAt(col0, row0 + 1, hM)), cf = camSpace(ecefAt(col0, row0, hM + 1.0));
+  vec3 ca = camSpace(ecefAt(col0, row0 + 1, hM)), cb = camSpace(ecefAt(col0 + 1, row0 + 1, hM));
+  vec3 cc = camSpace(ecefAt(col0, row0, hM)), cf = camSpace(ecefAt(col0, row0 + 1, hM + 1.0));
   if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;
   vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
   vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
@@ -151,6 +153,11 @@ Hit traverseGlobe(vec3 dF) {
   double tTop0, tTop1;
   if (!shellInterval(d, double(u_boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;
   double t = max(tTop0, 0.0);
+  // The box's bottom is the store's H_min shell: where the ray goes under it the walk ends (a
+  // ray under every box, as through the flat box's bottom face; boxes at H_min are still hit
+  // there, as on the flat path).
+  double tEnd = tTop1, b0, b1;
+  if (shellInterval(d, double(u_boxZ.x), b0, b1) && b1 >= t) tEnd = min(tEnd, max(b0, t));
   // Longitude is monotone along a straight line (its projection on the equatorial plane sweeps
   // one way round the axis): the sign of (cam x d).z says which way.
   bool eastward = g_cam.x * d.y - g_cam.y * d.x > 0.0;
@@ -162,7 +169,7 @@ Hit traverseGlobe(vec3 dF) {
     double cand[4] = double[4](u_wrapCols > 0 ? DBIG : crossMeridian(d, 0, t),
                                u_wrapCols > 0 ? DBIG : crossMeridian(d, W.x, t), crossCone(d, 0, t), crossCone(d, W.y, t));
     for (int k = 0; k < 4; ++k) {
-      if (cand[k] >= best || cand[k] > tTop1) continue;
+      if (cand[k] >= best || cand[k] > tEnd) continue;
       dvec3 q = g_cam.xyz + cand[k] * d;
       // On the wall itself the sign test of that wall is rounding: nudge a millimetre inside.
       if (insideFootprint(q + 1e-3 * d)) best = cand[k];
@@ -184,7 +191,7 @@ Hit traverseGlobe(vec3 dF) {
     double tExit = min(tx, min(tn, ts));
     float h = cellHeight(l, c);
     double s0, s1;
-    if (h > -1e37 && shellInterval(d, double(h), s0, s1) && s1 >= t && s0 <= tExit) {
+    if (h > -1e37 && shellInterval(d, double(h), s0, s1) && s1 >= t && s0 <= min(tExit, tEnd)) {
       double th = max(t, s0);
       dvec3 ph = g_cam.xyz + th * d;
       bool descend = false;
@@ -232,7 +239,7 @@ Hit traverseGlobe(vec3 dF) {
       c.y += 1;
     }
     if (outsideGrid(c, size)) return r;
-    if (t > tTop1) return r;  // past the top shell: nothing beyond can be hit
+    if (t > tEnd) return r;  // past the top shell or under the bottom: nothing beyond is hit
     while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
       l += 1;
       c >>= 1;

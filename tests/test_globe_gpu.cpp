@@ -8,9 +8,12 @@
 
 #include <GeographicLib/Geocentric.hpp>
 
+#include "app/reference/GlobeCaster.h"
+#include "app/render/GlobeFrame.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
+#include "geo/Globe.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
@@ -45,7 +48,7 @@ double halfExtentPx(const render::Frame& f, bool row) {
 TEST_F(GlobeGpu, TheDiscFrom20000KmHasTheEllipsoidsApparentSize) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
   const double altM = 2.0e7, fovDeg = 60;
-  const int w = 120, h = 120;
+  const int w = 121, h = 121;  // odd: the middle pixel's centre is the image centre
   // Straight down over (0, 0): the disc's half-angles are the tangents to the ellipse through
   // the equator (semi-axis a: asin(a / D)) and through the poles (atan(b / sqrt(D^2 - a^2))).
   const GeographicLib::Geocentric& wgs = GeographicLib::Geocentric::WGS84();
@@ -60,10 +63,12 @@ TEST_F(GlobeGpu, TheDiscFrom20000KmHasTheEllipsoidsApparentSize) {
   EXPECT_TRUE(hitAt(f, w / 2, h / 2));
   EXPECT_FALSE(hitAt(f, 0, 0));  // the corners see space
   EXPECT_FALSE(hitAt(f, w - 1, h - 1));
-  // The hit under the centre is (0, 0): ETOPO5's 5' grid, column 2160 and row 1080 at the middle.
+  // The hit under the centre is (0, 0): ETOPO5's 5' grid, column 2160.5 and row 1080.5, within
+  // the level-0 cell.
   const size_t c = 4 * (size_t(h / 2) * size_t(w) + size_t(w / 2));
-  EXPECT_NEAR(f.hit[c + 0], 0.5 * double(store.manifest().width), 2.0);
-  EXPECT_NEAR(f.hit[c + 1], 0.5 * double(store.manifest().height), 2.0);
+  const glm::dvec2 zero = store.manifest().georef().geoToGrid({0, 0});
+  EXPECT_NEAR(f.hit[c + 0], zero.x, 1.0);
+  EXPECT_NEAR(f.hit[c + 1], zero.y, 1.0);
   // The flat frame sees the plate-carree grid instead: far wider than the disc east-west.
   const render::Frame flat = renderAt(store, render::EarthModel::Flat, pose, fovDeg, w, h);
   EXPECT_GT(halfExtentPx(flat, true), ewPx + 5);
@@ -83,6 +88,95 @@ TEST_F(GlobeGpu, PolesAndTheAntimeridianGiveNoNanAndSeeTerrain) {
     }
     EXPECT_EQ(nan, 0) << pose.latDeg << "," << pose.lonDeg;
     EXPECT_GT(hits, 64 * 48 / 4) << pose.latDeg << "," << pose.lonDeg << ": looking down from 300-500 km sees the ground";
+  }
+}
+
+// The GPU's camera (geo::Camera turned into ECEF, render::globeFrame) is the reference's
+// (geo::makeGlobeCamera), and pixel by pixel the GPU's wedge walk finds what the exact double
+// reference (app/reference/GlobeCaster) finds: hit masks >= 99.5 %, positions within a cell of
+// the coarser of the two hit levels for >= 99 % of the pixels both hit.
+struct Agreement {
+  int pixels = 0, mask = 0, both = 0, within = 0, gpuHits = 0, refHits = 0;
+};
+
+Agreement compareWithReference(const clipmap::Store& store, const reference::HeightPyramid& pyr,
+                               const geo::CameraPose& pose, reference::LodRule lod, int w, int h) {
+  const double fovDeg = 50;
+  render::RenderOptions o;
+  o.earth = render::EarthModel::Globe;
+  o.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
+  render::RayCaster caster(store, o);
+  const geo::Camera flat = geo::makeCamera(store.manifest().georef(), pose, fovDeg, w, h);
+  const render::Frame f = caster.render(flat);
+  const geo::GlobeCamera cam = geo::makeGlobeCamera(pose, fovDeg, w, h);
+  const render::GlobeFrame g = render::globeFrame(store.manifest().georef(), flat);
+  EXPECT_LT(glm::length(g.posEcef - cam.posEcef), 1e-6);
+  EXPECT_LT(glm::length(g.forwardEcef - cam.forward) + glm::length(g.rightEcef - cam.right) + glm::length(g.upEcef - cam.up),
+            1e-9);
+  reference::CastOptions co;
+  co.lod = lod;
+  Agreement a;
+  const double wrap = double(store.manifest().georef().wrapColumns());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * size_t(w) + size_t(x);
+      const bool gh = f.info[4 * i + 2] == 1.0f;
+      const reference::CastHit r = reference::castGlobePixel(pyr, cam, x, y, co);
+      ++a.pixels;
+      a.mask += gh == r.hit;
+      a.gpuHits += gh;
+      a.refHits += r.hit;
+      if (!(gh && r.hit)) continue;
+      ++a.both;
+      const double cell = std::exp2(std::max(double(f.info[4 * i]), double(r.level)));
+      double dc = std::abs(double(f.hit[4 * i]) - r.col);
+      if (wrap > 0) dc = std::min(dc, std::abs(dc - wrap));
+      a.within += dc <= cell && std::abs(double(f.hit[4 * i + 1]) - r.row) <= cell;
+    }
+  return a;
+}
+
+TEST_F(GlobeGpu, MatchesTheCpuReferencePixelByPixel) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const reference::HeightPyramid pyr(store);
+  struct View {
+    const char* name;
+    geo::CameraPose pose;
+    reference::LodRule lod;
+  };
+  const View views[] = {
+      {"orbit", {20, 10, 2.0e7, 0, -90, 0}, reference::LodRule::Paper},
+      {"oblique 4000 km", {45, -120, 4.0e6, 60, -40, 0}, reference::LodRule::Paper},
+      {"north pole", {89.9, 30, 5.0e5, 180, -45, 0}, reference::LodRule::Paper},
+      {"south pole", {-89.95, -60, 3.0e5, 10, -60, 0}, reference::LodRule::Exact},
+      {"antimeridian", {-17, 179.99, 3.0e5, 90, -30, 0}, reference::LodRule::Paper},
+      {"grazing horizon", {27.9, 86.9, 9000, 200, 0.5, 0}, reference::LodRule::Paper},
+      {"low, exact", {46.5, 8.0, 6000, 30, -10, 0}, reference::LodRule::Exact},
+  };
+  for (const View& v : views) {
+    const Agreement a = compareWithReference(store, pyr, v.pose, v.lod, 48, 36);
+    std::printf("%-16s mask %5.2f %% (GPU %d, reference %d hits of %d), within a cell %5.2f %% of %d\n", v.name,
+                100.0 * a.mask / a.pixels, a.gpuHits, a.refHits, a.pixels, a.both ? 100.0 * a.within / a.both : 100.0,
+                a.both);
+    EXPECT_GE(double(a.mask), 0.995 * a.pixels) << v.name;
+    EXPECT_GE(double(a.within), 0.99 * a.both) << v.name;
+    EXPECT_GT(a.refHits, 0) << v.name << ": the view must see terrain";
+  }
+}
+
+TEST_F(GlobeGpu, ARegionalStoreMatchesTheReferenceFromAboveAndFromOutside) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const reference::HeightPyramid pyr(store);
+  const geo::CameraPose poses[] = {{57.5, 11.5, 20000, 20, -60, 0},   // above the grid
+                                   {57.5, 10.6, 1500, 90, -3, 0},     // west of it, looking in
+                                   {58.3, 11.4, 8000, 170, -15, 0}};  // north of it
+  for (const geo::CameraPose& pose : poses) {
+    const Agreement a = compareWithReference(store, pyr, pose, reference::LodRule::Paper, 48, 36);
+    std::printf("srtm3 %.1f,%.1f  mask %5.2f %% (GPU %d, reference %d hits), within a cell %5.2f %%\n", pose.latDeg,
+                pose.lonDeg, 100.0 * a.mask / a.pixels, a.gpuHits, a.refHits, a.both ? 100.0 * a.within / a.both : 100.0);
+    EXPECT_GE(double(a.mask), 0.995 * a.pixels);
+    EXPECT_GE(double(a.within), 0.99 * a.both);
+    EXPECT_GT(a.refHits, 0);
   }
 }
 
