@@ -204,12 +204,12 @@ TEST(Cli, BenchViewsReadTheirCameraSetsFromCsvFiles) {
   for (size_t at = r.out.find("\n| olinda | "); at != std::string::npos; at = r.out.find("\n| olinda | ", at + 1))
     ++rows;
   EXPECT_EQ(rows, 12) << r.out;
-  for (const char* v : {"| olinda | down | exact |", "| olinda | grazing | pixel |"})
+  for (const char* v : {"| olinda | down | flat | exact |", "| olinda | grazing | flat | pixel |"})
     EXPECT_NE(r.out.find(v), std::string::npos) << v << r.out;
   std::ifstream csv(tmp / "v.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("store,view,lod,width,height,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("store,view,earth,lod,width,height,", 0), 0u) << header;
   // --views FILE, positions as grid fractions; a set found in ./assets/bench/ by the name.
   sh("mkdir -p '" + tmp / "assets/bench'");
   sh("printf '# one view\\nname,col_fraction,row_fraction,alt,heading,pitch,roll,height_scale\\n"
@@ -219,7 +219,7 @@ TEST(Cli, BenchViewsReadTheirCameraSetsFromCsvFiles) {
        {"--views assets/bench/views_mine.csv olinda='" + store + "'", std::string("mine='") + store + "'"}) {
     r = run("bench views " + args + quick, tmp.path());
     ASSERT_EQ(r.rc, 0) << args << ": " << r.err;
-    EXPECT_NE(r.out.find("| mid | paper |"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("| mid | flat | paper |"), std::string::npos) << r.out;
   }
   // Bad camera sets and bad numbers: one line naming the file or the option, exit 1.
   sh("printf 'name,lat,lon,alt,heading,pitch,roll,height_scale\\na,1,2,x,4,5,6,1\\n' > '" + tmp / "nan.csv'");
