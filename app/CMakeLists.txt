@@ -3,7 +3,7 @@ add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp rend
                              render/ImageFiles.cpp render/CameraGround.cpp render/CentreHit.cpp render/GlobeFrame.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
-                                PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO PkgConfig::GEOGRAPHICLIB)
+                                PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO)
 
 add_subdirectory(reference)
 

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
-#include <GeographicLib/Geocentric.hpp>
+#include "geo/Error.h"
+#include "geo/Globe.h"
 
 namespace tc::render {
 
@@ -14,15 +14,13 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {
   const geo::LatLon ll = georef.gridToGeo({cam.posGrid.x, cam.posGrid.y});
-  const double lat = std::clamp(ll.latDeg, -90.0, 90.0) * kDegToRad, lon = ll.lonDeg * kDegToRad;
+  const double latDeg = std::clamp(ll.latDeg, -90.0, 90.0);
+  // The local axes (x east, y north, z up) in the ENU basis at the camera (geo/Globe.h: at a
+  // pole the limit along the camera's meridian), as geo::makeGlobeCamera composes them.
+  const geo::EnuBasis enu = geo::enuBasis(latDeg, ll.lonDeg);
+  auto toEcef = [&](const glm::dvec3& v) { return v.x * enu.east + v.y * enu.north + v.z * enu.up; };
   GlobeFrame f;
-  const GeographicLib::Geocentric& wgs = GeographicLib::Geocentric::WGS84();
-  wgs.Forward(std::clamp(ll.latDeg, -90.0, 90.0), ll.lonDeg, cam.posGrid.z, f.posEcef.x, f.posEcef.y, f.posEcef.z);
-  // East, north, up at (lat, lon); at a pole the limit along the camera's meridian.
-  const glm::dvec3 e{-std::sin(lon), std::cos(lon), 0.0};
-  const glm::dvec3 n{-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)};
-  const glm::dvec3 u{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
-  auto toEcef = [&](const glm::dvec3& v) { return v.x * e + v.y * n + v.z * u; };
+  f.posEcef = geo::ecefFromGeodetic(latDeg, ll.lonDeg, cam.posGrid.z);
   f.rightEcef = toEcef(cam.right);
   f.upEcef = toEcef(cam.up);
   f.forwardEcef = toEcef(cam.forward);
@@ -31,13 +29,13 @@ GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {
 
 std::vector<double> globeBuffer(const geo::Georef& georef) {
   if (georef.crs().kind != geo::CrsKind::Geographic)
-    throw std::invalid_argument("--earth globe needs a geographic store (this one is " + georef.crs().describe() + ")");
-  const GeographicLib::Geocentric& wgs = GeographicLib::Geocentric::WGS84();
-  const double a = wgs.EquatorialRadius(), f = wgs.Flattening(), e2 = f * (2 - f);
+    throw Error("--earth globe: needs a geographic store (this one is " + georef.crs().describe() +
+                "); use --earth flat");
+  const double a = geo::wgs84EquatorialRadiusM(), b = geo::wgs84PolarRadiusM(), e2 = geo::wgs84EccentricitySq();
   const int64_t w = georef.width(), h = georef.height();
   std::vector<double> out;
   out.reserve(size_t(4 * (2 + w + 1 + h + 1)));
-  out.insert(out.end(), {0, 0, 0, 0, a, a * (1 - f), e2, 0});
+  out.insert(out.end(), {0, 0, 0, 0, a, b, e2, 0});
   const geo::GeoTransform& gt = georef.transform();
   for (int64_t i = 0; i <= w; ++i) {
     const double lon = (gt.x0 + double(i) * gt.dx) * kDegToRad;

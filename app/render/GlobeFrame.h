@@ -23,8 +23,8 @@ GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam);
 
 /// globe.glsl's `Globe` buffer: two header dvec4s (the camera, filled per frame; a, b, e^2),
 /// then W + 1 column edges (sin lon, cos lon, 0, 0) and H + 1 row edges (sin lat, cos lat,
-/// N(lat), 0), row 0 the grid's north edge, latitudes clamped to +-90 degrees. Throws
-/// std::invalid_argument for a georef that is not geographic.
+/// N(lat), 0), row 0 the grid's north edge, latitudes clamped to +-90 degrees. Throws tc::Error
+/// for a georef that is not geographic.
 std::vector<double> globeBuffer(const geo::Georef& georef);
 
 }  // namespace tc::render

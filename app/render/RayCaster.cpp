@@ -51,11 +51,11 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
     glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
   }
   if (needsColorLayer(opt_.mode)) openColorLayer();
-  ensureGlobe();
+  ensureGlobe(opt_.earth);
 }
 
-void RayCaster::ensureGlobe() {
-  if (opt_.earth != EarthModel::Globe || globeBuffer_) return;
+void RayCaster::ensureGlobe(EarthModel earth) {
+  if (earth != EarthModel::Globe || globeBuffer_) return;
   const std::vector<double> data = globeBuffer(store_.manifest().georef());  // throws for a projected store
   glCreateBuffers(1, &globeBuffer_);
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
@@ -106,9 +106,9 @@ uint64_t RayCaster::bytesUploaded() const { return heights_->bytesUploaded() + (
 
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
+  ensureGlobe(o.earth);  // first: a refused globe leaves the options as they were
   opt_ = o;
   if (cmapChanged) uploadColormap();
-  ensureGlobe();
 }
 
 RayCaster::~RayCaster() {

@@ -106,8 +106,9 @@ class RayCaster {
   /// centre ray d (cc, cr hold the mid-height estimate, midZ that height).
   void clipCentre(const geo::Camera& cam, const glm::dvec3& d, double midZ, double& cc, double& cr);
   void openColorLayer();
-  /// --earth globe: the level-0 edges buffer of globe.glsl (once; throws for a projected store).
-  void ensureGlobe();
+  /// --earth globe: the level-0 edges buffer of globe.glsl (once; throws tc::Error for a
+  /// projected store).
+  void ensureGlobe(EarthModel earth);
   void updateColor(double centreCol, double centreRow);
   void ensureImages(int w, int h);
   // The shader's inputs (RayCasterParams.cpp): the colour map's slices, every parameter.
