@@ -240,19 +240,7 @@ Hit traverseGlobe(vec3 dF) {
     }
     if (outsideGrid(c, size)) return r;
     if (t > tEnd) return r;  // past the top shell or under the bottom: nothing beyond is hit
-    while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
-      l += 1;
-      c >>= 1;
-      prev >>= 1;
-    }
-    if (!u_heightLayer.allResident) {
-      int low = lowLevelAt(c << l);
-      r.lowFetches += 1;
-      while (l < low) {
-        l += 1;
-        c >>= 1;
-      }
-    }
+    climb(l, c, prev, r.lowFetches);
   }
   return r;  // step cap
 }

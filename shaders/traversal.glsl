@@ -65,6 +65,26 @@ ivec2 cellAt(vec3 p, int l, int signs, ivec2 base) {
   return clamp(a, ivec2(0), u_heightLayer.grid - 1) >> l;
 }
 
+// §3.4 after a step from cell prev to c at level l: climb while the ray has left the
+// level-(l+1) cell it was in; streaming: never read a level that is not resident here (coarser
+// levels always are), tested at the cell just entered (its corner sample, not the border point,
+// which may round to the cell being left). The flat walk and the globe's (globe.glsl).
+void climb(inout int l, inout ivec2 c, ivec2 prev, inout int lowFetches) {
+  while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
+    l += 1;
+    c >>= 1;
+    prev >>= 1;
+  }
+  if (!u_heightLayer.allResident) {
+    int low = lowLevelAt(c << l);
+    lowFetches += 1;
+    while (l < low) {
+      l += 1;
+      c >>= 1;
+    }
+  }
+}
+
 // One copy of the grid: relative point p is level-0 grid point base + p (base = u_camBase in
 // the grid itself, u_camBase -+ u_wrapCols in the copy east or west of it, so that p stays the
 // ray's own position, small near the camera), from t = tStart on. Steps count on from `step`.
@@ -169,23 +189,7 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
       tStart = t;
       return c.y >= 0 && c.y < u_heightLayer.level[l].size.y;  // out in x only: the west or east edge
     }
-    // Climb while the ray has left the level-(l+1) cell it was in.
-    while (l < u_heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
-      l += 1;
-      c >>= 1;
-      prev >>= 1;
-    }
-    if (!u_heightLayer.allResident) {
-      // Streaming: never read a level that is not resident here; coarser levels always are.
-      // Test the cell just entered (its corner sample), not the border point, which may round
-      // to the cell being left.
-      int low = lowLevelAt(c << l);
-      r.lowFetches += 1;
-      while (l < low) {
-        l += 1;
-        c >>= 1;
-      }
-    }
+    climb(l, c, prev, r.lowFetches);
   }
   return false;  // step cap: discarded
 }

@@ -381,12 +381,17 @@ int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest
 int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options) {
   // §3.4 l_opt: the largest screen-space face of the level-0 box at the point.
   if (options.lod == LodRule::Exact) return 0;
-  const int top = m.levelCount() - 1;
   const glm::dvec3 kappa{std::floor(pGrid.x), std::floor(pGrid.y), pGrid.z};
   glm::dvec2 a, b, c, f;
   if (!cam.project(kappa, a) || !cam.project(kappa + glm::dvec3(1, 0, 0), b) ||
       !cam.project(kappa + glm::dvec3(0, 1, 0), c) || !cam.project(kappa + glm::dvec3(0, 0, 1), f))
     return 0;
+  return lodFromProjectedCorners(a, b, c, f, cam.width, cam.height, m, options);
+}
+
+int lodFromProjectedCorners(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 f, int width, int height,
+                            const clipmap::Manifest& m, const CastOptions& options) {
+  const int top = m.levelCount() - 1;
   const glm::dvec2 p = b - a, q = c - a, r = f - a;
   const double a1 = std::abs(p.x * q.y - p.y * q.x);
   const double a2 = std::abs(p.x * r.y - p.y * r.x);
@@ -394,7 +399,7 @@ int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m,
   const double area = std::max({a1, a2, a3});
   if (!(area > 0)) return top;  // a face of no size: raw = +inf
   double raw = options.lod == LodRule::Paper ? -std::log2(area * double(m.tileW) * double(m.tileH))
-                                             : 0.5 * std::log2(1.0 / (area * double(cam.width) * double(cam.height)));
+                                             : 0.5 * std::log2(1.0 / (area * double(width) * double(height)));
   raw += options.lodBias;
   if (std::isnan(raw)) return 0;
   const double l = std::floor(raw);

@@ -61,6 +61,14 @@ CastHit castPixel(const HeightPyramid& pyramid, const geo::Camera& cam, int px, 
 /// Paper: -log2(A * n * m); Pixel: 0.5 * log2(1 / (A * width * height)); then + bias, floored,
 /// clamped to [0, L-1]. A corner at or behind the camera plane gives 0.
 int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
+
+/// The level of lodOptimal's rule from the projected corner a of a level-0 box and its
+/// neighbours one cell along x (b), along y (c) and one unit up (f), in normalised screen units,
+/// for an image of width x height: the largest face's area A, Paper -log2(A n m), Pixel
+/// 0.5 log2(1 / (A W H)), + bias, floored, clamped to [0, L-1] (a face of no size: L-1). Shared
+/// by the flat and the globe reference.
+int lodFromProjectedCorners(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 f, int width, int height,
+                            const clipmap::Manifest& m, const CastOptions& options);
 int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
 
 }  // namespace tc::reference

@@ -219,7 +219,6 @@ int lodOptimalGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const c
   // §3.4 l_opt, lodOptimal's rule on the level-0 wedge at the point: its south-west corner at the
   // point's height, the corners one cell east and one cell north, and one metre up.
   if (options.lod == LodRule::Exact) return 0;
-  const int top = m.levelCount() - 1;
   const geo::Georef g = m.georef();
   const glm::dvec2 grid = g.geoToGrid({p.latDeg, p.lonDeg});
   const double col = std::floor(grid.x), row = std::floor(grid.y) + 1;  // row + 1: the south edge
@@ -232,20 +231,7 @@ int lodOptimalGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const c
   if (!cam.project(corner(col, row, 0), a) || !cam.project(corner(col + 1, row, 0), b) ||
       !cam.project(corner(col, row - 1, 0), c) || !cam.project(corner(col, row, 1), f))
     return 0;
-  const glm::dvec2 u = b - a, v = c - a, w = f - a;
-  const double a1 = std::abs(u.x * v.y - u.y * v.x);
-  const double a2 = std::abs(u.x * w.y - u.y * w.x);
-  const double a3 = std::abs(v.x * w.y - v.y * w.x);
-  const double area = std::max({a1, a2, a3});
-  if (!(area > 0)) return top;
-  double raw = options.lod == LodRule::Paper ? -std::log2(area * double(m.tileW) * double(m.tileH))
-                                             : 0.5 * std::log2(1.0 / (area * double(cam.width) * double(cam.height)));
-  raw += options.lodBias;
-  if (std::isnan(raw)) return 0;
-  const double l = std::floor(raw);
-  if (l <= 0) return 0;
-  if (l >= double(top)) return top;
-  return int(l);
+  return lodFromProjectedCorners(a, b, c, f, cam.width, cam.height, m, options);
 }
 
 }  // namespace tc::reference
