@@ -125,12 +125,7 @@ bool globeLodAllowsDescent(int col0, int row0, double hM, int l) {
   if (u_lodMode == TC_LOD_EXACT) return true;
   vec3 ca = camSpace(ecefAt(col0, row0 + 1, hM)), cb = camSpace(ecefAt(col0 + 1, row0 + 1, hM));
   vec3 cc = camSpace(ecefAt(col0, row0, hM)), cf = camSpace(ecefAt(col0, row0 + 1, hM + 1.0));
-  if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;
-  vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
-  vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
-  vec2 pp = b - a, q = c - a, r = f - a;
-  float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  return A > lodThreshold(l);
+  return descentFromCorners(ca, cb, cc, cf, l);
 }
 
 // Whether ECEF point p lies on the grid's footprint (a 360-degree grid: in its rows).
@@ -141,13 +136,7 @@ bool insideFootprint(dvec3 p) {
 }
 
 Hit traverseGlobe(vec3 dF) {
-  Hit r;
-  r.hit = false;
-  r.steps = 0;
-  r.lowFetches = 0;
-  r.level = -1;
-  r.wrapCols = 0.0;
-  r.boxHit = true;
+  Hit r = noHit();
   dvec3 d = normalize(dvec3(dF));
   ivec2 W = u_heightLayer.grid;
   double tTop0, tTop1;

@@ -35,13 +35,8 @@ int lodOptimal(vec3 p) {
 // corner's plus a constant per axis (u_camStepX/Y/Z), so one full projection is enough.
 float lodThreshold(int l) { return u_lodThreshold4[l >> 2][l & 3]; }
 
-bool lodAllowsDescent(vec3 p, int l) {
-  if (u_lodMode == TC_LOD_EXACT) return true;
-  vec3 k = vec3(floor(p.xy), p.z);
-  vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
-                  k.z - u_camFrac.z);
-  vec3 ca = vec3(dot(rel, u_right), dot(rel, u_up), dot(rel, u_fwd));
-  vec3 cb = ca + u_camStepX, cc = ca + u_camStepY, cf = ca + u_camStepZ;
+// The test on a box corner and its three neighbours in camera space (right, up, forward).
+bool descentFromCorners(vec3 ca, vec3 cb, vec3 cc, vec3 cf, int l) {
   if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;  // l_opt = 0 (behind the camera)
   vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
   vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
@@ -49,4 +44,13 @@ bool lodAllowsDescent(vec3 p, int l) {
   vec2 pp = b - a, q = c - a, r = f - a;
   float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
   return A > lodThreshold(l);
+}
+
+bool lodAllowsDescent(vec3 p, int l) {
+  if (u_lodMode == TC_LOD_EXACT) return true;
+  vec3 k = vec3(floor(p.xy), p.z);
+  vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
+                  k.z - u_camFrac.z);
+  vec3 ca = vec3(dot(rel, u_right), dot(rel, u_up), dot(rel, u_fwd));
+  return descentFromCorners(ca, ca + u_camStepX, ca + u_camStepY, ca + u_camStepZ, l);
 }

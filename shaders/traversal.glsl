@@ -194,14 +194,23 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
   return false;  // step cap: discarded
 }
 
-Hit traverse(vec3 o, vec3 d) {
+// A ray that has hit nothing yet (both walks start from it).
+Hit noHit() {
   Hit r;
   r.hit = false;
+  r.t = 0.0;
+  r.p = vec3(0.0);
+  r.cell = ivec2(0);
   r.steps = 0;
   r.lowFetches = 0;
   r.level = -1;
   r.wrapCols = 0.0;
   r.boxHit = true;
+  return r;
+}
+
+Hit traverse(vec3 o, vec3 d) {
+  Hit r = noHit();
   int step = 0;
   float tStart = 0.0;
   ivec2 base = u_camBase;
