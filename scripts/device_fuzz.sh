@@ -9,19 +9,22 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if [ "${1:-}" = --pack ]; then
-  rm -rf .device/fuzz && mkdir -p .device/fuzz/bin .device/fuzz/lib
-  cp build-fuzz/tests/fuzz/fuzz_{manifest,tile,cpt,flight,sidecar,script,goto} .device/fuzz/bin/
+  rm -rf .device/fuzz && mkdir -p .device/fuzz/bin .device/fuzz/lib  # after scripts/device_globe.sh --pack
+  for t in manifest tile cpt flight sidecar script goto; do  # stripped: the carry limit is 64 MiB
+    strip --strip-debug -o ".device/fuzz/bin/fuzz_$t" "build-fuzz/tests/fuzz/fuzz_$t"
+  done
   git rev-parse --short HEAD > .device/fuzz/bin/commit
   # Their shared libraries beyond glibc (ldd build-fuzz/tests/fuzz/fuzz_*).
+  # (The ones scripts/device_globe.sh also packs into .device/lib are taken from there.)
   for l in libGeographicLib.so.23 libImath-3_1.so.29 libOpenColorIO.so.2.1 libepoxy.so.0 libexpat.so.1 \
            libgcc_s.so.1 libpystring.so.0 libstdc++.so.6 libyaml-cpp.so.0.7; do
-    cp -L "/usr/lib/x86_64-linux-gnu/$l" .device/fuzz/lib/
+    [ -f ".device/lib/$l" ] || cp -L "/usr/lib/x86_64-linux-gnu/$l" .device/fuzz/lib/
   done
   du -sh .device/fuzz
   exit 0
 fi
 secs="$1"; shift
-export LD_LIBRARY_PATH=$PWD/.device/fuzz/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+export LD_LIBRARY_PATH=$PWD/.device/fuzz/lib:$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 # The tile and script targets write small stores: in memory, not on the disk.
 export TMPDIR=/dev/shm
 echo "device: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), binaries of $(cat .device/fuzz/bin/commit)"

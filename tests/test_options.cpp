@@ -72,6 +72,7 @@ std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
           {"step-cap", "40"},
           {"refine", "bicubic"},
           {"refine-steps", "8"},
+          {"earth", "globe"},  // on the SRTM3 store: the globe takes a geographic one
           {"active", "2"},
           {"mode", "textured"},
           {"colormap", TC_SOURCE_DIR "/data/cpt/gmt/globe.cpt"},
@@ -179,7 +180,14 @@ TEST_F(Options, EveryOptionRoundTripsThroughTheSidecarByteForByte) {
     if (s.type != OptionType::Flag) args.push_back(v);
     if (std::string(s.name) == "clip-area")
       args.insert(args.end(), {"--active-area", "3"});  // it holds the active area
-    CmdResult r = cli(base(args), tmp.path());
+    std::vector<std::string> cmd = base(args);
+    std::string used = store;
+    if (std::string(s.name) == "earth") {  // Olinda is UTM: the globe is SRTM3's (geographic)
+      used = tc::test::storeDir() + "/srtm3.tcs";
+      cmd[1] = used;
+      cmd[3] = "57.6,11.6,3000,20,-35";
+    }
+    CmdResult r = cli(cmd, tmp.path());
     ASSERT_EQ(r.rc, 0) << s.name << ": " << r.err;
     // The sidecar holds the value as given (canonical form), under the option's JSON key.
     const nlohmann::json j = nlohmann::json::parse(slurp(png + ".json"));
@@ -187,7 +195,7 @@ TEST_F(Options, EveryOptionRoundTripsThroughTheSidecarByteForByte) {
     tc::render::RenderOptions ro;
     tc::render::setOption(ro, s.name, v);
     EXPECT_EQ(tc::render::optionValue(ro, s.name), v) << s.name << ": canonical text differs from the value given";
-    EXPECT_EQ(j["store"].get<std::string>(), fs::canonical(store).string());
+    EXPECT_EQ(j["store"].get<std::string>(), fs::canonical(used).string());
     // From another directory: the same bytes.
     const std::string again = tmp / "elsewhere/again.png";
     r = cli({"render", "--from-json", png + ".json", "--quiet", "-o", again}, tmp / "elsewhere");

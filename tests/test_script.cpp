@@ -131,6 +131,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   int options = 0;
   for (const render::OptionSpec& s : render::optionTable()) {
     if (!(s.scope & render::kScript)) continue;
+    if (s.name == std::string("earth")) continue;  // Olinda is UTM: EarthGlobeNeedsAGeographicStore
     SCOPED_TRACE(s.name);
     ++options;
     ASSERT_TRUE(good.count(s.name)) << "no good value for " << s.name;
@@ -157,6 +158,28 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   EXPECT_GE(options, 18);
   EXPECT_NE(model_->caster()->colorStore(), nullptr);  // textured: the Landsat layer is open
   EXPECT_NE(model_->caster()->display().describe().find("gamma22"), std::string::npos);
+}
+
+// `set earth globe`: refused on the UTM store in one line, nothing changed; on a geographic
+// store (SRTM3) the caster casts on the globe.
+TEST_F(ScriptTest, EarthGlobeNeedsAGeographicStore) {
+  Ran r = run({"set earth globe"});
+  EXPECT_TRUE(r.failed);
+  EXPECT_NE(r.err.find("--earth globe: needs a geographic store"), std::string::npos) << r.err;
+  EXPECT_EQ(model_->option("earth"), "flat");
+  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Flat);
+  const clipmap::Store srtm3 = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
+  ro.width = 64;
+  ro.height = 48;
+  model_ = std::make_unique<viewer::ViewerModel>(srtm3, ro);
+  model_->overview();
+  model_->startRendering();
+  r = run({"set earth globe", "get earth"});
+  EXPECT_FALSE(r.failed) << r.err;
+  EXPECT_EQ(r.out, "earth=globe\n");
+  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Globe);
+  model_.reset();  // before srtm3 goes
 }
 
 TEST_F(ScriptTest, BadValuesGiveTheOptionsModelsErrorAndChangeNothing) {
