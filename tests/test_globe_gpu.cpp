@@ -6,7 +6,10 @@
 
 #include <cmath>
 
+#include <random>
+
 #include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/Geodesic.hpp>
 
 #include "app/reference/GlobeCaster.h"
 #include "app/render/GlobeFrame.h"
@@ -178,6 +181,61 @@ TEST_F(GlobeGpu, ARegionalStoreMatchesTheReferenceFromAboveAndFromOutside) {
     EXPECT_GE(double(a.within), 0.99 * a.both);
     EXPECT_GT(a.refHits, 0);
   }
+}
+
+// Precision (issue 12): a camera 1 m above the ground at 20 places of ETOPO5 (random, and the
+// extremes +-89.9 deg, +-179.99 deg) steps forward 1 cm a frame for 100 frames, along its
+// heading (GeographicLib's geodesic, in double). Looking 30 degrees down it sees the top of the
+// cell under it 2 m ahead: the centre ray's distance stays that of a camera 1 m above a shell,
+// frame after frame, with no jitter (0.1 px is 2.7 mm at 2 m for 48 rows over 50 degrees), and
+// no pixel is NaN.
+TEST_F(GlobeGpu, OneMetreAboveTheGroundTheCentreHitDoesNotJitter) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const geo::Georef g = store.manifest().georef();
+  const int w = 33, h = 25;  // odd: the middle pixel's centre is the image centre
+  render::RenderOptions o;
+  o.earth = render::EarthModel::Globe;
+  o.width = w;
+  o.height = h;
+  render::RayCaster caster(store, o);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> lat(-85, 85), lon(-180, 180), heading(0, 360);
+  std::vector<std::pair<double, double>> places = {{89.9, 10}, {-89.9, -100}, {12, 179.99}, {-40, -179.99}};
+  while (places.size() < 20) places.emplace_back(lat(rng), lon(rng));
+  const GeographicLib::Geodesic& geod = GeographicLib::Geodesic::WGS84();
+  const double pixelAngle = 50.0 / h * kPi / 180;
+  double worstJitterPx = 0;
+  for (const auto& [lat0, lon0] : places) {
+    const double hdg = heading(rng);
+    const glm::dvec2 cr = g.geoToGrid({lat0, lon0});
+    const double topM = double(store.cellHeight(0, int64_t(std::floor(cr.x)), int64_t(std::floor(cr.y))));
+    std::vector<double> t;
+    for (int k = 0; k < 100; ++k) {
+      double la = 0, lo = 0;
+      geod.Direct(lat0, lon0, hdg, 0.01 * k, la, lo);
+      const render::Frame f = caster.render(geo::makeCamera(g, {la, lo, topM + 1.0, hdg, -30, 0}, 50, w, h));
+      int nan = 0;
+      for (size_t i = 0; i < size_t(w * h); ++i)
+        if (f.info[4 * i + 2] == 1.0f)
+          for (int c = 0; c < 4; ++c) nan += std::isnan(f.hit[4 * i + size_t(c)]);
+      ASSERT_EQ(nan, 0) << lat0 << "," << lon0 << " frame " << k;
+      const size_t c = size_t(h / 2) * size_t(w) + size_t(w / 2);
+      ASSERT_EQ(f.info[4 * c + 2], 1.0f) << lat0 << "," << lon0 << " frame " << k << ": the centre ray must hit";
+      t.push_back(double(f.hit[4 * c + 3]));
+    }
+    // Along a flat cell top the distance is constant; across a cell border it steps once (the
+    // box model): jitter is what the second difference shows away from such a step.
+    for (size_t k = 1; k + 1 < t.size(); ++k) {
+      const double second = std::abs(t[k + 1] - 2 * t[k] + t[k - 1]);
+      if (second > 0.5) continue;  // a step onto another cell (metres, not millimetres)
+      // A distance error dt at the 30-degree ray moves the hit by dt along it: sin(30) dt across
+      // the line of sight, seen from 2 m.
+      worstJitterPx = std::max(worstJitterPx, 0.5 * second / (t[k] * pixelAngle));
+    }
+    EXPECT_NEAR(t[50], 2.0, 0.05) << lat0 << "," << lon0 << ": 1 m up looking 30 degrees down, 2 m to the ground";
+  }
+  std::printf("worst centre jitter over 20 places x 100 frames of 1 cm: %.5f px\n", worstJitterPx);
+  EXPECT_LT(worstJitterPx, 0.1);
 }
 
 TEST_F(GlobeGpu, AProjectedStoreRefusesTheGlobe) {
