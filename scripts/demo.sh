@@ -34,6 +34,8 @@ render() {  # render STORE NAME CAMERA [options...]
 }
 # ETOPO5 (5', land and sea floor). Heights exaggerated x20 where the view is oblique.
 render etopo5 etopo5_world_down       0,10,30000000,0,-90 --fov 60
+render etopo5 etopo5_globe            20,10,20000000,0,-90 --fov 60 --earth globe  # issue 12: the globe
+render etopo5 etopo5_globe_europe     30,15,6000000,0,-60 --earth globe --height-scale 20
 render etopo5 etopo5_india_down       20,80,3500000,0,-90
 render etopo5 etopo5_himalaya_oblique 18,86,900000,0,-22 --height-scale 20
 render etopo5 etopo5_alps_oblique     40,9,500000,10,-25 --height-scale 20
