@@ -49,9 +49,14 @@ glm::dvec3 Camera::localToGridDir(glm::dvec3 d) const { return {d.x / metresPerC
 
 bool Camera::projectGrid(glm::dvec3 p, glm::dvec2& screen) const {
   const glm::dvec3 rel{(p.x - posGrid.x) * metresPerColumn, -(p.y - posGrid.y) * metresPerRow, p.z - posGrid.z};
+  return projectPinhole(rel, right, up, forward, tanHalfFovY(), aspect(), screen);
+}
+
+bool projectPinhole(const glm::dvec3& rel, const glm::dvec3& right, const glm::dvec3& up, const glm::dvec3& forward,
+                    double tanHalfFovY, double aspect, glm::dvec2& screen) {
   const double zc = glm::dot(rel, forward);
   if (!(zc > 1e-9)) return false;
-  const double ty = tanHalfFovY(), tx = ty * aspect();
+  const double ty = tanHalfFovY, tx = ty * aspect;
   screen.x = 0.5 + 0.5 * glm::dot(rel, right) / (zc * tx);
   screen.y = 0.5 + 0.5 * glm::dot(rel, up) / (zc * ty);
   return true;

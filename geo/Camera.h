@@ -50,6 +50,12 @@ struct Camera {
   bool projectGrid(glm::dvec3 pGrid, glm::dvec2& screen) const;
 };
 
+/// A pinhole's projection of a camera-relative vector `rel` (any metric frame, the axes' frame)
+/// to normalised screen coordinates [0,1]^2 (x right, y up); false at or behind the camera
+/// plane. Shared by Camera (the local frame) and GlobeCamera (ECEF).
+bool projectPinhole(const glm::dvec3& rel, const glm::dvec3& right, const glm::dvec3& up, const glm::dvec3& forward,
+                    double tanHalfFovY, double aspect, glm::dvec2& screen);
+
 /// Places a pose in the frame of georef. Grid north differs from true north in UTM; the heading
 /// is corrected by the meridian convergence.
 Camera makeCamera(const Georef& georef, const CameraPose& pose, double fovYDeg, int width, int height);

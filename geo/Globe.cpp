@@ -72,13 +72,7 @@ glm::dvec3 GlobeCamera::ray(double px, double py) const {
 
 bool GlobeCamera::project(glm::dvec3 p, glm::dvec2& screen) const {
   // The difference first: both are ~6.4e6 m, and the camera-relative vector keeps the digits.
-  const glm::dvec3 rel = p - posEcef;
-  const double zc = glm::dot(rel, forward);
-  if (!(zc > 1e-9)) return false;
-  const double ty = tanHalfFovY(), tx = ty * aspect();
-  screen.x = 0.5 + 0.5 * glm::dot(rel, right) / (zc * tx);
-  screen.y = 0.5 + 0.5 * glm::dot(rel, up) / (zc * ty);
-  return true;
+  return projectPinhole(p - posEcef, right, up, forward, tanHalfFovY(), aspect(), screen);
 }
 
 GlobeCamera makeGlobeCamera(const CameraPose& pose, double fovYDeg, int width, int height) {
