@@ -129,8 +129,11 @@ float Store::cellHeight(int level, int64_t col, int64_t row) const {
 
 double Store::groundHeight(const geo::LatLon& ll) const {
   try {
-    const glm::dvec2 g = manifest_.georef().geoToGrid(ll);
-    const float h = cellHeight(0, int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));
+    const geo::Georef georef = manifest_.georef();
+    const glm::dvec2 g = georef.geoToGrid(ll);
+    // On the grid's east or south edge (a pole of a global store): the cell inside.
+    const auto cell = [](double v, int64_t n) { return v == double(n) ? n - 1 : int64_t(std::floor(v)); };
+    const float h = cellHeight(0, cell(g.x, georef.width()), cell(g.y, georef.height()));
     return std::isnan(h) ? manifest_.hMinM : double(h);
   } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
     return manifest_.hMinM;
@@ -144,12 +147,16 @@ glm::dvec3 Store::placeOnGround(const geo::LatLon& ll, double heightScale, const
     g = georef.geoToGrid(ll);
   } catch (const std::exception&) {
   }
-  if (!(g.x >= 0 && g.y >= 0 && g.x < double(georef.width()) && g.y < double(georef.height()))) {
+  // The grid's closed extent: a global store's poles (row H) and a regional one's east and south
+  // edges are on it.
+  if (!(g.x >= 0 && g.y >= 0 && g.x <= double(georef.width()) && g.y <= double(georef.height()))) {
     char b[96];
     std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
     throw Error(what + ": " + b + " is outside " + dir_);
   }
-  return {g.x, g.y, groundHeight(ll) * heightScale};
+  const double col = g.x < double(georef.width()) ? g.x : std::nextafter(double(georef.width()), 0.0);
+  const double row = g.y < double(georef.height()) ? g.y : std::nextafter(double(georef.height()), 0.0);
+  return {col, row, groundHeight(ll) * heightScale};
 }
 
 }  // namespace tc::clipmap

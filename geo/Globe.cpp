@@ -100,4 +100,69 @@ GlobeCamera makeGlobeCamera(const CameraPose& pose, double fovYDeg, int width, i
   return c;
 }
 
+namespace {
+
+constexpr double kVertical = 1e-12;  // |horizontal part| of a unit forward below this: straight down or up
+
+/// Heading and pitch (degrees) of a unit local (east, north, up) direction; false when it is
+/// vertical (no heading).
+bool headingPitch(const glm::dvec3& fl, double& headingDeg, double& pitchDeg) {
+  const double horiz = std::hypot(fl.x, fl.y);
+  pitchDeg = std::atan2(fl.z, horiz) / GeographicLib::Math::degree();
+  if (horiz < kVertical) return false;
+  headingDeg = std::atan2(fl.x, fl.y) / GeographicLib::Math::degree();
+  return true;
+}
+
+glm::dvec3 inBasis(const EnuBasis& b, const glm::dvec3& v) { return {glm::dot(v, b.east), glm::dot(v, b.north), glm::dot(v, b.up)}; }
+
+}  // namespace
+
+CameraPose poseFromGlobe(const glm::dvec3& posEcef, const glm::dvec3& forward, const glm::dvec3& up) {
+  const Geodetic g = geodeticFromEcef(posEcef);
+  const EnuBasis b = enuBasis(g.latDeg, g.lonDeg);
+  const glm::dvec3 f = inBasis(b, glm::normalize(forward));
+  const glm::dvec3 right = glm::normalize(glm::cross(f, inBasis(b, up)));
+  CameraPose p{g.latDeg, g.lonDeg, g.heightM, 0, 0, 0};
+  if (!headingPitch(f, p.headingDeg, p.pitchDeg)) {
+    // Vertical: with no roll the image's right is (cos h, -sin h, 0) (makeGlobeCamera).
+    p.headingDeg = std::atan2(-right.y, right.x) / GeographicLib::Math::degree();
+    p.pitchDeg = f.z < 0 ? -90 : 90;
+    return p;
+  }
+  // makeGlobeCamera: right = cos(r) rt - sin(r) u0, with rt the level right and u0 = rt x f.
+  double sh = 0, ch = 1;
+  GeographicLib::Math::sincosd(p.headingDeg, sh, ch);
+  const glm::dvec3 rt{ch, -sh, 0};
+  const glm::dvec3 u0 = glm::cross(rt, f);
+  p.rollDeg = std::atan2(-glm::dot(right, u0), glm::dot(right, rt)) / GeographicLib::Math::degree();
+  return p;
+}
+
+CameraPose levelPoseFromGlobe(const glm::dvec3& posEcef, const glm::dvec3& forward, double headingIfVertical) {
+  const Geodetic g = geodeticFromEcef(posEcef);
+  const glm::dvec3 f = inBasis(enuBasis(g.latDeg, g.lonDeg), glm::normalize(forward));
+  CameraPose p{g.latDeg, g.lonDeg, g.heightM, headingIfVertical, 0, 0};
+  if (!headingPitch(f, p.headingDeg, p.pitchDeg)) p.pitchDeg = f.z < 0 ? -90 : 90;
+  return p;
+}
+
+CameraPose lookAtGlobe(const Geodetic& target, double rangeM, double headingDeg, double pitchDeg) {
+  const EnuBasis b = enuBasis(target.latDeg, target.lonDeg);
+  double sh = 0, ch = 1, sp = 0, cp = 1;
+  GeographicLib::Math::sincosd(headingDeg, sh, ch);
+  GeographicLib::Math::sincosd(pitchDeg, sp, cp);
+  const glm::dvec3 d = sh * cp * b.east + ch * cp * b.north + sp * b.up;  // the line of sight at the target
+  const glm::dvec3 t = ecefFromGeodetic(target.latDeg, target.lonDeg, target.heightM);
+  const glm::dvec3 cam = t - rangeM * d;
+  const Geodetic gc = geodeticFromEcef(cam);
+  // Where the view is vertical at the camera (straight down at a pole puts it on the axis, where
+  // geodeticFromEcef's longitude is 0), the image's top is the target's heading direction, seen
+  // in the camera's basis.
+  const glm::dvec3 topDir = ch * b.north + sh * b.east;
+  const glm::dvec3 topLocal = inBasis(enuBasis(gc.latDeg, gc.lonDeg), topDir);
+  const double topHeading = std::atan2(topLocal.x, topLocal.y) / GeographicLib::Math::degree();
+  return levelPoseFromGlobe(cam, d, topHeading);
+}
+
 }  // namespace tc::geo

@@ -67,4 +67,23 @@ struct GlobeCamera {
 /// field of view outside (0, 179) or a latitude beyond +-90.
 GlobeCamera makeGlobeCamera(const CameraPose& pose, double fovYDeg, int width, int height);
 
+/// The inverse of makeGlobeCamera: the pose (geodetic position, heading, pitch and roll in the
+/// ENU basis there) of a camera at `posEcef` looking along unit `forward` with unit `up` (any up
+/// not parallel to forward; it is made orthogonal). Looking straight down or up, heading and roll
+/// are one angle: the roll is 0 and the heading is where the image's top points.
+/// makeGlobeCamera(poseFromGlobe(c...)) reproduces c's axes to ~1e-15.
+CameraPose poseFromGlobe(const glm::dvec3& posEcef, const glm::dvec3& forward, const glm::dvec3& up);
+
+/// The globe's goto (and orbit): the pose whose optical axis passes through the geodetic point
+/// `target` from `rangeM` metres away, the line of sight arriving there with true heading
+/// `headingDeg` and pitch `pitchDeg` (< 0: down) in the target's ENU basis, with no roll at the
+/// camera. Exact in ECEF, so across the antimeridian and at the poles too: the target lands on
+/// the screen centre. Where the line of sight is vertical at the camera, the image's top points
+/// along headingDeg.
+CameraPose lookAtGlobe(const Geodetic& target, double rangeM, double headingDeg, double pitchDeg);
+
+/// From `posEcef` towards unit `forward`: the pose with no roll (the image's top as near the
+/// local up as the view allows); `headingIfVertical` names the top when forward is vertical.
+CameraPose levelPoseFromGlobe(const glm::dvec3& posEcef, const glm::dvec3& forward, double headingIfVertical);
+
 }  // namespace tc::geo

@@ -32,10 +32,13 @@ render() {  # render STORE NAME CAMERA [options...]
   shift 3
   "$TC" render "stores/$s.tcs" --camera "$c" --size 1280x720 -o "renders/$n.png" "$@"
 }
-# ETOPO5 (5', land and sea floor). Heights exaggerated x20 where the view is oblique.
+# ETOPO5 (5', land and sea floor). Heights exaggerated x20 where the view is oblique. A geographic
+# store is on the globe (--earth auto); without a camera, render shows the overview (the globe).
+"$TC" render stores/etopo5.tcs --size 1280x720 -o renders/etopo5_overview.png
 render etopo5 etopo5_world_down       0,10,30000000,0,-90 --fov 60
-render etopo5 etopo5_globe            20,10,20000000,0,-90 --fov 60 --earth globe  # issue 12: the globe
-render etopo5 etopo5_globe_europe     30,15,6000000,0,-60 --earth globe --height-scale 20
+render etopo5 etopo5_world_flat       0,10,30000000,0,-90 --fov 60 --earth flat  # the plate carree, for comparison
+render etopo5 etopo5_globe            20,10,20000000,0,-90 --fov 60
+render etopo5 etopo5_globe_europe     30,15,6000000,0,-60 --height-scale 20
 render etopo5 etopo5_india_down       20,80,3500000,0,-90
 render etopo5 etopo5_himalaya_oblique 18,86,900000,0,-22 --height-scale 20
 render etopo5 etopo5_alps_oblique     40,9,500000,10,-25 --height-scale 20

@@ -7,7 +7,8 @@
 //
 // g_edge holds the level-0 cell edges, in double, from the host: g_edge[i], i = 0..W, the column
 // edges (sin lon, cos lon, 0, 0); g_edge[W + 1 + j], j = 0..H, the row edges (sin lat, cos lat,
-// N(lat), 0), row 0 the north edge of the grid. A level-l cell's edges are every 2^l-th.
+// N(lat), grid row), row 0 the north edge of the grid; an edge beyond a pole is clamped to it,
+// and its grid row says where the pole lies in the grid. A level-l cell's edges are every 2^l-th.
 
 layout(std430, binding = 1) readonly buffer Globe {
   dvec4 g_cam;    // camera position, ECEF metres
@@ -20,6 +21,7 @@ const double DBIG = 1.0e30;
 // Column edge i (level-0 units, clamped into the grid): the meridian's unit normal (east is +).
 dvec2 colEdge(int i) { return g_edge[clamp(i, 0, u_heightLayer.grid.x)].xy; }
 dvec3 rowEdge(int j) { return g_edge[u_heightLayer.grid.x + 1 + clamp(j, 0, u_heightLayer.grid.y)].xyz; }
+double rowEdgeGridRow(int j) { return g_edge[u_heightLayer.grid.x + 1 + clamp(j, 0, u_heightLayer.grid.y)].w; }
 
 // Signed distance-like value of ECEF point p against meridian edge i: > 0 east of it.
 double eastOf(dvec3 p, int i) {
@@ -211,7 +213,8 @@ Hit traverseGlobe(vec3 dF) {
       double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
       r.hit = true;
       r.t = float(th);
-      r.p = vec3(float(i - u_camBase.x) + float(fx), float(j - u_camBase.y) + float(fy), h);
+      double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
+      r.p = vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
       r.level = l;
       r.cell = c;
       return r;

@@ -12,6 +12,7 @@
 #include <GeographicLib/Geodesic.hpp>
 
 #include "app/reference/GlobeCaster.h"
+#include "app/render/CameraGround.h"
 #include "app/render/GlobeFrame.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
@@ -236,6 +237,73 @@ TEST_F(GlobeGpu, OneMetreAboveTheGroundTheCentreHitDoesNotJitter) {
   }
   std::printf("worst centre jitter over 20 places x 100 frames of 1 cm: %.5f px\n", worstJitterPx);
   EXPECT_LT(worstJitterPx, 0.1);
+}
+
+TEST_F(GlobeGpu, GotoAcrossTheAntimeridianAndAtThePolesLandsOnTheCentre) {
+  // render::gotoPose (what `render --goto` and the viewer's goto call) with the default earth
+  // (auto: the globe on ETOPO5). The place projects within 0.5 px of the centre, and the GPU's
+  // centre ray hits that very place: at the goto's range (the flat frame put a goto to -90 35 km
+  // off, and one at 179.9 E looked at sky).
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const geo::Georef g = store.manifest().georef();
+  const int w = 129, h = 129;
+  render::RenderOptions o;
+  o.width = w;
+  o.height = h;
+  o.fovDeg = 50;
+  render::RayCaster caster(store, o);
+  ASSERT_EQ(caster.options().earth, render::EarthModel::Globe);
+  struct Case {
+    double lat, lon, heading, pitch, range;
+  };
+  const Case cases[] = {{0.04, 179.9, 90, -45, 2000},   {0.04, 179.96, 270, -45, 2000}, {10.03, -179.96, 90, -30, 5000},
+                        {-40.01, 180, 0, -60, 3000},    {90, 0, 0, -90, 2000},         {-90, 0, 0, -90, 2000},
+                        {-90, 0, 30, -45, 2000},        {89.96, 45, 180, -45, 2000},    {-89.96, -120, 0, -45, 2000},
+                        {27.99, 86.93, 0, -45, 60000}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << c.lat << "," << c.lon << " heading " << c.heading << " pitch " << c.pitch);
+    const geo::CameraPose pose = render::gotoPose(store, {c.lat, c.lon}, c.range, c.heading, c.pitch, o, "goto");
+    const glm::dvec3 place = store.placeOnGround({c.lat, c.lon}, 1, "goto");
+    const geo::GlobeCamera gc = geo::makeGlobeCamera(pose, o.fovDeg, w, h);
+    glm::dvec2 s;
+    ASSERT_TRUE(gc.project(geo::ecefFromGeodetic(c.lat, c.lon, place.z), s));
+    EXPECT_LT(std::abs(s.x - 0.5) * w, 0.5);
+    EXPECT_LT(std::abs(s.y - 0.5) * h, 0.5);
+    const render::Frame f = caster.render(geo::makeCamera(g, pose, o.fovDeg, w, h));
+    const size_t i = size_t(h / 2) * size_t(w) + size_t(w / 2);
+    ASSERT_EQ(f.info[4 * i + 2], 1.0f) << "the centre ray must hit";
+    EXPECT_NEAR(double(f.hit[4 * i + 3]), c.range, 0.05) << "the centre ray hits the place itself";
+    EXPECT_NEAR(double(f.hit[4 * i + 2]), place.z, 1e-3);
+    if (std::abs(c.lat) < 90) {  // at a pole every column is the same point
+      const glm::dvec2 want = g.geoToGrid({c.lat, c.lon});
+      EXPECT_NEAR(std::remainder(double(f.hit[4 * i]) - want.x, double(g.width())), 0.0, 2e-3);
+      EXPECT_NEAR(double(f.hit[4 * i + 1]), want.y, 2e-3);
+    }
+  }
+}
+
+TEST_F(GlobeGpu, TheOverviewOfAGlobalStoreIsTheWholeGlobe) {
+  // No camera given: ETOPO5 (global) shows the whole disc with sky around it, its width within
+  // 1 px of the ellipsoid's, centred on 20 N 0 E.
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  render::RenderOptions o;
+  o.width = 160;
+  o.height = 90;
+  const geo::CameraPose pose = render::overviewPose(store, o);
+  EXPECT_NEAR(pose.latDeg, 20, 1e-9);
+  EXPECT_NEAR(pose.lonDeg, 0, 1e-9);
+  EXPECT_EQ(pose.pitchDeg, -90);
+  const double a = geo::wgs84EquatorialRadiusM(), dist = a + pose.altM;
+  const double halfFov = 0.5 * o.fovDeg * kPi / 180;
+  EXPECT_NEAR(std::asin(a / dist), 0.9 * halfFov, 0.01 * halfFov) << "the disc fills 90 % of the height";
+  render::RayCaster caster(store, o);
+  const render::Frame f = caster.render(geo::makeCamera(store.manifest().georef(), pose, o.fovDeg, o.width, o.height));
+  for (int x : {0, o.width - 1})
+    for (int y : {0, o.height - 1}) EXPECT_FALSE(hitAt(f, x, y)) << "a corner shows sky";
+  EXPECT_TRUE(hitAt(f, o.width / 2, o.height / 2));
+  // Rows: the disc's vertical extent is the polar-ish ellipse's; at least 85 % of the height.
+  EXPECT_GT(2 * halfExtentPx(f, false), 0.85 * o.height);
+  EXPECT_LT(2 * halfExtentPx(f, false), 0.95 * o.height);
 }
 
 TEST_F(GlobeGpu, AProjectedStoreRefusesTheGlobe) {

@@ -124,6 +124,7 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
     SCOPED_TRACE(gd.name);
     const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/" + gd.store + ".tcs");
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.lod = gd.lod;
     ro.heightScale = gd.heightScale;
     ro.mode = gd.mode;
@@ -181,6 +182,7 @@ TEST_F(Goldens, UnshadedColoursAreTheColourMapAtTheHitHeight) {
   for (const char* table : {"etopo1", "topo"}) {
     SCOPED_TRACE(table);
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.colormap = table;
     ro.shade = false;
     ro.lod = render::LodMode::Exact;
@@ -229,6 +231,7 @@ TEST_F(Goldens, OcioDisplayTransformsMatchTheCpuProcessor) {
   for (const char* display : {"gamma22", "lut"}) {
     SCOPED_TRACE(display);
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.shade = false;
     ro.lod = render::LodMode::Exact;
     ro.display.config = tmp / "config.ocio";
@@ -274,6 +277,7 @@ TEST_F(Goldens, ExrChannelsAreConsistent) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
   const geo::Georef g = store.manifest().georef();
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.heightScale = 20;
   render::RayCaster caster(store, ro);
   // Looking over the Himalaya towards the horizon: ground and sky in one frame.

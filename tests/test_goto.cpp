@@ -6,8 +6,11 @@
 #include <GeographicLib/Geodesic.hpp>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "geo/Error.h"
+#include "geo/Globe.h"
 #include "geo/Goto.h"
 
 using namespace tc;
@@ -75,6 +78,71 @@ TEST(Goto, LookAtLandsTheTargetOnTheScreenCentre) {
         EXPECT_NEAR(std::sqrt(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z), 25000, 1e-3) << heading << " " << pitch;
         EXPECT_NEAR(rel.z, 25000 * std::sin(-pitch * 3.14159265358979323846 / 180), 1e-3);
       }
+}
+
+TEST(Goto, OnTheGlobeTheTargetLandsOnTheCentreAcrossTheAntimeridianAndAtThePoles) {
+  // lookAtGlobe in ECEF: no grid, so the seam and the poles are places like any other. The
+  // flat frame's lookAtPose misses these (a goto to -90 was 35 km off, one across +-180 put the
+  // camera at the grid's far edge).
+  const geo::Geodetic targets[] = {{0, 179.9, 10},     {12, -179.99, 0},  {-40, -180, 2500}, {90, 0, 0},
+                                   {-90, 0, 2800},     {89.999, 45, 5},   {-89.99, -120, 3000},
+                                   {48.8584, 2.2945, 35}, {-8.0084, -34.875, 40}};
+  const double a = geo::wgs84EquatorialRadiusM();
+  for (const geo::Geodetic& t : targets)
+    for (double heading : {0.0, 37.0, 200.0, 315.0})
+      for (double pitch : {-90.0, -45.0, -8.0})
+        for (double range : {30.0, 2000.0, 3.0e5, 2.0e7}) {
+          SCOPED_TRACE(::testing::Message() << t.latDeg << "," << t.lonDeg << " h" << heading << " p" << pitch
+                                            << " r" << range);
+          const geo::CameraPose pose = geo::lookAtGlobe(t, range, heading, pitch);
+          EXPECT_EQ(pose.rollDeg, 0);
+          EXPECT_GE(pose.lonDeg, -180);
+          EXPECT_LE(pose.lonDeg, 180);
+          const geo::GlobeCamera cam = geo::makeGlobeCamera(pose, 50, 1920, 1080);
+          const glm::dvec3 te = geo::ecefFromGeodetic(t.latDeg, t.lonDeg, t.heightM);
+          EXPECT_NEAR(glm::length(te - cam.posEcef), range, 1e-9 * (range + a));
+          glm::dvec2 s;
+          ASSERT_TRUE(cam.project(te, s));
+          EXPECT_LT(std::abs(s.x - 0.5) * 1920, 0.5);
+          EXPECT_LT(std::abs(s.y - 0.5) * 1080, 0.5);
+          // The line of sight arrives at the target with the asked heading and pitch (the
+          // target's basis, from geo::enuBasis's formula).
+          const geo::EnuBasis b = geo::enuBasis(t.latDeg, t.lonDeg);
+          const glm::dvec3 d = glm::normalize(te - cam.posEcef);
+          const double de = glm::dot(d, b.east), dn = glm::dot(d, b.north);
+          EXPECT_NEAR(std::atan2(glm::dot(d, b.up), std::hypot(de, dn)) * 180 / 3.14159265358979323846, pitch, 1e-6);
+          if (pitch > -89) {
+            EXPECT_NEAR(std::remainder(std::atan2(de, dn) * 180 /
+                                               3.14159265358979323846 - heading,
+                                           360.0),
+                        0.0, 1e-6);
+          }
+          // No roll: the image's right is level at the camera.
+          const geo::EnuBasis bc = geo::enuBasis(pose.latDeg, pose.lonDeg);
+          EXPECT_NEAR(glm::dot(cam.right, bc.up), 0.0, 1e-9);
+        }
+}
+
+TEST(Goto, AGlobeCamerasPoseRebuildsItsAxes) {
+  // poseFromGlobe inverts makeGlobeCamera, rolled, straight down, straight up and at the poles.
+  std::vector<geo::CameraPose> poses = {{90, 0, 100, 0, -90, 0},     {-90, 33, 5e6, 120, -90, 0},
+                                        {0, 180, 10, 45, 90, 0},      {45, -179.999, 1, 10, -30, 25},
+                                        {-89.9999, 10, 300, 250, 0, -70}, {12, 34, 2e7, 359, -89.9999999, 5}};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 200; ++i)
+    poses.push_back({-90 + 180 * u(rng), -180 + 360 * u(rng), -400 + 3e7 * u(rng) * u(rng), 360 * u(rng),
+                     -90 + 180 * u(rng), -180 + 360 * u(rng)});
+  for (const geo::CameraPose& p : poses) {
+    SCOPED_TRACE(::testing::Message() << p.latDeg << "," << p.lonDeg << "," << p.altM << " " << p.headingDeg << "/"
+                                      << p.pitchDeg << "/" << p.rollDeg);
+    const geo::GlobeCamera c = geo::makeGlobeCamera(p, 45, 640, 480);
+    const geo::GlobeCamera r = geo::makeGlobeCamera(geo::poseFromGlobe(c.posEcef, c.forward, c.up), 45, 640, 480);
+    EXPECT_LT(glm::length(r.posEcef - c.posEcef), 1e-6);
+    EXPECT_LT(glm::length(r.forward - c.forward), 1e-9);
+    EXPECT_LT(glm::length(r.up - c.up), 1e-9);
+    EXPECT_LT(glm::length(r.right - c.right), 1e-9);
+  }
 }
 
 TEST(Goto, EveryNotationLandsWithinHalfAPixelOfTheCentre) {

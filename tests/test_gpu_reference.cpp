@@ -146,6 +146,7 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
       const geo::Camera cam = geo::makeCamera(g, pose, shot.fovDeg, w, h);
       const reference::Pinhole refCam = reference::Pinhole::fromPose(g, pose, shot.fovDeg, w, h);
       render::RenderOptions ro;
+      ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
       ro.lod = exactMode ? render::LodMode::Exact : shot.lod;
       ro.lodBias = shot.bias;
       ro.heightScale = shot.heightScale;
@@ -237,6 +238,7 @@ TEST(GpuVsCpuCityScale, SideFacesSetTheLevelWhereCellsAreSmall) {
   int both = 0, equal = 0, coarse = 0;
   for (const render::LodMode lod : {render::LodMode::Paper, render::LodMode::Pixel}) {
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.lod = lod;
     render::RayCaster caster(*ts->store, ro);
     reference::CastOptions co;
@@ -268,6 +270,7 @@ TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
   const geo::Georef g = m.georef();
   const reference::HeightPyramid pyr(store);
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.activeTiles = 2;
   render::RayCaster caster(store, ro);
   test::Agreement all, exact;

@@ -221,7 +221,7 @@ TEST(HostileNumbers, RenderOutsideTheUtmZoneIsAViewOrAOneLineError) {
                                          tmp.path());
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  EXPECT_NE(r.out.find("a.png: 16x16, lod paper, 0.0% hit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a.png: 16x16, earth flat, lod paper, 0.0% hit"), std::string::npos) << r.out;
   // Olinda from 3000 km to its west: the camera 2121 km out and 2121 km up, the store in view.
   r = test::runTerracast("render " + store + " --goto " + kOlindaPlace +
                              " --range 3e6 --heading 90 --size 16x16 -o b.png --sidecar",

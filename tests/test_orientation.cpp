@@ -133,6 +133,7 @@ class Antimeridian : public test::GlSuite<> {
   /// The GPU frame (height scale 20) and the reference's camera for a view.
   std::pair<render::Frame, reference::Pinhole> render(const View& v) {
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.heightScale = 20;
     render::RayCaster caster(store_, ro);
     return {caster.render(geo::makeCamera(g_, v.pose, 50, kW, kH)),

@@ -47,6 +47,7 @@ TEST_F(RayGeometry, StraightDownAt179Point9EastHasNoSkyAcrossTheSeam) {
   const geo::CameraPose pose{-17, 179.9, 500000, 0, -90, 0};
   constexpr int kW = 64, kH = 48;
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   const render::Frame f = render(s, ro, pose, kW, kH);
   EXPECT_EQ(hits(f), kW * kH) << "sky in a straight-down view";
   int east = 0;  // hits beyond 180 (west longitudes), on the grid's first columns
@@ -87,6 +88,7 @@ TEST_F(RayGeometry, CameraWestOfARegionalStoreSeesIt) {
   const geo::CameraPose pose{57.5, 10.95, 600, 90, -12, 0};
   constexpr int kW = 64, kH = 48;
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.lod = render::LodMode::Exact;
   const render::Frame f = render(s, ro, pose, kW, kH);
   EXPECT_GT(hits(f), kW * kH / 8);
@@ -109,6 +111,7 @@ TEST_F(RayGeometry, StaticActiveAreaIsOnTheCentreRaysHit) {
   const geo::CameraPose pose{57.5, 11.333, 3000, 90, -20, 0};
   constexpr int kW = 96, kH = 64;
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.lod = render::LodMode::Exact;
   ro.heightScale = 20;
   ro.activeTiles = 1;
@@ -136,6 +139,7 @@ TEST_F(RayGeometry, EdgeWallIsShadedAlikeWithAndWithoutRefinement) {
   const geo::CameraPose pose{57.5, 12.01, 200, 270, -5, 0};
   constexpr int kW = 96, kH = 64;
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.lod = render::LodMode::Exact;
   ro.heightScale = 20;
   const render::Frame none = render(s, ro, pose, kW, kH);

@@ -150,6 +150,7 @@ TEST(Refine, LinearReproducesPlanarAndBilinearHeightfields) {
     co.lod = reference::LodRule::Exact;
     co.refine = reference::Refine::Linear;
     render::RenderOptions ro;
+    ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.lod = render::LodMode::Exact;
     ro.refine = render::RefineMode::Linear;
     render::RayCaster caster(*b->store, ro);
@@ -193,6 +194,7 @@ TEST(Refine, NoHolesWhereASmoothSlopeCrossesTileAndLevelBorders) {
   const geo::LatLon ll = g.gridToGeo({60, 200});
   const geo::Camera cam = geo::makeCamera(g, {ll.latDeg, ll.lonDeg, 200, 30, -40, 0}, 50, 96, 64);
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.lod = render::LodMode::Pixel;  // about a pixel per cell: levels 0-3 across this view
   render::RayCaster plain(*b->store, ro);
   const render::Frame base = plain.render(cam);
@@ -244,6 +246,7 @@ TEST(Refine, GpuAgreesWithTheCpuReferenceForEachMethod) {
         const reference::HeightPyramid pyr(store);
         const geo::Camera cam = geo::makeCamera(store.manifest().georef(), v.pose, 50, 64, 40);
         render::RenderOptions ro;
+        ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
         ro.heightScale = v.scale;
         ro.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
         ro.refine = toRender(rf);

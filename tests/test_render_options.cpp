@@ -138,3 +138,30 @@ TEST(RenderOptions, GotoRangePlacesTheCameraThatFarFromTheTarget) {
   EXPECT_GT(both, 65 * 49 / 2);
   EXPECT_GE(double(proportional) / both, 0.95) << proportional << " of " << both;
 }
+
+// Without a camera `render` shows the overview: for ETOPO5 (geographic: --earth auto is the
+// globe) the whole disc straight down on 20 N 0 E with sky in the corners; the summary line says
+// which earth model was used. --camera with --goto is one line, exit 1.
+TEST(RenderOptions, WithoutACameraAGlobalStoreIsTheWholeGlobe) {
+  test::TempDir tmp;
+  const std::string storePath = test::storeDir() + "/etopo5.tcs";
+  test::CmdResult r = test::runTerracast(
+      "render '" + storePath + "' --size 65x37 -o o.png --exr o.exr --sidecar", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("o.png: 65x37, earth globe, "), std::string::npos) << r.out;
+  const test::ExrChannels e = test::readExr(tmp / "o.exr");
+  for (int x : {0, 64})
+    for (int y : {0, 36}) EXPECT_TRUE(std::isnan(e.at("distance", x, y))) << x << "," << y << ": sky";
+  EXPECT_NEAR(e.at("lat", 32, 18), 20, 0.5);
+  EXPECT_NEAR(e.at("lon", 32, 18), 0, 0.5);
+  int hits = 0;
+  for (int y = 0; y < 37; ++y) hits += !std::isnan(e.at("distance", 32, y));
+  EXPECT_GT(hits, 30);  // the disc fills ~90 % of the height
+  r = test::runTerracast("render '" + storePath + "' --size 16x16 --earth flat -o f.png", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("f.png: 16x16, earth flat, "), std::string::npos) << r.out;
+  r = test::runTerracast("render '" + storePath + "' --camera 0,0,1e6,0,-90 --goto 10,10 -o g.png", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("give --camera or --goto, not both"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}

@@ -14,6 +14,7 @@
 #include "app/cli/Args.h"
 #include "app/cli/CommandLine.h"
 #include "app/render/EglContext.h"
+#include "app/render/GlobeFrame.h"
 #include "app/viewer/Script.h"
 #include "app/render/Sidecar.h"
 #include "app/viewer/ViewerModel.h"
@@ -147,7 +148,9 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
     a.values[std::string("--") + s.name] = v;
     EXPECT_EQ(render::optionValue(cli::renderOptionsFrom(a), s.name), v);
     for (const render::OptionSpec& t : render::optionTable())  // the caster has them too
-      if (t.scope & render::kScript) {
+      if (t.name == std::string("earth")) {  // the model auto resolves to for this store
+        EXPECT_EQ(model_->caster()->options().earth, render::earthFor(model_->options(), model_->georef()));
+      } else if (t.scope & render::kScript) {
         EXPECT_EQ(render::optionValue(model_->caster()->options(), t.name), model_->option(t.name));
       }
     const bool rebuilt = model_->caster() != before;
@@ -160,13 +163,16 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   EXPECT_NE(model_->caster()->display().describe().find("gamma22"), std::string::npos);
 }
 
-// `set earth globe`: refused on the UTM store in one line, nothing changed; on a geographic
-// store (SRTM3) the caster casts on the globe.
+// The earth model: auto (the default) is the flat frame on the UTM store, `set earth globe` is
+// refused there in one line with nothing changed; on a geographic store (SRTM3) auto is the
+// globe, and `set earth flat` / `set earth auto` switch it.
 TEST_F(ScriptTest, EarthGlobeNeedsAGeographicStore) {
+  EXPECT_EQ(model_->option("earth"), "auto");
+  EXPECT_FALSE(model_->onGlobe());
   Ran r = run({"set earth globe"});
   EXPECT_TRUE(r.failed);
   EXPECT_NE(r.err.find("--earth globe: needs a geographic store"), std::string::npos) << r.err;
-  EXPECT_EQ(model_->option("earth"), "flat");
+  EXPECT_EQ(model_->option("earth"), "auto");
   EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Flat);
   const clipmap::Store srtm3 = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
   render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
@@ -175,6 +181,13 @@ TEST_F(ScriptTest, EarthGlobeNeedsAGeographicStore) {
   model_ = std::make_unique<viewer::ViewerModel>(srtm3, ro);
   model_->overview();
   model_->startRendering();
+  EXPECT_TRUE(model_->onGlobe());
+  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Globe);
+  r = run({"set earth flat", "get earth"});
+  EXPECT_FALSE(r.failed) << r.err;
+  EXPECT_EQ(r.out, "earth=flat\n");
+  EXPECT_FALSE(model_->onGlobe());
+  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Flat);
   r = run({"set earth globe", "get earth"});
   EXPECT_FALSE(r.failed) << r.err;
   EXPECT_EQ(r.out, "earth=globe\n");
@@ -278,7 +291,7 @@ TEST_F(ScriptTest, ACasterThatCannotBeMadeIsAnErrorNamingTheOptionAndKeepsTheOld
   EXPECT_EQ(allOptions(), options);
   EXPECT_EQ(model_->caster(), caster);  // the old caster, still rendering
   for (const render::OptionSpec& t : render::optionTable()) {
-    if (t.scope & render::kScript) {
+    if (t.scope & render::kScript && t.name != std::string("earth")) {  // earth: the caster's is auto resolved
       EXPECT_EQ(render::optionValue(caster->options(), t.name), options.at(t.name)) << t.name;
     }
   }

@@ -23,6 +23,7 @@ namespace {
 
 render::RenderOptions streamingOptions() {
   render::RenderOptions ro;
+  ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.streaming = true;
   ro.clip.activeTiles = 2;
   ro.clip.clipTiles = 3;

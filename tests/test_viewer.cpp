@@ -12,6 +12,7 @@
 
 #include "app/render/Sidecar.h"
 #include "geo/Flight.h"
+#include "geo/Globe.h"
 #include "geo/Goto.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
@@ -139,9 +140,13 @@ TEST(Viewer, AnimatedGotoRecordingAndPlayback) {
   const geo::Georef g = st.manifest().georef();
   const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});
   const float h = st.cellHeight(0, int64_t(gp.x), int64_t(gp.y));
-  const geo::Camera cam = geo::makeCamera(g, end.pose, end.options.fovDeg, end.options.width, end.options.height);
+  // ETOPO5 is geographic: the viewer is on the globe (--earth auto), and the target is the
+  // ellipsoid point under the place at its scaled height.
+  EXPECT_EQ(end.options.earth, render::EarthModel::Auto);
+  const geo::GlobeCamera cam =
+      geo::makeGlobeCamera(end.pose, end.options.fovDeg, end.options.width, end.options.height);
   glm::dvec2 s;
-  ASSERT_TRUE(cam.projectGrid({gp.x, gp.y, double(h) * 20}, s));
+  ASSERT_TRUE(cam.project(geo::ecefFromGeodetic(-8.0084, -34.875, double(h) * 20), s));
   EXPECT_LT(std::abs(s.x - 0.5) * end.options.width, 0.5);
   EXPECT_LT(std::abs(s.y - 0.5) * end.options.height, 0.5);
   // The recording: a flight file that starts high over the globe, climbs no lower than the end,

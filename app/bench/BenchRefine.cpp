@@ -75,6 +75,7 @@ int runBenchRefine(const cli::Args& a) {
     // The dense reference needs level 0 in memory: only for stores that fit (not City 2).
     const bool allResident = clipmap::planResidency(m, 0, 0, 0).slotCount <= 2048;
     render::RenderOptions base;
+    base.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     if (!allResident) base.activeTiles = 5;  // a City-2-size store: an active area around the view
     render::RayCaster caster(s.store, base);
     std::unique_ptr<reference::HeightPyramid> pyramid;

@@ -42,6 +42,7 @@ int runBenchShading(const cli::Args& a) {
   for (const BenchStore& s : b.stores) {
     const geo::Georef g = s.store.manifest().georef();
     render::RenderOptions base;
+    base.earth = render::EarthModel::Flat;  // the flat frame, as its recorded numbers
     base.mode = render::ViewMode::Textured;  // loads the colour layer; the modes switch below
     render::RayCaster caster(s.store, base);
     for (const View& v : s.views)

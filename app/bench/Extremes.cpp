@@ -267,6 +267,7 @@ std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const cli
                       std::abs(cam.posGrid.y - ec.row) > 1e-6 * double(g.height()) + 1e-6;
       const reference::Pinhole ref = reference::Pinhole::fromPose(g, pose, ec.fovDeg, width, height);
       render::RenderOptions ro;
+      ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
       ro.lod = ec.lod;
       caster.setOptions(ro);
       const render::Frame f = caster.render(cam);

@@ -18,6 +18,7 @@ const char* kRenderFooter =
     "The camera: --camera LAT,LON,ALT,HEADING,PITCH[,ROLL] (degrees, metres above the data's datum; heading\n"
     "clockwise from true north, pitch negative looking down), or --goto POSITION (decimal, DMS, UTM/UPS or MGRS)\n"
     "seen from --range metres, or --from-json SHOT.json (a viewer screenshot's sidecar), or --flight F.csv.\n"
+    "Without one: the overview (a global store: the whole globe from ~12,000 km; a regional one: all of it).\n"
     "Example: terracast render stores/etopo5.tcs --goto '27.99,86.93' --range 60000 --height-scale 3 -o everest.png";
 
 const char* kViewFooter =
@@ -27,7 +28,7 @@ const char* kViewFooter =
     "get OPTION, mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
 
 const std::vector<OptionDecl> kCameraOptions = {
-    {"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "", "the camera pose"},
+    {"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "the overview", "the camera pose"},
     {"--goto", "POSITION", "", "", "put a place (decimal, DMS, UTM/UPS, MGRS) on the screen centre"},
     {"--range", "M", "m", "2000", "with --goto: distance from the place"},
     {"--heading", "DEG", "deg", "0", "with --goto: view heading, clockwise from true north"},

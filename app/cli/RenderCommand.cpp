@@ -22,14 +22,17 @@ namespace {
 
 /// --goto POSITION [--range M] [--heading DEG] [--pitch DEG]: the place (decimal, DMS, UTM or
 /// MGRS) on the screen centre, seen from --range metres.
-geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text, double heightScale) {
-  const glm::dvec3 target = store.placeOnGround(geo::parseGoto(text), heightScale, "--goto");
+geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text,
+                         const render::RenderOptions& ro) {
+  const geo::LatLon place = geo::parseGoto(text);
   const double range = a.number("--range", 2000, geo::kGotoRange), heading = a.number("--heading", 0, geo::kHeadingRange),
                pitch = a.number("--pitch", -45, geo::kPitchRange);
+  const std::string what = "--goto";
+  store.placeOnGround(place, ro.heightScale, what);  // outside the store: its own error, not the one below
   try {
-    return geo::lookAtPose(store.manifest().georef(), target, range, heading, pitch);
-  } catch (const Error& e) {  // seen from so far that the camera is beyond the store's frame
-    throw Error("--goto: with --range " + *a.get("--range") + ": the camera at " + e.what());
+    return render::gotoPose(store, place, range, heading, pitch, ro, what);
+  } catch (const Error& e) {  // flat: seen from so far that the camera is beyond the store's frame
+    throw Error("--goto: with --range " + a.get("--range").value_or("2000") + ": the camera at " + e.what());
   }
 }
 
@@ -84,8 +87,9 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
       hits += f.info[4 * i + 2] > 0.5f ? 1 : 0;
       steps += double(f.info[4 * i + 1]);
     }
-    std::printf("%s: %dx%d, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
-                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, render::toString(ro.lod),
+    std::printf("%s: %dx%d, earth %s, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
+                render::toString(caster.options().earth), render::toString(ro.lod),
                 100.0 * double(hits) / double(n), steps / double(n), gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs,
                 ctx.renderer().c_str());
   }
@@ -120,21 +124,25 @@ int runRender(const Args& a) {
   if (auto e = a.get("--exr")) geo::checkCanWrite(*e, "--exr");
   if (a.has("--sidecar")) geo::checkCanWrite(*a.get("-o") + ".json", "--sidecar");
   if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
-  if (a.positional.size() != 1 || (!a.get("--camera") == !a.get("--goto")))
-    throw Error("give STORE and either --camera or --goto (see terracast render --help)");
+  if (a.positional.size() != 1) throw Error("give one STORE (see terracast render --help)");
+  if (a.get("--camera") && a.get("--goto")) throw Error("give --camera or --goto, not both");
   geo::CameraPose pose;
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const geo::Georef georef = store.manifest().georef();
+  std::string source = "the overview";
   if (auto g = a.get("--goto")) {
-    pose = gotoPose(a, store, *g, ro.heightScale);
-  } else {
+    pose = gotoPose(a, store, *g, ro);
+    source = "--goto";
+  } else if (auto c = a.get("--camera")) {
     try {
-      pose = geo::parseCameraPose(*a.get("--camera"));
+      pose = geo::parseCameraPose(*c);
     } catch (const std::invalid_argument& e) {
       throw Error(std::string("--camera: ") + e.what());
     }
+    source = "--camera";
+  } else {
+    pose = render::overviewPose(store, ro);  // the whole globe, or all of a regional store, from above
   }
-  return renderStill(a, store, pose, ro, a.get("--goto") ? "--goto" : "--camera");
+  return renderStill(a, store, pose, ro, source);
 }
 
 }  // namespace tc::cli

@@ -1,7 +1,12 @@
 #include "app/render/CameraGround.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+
+#include "app/render/GlobeFrame.h"
+#include "geo/Globe.h"
+#include "geo/Goto.h"
 
 namespace tc::render {
 
@@ -21,6 +26,35 @@ std::string liftAboveGround(const clipmap::Store& store, geo::CameraPose& pose, 
                 groundM, liftedM);
   pose.altM = liftedM;
   return b;
+}
+
+geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, double rangeM, double headingDeg,
+                         double pitchDeg, const RenderOptions& o, const std::string& what) {
+  const geo::Georef georef = store.manifest().georef();
+  const glm::dvec3 target = store.placeOnGround(place, o.heightScale, what);
+  if (earthFor(o, georef) == EarthModel::Globe)
+    return geo::lookAtGlobe({place.latDeg, place.lonDeg, target.z}, rangeM, headingDeg, pitchDeg);
+  return geo::lookAtPose(georef, target, rangeM, headingDeg, pitchDeg);
+}
+
+geo::CameraPose overviewPose(const clipmap::Store& store, const RenderOptions& o) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const geo::Georef georef = store.manifest().georef();
+  const double halfFov = 0.5 * o.fovDeg * kDeg;
+  // The narrower half angle of the view (a tall window is narrower across).
+  const double halfNarrow = std::min(halfFov, std::atan(std::tan(halfFov) * double(o.width) / double(o.height)));
+  const glm::dvec3 centre{double(georef.width()) / 2, double(georef.height()) / 2,
+                          store.manifest().hMaxM * o.heightScale};
+  const double extent = std::max(double(georef.width()) * georef.metresPerColumn(),
+                                 double(georef.height()) * georef.metresPerRow());
+  const double fitRange = 0.9 * extent / std::tan(halfNarrow) / 2;
+  if (earthFor(o, georef) != EarthModel::Globe) return geo::lookAtPose(georef, centre, fitRange, 0, -90);
+  const double a = geo::wgs84EquatorialRadiusM();
+  const double globeRange = a / std::sin(0.9 * halfNarrow) - a;  // the disc's edge at 90 % of the half angle
+  const geo::LatLon mid = georef.gridToGeo({centre.x, centre.y});
+  if (georef.wrapsLongitude()) return geo::lookAtGlobe({20, 0, 0}, globeRange, 0, -90);  // Europe and Africa
+  if (fitRange >= globeRange) return geo::lookAtGlobe({mid.latDeg, mid.lonDeg, 0}, globeRange, 0, -90);
+  return geo::lookAtGlobe({mid.latDeg, mid.lonDeg, centre.z}, fitRange, 0, -90);
 }
 
 }  // namespace tc::render

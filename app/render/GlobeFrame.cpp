@@ -12,6 +12,12 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 
+EarthModel earthFor(const RenderOptions& o, const geo::Georef& georef) {
+  if (o.earth != EarthModel::Auto) return o.earth;
+  const bool geographic = georef.crs().kind == geo::CrsKind::Geographic;
+  return geographic && o.refine == RefineMode::None ? EarthModel::Globe : EarthModel::Flat;
+}
+
 GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {
   const geo::LatLon ll = georef.gridToGeo({cam.posGrid.x, cam.posGrid.y});
   const double latDeg = std::clamp(ll.latDeg, -90.0, 90.0);
@@ -44,7 +50,13 @@ std::vector<double> globeBuffer(const geo::Georef& georef) {
   for (int64_t j = 0; j <= h; ++j) {
     const double latDeg = std::clamp(gt.y0 + double(j) * gt.dy, -90.0, 90.0), lat = latDeg * kDegToRad;
     const double s = std::sin(lat), nRadius = a / std::sqrt(1 - e2 * s * s);
-    out.insert(out.end(), {latDeg == 90 ? 1.0 : latDeg == -90 ? -1.0 : s, std::cos(lat), nRadius, 0});
+    // Exact at the poles (std::cos(pi/2) is 6e-17): the pole edge is then the axis itself, and a
+    // point on the axis is on it, not 1e-10 m beyond (a ray straight down the axis missed).
+    const bool pole = std::abs(latDeg) == 90;
+    // The grid row where the edge really lies: j, or for an edge beyond a pole clamped to it
+    // (ETOPO5's first row spans 90.04..89.96 N) the row of the pole, so hits report grid rows.
+    const double gridRow = latDeg == gt.y0 + double(j) * gt.dy ? double(j) : (latDeg - gt.y0) / gt.dy;
+    out.insert(out.end(), {pole ? (latDeg > 0 ? 1.0 : -1.0) : s, pole ? 0.0 : std::cos(lat), nRadius, gridRow});
   }
   return out;
 }

@@ -128,11 +128,11 @@ std::vector<OptionSpec> makeTable() {
        "traversal",
        T::Choice,
        "",
-       "earth model: flat (the store's local frame) or globe (rays on the WGS84 ellipsoid; geographic stores, "
-       "box hits, first version: docs/GLOBE.md)",
+       "earth model: auto (the globe for a geographic store, flat for a projected one), globe (rays on the WGS84 "
+       "ellipsoid; geographic stores: docs/GLOBE.md) or flat (the store's local frame, as before the globe)",
        0,
        0,
-       {kEarthNames[0], kEarthNames[1]},
+       {kEarthNames[2], kEarthNames[1], kEarthNames[0]},
        kAll,
        false,
        [](const O& o) { return std::string(toString(o.earth)); },

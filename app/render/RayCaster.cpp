@@ -32,6 +32,7 @@ void accumulate(clipmap::FrameStats& into, const clipmap::FrameStats& fs) {
 }  // namespace
 
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
+  opt_.earth = earthFor(opt_, store_.manifest().georef());  // auto: the globe for a geographic store
   display_ = std::make_unique<DisplayTransform>(opt_.display);
   program_ = buildComputeProgram("raycast.comp", {{"ocio_display.glsl", display_->glsl()}});
   GLint blockBytes = 0;
@@ -106,8 +107,10 @@ uint64_t RayCaster::bytesUploaded() const { return heights_->bytesUploaded() + (
 
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
-  ensureGlobe(o.earth);  // first: a refused globe leaves the options as they were
+  const EarthModel earth = earthFor(o, store_.manifest().georef());
+  ensureGlobe(earth);  // first: a refused globe leaves the options as they were
   opt_ = o;
+  opt_.earth = earth;
   if (cmapChanged) uploadColormap();
 }
 

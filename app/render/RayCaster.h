@@ -71,6 +71,7 @@ class RayCaster {
   const clipmap::ClipmapCache* cache() const { return heights_->cache(); }
 
   void setOptions(const RenderOptions& o);
+  /// The options as given, but earth: the model used (earthFor: never auto).
   const RenderOptions& options() const { return opt_; }
   const clipmap::ResidencyPlan& plan() const { return heights_->plan(); }
   /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.

@@ -35,9 +35,10 @@ enum class ViewMode {
 };
 /// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
 enum class RefineMode { None = TC_REFINE_NONE, Linear = TC_REFINE_LINEAR, Bicubic = TC_REFINE_BICUBIC };
-/// The earth model (issue 12, docs/GLOBE.md): the flat local frame, or rays on the WGS84
-/// ellipsoid (shaders/globe.glsl; geographic stores).
-enum class EarthModel { Flat = 0, Globe = 1 };
+/// The earth model (issue 12, docs/GLOBE.md): the flat local frame, rays on the WGS84 ellipsoid
+/// (shaders/globe.glsl; geographic stores), or auto, the default: the globe for a geographic
+/// store, the flat frame for a projected one (render::earthFor decides, per store).
+enum class EarthModel { Flat = 0, Globe = 1, Auto = 2 };
 
 LodMode parseLodMode(const std::string& s);  ///< throws tc::Error naming the choices
 ViewMode parseViewMode(const std::string& s);
@@ -63,7 +64,7 @@ struct RenderOptions {
   int activeTiles = 0;  ///< static renders: 0 = every tile resident; else an N x N active area per level
   RefineMode refine = RefineMode::None;
   int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
-  EarthModel earth = EarthModel::Flat;  ///< globe: geographic stores only (not yet the default)
+  EarthModel earth = EarthModel::Auto;  ///< globe: geographic stores only; auto: the globe where it can be
   // Shading and colour.
   ViewMode mode = ViewMode::Colormap;
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;

@@ -157,6 +157,10 @@ Sidecar parseSidecar(std::istream& f, const std::string& path) {
   for (const auto& [k, v] : c.items())
     if (k != "lat" && k != "lon" && k != "alt" && k != "heading" && k != "pitch" && k != "roll")
       throw fileError(path, "unknown camera field \"" + k + "\"");
+  // A sidecar from before --earth existed was rendered flat: it still is (auto would put a
+  // geographic store on the globe).
+  if (!j.contains("options") || !j["options"].is_object() || !j["options"].contains("earth"))
+    s.options.earth = EarthModel::Flat;
   if (j.contains("options")) optionsFromJson(s.options, j["options"], ctx);
   for (const auto& [k, v] : j.items())
     if (k != "format" && k != "store" && k != "camera" && k != "options")

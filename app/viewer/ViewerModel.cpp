@@ -4,10 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include <GeographicLib/Geodesic.hpp>
+
 #include "app/render/CameraGround.h"
+#include "app/render/GlobeFrame.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/Sidecar.h"
 #include "geo/Error.h"
+#include "geo/Globe.h"
 
 namespace tc::viewer {
 
@@ -92,12 +96,9 @@ void ViewerModel::resize(int width, int height) {
 
 geo::Camera ViewerModel::camera() const { return geo::makeCamera(georef_, pose_, ro_.fovDeg, ro_.width, ro_.height); }
 
-void ViewerModel::overview() {
-  const geo::Georef& g = georef_;
-  const glm::dvec3 centre{double(g.width()) / 2, double(g.height()) / 2, store_.manifest().hMaxM * ro_.heightScale};
-  const double extent = std::max(double(g.width()) * g.metresPerColumn(), double(g.height()) * g.metresPerRow());
-  pose_ = geo::lookAtPose(g, centre, 0.9 * extent / std::tan(ro_.fovDeg * kDeg / 2) / 2, 0, -90);
-}
+bool ViewerModel::onGlobe() const { return render::earthFor(ro_, georef_) == render::EarthModel::Globe; }
+
+void ViewerModel::overview() { pose_ = render::overviewPose(store_, ro_); }
 
 double ViewerModel::groundAt(const geo::LatLon& ll) const { return store_.groundHeight(ll); }
 
@@ -117,9 +118,8 @@ void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate,
                            double pitchDeg) {
   if (!(rangeM >= geo::kGotoRange.lo && rangeM <= geo::kGotoRange.hi))
     throw Error("goto: the range must be " + geo::kGotoRange.describe());
-  const glm::dvec3 place = store_.placeOnGround(geo::parseGoto(text), ro_.heightScale, "goto");
-  const geo::CameraPose target = geo::lookAtPose(georef_, place, rangeM,
-                                                 headingDeg.value_or(pose_.headingDeg), pitchDeg);
+  const geo::CameraPose target = render::gotoPose(store_, geo::parseGoto(text), rangeM,
+                                                  headingDeg.value_or(pose_.headingDeg), pitchDeg, ro_, "goto");
   playback_.reset();
   if (animate) {
     anim_.emplace(pose_, target);  // along the geodesic with an altitude arc
@@ -134,6 +134,22 @@ void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate,
 void ViewerModel::fly(double dt, double fwd, double right, double up, double boost) {
   const double agl = std::max(5.0, pose_.altM - groundAt({pose_.latDeg, pose_.lonDeg}) * ro_.heightScale);
   const double v = 0.8 * agl * boost * dt;  // metres this frame
+  if (onGlobe()) {
+    // Along the geodesic (GeographicLib) in the direction of travel, the heading carried with it:
+    // straight ahead follows a great circle, over the poles and across the antimeridian too.
+    const double dist = v * std::hypot(fwd, right);
+    if (dist > 0) {
+      const double course = pose_.headingDeg + std::atan2(right, fwd) / kDeg;
+      double lat = 0, lon = 0, azi2 = 0;
+      GeographicLib::Geodesic::WGS84().Direct(pose_.latDeg, pose_.lonDeg, course, dist, lat, lon, azi2);
+      pose_.latDeg = lat;
+      pose_.lonDeg = std::remainder(lon, 360.0);
+      pose_.headingDeg = std::remainder(pose_.headingDeg + (azi2 - course), 360.0);
+    }
+    pose_.altM += v * up;
+    keepAboveGround();
+    return;
+  }
   const double h = pose_.headingDeg * kDeg;
   const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
   const geo::Camera c = camera();
@@ -163,6 +179,16 @@ bool ViewerModel::zoomTowards(double px, double py, double factor) {
   glm::dvec3 hit;
   if (!probe(px, py, hit)) return false;
   const glm::dvec3 target{hit.x, hit.y, hit.z * ro_.heightScale};
+  if (onGlobe()) {
+    // In ECEF along the line to the point, the camera's axes kept: the point stays under the
+    // cursor (the local heading and pitch change with the place; geo::poseFromGlobe).
+    const geo::GlobeCamera c = geo::makeGlobeCamera(pose_, ro_.fovDeg, ro_.width, ro_.height);
+    const geo::LatLon ll = georef_.gridToGeo({target.x, target.y});
+    const glm::dvec3 t = geo::ecefFromGeodetic(ll.latDeg, ll.lonDeg, target.z);
+    pose_ = geo::poseFromGlobe(t + (c.posEcef - t) * factor, c.forward, c.up);
+    keepAboveGround();
+    return true;
+  }
   const glm::dvec3 cam = camera().posGrid;
   const glm::dvec3 p = target + (cam - target) * factor;  // along the line to the point (grid space)
   const geo::LatLon ll = georef_.gridToGeo({p.x, p.y});
@@ -181,6 +207,22 @@ bool ViewerModel::pickPivot(double px, double py) {
 }
 
 void ViewerModel::orbit(double dYawDeg, double dPitchDeg) {
+  if (onGlobe()) {
+    // The line of sight's heading and pitch at the pivot (its ENU basis), turned; the camera put
+    // back on it at the same distance (geo::lookAtGlobe).
+    const geo::LatLon ll = georef_.gridToGeo({pivot_.x, pivot_.y});
+    const glm::dvec3 p = geo::ecefFromGeodetic(ll.latDeg, ll.lonDeg, pivot_.z);
+    const glm::dvec3 d = p - geo::makeGlobeCamera(pose_, ro_.fovDeg, ro_.width, ro_.height).posEcef;
+    const double r = glm::length(d);
+    if (!(r > 0)) return;
+    const geo::EnuBasis b = geo::enuBasis(ll.latDeg, ll.lonDeg);
+    const double de = glm::dot(d, b.east), dn = glm::dot(d, b.north), du = glm::dot(d, b.up);
+    const double heading = std::atan2(de, dn) / kDeg + dYawDeg;
+    const double pitch = std::clamp(std::atan2(du, std::hypot(de, dn)) / kDeg + dPitchDeg, -89.0, -2.0);
+    pose_ = geo::lookAtGlobe({ll.latDeg, ll.lonDeg, pivot_.z}, r, heading, pitch);
+    keepAboveGround();
+    return;
+  }
   // Rotate the camera about the pivot (grid space, metres in the local frame).
   const geo::Camera c = camera();
   const glm::dvec3 rel{(c.posGrid.x - pivot_.x) * georef_.metresPerColumn(),

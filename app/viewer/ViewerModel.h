@@ -62,8 +62,12 @@ class ViewerModel {
   /// empty when the pose was left as it was.
   std::string placeCamera(const geo::CameraPose& p);
   geo::Camera camera() const;
-  /// Straight down over the store's centre, high enough to see all of it.
+  /// What the store shows first (render::overviewPose): the whole globe for a global store on
+  /// the globe, else straight down over the store's centre, high enough to see all of it.
   void overview();
+  /// Navigation on the globe (render::earthFor: --earth, auto for a geographic store): fly along
+  /// geodesics, zoom and orbit in ECEF; else in the store's flat frame.
+  bool onGlobe() const;
   /// Ground height (metres, unscaled) under a lat/lon; the data's minimum outside or for nodata.
   double groundAt(const geo::LatLon& ll) const;
   /// Never below the surface: at least 2 m (or 5 % of a cell on coarse grids) above it, scaled
