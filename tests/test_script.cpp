@@ -19,6 +19,7 @@
 #include "app/render/Sidecar.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
+#include "geo/Globe.h"
 #include "tests/TestSupport.h"
 
 namespace fs = std::filesystem;
@@ -193,6 +194,82 @@ TEST_F(ScriptTest, EarthGlobeNeedsAGeographicStore) {
   EXPECT_EQ(r.out, "earth=globe\n");
   EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Globe);
   model_.reset();  // before srtm3 goes
+}
+
+// The viewer's navigation on the globe (ETOPO5, --earth auto): fly follows great circles (along
+// the equator, over the north pole), zoom moves along the ECEF line to the point under the
+// cursor and keeps it under the cursor, orbit keeps the pivot's distance and turns the line of
+// sight's heading at the pivot by the yaw asked.
+TEST_F(ScriptTest, OnTheGlobeFlyZoomAndOrbitWorkInEcef) {
+  const clipmap::Store etopo5 = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
+  ro.width = 64;
+  ro.height = 48;
+  model_ = std::make_unique<viewer::ViewerModel>(etopo5, ro);
+  model_->startRendering();
+  ASSERT_TRUE(model_->onGlobe());
+  const geo::Georef g = etopo5.manifest().georef();
+  auto ecef = [](const geo::CameraPose& p) { return geo::ecefFromGeodetic(p.latDeg, p.lonDeg, p.altM); };
+  auto pixelOf = [&](const glm::dvec3& pointEcef) {
+    const geo::GlobeCamera c = geo::makeGlobeCamera(model_->pose(), ro.fovDeg, ro.width, ro.height);
+    glm::dvec2 s{-1, -1};
+    EXPECT_TRUE(c.project(pointEcef, s));
+    return glm::dvec2{s.x * ro.width, (1 - s.y) * ro.height};
+  };
+  auto hitEcef = [&](double px, double py, glm::dvec3& out) {
+    model_->caster()->render(model_->camera());
+    glm::dvec3 h;
+    if (!model_->probe(px, py, h)) return false;
+    const geo::LatLon ll = g.gridToGeo({h.x, h.y});
+    out = geo::ecefFromGeodetic(ll.latDeg, ll.lonDeg, h.z * ro.heightScale);
+    return true;
+  };
+  // Along the equator, eastward: the great circle is the equator; the heading stays east.
+  model_->setPose({0, 10, 500000, 90, -30, 0});
+  for (int i = 0; i < 120; ++i) model_->fly(1.0 / 60, 1, 0, 0, 1);
+  EXPECT_NEAR(model_->pose().latDeg, 0, 1e-9);
+  EXPECT_NEAR(model_->pose().headingDeg, 90, 1e-9);
+  EXPECT_GT(model_->pose().lonDeg, 10.5);
+  // Due north over the pole: on the plane of meridians 0 and 180 all the way, no step larger than
+  // a frame's travel, and beyond it heading south along 180.
+  model_->setPose({89.95, 0, 30000, 0, -30, 0});
+  glm::dvec3 prev = ecef(model_->pose());
+  for (int i = 0; i < 240; ++i) {
+    model_->fly(1.0 / 60, 1, 0, 0, 1);
+    const glm::dvec3 p = ecef(model_->pose());
+    EXPECT_LT(std::abs(p.y), 1e-3) << "frame " << i;
+    EXPECT_LT(glm::length(p - prev), 1000) << "frame " << i;
+    prev = p;
+  }
+  EXPECT_NEAR(std::remainder(model_->pose().lonDeg - 180, 360.0), 0, 1e-9);
+  EXPECT_NEAR(std::remainder(model_->pose().headingDeg - 180, 360.0), 0, 1e-6);
+  EXPECT_LT(model_->pose().latDeg, 89.5);
+  // Zoom at an off-centre pixel: half the distance, the point where it was on the screen.
+  model_->setPose({45, 7, 300000, 0, -60, 0});
+  glm::dvec3 h;
+  ASSERT_TRUE(hitEcef(20.5, 30.5, h));
+  const double d0 = glm::length(h - ecef(model_->pose()));
+  const glm::dvec2 before = pixelOf(h);
+  ASSERT_TRUE(model_->zoomTowards(20.5, 30.5, 0.5));
+  EXPECT_NEAR(glm::length(h - ecef(model_->pose())), 0.5 * d0, 1e-6 * d0);
+  EXPECT_LT(glm::length(pixelOf(h) - before), 1e-3);
+  // Orbit about the centre's point: same distance, still on the centre, the line of sight's
+  // heading at the pivot turned by 30 degrees.
+  ASSERT_TRUE(hitEcef(32, 24, h));
+  ASSERT_TRUE(model_->pickPivot(32, 24));
+  const double r0 = glm::length(h - ecef(model_->pose()));
+  const geo::Geodetic hp = geo::geodeticFromEcef(h);
+  const geo::EnuBasis b = geo::enuBasis(hp.latDeg, hp.lonDeg);
+  auto headingAtPivot = [&]() {
+    const glm::dvec3 d = h - ecef(model_->pose());
+    return std::atan2(glm::dot(d, b.east), glm::dot(d, b.north)) * 180 / 3.14159265358979323846;
+  };
+  const double h0 = headingAtPivot();
+  model_->orbit(30, -10);
+  EXPECT_NEAR(glm::length(h - ecef(model_->pose())), r0, 1e-3 * r0);  // the pivot: the probe's float hit
+  EXPECT_NEAR(std::remainder(headingAtPivot() - h0 - 30, 360.0), 0, 0.05);
+  EXPECT_LT(glm::length(pixelOf(h) - glm::dvec2(32, 24)), 0.5);
+  model_.reset();  // before etopo5 goes
 }
 
 TEST_F(ScriptTest, BadValuesGiveTheOptionsModelsErrorAndChangeNothing) {
