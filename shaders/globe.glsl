@@ -130,6 +130,16 @@ bool globeLodAllowsDescent(int col0, int row0, double hM, int l) {
   return descentFromCorners(ca, cb, cc, cf, l);
 }
 
+// Metres per level-0 column along the parallels of level-0 row j (the hillshade's east-west cell
+// size on the globe): N cos(phi) at the row's middle times the column's longitude span. The flat
+// frame's is the reference latitude's (the equator for a global store: 2x too wide at 60 N).
+float globeMetresPerColumn(int j) {
+  dvec3 n = rowEdge(j), s = rowEdge(j + 1);
+  double r = 0.5 * (n.z * n.y + s.z * s.y);
+  dvec2 a = colEdge(0), b = colEdge(1);
+  return float(r) * asin(float(b.x * a.y - b.y * a.x));  // sin(lon1 - lon0)
+}
+
 // Whether ECEF point p lies on the grid's footprint (a 360-degree grid: in its rows).
 bool insideFootprint(dvec3 p) {
   ivec2 W = u_heightLayer.grid;

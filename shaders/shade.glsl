@@ -15,7 +15,10 @@ vec3 shadeHit(Hit h, ivec2 px) {
   float hn = neighbourHeight(h.level, h.cell - ivec2(0, 1), hc);  // row - 1 is north
   float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
   float s = float(1 << h.level);
-  vec2 grad = vec2((he - hw) / (2.0 * s * u_metresPerCell.x), (hn - hs) / (2.0 * s * u_metresPerCell.y));
+  // The cell size where the hit is: on the globe the parallel's (globe.glsl), else the frame's.
+  vec2 mpc = u_metresPerCell;
+  if (u_globe != 0) mpc.x = globeMetresPerColumn(int(floor(h.p.y)) + u_camBase.y);
+  vec2 grad = vec2((he - hw) / (2.0 * s * mpc.x), (hn - hs) / (2.0 * s * mpc.y));
   if (u_refine != TC_REFINE_NONE && !h.boxHit) {
     // A refined surface is smooth: its normal from the bilinear interpolant's gradient at the
     // hit (per level-0 cell, rows grow southward), its colour from the hit's own height. A hit
@@ -23,7 +26,7 @@ vec3 shadeHit(Hit h, ivec2 px) {
     // store's edge) is shaded as without refinement: the box's top colour, the cells' gradient.
     vec2 g;
     bilinearRel(h.level, h.cell, h.p.xy, hc, g);
-    grad = vec2(g.x / u_metresPerCell.x, -g.y / u_metresPerCell.y);
+    grad = vec2(g.x / mpc.x, -g.y / mpc.y);
     hc = h.p.z;
   }
   vec3 n = normalize(vec3(-grad, 1.0));

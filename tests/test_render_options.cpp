@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "app/reference/CpuRayCaster.h"
+#include "geo/Globe.h"
 #include "layers/Colormap.h"
 #include "tests/GpuSupport.h"
 #include "tests/ImageSupport.h"
@@ -42,17 +43,26 @@ struct Shading {
 // colour of a hit is the colour map at its box's height, times ambient + (1 - ambient) * max(n.s, 0)
 // when shaded, with n from the heights' central differences at the hit cell (the hillshade rule,
 // shaders/shade.glsl) and s the sun at the given azimuth and elevation in the store's frame.
-TEST(RenderOptions, ShadeAndSunGiveTheHillshadeOfTheStoresHeights) {
+// On the globe (--earth auto: both stores are geographic) the east-west cell size is the hit's
+// parallel's, N(phi) cos(phi) times the column's longitude span (at 62 N on ETOPO5 the flat
+// frame's equator value is 2.1x too wide, and slopes facing east or west came out half as steep).
+void expectHillshade(const std::string& storePath, const std::string& camera, double S) {
   test::TempDir tmp;
-  const std::string storePath = test::storeDir() + "/srtm3.tcs";
   const clipmap::Store store = clipmap::Store::open(storePath);
   const reference::HeightPyramid pyr(store);
   const clipmap::Manifest& m = store.manifest();
   const geo::Georef g = m.georef();
-  const double S = 3, ambient = 0.25;
+  const double ambient = 0.25;
   const layers::Colormap cm = layers::resolveColormap("default", m.hMaxM).fitted(std::nullopt, m.hMinM, m.hMaxM);
-  const std::string common =
-      "--camera 57.68,11.93,9000,0,-90 --size 96x72 --lod exact --height-scale 3 --ambient 0.25 ";
+  const std::string common = "--camera " + camera + " --size 96x72 --lod exact --height-scale " + std::to_string(int(S)) +
+                             " --ambient 0.25 ";
+  auto metresPerColumn = [&](int64_t row) {
+    const double a = geo::wgs84EquatorialRadiusM(), e2 = geo::wgs84EccentricitySq(), d = std::numbers::pi / 180;
+    const double latN = std::min(90.0, g.transform().y0 + double(row) * g.transform().dy);
+    const double latS = std::max(-90.0, latN + g.transform().dy);
+    auto nCos = [&](double lat) { return a * std::cos(lat * d) / std::sqrt(1 - e2 * std::pow(std::sin(lat * d), 2)); };
+    return 0.5 * (nCos(latN) + nCos(latS)) * g.transform().dx * d;
+  };
   renderTo(tmp, storePath, common + "--shade off", "flat");
   const Shading suns[] = {{90, 30}, {270, 30}};  // east and west; neither is the default (315, 40)
   for (size_t k = 0; k < 2; ++k)
@@ -60,7 +70,7 @@ TEST(RenderOptions, ShadeAndSunGiveTheHillshadeOfTheStoresHeights) {
         tmp, storePath,
         common + "--shade on --sun " + std::to_string(int(suns[k].azDeg)) + "," + std::to_string(int(suns[k].elDeg)),
         "sun" + std::to_string(k));
-  if (HasFailure()) return;
+  if (::testing::Test::HasFailure()) return;
   const test::ExrChannels hit = test::readExr(tmp / "flat.exr");
   const test::Rgba8 flat = test::readRgba8(tmp / "flat.png");
   const test::Rgba8 lit[2] = {test::readRgba8(tmp / "sun0.png"), test::readRgba8(tmp / "sun1.png")};
@@ -76,7 +86,7 @@ TEST(RenderOptions, ShadeAndSunGiveTheHillshadeOfTheStoresHeights) {
         const float v = pyr.at(0, cx + dx, cy + dy);
         return double(std::isnan(v) ? hc : v) * S;
       };
-      const double gx = (nb(1, 0) - nb(-1, 0)) / (2 * g.metresPerColumn());
+      const double gx = (nb(1, 0) - nb(-1, 0)) / (2 * metresPerColumn(cy));
       const double gy = (nb(0, -1) - nb(0, 1)) / (2 * g.metresPerRow());  // row - 1 is north
       const double len = std::sqrt(gx * gx + gy * gy + 1);
       const double n[3] = {-gx / len, -gy / len, 1 / len};
@@ -109,6 +119,15 @@ TEST(RenderOptions, ShadeAndSunGiveTheHillshadeOfTheStoresHeights) {
   EXPECT_GT(sunsDiffer, hits / 5);  // the two suns really light the view differently
   EXPECT_GT(sloped, hits / 10);
   EXPECT_GE(double(brighterTowardsTheSun) / sloped, 0.95) << brighterTowardsTheSun << " of " << sloped;
+}
+
+TEST(RenderOptions, ShadeAndSunGiveTheHillshadeOfTheStoresHeights) {
+  expectHillshade(test::storeDir() + "/srtm3.tcs", "57.68,11.93,9000,0,-90", 3);
+}
+
+TEST(RenderOptions, OnTheGlobeTheHillshadeUsesTheParallelsCellSize) {
+  // ETOPO5 over the Norwegian mountains, 62 N: 4.4 km per column there, 9.3 km at the equator.
+  expectHillshade(test::storeDir() + "/etopo5.tcs", "62,8,700000,0,-90", 20);
 }
 
 // Over the flat sea west of Gothenburg, --goto P --range R at pitch -45: the centre ray meets the
