@@ -103,3 +103,5 @@ if(TC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 tc_test(test_globe_reference unit test_globe_reference.cpp)  # issue 12: the globe's CPU reference
 target_link_libraries(test_globe_reference PRIVATE tc_refcast tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)
+tc_test(test_curved_reference unit test_curved_reference.cpp)  # the curved flat frame's CPU reference
+target_link_libraries(test_curved_reference PRIVATE tc_refcast tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)

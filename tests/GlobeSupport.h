@@ -1,10 +1,14 @@
 #pragma once
-// Shared by the globe reference tests: small geographic stores built from in-memory grids
-// (SYNTHETIC, not real data), the real ETOPO5 store's pyramid, and searches for the pixel where
-// a cast changes its answer.
+// Shared by the globe and the curved-earth reference tests: the WGS84 radii of curvature from
+// their formulas (apart from geo/), small stores built from in-memory grids (SYNTHETIC, not real
+// data), and searches for the pixel where a cast changes its answer.
 
+#include <GeographicLib/Constants.hpp>
+
+#include <cmath>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -17,11 +21,34 @@
 
 namespace tc::test {
 
-/// A height grid in memory on a WGS84 geographic geotransform, north row first.
-class GeographicSource final : public layers::RasterSource {
+// --- formulas, written apart from geo/Globe ------------------------------------------------------
+
+inline constexpr double kDegRad = std::numbers::pi / 180.0;
+inline double wgs84E2() {
+  const double f = GeographicLib::Constants::WGS84_f();
+  return f * (2 - f);
+}
+/// The prime vertical radius N and the meridional radius M (m) at a geodetic latitude.
+inline double primeVertical(double latDeg) {
+  return GeographicLib::Constants::WGS84_a() / std::sqrt(1 - wgs84E2() * std::pow(std::sin(latDeg * kDegRad), 2));
+}
+inline double meridional(double latDeg) {
+  return GeographicLib::Constants::WGS84_a() * (1 - wgs84E2()) /
+         std::pow(1 - wgs84E2() * std::pow(std::sin(latDeg * kDegRad), 2), 1.5);
+}
+/// Euler: the radius of curvature of the normal section in azimuth alpha (degrees from north).
+inline double eulerRadius(double latDeg, double azimuthDeg) {
+  const double c = std::cos(azimuthDeg * kDegRad), s = std::sin(azimuthDeg * kDegRad);
+  return 1 / (c * c / meridional(latDeg) + s * s / primeVertical(latDeg));
+}
+
+// --- synthetic stores ----------------------------------------------------------------------------
+
+/// A height grid in memory on a geotransform in crs, north row first.
+class GridSource final : public layers::RasterSource {
  public:
-  GeographicSource(int64_t w, int64_t h, geo::GeoTransform gt, std::vector<float> data)
-      : data_(std::move(data)), name_("synthetic geographic grid"), georef_(geo::Crs{}, gt, w, h) {}
+  GridSource(int64_t w, int64_t h, geo::Crs crs, geo::GeoTransform gt, std::vector<float> data)
+      : data_(std::move(data)), name_("synthetic grid"), georef_(std::move(crs), gt, w, h) {}
   const geo::Georef& georef() const override { return georef_; }
   const std::string& name() const override { return name_; }
   void readRows(int64_t row0, int64_t count, float* dst) override {
@@ -34,19 +61,27 @@ class GeographicSource final : public layers::RasterSource {
   geo::Georef georef_;
 };
 
-/// SYNTHETIC: builds a store of f(col, row) on gt in a temporary directory and loads its pyramid.
-inline std::unique_ptr<reference::HeightPyramid> syntheticGeographicStore(
-    int64_t w, int64_t h, geo::GeoTransform gt, int tileSize, const std::function<float(int64_t, int64_t)>& f) {
+/// SYNTHETIC: builds a store of f(col, row) on gt in crs in a temporary directory and loads its
+/// pyramid.
+inline std::unique_ptr<reference::HeightPyramid> syntheticStore(int64_t w, int64_t h, geo::Crs crs,
+                                                                geo::GeoTransform gt, int tileSize,
+                                                                const std::function<float(int64_t, int64_t)>& f) {
   std::vector<float> v(size_t(w * h));
   for (int64_t r = 0; r < h; ++r)
     for (int64_t c = 0; c < w; ++c) v[size_t(r * w + c)] = f(c, r);
-  GeographicSource src(w, h, gt, std::move(v));
+  GridSource src(w, h, std::move(crs), gt, std::move(v));
   const TempDir dir;
   clipmap::BuildOptions bo;
   bo.tileSize = tileSize;
   clipmap::buildStore(src, dir / "store", bo);
   const clipmap::Store store = clipmap::Store::open(dir / "store");
   return std::make_unique<reference::HeightPyramid>(store);  // a copy of everything: the directory may go
+}
+
+/// SYNTHETIC: the same on a WGS84 geographic geotransform.
+inline std::unique_ptr<reference::HeightPyramid> syntheticGeographicStore(
+    int64_t w, int64_t h, geo::GeoTransform gt, int tileSize, const std::function<float(int64_t, int64_t)>& f) {
+  return syntheticStore(w, h, geo::Crs{}, gt, tileSize, f);
 }
 
 /// The last integer k in [lo, hi) with pred(k), given pred(lo) and !pred(hi) and one change

@@ -39,17 +39,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 const double kA = GeographicLib::Constants::WGS84_a(), kF = GeographicLib::Constants::WGS84_f();
 const double kE2 = kF * (2 - kF), kB = kA * (1 - kF);
 
-// --- formulas, written apart from geo/Globe ------------------------------------------------------
+// --- formulas, written apart from geo/Globe (the radii: GlobeSupport.h) -------------------------
 
-double primeVertical(double latDeg) { return kA / std::sqrt(1 - kE2 * std::pow(std::sin(latDeg * kDeg), 2)); }
-double meridional(double latDeg) {
-  return kA * (1 - kE2) / std::pow(1 - kE2 * std::pow(std::sin(latDeg * kDeg), 2), 1.5);
-}
-/// Euler: the radius of curvature of the normal section in azimuth alpha.
-double eulerRadius(double latDeg, double azimuthDeg) {
-  const double c = std::cos(azimuthDeg * kDeg), s = std::sin(azimuthDeg * kDeg);
-  return 1 / (c * c / meridional(latDeg) + s * s / primeVertical(latDeg));
-}
 glm::dvec3 ecefFormula(double latDeg, double lonDeg, double h) {
   const double n = primeVertical(latDeg), p = latDeg * kDeg, l = lonDeg * kDeg;
   return {(n + h) * std::cos(p) * std::cos(l), (n + h) * std::cos(p) * std::sin(l), (n * (1 - kE2) + h) * std::sin(p)};
