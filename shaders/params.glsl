@@ -75,7 +75,7 @@ layout(std140, binding = 0) uniform Params {
   vec3 u_globeRight;
   int u_globe;
   vec3 u_globeUp;
-  float u_globePad0;
-  vec3 u_globeFwd;
-  float u_globePad1;
+  float u_curveE;  // the curved flat frame (traversal.glsl): 1 / 2N and 1 / 2M at the store's
+  vec3 u_globeFwd; // centre; the surface drops by (u_curveE dE^2 + u_curveN dN^2) t^2 along a
+  float u_curveN;  // unit local direction (dE, dN, dz); both 0: flat
 };

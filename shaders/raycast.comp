@@ -31,7 +31,9 @@ void main() {
     h = traverseGlobe(u_globeFwd + s.x * u_globeRight + s.y * u_globeUp);
   } else {
     vec3 d = vec3(dLocal.x / u_metresPerCell.x, -dLocal.y / u_metresPerCell.y, dLocal.z);
-    h = traverse(u_camFrac, d);
+    // The curved frame: z along the ray gains kappa t^2 (the surface's drop; 0 when flat).
+    float kappa = u_curveE * dLocal.x * dLocal.x + u_curveN * dLocal.y * dLocal.y;
+    h = traverse(u_camFrac, d, kappa);
   }
   float nan = uintBitsToFloat(0x7fc00000u);
   if (h.hit) {

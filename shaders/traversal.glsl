@@ -1,5 +1,8 @@
 // §3.3-3.4 single-pass traversal of the max pyramid: analytic box entry, top-down cell-precise
-// walk, descend on a hit above l_min, climb when the ray leaves the parent cell. On a grid that
+// walk, descend on a hit above l_min, climb when the ray leaves the parent cell. The curved
+// frame (issue 12, projected stores): the surface drops by s^2 / 2R with the horizontal distance
+// s from the camera, i.e. the ray's height above the frame's datum is z(t) = o.z + t d.z +
+// kappa t^2 (kappa = 0: flat), a convex parabola; the box tests use its minimum over a cell. On a grid that
 // spans 360 degrees of longitude (u_wrapCols = 360 degrees in columns) a ray leaving through the
 // west or east edge goes on in the next copy of the grid (x - u_wrapCols east of the east edge),
 // from the top level again, at most MAX_WRAPS times.
@@ -54,6 +57,38 @@ float exitYZ(vec3 o, vec3 d, vec3 lo, vec3 hi) {
   return tOut;
 }
 
+// The ray's height at t in the curved frame (kappa = 0: the straight line).
+float zAt(vec3 o, vec3 d, float kappa, float t) { return o.z + t * (d.z + kappa * t); }
+
+// The roots of kappa t^2 + b t + c = 0 (kappa > 0), r0 <= r1; false if none.
+bool parabolaRoots(float kappa, float b, float c, out float r0, out float r1) {
+  float disc = b * b - 4.0 * kappa * c;
+  if (disc < 0.0) return false;
+  float q = -0.5 * (b + (b >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+  float a0 = q / kappa, a1 = q != 0.0 ? c / q : 0.0;
+  r0 = min(a0, a1);
+  r1 = max(a0, a1);
+  return true;
+}
+
+// The curved frame's z slab: the first interval [tIn, tOut] (from t = 0) where the parabola is
+// between lo and hi; bottom: it ends under lo. False if it never is.
+bool curvedZSlab(vec3 o, vec3 d, float kappa, float lo, float hi, out float tIn, out float tOut, out bool bottom) {
+  float a0, a1, b0, b1;
+  bottom = false;
+  if (!parabolaRoots(kappa, d.z, o.z - hi, a0, a1) || a1 < 0.0) return false;  // never below the top
+  tIn = max(a0, 0.0);
+  tOut = a1;
+  if (parabolaRoots(kappa, d.z, o.z - lo, b0, b1)) {
+    if (b0 <= tIn && tIn < b1) tIn = b1;  // under the bottom at first (a camera below H_min)
+    if (b0 > tIn && b0 < tOut) {
+      tOut = b0;
+      bottom = true;
+    }
+  }
+  return tIn <= tOut;
+}
+
 // Level-l cell under point p (relative to the level-0 cell `base` of this copy of the grid),
 // clamped into the level grid. On a border, the cell the ray is entering (negative direction:
 // the lower one).
@@ -90,14 +125,31 @@ void climb(inout int l, inout ivec2 c, ivec2 prev, inout int lowFetches) {
 // ray's own position, small near the camera), from t = tStart on. Steps count on from `step`.
 // Returns true when the ray, not having hit, left this copy through its west or east edge
 // (where a wrapping grid goes on), with tStart = where.
-bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, inout int step) {
+bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, inout float tStart, inout Hit r, inout int step) {
   vec3 lo = vec3(-vec2(base), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - base), u_boxZ.y);
   // Where the ray leaves the box's x slab: computed as intersectBox does, so that "tOut is the
   // x exit" is an exact comparison.
   float txOut = d.x != 0.0 ? ((d.x > 0.0 ? hi.x : lo.x) - o.x) * (1.0 / d.x) : BIG;
   float tIn, tOut;
   bool zOut;
-  bool inBox = intersectBox(o, d, lo, hi, tIn, tOut, zOut);
+  bool inBox;
+  if (kappa > 0.0) {
+    // The x and y slabs as a straight ray's (a zero d.z inside the z slab), the z slab the
+    // parabola's.
+    float zIn, zOutT;
+    bool zBottom;
+    inBox = intersectBox(vec3(o.xy, lo.z), vec3(d.xy, 0.0), lo, hi, tIn, tOut, zOut) &&
+            curvedZSlab(o, d, kappa, lo.z, hi.z, zIn, zOutT, zBottom);
+    if (inBox) {
+      tIn = max(tIn, zIn);
+      zOut = zOutT <= tOut;
+      tOut = min(tOut, zOutT);
+      // Only the bottom counts as bottomOut below: a parabola leaving through the top rises.
+      zOut = zOut && zBottom;
+    }
+  } else {
+    inBox = intersectBox(o, d, lo, hi, tIn, tOut, zOut);
+  }
   tIn = max(tIn, tStart);  // a grid whose last column repeats the first overlaps the next copy
   if (!inBox || tIn > tOut) {
     // Past this copy without entering its box (above it, say, coming down beyond its edge): on
@@ -107,7 +159,7 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
   }
   // Leaving through the bottom face, z at t_out is H_min exactly: o.z + t_out * d.z rounds to
   // either side of it, and above it every box at H_min (sea level, flat ground) was missed.
-  bool bottomOut = zOut && d.z < 0.0;
+  bool bottomOut = zOut && (d.z < 0.0 || kappa > 0.0);
 
   // Direction sign bits (§3.3): bit 0 x, bit 1 y. dir = +1 / -1 per axis; zero axes never step.
   int signs = (d.x < 0.0 ? 1 : 0) | (d.y < 0.0 ? 2 : 0);
@@ -129,11 +181,21 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
     // z stays inside the DSM box, as it does in exact arithmetic: a ray leaving through the
     // bottom face then meets boxes at exactly H_min (sea level, flat ground) at z = H_min
     // instead of a rounding of o.z + t_out * d.z deciding it.
-    float zEn = clamp(o.z + t * d.z, lo.z, hi.z), zEx = clamp(o.z + tExit * d.z, lo.z, hi.z);
+    float zEn = clamp(zAt(o, d, kappa, t), lo.z, hi.z), zEx = clamp(zAt(o, d, kappa, tExit), lo.z, hi.z);
     zEx = bottomOut && tExit >= tOut ? lo.z : zEx;
-    if (min(zEn, zEx) <= h) {
-      if (zEn > h) t += (h - zEn) / d.z;  // enters through the top face (d.z < 0 here)
+    float zMin = min(zEn, zEx);
+    float tv = kappa > 0.0 ? -d.z / (2.0 * kappa) : -1.0;  // the parabola's lowest point
+    if (tv > t && tv < tExit) zMin = min(zMin, zAt(o, d, kappa, tv));
+    if (zMin <= h) {
+      if (zEn > h) {  // enters through the top face: where z(t) = h first
+        float r0, r1;
+        if (kappa > 0.0 && parabolaRoots(kappa, d.z, o.z - h, r0, r1))
+          t = clamp(r0, t, tExit);
+        else
+          t += (h - zEn) / d.z;  // d.z < 0 here
+      }
       vec3 p = o + t * d;
+      if (kappa > 0.0) p.z = clamp(zAt(o, d, kappa, t), lo.z, hi.z);  // the parabola's height there
       // l_min = max(l_low, l_opt) (§3.4); descend while l > l_min. Evaluated lazily: nothing at
       // level 0, no tile-map read when every tile is resident (l_low = 0), l_opt only if l_low
       // allows a descent.
@@ -157,9 +219,12 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
       // it gets the ray in the grid's own copy (o shifted by whole columns, base - u_camBase).
       vec3 shift = vec3(vec2(base - u_camBase), 0.0);
       float tr = t;
+      // Curved: the refinement gets the ray's tangent at t (within one cell the parabola is it to
+      // kappa L^2: under a millimetre for 90 m cells).
+      vec3 oR = vec3(o.xy, o.z - kappa * t * t), dR = vec3(d.xy, d.z + 2.0 * kappa * t);
       bool refined = u_refine == TC_REFINE_NONE ||
-                     (u_refine == TC_REFINE_LINEAR ? refineLinear(o + shift, d, l, c, h, t, tr)
-                                                   : refineBicubic(o + shift, d, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+                     (u_refine == TC_REFINE_LINEAR ? refineLinear(oR + shift, dR, l, c, h, t, tr)
+                                                   : refineBicubic(oR + shift, dR, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
       // Never a refined hit beyond the store's edge (where the samples outside the grid are
       // stand-ins): there the box hit, on the edge wall, stands.
       vec2 q = o.xy + tr * d.xy;
@@ -167,7 +232,7 @@ bool traverseCopy(vec3 o, vec3 d, ivec2 base, inout float tStart, inout Hit r, i
       if (refined) {
         r.hit = true;
         r.t = tr;
-        r.p = (tr == t ? p : o + tr * d) + shift;
+        r.p = (tr == t ? p : oR + tr * dR) + shift;
         r.wrapCols = -shift.x;
         r.level = l;
         r.cell = c;
@@ -209,12 +274,12 @@ Hit noHit() {
   return r;
 }
 
-Hit traverse(vec3 o, vec3 d) {
+Hit traverse(vec3 o, vec3 d, float kappa) {
   Hit r = noHit();
   int step = 0;
   float tStart = 0.0;
   ivec2 base = u_camBase;
-  for (int wrap = 0; traverseCopy(o, d, base, tStart, r, step) && u_wrapCols > 0 && wrap < MAX_WRAPS; ++wrap)
+  for (int wrap = 0; traverseCopy(o, d, kappa, base, tStart, r, step) && u_wrapCols > 0 && wrap < MAX_WRAPS; ++wrap)
     base.x += d.x > 0.0 ? -u_wrapCols : u_wrapCols;  // east of the east edge is x - u_wrapCols
   return r;
 }

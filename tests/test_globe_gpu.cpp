@@ -11,6 +11,7 @@
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/Geodesic.hpp>
 
+#include "app/reference/CurvedCaster.h"
 #include "app/reference/GlobeCaster.h"
 #include "app/render/CameraGround.h"
 #include "app/render/GlobeFrame.h"
@@ -18,6 +19,7 @@
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Globe.h"
+#include "tests/GlobeSupport.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
@@ -306,16 +308,135 @@ TEST_F(GlobeGpu, TheOverviewOfAGlobalStoreIsTheWholeGlobe) {
   EXPECT_LT(2 * halfExtentPx(f, false), 0.95 * o.height);
 }
 
-TEST_F(GlobeGpu, AProjectedStoreRefusesTheGlobe) {
+TEST_F(GlobeGpu, TheCurvedFrameMatchesTheExactSphereReferenceOnOlinda) {
+  // The curved flat frame (traversal.glsl's parabola, --earth globe on a UTM store: curved for
+  // every frame) against app/reference/CurvedCaster (exact sphere, written independently), on
+  // the real Olinda store at the exact LOD (the reference's rule), and the flat reference for
+  // scale: where the curvature matters the flat answer is further off.
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
+  const geo::Georef g = store.manifest().georef();
+  const reference::HeightPyramid pyr(store);
+  struct View {
+    const char* name;
+    geo::CameraPose pose;
+    double scale;
+  };
+  const View views[] = {{"2500 m, pitch -20", {-8.07, -34.87, 2500, 10, -20, 0}, 1},
+                        {"grazing, 120 m", {-8.06, -34.88, 120, 20, -0.6, 0}, 1},
+                        {"grazing x5", {-8.06, -34.88, 300, 30, -1.5, 0}, 5},
+                        {"down, 14 km", {-7.995, -34.871, 14000, 0, -90, 0}, 1}};
+  const int w = 160, h = 120;
+  for (const View& v : views) {
+    SCOPED_TRACE(v.name);
+    render::RenderOptions o;
+    o.earth = render::EarthModel::Globe;
+    o.lod = render::LodMode::Exact;
+    o.heightScale = v.scale;
+    o.width = w;
+    o.height = h;
+    render::RayCaster caster(store, o);
+    const geo::Camera cam = geo::makeCamera(g, v.pose, o.fovDeg, w, h);
+    ASSERT_EQ(caster.frameModel(cam), render::FrameModel::Curved);
+    const render::Frame f = caster.render(cam);
+    const reference::Pinhole pin = reference::Pinhole::fromPose(g, v.pose, o.fovDeg, w, h);
+    reference::CastOptions co;
+    co.lod = reference::LodRule::Exact;
+    co.heightScale = v.scale;
+    int maskSame = 0, both = 0, cellSame = 0, near = 0, flatMaskSame = 0, flatCellSame = 0, flatBoth = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * size_t(w) + size_t(x);
+        const bool gpu = f.info[4 * i + 2] == 1.0f;
+        const reference::CastHit c = reference::castCurvedPixel(pyr, pin, x, y, co);
+        const reference::CastHit fl = reference::castPixel(pyr, pin, x, y, co);
+        maskSame += gpu == c.hit;
+        flatMaskSame += fl.hit == c.hit;
+        auto sameCell = [&](const reference::CastHit& a, double col, double row) {
+          return std::floor(a.col) == std::floor(col) && std::floor(a.row) == std::floor(row);
+        };
+        if (gpu && c.hit) {
+          ++both;
+          cellSame += sameCell(c, double(f.hit[4 * i]), double(f.hit[4 * i + 1]));
+          near += std::hypot(c.col - double(f.hit[4 * i]), c.row - double(f.hit[4 * i + 1])) <= 1.0;
+        }
+        if (fl.hit && c.hit) {
+          ++flatBoth;
+          flatCellSame += sameCell(c, fl.col, fl.row);
+        }
+      }
+    const double n = double(w * h);
+    std::printf("%-18s curved GPU vs exact sphere: mask %.2f %%, within a cell %.2f %%, same cell %.2f %% of %d | "
+                "flat reference: mask %.2f %%, same cell %.2f %%\n",
+                v.name, 100 * maskSame / n, 100.0 * near / std::max(both, 1), 100.0 * cellSame / std::max(both, 1), both,
+                100 * flatMaskSame / n, 100.0 * flatCellSame / std::max(flatBoth, 1));
+    EXPECT_GE(maskSame / n, 0.995);
+    EXPECT_GE(double(near) / std::max(both, 1), 0.99);
+    EXPECT_GT(both, 500);
+  }
+}
+
+TEST_F(GlobeGpu, InTheCurvedFrameTheSeaHorizonIsAtTheDepressionAngle) {
+  // SYNTHETIC: a flat sea (height 0) on UTM 32N, 2048 x 2048 cells of 200 m (410 km across, 49.6 N).
+  // From h above it, looking north with the view's centre aimed at the geometric horizon
+  // (depression acos(R / (R + h)), R the meridional radius there), the first sea row is the
+  // image's middle within 0.5 px; the flat frame puts it at the store's edge instead.
+  test::TempDir dir;
+  const int64_t n = 2048;
+  const geo::GeoTransform gt{400000 - 204800, 200, 5500000 + 204800, -200};
+  test::GridSource src(n, n, geo::Crs::utm(32, true, "UTM 32N"), gt, std::vector<float>(size_t(n * n), 0.0f));
+  clipmap::BuildOptions bo;
+  bo.tileSize = 256;
+  clipmap::buildStore(src, dir / "sea", bo);
+  const clipmap::Store store = clipmap::Store::open(dir / "sea");
+  const geo::Georef g = store.manifest().georef();
+  const geo::LatLon centre = g.gridToGeo({double(n) / 2, double(n) / 2});
+  const double R = geo::meridionalRadiusM(centre.latDeg);
+  const int w = 9, h = 1001;  // 0.002 degrees a pixel
+  const double fov = 2.0;
+  for (double alt : {300.0, 1000.0, 3000.0}) {
+    SCOPED_TRACE(::testing::Message() << alt << " m");
+    const double dep = std::acos(R / (R + alt)) * 180 / kPi;
+    const geo::CameraPose pose{centre.latDeg, centre.lonDeg, alt, 0, -dep, 0};
+    int rowCurved = -1, rowFlat = -1;
+    for (render::EarthModel e : {render::EarthModel::Auto, render::EarthModel::Flat}) {
+      render::RenderOptions o;
+      o.earth = e;
+      o.lod = render::LodMode::Exact;
+      o.width = w;
+      o.height = h;
+      o.fovDeg = fov;
+      render::RayCaster caster(store, o);
+      const geo::Camera cam = geo::makeCamera(g, pose, fov, w, h);
+      EXPECT_EQ(caster.frameModel(cam), e == render::EarthModel::Auto ? render::FrameModel::Curved : render::FrameModel::Flat);
+      const render::Frame f = caster.render(cam);
+      int first = -1;
+      for (int y = 0; y < h && first < 0; ++y)
+        if (hitAt(f, w / 2, y)) first = y;
+      (e == render::EarthModel::Auto ? rowCurved : rowFlat) = first;
+    }
+    // The middle row's centre is the view's centre: rows above it look above the horizon.
+    const double pixelDeg = fov / h;
+    std::printf("SYNTHETIC sea, %.0f m: horizon depression %.4f deg; curved first sea row %d (middle %d), flat %d\n",
+                alt, dep, rowCurved, h / 2, rowFlat);
+    EXPECT_LE(std::abs(rowCurved - h / 2), 1) << "within a pixel of the middle row";
+    EXPECT_LT(rowFlat, h / 2 - int(0.5 * dep / pixelDeg)) << "flat: the horizon is the store's edge, far higher";
+  }
+}
+
+TEST_F(GlobeGpu, OnAProjectedStoreTheGlobeIsTheCurvedFrame) {
+  // --earth globe on a UTM store: no ECEF wedges (its cells are not lat/lon), the store's frame
+  // curved as the ellipsoid for every frame.
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
   render::RenderOptions o;
   o.earth = render::EarthModel::Globe;
-  try {
-    render::RayCaster caster(store, o);
-    FAIL() << "a UTM store cast on the globe";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("geographic store"), std::string::npos) << e.what();
-  }
+  o.width = 32;
+  o.height = 24;
+  render::RayCaster caster(store, o);
+  const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {-8.0084, -34.875, 300, 0, -90, 0}, 50, 32, 24);
+  EXPECT_EQ(caster.frameModel(cam), render::FrameModel::Curved);
+  EXPECT_FALSE(render::castOnGlobe(o, store.manifest().georef()));
+  const render::Frame f = caster.render(cam);
+  EXPECT_TRUE(hitAt(f, 16, 12));
 }
 
 }  // namespace

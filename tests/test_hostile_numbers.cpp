@@ -216,7 +216,8 @@ TEST(HostileNumbers, UtmFramesReachBeyondTheZoneAndAgreeWithGeographicLibInside)
 TEST(HostileNumbers, RenderOutsideTheUtmZoneIsAViewOrAOneLineError) {
   test::TempDir tmp;
   const std::string store = "'" + olinda() + "'";
-  // 7 degrees west of the zone's meridian, looking north at nothing: a valid, empty view.
+  // 7 degrees west of the zone's meridian, looking north at nothing: a valid, empty view (flat:
+  // --earth auto, every ray looks 20 degrees down or more, so nothing 9 km away is in view).
   test::CmdResult r = test::runTerracast("render " + store + " --camera -8,-40,3000,0,-45 --size 16x16 -o a.png",
                                          tmp.path());
   EXPECT_EQ(r.rc, 0) << r.err;

@@ -164,17 +164,29 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   EXPECT_NE(model_->caster()->display().describe().find("gamma22"), std::string::npos);
 }
 
-// The earth model: auto (the default) is the flat frame on the UTM store, `set earth globe` is
-// refused there in one line with nothing changed; on a geographic store (SRTM3) auto is the
-// globe, and `set earth flat` / `set earth auto` switch it.
-TEST_F(ScriptTest, EarthGlobeNeedsAGeographicStore) {
+// The earth model: on the UTM store auto is the flat frame, curved where that would be half a
+// pixel off, and `set earth globe` is the curved frame always (the camera stays in the store's
+// frame); on a geographic store (SRTM3) auto is the globe, and `set earth flat` switches it.
+TEST_F(ScriptTest, EarthModelsOnAProjectedAndAGeographicStore) {
   EXPECT_EQ(model_->option("earth"), "auto");
   EXPECT_FALSE(model_->onGlobe());
-  Ran r = run({"set earth globe"});
-  EXPECT_TRUE(r.failed);
-  EXPECT_NE(r.err.find("--earth globe: needs a geographic store"), std::string::npos) << r.err;
-  EXPECT_EQ(model_->option("earth"), "auto");
-  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Flat);
+  EXPECT_EQ(model_->caster()->options().earth, render::EarthModel::Auto);
+  EXPECT_EQ(model_->caster()->frameModel(model_->camera()), render::FrameModel::Flat);  // 64 x 48: 0.03 px
+  model_->resize(1920, 1080);
+  model_->setPose({-8.0084, -34.875, 300, 0, -90, 0});  // straight down: nothing 400 m away is in view
+  EXPECT_EQ(model_->caster()->frameModel(model_->camera()), render::FrameModel::Flat);
+  model_->setPose({-7.98, -34.85, 2500, 0, -5, 0});  // in a corner: the other is 14 km away, 1.3 px
+  EXPECT_EQ(model_->caster()->frameModel(model_->camera()), render::FrameModel::Curved);
+  Ran r = run({"set earth globe", "get earth"});
+  EXPECT_FALSE(r.failed) << r.err;
+  EXPECT_EQ(r.out, "earth=globe\n");
+  EXPECT_FALSE(model_->onGlobe());
+  model_->setPose({-8.0084, -34.875, 300, 0, -90, 0});
+  EXPECT_EQ(model_->caster()->frameModel(model_->camera()), render::FrameModel::Curved);
+  r = run({"set earth flat"});
+  EXPECT_FALSE(r.failed) << r.err;
+  model_->setPose({-8.0084, -34.875, 2500, 0, -5, 0});
+  EXPECT_EQ(model_->caster()->frameModel(model_->camera()), render::FrameModel::Flat);
   const clipmap::Store srtm3 = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
   render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
   ro.width = 64;

@@ -79,8 +79,8 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
       TC_MEMBER(shade),       TC_MEMBER(hasColor),
       TC_MEMBER(colorWrap),   TC_MEMBER(wrapCols),
       TC_MEMBER(globeRight),  TC_MEMBER(globe),
-      TC_MEMBER(globeUp),     TC_MEMBER(globePad0),
-      TC_MEMBER(globeFwd),    TC_MEMBER(globePad1),
+      TC_MEMBER(globeUp),     TC_MEMBER(curveE),
+      TC_MEMBER(globeFwd),    TC_MEMBER(curveN),
       {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
 #undef TC_MEMBER
   for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);

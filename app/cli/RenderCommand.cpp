@@ -89,7 +89,7 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
     }
     std::printf("%s: %dx%d, earth %s, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
                 a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
-                render::toString(caster.options().earth), render::toString(ro.lod),
+                render::toString(caster.frameModel(cam)), render::toString(ro.lod),
                 100.0 * double(hits) / double(n), steps / double(n), gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs,
                 ctx.renderer().c_str());
   }

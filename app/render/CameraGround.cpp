@@ -32,7 +32,7 @@ geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, 
                          double pitchDeg, const RenderOptions& o, const std::string& what) {
   const geo::Georef georef = store.manifest().georef();
   const glm::dvec3 target = store.placeOnGround(place, o.heightScale, what);
-  if (earthFor(o, georef) == EarthModel::Globe)
+  if (castOnGlobe(o, georef))
     return geo::lookAtGlobe({place.latDeg, place.lonDeg, target.z}, rangeM, headingDeg, pitchDeg);
   return geo::lookAtPose(georef, target, rangeM, headingDeg, pitchDeg);
 }
@@ -48,7 +48,7 @@ geo::CameraPose overviewPose(const clipmap::Store& store, const RenderOptions& o
   const double extent = std::max(double(georef.width()) * georef.metresPerColumn(),
                                  double(georef.height()) * georef.metresPerRow());
   const double fitRange = 0.9 * extent / std::tan(halfNarrow) / 2;
-  if (earthFor(o, georef) != EarthModel::Globe) return geo::lookAtPose(georef, centre, fitRange, 0, -90);
+  if (!castOnGlobe(o, georef)) return geo::lookAtPose(georef, centre, fitRange, 0, -90);
   const double a = geo::wgs84EquatorialRadiusM();
   const double globeRange = a / std::sin(0.9 * halfNarrow) - a;  // the disc's edge at 90 % of the half angle
   const geo::LatLon mid = georef.gridToGeo({centre.x, centre.y});

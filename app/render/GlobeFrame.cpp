@@ -13,9 +13,64 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 
 EarthModel earthFor(const RenderOptions& o, const geo::Georef& georef) {
-  if (o.earth != EarthModel::Auto) return o.earth;
+  if (o.earth != EarthModel::Auto || georef.crs().kind != geo::CrsKind::Geographic) return o.earth;
+  return o.refine == RefineMode::None ? EarthModel::Globe : EarthModel::Flat;
+}
+
+bool castOnGlobe(const RenderOptions& o, const geo::Georef& georef) {
+  return georef.crs().kind == geo::CrsKind::Geographic && earthFor(o, georef) == EarthModel::Globe;
+}
+
+const char* toString(FrameModel m) {
+  static constexpr const char* kNames[] = {"flat", "curved", "globe"};
+  return kNames[std::clamp(int(m), 0, 2)];
+}
+
+namespace {
+double centreLatitudeDeg(const geo::Georef& g) {
+  try {
+    return g.gridToGeo({double(g.width()) / 2, double(g.height()) / 2}).latDeg;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+}  // namespace
+
+glm::dvec2 curvatureCoefficients(const geo::Georef& georef) {
+  const double lat = centreLatitudeDeg(georef);
+  return {0.5 / geo::primeVerticalRadiusM(lat), 0.5 / geo::meridionalRadiusM(lat)};
+}
+
+double flatFrameErrorPx(const geo::Georef& g, double hMinM, double hMaxM, const geo::Camera& cam) {
+  double d = 0;
+  for (double col : {0.0, double(g.width())})
+    for (double row : {0.0, double(g.height())})
+      for (double z : {hMinM, hMaxM}) {
+        const glm::dvec3 rel{(col - cam.posGrid.x) * g.metresPerColumn(), (cam.posGrid.y - row) * g.metresPerRow(),
+                             z - cam.posGrid.z};
+        d = std::max(d, std::sqrt(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z));
+      }
+  // Looking down with no ray at or above the horizon, nothing is seen beyond where the highest
+  // ray meets the box's bottom: (z - H_min) / sin(-its elevation).
+  double elevMax = -1;
+  for (double sx : {-1.0, 0.0, 1.0})
+    for (double sy : {-1.0, 0.0, 1.0}) {
+      if (sx == 0 && sy == 0) continue;
+      const glm::dvec3 r = cam.forward + sx * cam.tanHalfFovY() * cam.aspect() * cam.right + sy * cam.tanHalfFovY() * cam.up;
+      elevMax = std::max(elevMax, r.z / std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z));
+    }
+  if (elevMax < 0 && cam.posGrid.z > hMinM) d = std::min(d, (cam.posGrid.z - hMinM) / -elevMax);
+  const double lat = centreLatitudeDeg(g);
+  const double r = std::min(geo::meridionalRadiusM(lat), geo::primeVerticalRadiusM(lat));
+  const double pixelAngle = 2.0 * cam.tanHalfFovY() / double(cam.height);
+  return d / (2.0 * r) / pixelAngle;
+}
+
+FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam) {
   const bool geographic = georef.crs().kind == geo::CrsKind::Geographic;
-  return geographic && o.refine == RefineMode::None ? EarthModel::Globe : EarthModel::Flat;
+  if (earth == EarthModel::Globe) return geographic ? FrameModel::Globe : FrameModel::Curved;
+  if (earth == EarthModel::Flat) return FrameModel::Flat;
+  return flatFrameErrorPx(georef, hMinM, hMaxM, cam) < 0.5 ? FrameModel::Flat : FrameModel::Curved;
 }
 
 GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {
@@ -35,8 +90,7 @@ GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {
 
 std::vector<double> globeBuffer(const geo::Georef& georef) {
   if (georef.crs().kind != geo::CrsKind::Geographic)
-    throw Error("--earth globe: needs a geographic store (this one is " + georef.crs().describe() +
-                "); use --earth flat");
+    throw Error("the globe's edge buffer: needs a geographic store (this one is " + georef.crs().describe() + ")");
   const double a = geo::wgs84EquatorialRadiusM(), b = geo::wgs84PolarRadiusM(), e2 = geo::wgs84EccentricitySq();
   const int64_t w = georef.width(), h = georef.height();
   std::vector<double> out;

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "app/render/RenderOptions.h"
@@ -13,10 +14,36 @@
 
 namespace tc::render {
 
-/// The model a store is cast with: o.earth unless it is auto, which is the globe for a
-/// geographic store and the flat frame for a projected one, or for a geographic store rendered
-/// with --refine (refinement is not on the globe yet: the flat frame keeps what was asked for).
+/// The model a store is cast with. A geographic store: o.earth unless it is auto, which is the
+/// globe, or the flat frame with --refine (refinement is not on the globe yet: the flat frame
+/// keeps what was asked for). A projected store: as asked; there globe means the flat frame
+/// curved as the ellipsoid always, auto curved where the curvature would move a pixel (frameModel).
 EarthModel earthFor(const RenderOptions& o, const geo::Georef& georef);
+
+/// Whether a store is cast on the globe (a geographic store, earthFor globe): then the camera
+/// moves in ECEF (goto, the overview, the viewer's navigation).
+bool castOnGlobe(const RenderOptions& o, const geo::Georef& georef);
+
+/// What one frame is cast with: the store's flat frame, that frame curved as the ellipsoid
+/// (shaders/traversal.glsl: along a ray the surface drops by s^2 / 2R at horizontal distance s,
+/// R Euler's radius of the ray's azimuth at the store's centre), or the globe.
+enum class FrameModel { Flat = 0, Curved = 1, Globe = 2 };
+const char* toString(FrameModel m);
+
+/// The error (pixels) of casting this camera's frame flat: the sagitta d^2 / 2R of the farthest
+/// corner of the store's box (heights hMinM..hMaxM, scaled), seen from d away (d / 2R radians),
+/// over the angle of a pixel; R the smaller of the radii at the store's centre; where every ray of
+/// the view points down, d is at most the highest ray's distance to the box's bottom. An upper
+/// bound.
+double flatFrameErrorPx(const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam);
+/// The frame's model for `earth` as earthFor resolved it: the globe (geographic, globe), flat
+/// (flat, or auto where flatFrameErrorPx < 0.5), else curved.
+FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam);
+
+/// The curvature coefficients of shaders/traversal.glsl (u_curveE, u_curveN): 1 / 2N and 1 / 2M
+/// at the store's centre, so that the drop along a unit local direction (dE, dN, dz) is
+/// (curveE dE^2 + curveN dN^2) t^2.
+glm::dvec2 curvatureCoefficients(const geo::Georef& georef);
 
 /// A camera's position and axes in ECEF (metres, unit vectors): the local frame's axes (x east,
 /// y north, z up at the camera's latitude and longitude; grid north is true north on a

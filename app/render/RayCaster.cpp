@@ -56,7 +56,7 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
 }
 
 void RayCaster::ensureGlobe(EarthModel earth) {
-  if (earth != EarthModel::Globe || globeBuffer_) return;
+  if (earth != EarthModel::Globe || globeBuffer_ || store_.manifest().crs.kind != geo::CrsKind::Geographic) return;
   const std::vector<double> data = globeBuffer(store_.manifest().georef());  // throws for a projected store
   glCreateBuffers(1, &globeBuffer_);
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
@@ -108,7 +108,7 @@ uint64_t RayCaster::bytesUploaded() const { return heights_->bytesUploaded() + (
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
   const EarthModel earth = earthFor(o, store_.manifest().georef());
-  ensureGlobe(earth);  // first: a refused globe leaves the options as they were
+  ensureGlobe(earth);
   opt_ = o;
   opt_.earth = earth;
   if (cmapChanged) uploadColormap();
@@ -244,7 +244,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   display_->bind(program_.get(), 4);
   params_.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
-  if (opt_.earth == EarthModel::Globe) {
+  if (frameModel(cam) == FrameModel::Globe) {
     // The camera in double (globe.glsl's g_cam): the only per-frame part of the buffer.
     const GlobeFrame g = globeFrame(store_.manifest().georef(), cam);
     const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};

@@ -14,6 +14,7 @@
 
 #include "app/render/DisplayTransform.h"
 #include "app/render/GlObjects.h"
+#include "app/render/GlobeFrame.h"
 #include "app/render/GpuLayer.h"
 #include "app/render/RenderOptions.h"
 #include "app/render/ShaderParams.h"
@@ -71,8 +72,11 @@ class RayCaster {
   const clipmap::ClipmapCache* cache() const { return heights_->cache(); }
 
   void setOptions(const RenderOptions& o);
-  /// The options as given, but earth: the model used (earthFor: never auto).
+  /// The options as given, but earth as earthFor resolved it (auto only on a projected store).
   const RenderOptions& options() const { return opt_; }
+  /// The model a frame of `cam` is cast with (render::frameModel: on a projected store with
+  /// --earth auto, curved where the flat frame would be half a pixel off).
+  FrameModel frameModel(const geo::Camera& cam) const;
   const clipmap::ResidencyPlan& plan() const { return heights_->plan(); }
   /// Tiles that failed to load (unreadable or checksum mismatch); rendered from a coarser level.
   const std::set<clipmap::TileKey>& failedTiles() const { return heights_->failedTiles(); }

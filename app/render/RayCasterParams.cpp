@@ -35,6 +35,11 @@ void RayCaster::uploadColormap() {
   cmapAbove_ = cm.above;
 }
 
+FrameModel RayCaster::frameModel(const geo::Camera& cam) const {
+  const clipmap::Manifest& m = store_.manifest();
+  return render::frameModel(opt_.earth, m.georef(), m.hMinM * opt_.heightScale, m.hMaxM * opt_.heightScale, cam);
+}
+
 ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   const clipmap::Manifest& m = store_.manifest();
   ShaderParams p;
@@ -42,12 +47,17 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.heightScale = float(opt_.heightScale);
   p.boxZ = {float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
   p.wrapCols = int(m.georef().wrapColumns());
-  if (opt_.earth == EarthModel::Globe) {
+  const FrameModel model = frameModel(cam);
+  if (model == FrameModel::Globe) {
     const GlobeFrame g = globeFrame(m.georef(), cam);
     p.globe = 1;
     p.globeRight = toFloat(g.rightEcef);
     p.globeUp = toFloat(g.upEcef);
     p.globeFwd = toFloat(g.forwardEcef);
+  } else if (model == FrameModel::Curved) {
+    const glm::dvec2 k = curvatureCoefficients(m.georef());
+    p.curveE = float(k.x);
+    p.curveN = float(k.y);
   }
   // Host doubles, GPU floats relative to the camera's integer cell (DESIGN.md).
   const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);

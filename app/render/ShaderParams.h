@@ -76,9 +76,9 @@ struct ShaderParams {
   glm::vec3 globeRight{0};  ///< the camera's axes in ECEF (globe.glsl)
   int32_t globe = 0;        ///< bool: the ellipsoidal traversal
   glm::vec3 globeUp{0};
-  float globePad0 = 0;
+  float curveE = 0;  ///< the curved flat frame (traversal.glsl): 1 / 2N, 0 = flat
   glm::vec3 globeFwd{0};
-  float globePad1 = 0;
+  float curveN = 0;  ///< 1 / 2M
 };
 
 // std140 offsets, as params.glsl lays them out.

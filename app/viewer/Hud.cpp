@@ -94,8 +94,9 @@ void Hud::stats(ViewerModel& model, const render::FrameTiming& last) {
   ImGui::PlotLines("##ms", frameMs_.data(), int(frameMs_.size()), int(frameIdx_), "frame ms", 0.f, 40.f,
                    ImVec2(230, 30));
   // The earth model this frame used (--earth auto resolves per store: docs/GLOBE.md).
-  ImGui::Text("earth %s%s", model.onGlobe() ? "globe (WGS84)" : "flat",
-              model.options().earth == render::EarthModel::Auto ? " (auto)" : "");
+  if (const render::RayCaster* rc = model.caster())
+    ImGui::Text("earth %s%s", render::toString(rc->frameModel(model.camera())),
+                model.options().earth == render::EarthModel::Auto ? " (auto)" : "");
   if (const clipmap::ClipmapCache* c = model.caster() ? model.caster()->cache() : nullptr) {
     ImGui::Text("tiles %zu GPU, %zu RAM, %zu loading", c->tilesResident(), c->tilesInRam(), last.residency.pending);
     ImGui::Text("RAM %.1f MiB  VRAM %.1f MiB",

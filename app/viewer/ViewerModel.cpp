@@ -96,7 +96,7 @@ void ViewerModel::resize(int width, int height) {
 
 geo::Camera ViewerModel::camera() const { return geo::makeCamera(georef_, pose_, ro_.fovDeg, ro_.width, ro_.height); }
 
-bool ViewerModel::onGlobe() const { return render::earthFor(ro_, georef_) == render::EarthModel::Globe; }
+bool ViewerModel::onGlobe() const { return render::castOnGlobe(ro_, georef_); }
 
 void ViewerModel::overview() { pose_ = render::overviewPose(store_, ro_); }
 
