@@ -423,6 +423,33 @@ TEST_F(GlobeGpu, InTheCurvedFrameTheSeaHorizonIsAtTheDepressionAngle) {
   }
 }
 
+TEST_F(GlobeGpu, AGotoInTheCurvedFrameLandsOnThePlace) {
+  // Olinda (UTM), --earth globe (curved): a goto from 30 km at pitch -10 aims where the place
+  // appears (its drop s^2/2R = 68 m lower); the centre ray hits the place's cell at the range.
+  // Aimed with the flat geometry it would land ~390 m (4 cells) beyond.
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
+  const geo::Georef g = store.manifest().georef();
+  render::RenderOptions o;
+  o.earth = render::EarthModel::Globe;
+  o.lod = render::LodMode::Exact;
+  o.width = 65;
+  o.height = 65;
+  render::RayCaster caster(store, o);
+  for (double heading : {0.0, 90.0, 225.0}) {
+    SCOPED_TRACE(heading);
+    const geo::LatLon place{-8.0084, -34.875};
+    const geo::CameraPose pose = render::gotoPose(store, place, 30000, heading, -10, o, "goto");
+    const geo::Camera cam = geo::makeCamera(g, pose, o.fovDeg, o.width, o.height);
+    ASSERT_EQ(caster.frameModel(cam), render::FrameModel::Curved);
+    const render::Frame f = caster.render(cam);
+    const size_t i = size_t(32) * 65 + 32;
+    ASSERT_EQ(f.info[4 * i + 2], 1.0f);
+    const glm::dvec2 want = g.geoToGrid(place);
+    EXPECT_LT(std::hypot(double(f.hit[4 * i]) - want.x, double(f.hit[4 * i + 1]) - want.y), 0.05);
+    EXPECT_NEAR(double(f.hit[4 * i + 3]), 30000, 1.0);
+  }
+}
+
 TEST_F(GlobeGpu, OnAProjectedStoreTheGlobeIsTheCurvedFrame) {
   // --earth globe on a UTM store: no ECEF wedges (its cells are not lat/lon), the store's frame
   // curved as the ellipsoid for every frame.

@@ -34,7 +34,20 @@ geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, 
   const glm::dvec3 target = store.placeOnGround(place, o.heightScale, what);
   if (castOnGlobe(o, georef))
     return geo::lookAtGlobe({place.latDeg, place.lonDeg, target.z}, rangeM, headingDeg, pitchDeg);
-  return geo::lookAtPose(georef, target, rangeM, headingDeg, pitchDeg);
+  const geo::CameraPose flat = geo::lookAtPose(georef, target, rangeM, headingDeg, pitchDeg);
+  const geo::Camera cam = geo::makeCamera(georef, flat, o.fovDeg, o.width, o.height);
+  const clipmap::Manifest& m = store.manifest();
+  if (frameModel(earthFor(o, georef), georef, m.hMinM * o.heightScale, m.hMaxM * o.heightScale, cam) !=
+      FrameModel::Curved)
+    return flat;
+  // The curved frame: the place appears lower by its drop at the camera's horizontal distance
+  // (range cos(pitch)); aim at where it appears, so the bent line of sight meets it.
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const glm::dvec2 k = curvatureCoefficients(georef);
+  const double s = rangeM * std::cos(pitchDeg * kDeg);
+  const double gridHeading = (headingDeg - georef.gridConvergenceDeg(place)) * kDeg;
+  const double drop = s * s * (k.x * std::pow(std::sin(gridHeading), 2) + k.y * std::pow(std::cos(gridHeading), 2));
+  return geo::lookAtPose(georef, {target.x, target.y, target.z - drop}, rangeM, headingDeg, pitchDeg);
 }
 
 geo::CameraPose overviewPose(const clipmap::Store& store, const RenderOptions& o) {

@@ -28,7 +28,8 @@ std::string liftAboveGround(const clipmap::Store& store, geo::CameraPose& pose, 
 /// (Store::placeOnGround, its tc::Error "WHAT: PLACE is outside STORE") on the screen centre from
 /// `rangeM` metres, the line of sight arriving with true heading and pitch. On the globe
 /// (earthFor(o)) exact in ECEF (geo::lookAtGlobe: the antimeridian and the poles are no
-/// seam); in the flat frame geo::lookAtPose.
+/// seam); in the flat frame geo::lookAtPose, and where that frame is curved (frameModel) aimed at
+/// where the place appears, its drop s^2/2R lower.
 geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, double rangeM, double headingDeg,
                          double pitchDeg, const RenderOptions& o, const std::string& what);
 
