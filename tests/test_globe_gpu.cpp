@@ -102,17 +102,27 @@ TEST_F(GlobeGpu, PolesAndTheAntimeridianGiveNoNanAndSeeTerrain) {
 // reference (app/reference/GlobeCaster) finds: hit masks >= 99.5 %, positions within a cell of
 // the coarser of the two hit levels for >= 99 % of the pixels both hit.
 struct Agreement {
-  int pixels = 0, mask = 0, both = 0, within = 0, gpuHits = 0, refHits = 0;
+  int pixels = 0, mask = 0, both = 0, within = 0, gpuHits = 0, refHits = 0, levelEqual = 0, coarse = 0;
 };
 
+// stream: the caster streams (2 x 2 active tiles a level, 3 x 3 clip areas) and settles first;
+// the reference gets the cache's tile map (l_low per level-0 tile).
 Agreement compareWithReference(const clipmap::Store& store, const reference::HeightPyramid& pyr,
-                               const geo::CameraPose& pose, reference::LodRule lod, int w, int h) {
+                               const geo::CameraPose& pose, reference::LodRule lod, int w, int h,
+                               bool stream = false) {
   const double fovDeg = 50;
   render::RenderOptions o;
   o.earth = render::EarthModel::Globe;
   o.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
+  if (stream) {
+    o.streaming = true;
+    o.clip.activeTiles = 2;
+    o.clip.clipTiles = 3;
+    o.clip.workers = 2;
+  }
   render::RayCaster caster(store, o);
   const geo::Camera flat = geo::makeCamera(store.manifest().georef(), pose, fovDeg, w, h);
+  if (stream) caster.settle(flat);
   const render::Frame f = caster.render(flat);
   const geo::GlobeCamera cam = geo::makeGlobeCamera(pose, fovDeg, w, h);
   const render::GlobeFrame g = render::globeFrame(store.manifest().georef(), flat);
@@ -121,6 +131,7 @@ Agreement compareWithReference(const clipmap::Store& store, const reference::Hei
             1e-9);
   reference::CastOptions co;
   co.lod = lod;
+  if (stream) co.lLow = caster.cache()->plan().lLow;
   Agreement a;
   const double wrap = double(store.manifest().georef().wrapColumns());
   for (int y = 0; y < h; ++y)
@@ -134,6 +145,8 @@ Agreement compareWithReference(const clipmap::Store& store, const reference::Hei
       a.refHits += r.hit;
       if (!(gh && r.hit)) continue;
       ++a.both;
+      a.levelEqual += int(f.info[4 * i]) == r.level;
+      a.coarse += r.level > 0;
       const double cell = std::exp2(std::max(double(f.info[4 * i]), double(r.level)));
       double dc = std::abs(double(f.hit[4 * i]) - r.col);
       if (wrap > 0) dc = std::min(dc, std::abs(dc - wrap));
@@ -183,6 +196,27 @@ TEST_F(GlobeGpu, ARegionalStoreMatchesTheReferenceFromAboveAndFromOutside) {
     EXPECT_GE(double(a.mask), 0.995 * a.pixels);
     EXPECT_GE(double(a.within), 0.99 * a.both);
     EXPECT_GT(a.refHits, 0);
+  }
+}
+
+// Streaming on the globe: with 2 x 2 active tiles a level much of a wide view can only be served
+// above level 0; settled, the GPU stops at the levels the reference finds for the cache's tile
+// map, and the masks and positions agree as for a resident store.
+TEST_F(GlobeGpu, StreamingMatchesTheReferenceWithTheCachesTileMap) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const reference::HeightPyramid pyr(store);
+  for (const geo::CameraPose& pose : {geo::CameraPose{40, 20, 1.5e6, 90, -35, 0}, geo::CameraPose{-30, 179.5, 8e5, 270, -25, 0},
+                                      geo::CameraPose{85, 40, 6e5, 0, -30, 0}}) {
+    const Agreement a = compareWithReference(store, pyr, pose, reference::LodRule::Paper, 96, 64, true);
+    std::printf("streaming %6.1f,%6.1f  mask %5.2f %%, within a cell %5.2f %% of %d, reference's level %5.2f %%, "
+                "%d above level 0\n",
+                pose.latDeg, pose.lonDeg, 100.0 * a.mask / a.pixels, a.both ? 100.0 * a.within / a.both : 100.0, a.both,
+                a.both ? 100.0 * a.levelEqual / a.both : 100.0, a.coarse);
+    EXPECT_GE(double(a.mask), 0.995 * a.pixels);
+    EXPECT_GE(double(a.within), 0.99 * a.both);
+    EXPECT_GE(double(a.levelEqual), 0.99 * a.both);
+    EXPECT_GT(a.both, a.pixels / 4);
+    EXPECT_GT(a.coarse, 100) << "the tile map must matter here";
   }
 }
 
