@@ -56,9 +56,11 @@ void benchView(render::RayCaster& caster, const std::string& storeName, const Vi
       sets.push_back(ro);
     }
   std::vector<RayCounts> counts;
+  std::vector<const char*> models;  // what each set's frame is cast with: flat, curved, globe
   for (const render::RenderOptions& ro : sets) {
     caster.setOptions(ro);
     counts.push_back(countRays(caster.render(cam)));
+    models.push_back(render::toString(caster.frameModel(cam)));
   }
   const std::vector<Timings> t = timeInterleaved(caster, cam, sets, 0, warmup, repeats);
   // The GPU clock where the driver times compute work (llvmpipe's reads ~0), else wall.
@@ -72,7 +74,7 @@ void benchView(render::RayCaster& caster, const std::string& storeName, const Vi
     // The same rule in the flat frame (the first model of the set), over this row.
     const double vsFlat = ms(k % perEarth) / ms(k);
     const char* lod = render::toString(kLods[k % perEarth]);
-    const char* earth = render::toString(sets[k].earth);
+    const char* earth = models[k];
     std::printf("| %s | %s | %s | %s | %.3f | %.2f | %.2fx | %.2fx | %.2f | %.0f | %.2f | %.1f | %.2f |\n",
                 storeName.c_str(), v.name.c_str(), earth, lod, gm, wm, ratio, vsFlat, c.stepsPerRay, c.p99Steps,
                 c.fetchesPerRay, 100.0 * c.hitFraction, c.meanLevel);
@@ -104,11 +106,10 @@ int runBenchViews(const cli::Args& a) {
   std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const BenchStore& s : b.stores) {
     const geo::Georef g = s.store.manifest().georef();
-    // The globe on geographic stores only (a projected store's rows stay flat).
-    const bool geographic = g.crs().kind == geo::CrsKind::Geographic;
+    // globe: the globe on a geographic store, the curved frame on a projected one.
     std::vector<render::EarthModel> earths;
-    if (earthArg != "globe" || !geographic) earths.push_back(render::EarthModel::Flat);
-    if (earthArg != "flat" && geographic) earths.push_back(render::EarthModel::Globe);
+    if (earthArg != "globe") earths.push_back(render::EarthModel::Flat);
+    if (earthArg != "flat") earths.push_back(render::EarthModel::Globe);
     render::RayCaster caster(s.store, {});
     for (const View& v : s.views)
       benchView(caster, s.name, v, geo::makeCamera(g, v.pose, 50, w, h), earths, b.warmup, b.repeats, ctx.renderer(),
@@ -133,7 +134,7 @@ cli::CommandDecl benchViewsCommand() {
           benchViewOptions({{"--size", "WxH", "px", "1920x1080", "the image size"},
                             {"--earth", "flat|globe|both", "", "flat",
                              "the earth model of the rows: both times each rule flat and on the globe, interleaved "
-                             "(geographic stores; projected ones stay flat)"}},
+                             "(a projected store's globe rows are its curved frame)"}},
                            "200"),
           0,
           runBenchViews,
