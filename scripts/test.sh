@@ -21,7 +21,13 @@ TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --test-dir build-ts
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_SANITIZE=address,undefined -DTC_WERROR=ON
 cmake --build build-asan -j "$(nproc)"
 SAN="$ROOT/tests/sanitizers"
-ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1" \
+# Mesa's llvmpipe driver (swrast_dri.so) is unmapped when an EGL display is terminated, and the
+# 128 bytes its globals still hold then look leaked from "<unknown module>" (a 20-line EGL program
+# shows it; Debian 12's Mesa 22.3.6-1+deb12u2). Preloaded, it stays mapped and reachable: no
+# report, and nothing of ours is hidden (tests/sanitizers/lsan.supp says more).
+DRI=$(ls /usr/lib/*/dri/swrast_dri.so 2>/dev/null | head -n 1 || true)
+LD_PRELOAD="${DRI}" \
+ASAN_OPTIONS="verify_asan_link_order=0:halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1" \
 LSAN_OPTIONS="suppressions=$SAN/lsan.supp:print_suppressions=0" \
 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SAN/ubsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j 2 -E '^(test_viewer|test_hostile_numbers)$'

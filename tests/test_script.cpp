@@ -236,6 +236,14 @@ TEST_F(ScriptTest, OnTheGlobeFlyZoomAndOrbitWorkInEcef) {
     out = geo::ecefFromGeodetic(ll.latDeg, ll.lonDeg, h.z * ro.heightScale);
     return true;
   };
+  // `home`: the overview (the whole globe straight down on 20 N 0 E), from anywhere.
+  model_->setPose({-40, 170, 5000, 30, -20, 0});
+  Ran r = run({"home"});
+  EXPECT_FALSE(r.failed) << r.err;
+  EXPECT_NEAR(model_->pose().latDeg, 20, 1e-9);
+  EXPECT_NEAR(model_->pose().lonDeg, 0, 1e-9);
+  EXPECT_GT(model_->pose().altM, 1.0e7);
+  EXPECT_TRUE(run({"home now"}).failed);
   // Along the equator, eastward: the great circle is the equator; the heading stays east.
   model_->setPose({0, 10, 500000, 90, -30, 0});
   for (int i = 0; i < 120; ++i) model_->fly(1.0 / 60, 1, 0, 0, 1);

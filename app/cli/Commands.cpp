@@ -22,9 +22,9 @@ const char* kRenderFooter =
     "Example: terracast render stores/etopo5.tcs --goto '27.99,86.93' --range 60000 --height-scale 3 -o everest.png";
 
 const char* kViewFooter =
-    "Keys: W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto,\n"
+    "Keys: W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, O home,\n"
     "1-7 view modes, R refinement, V vsync, P screenshot (+ JSON sidecar), F record a flight, H help, F1 HUD.\n"
-    "Script commands (--script): goto POSITION [@ RANGE], flyto, camera, fly, zoom, orbit, set OPTION VALUE,\n"
+    "Script commands (--script): goto POSITION [@ RANGE], flyto, home, camera, fly, zoom, orbit, set OPTION VALUE,\n"
     "get OPTION, mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
 
 const std::vector<OptionDecl> kCameraOptions = {

@@ -159,6 +159,11 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
       {"goto", placeCommand},
       {"flyto", placeCommand},
       {"camera", placeCommand},
+      {"home",
+       [](Context& c, const std::string& cmd, const std::string& r) {
+         if (!r.empty()) throw Error(cmd + ": takes no arguments (the overview, as the viewer starts)");
+         c.m.home(false);
+       }},
       {"fly", navigationCommand},
       {"zoom", navigationCommand},
       {"orbit", navigationCommand},

@@ -82,6 +82,7 @@ void onKey(Window& w, int key) {
     if (size_t(key - GLFW_KEY_1) < modes.size()) m.setOption("mode", modes[size_t(key - GLFW_KEY_1)]);
   }
   if (key == GLFW_KEY_R) m.setOption("refine", nextChoice("refine", m.option("refine")));
+  if (key == GLFW_KEY_O || key == GLFW_KEY_HOME) m.home(true);  // the whole globe (or store) again
   if (key == GLFW_KEY_G) {
     std::printf("goto (decimal, DMS, UTM or MGRS): ");
     std::fflush(stdout);
@@ -94,8 +95,8 @@ void onKey(Window& w, int key) {
   if (key == GLFW_KEY_H) {
     w.hud->help = !w.hud->help;
     std::printf(
-        "W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, 1-7 modes, R "
-        "refine, V vsync, P screenshot, F record a flight, F1 HUD, Esc quit\n");
+        "W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, O home (the "
+        "overview), 1-7 modes, R refine, V vsync, P screenshot, F record a flight, F1 HUD, Esc quit\n");
   }
 }
 

@@ -100,6 +100,20 @@ bool ViewerModel::onGlobe() const { return render::castOnGlobe(ro_, georef_); }
 
 void ViewerModel::overview() { pose_ = render::overviewPose(store_, ro_); }
 
+void ViewerModel::home(bool animate) { moveTo(render::overviewPose(store_, ro_), animate); }
+
+void ViewerModel::moveTo(const geo::CameraPose& target, bool animate) {
+  playback_.reset();
+  if (animate) {
+    anim_.emplace(pose_, target);  // along the geodesic with an altitude arc
+    animT_ = 0;
+  } else {
+    anim_.reset();
+    pose_ = target;
+    keepAboveGround();
+  }
+}
+
 double ViewerModel::groundAt(const geo::LatLon& ll) const { return store_.groundHeight(ll); }
 
 void ViewerModel::keepAboveGround() {
@@ -120,15 +134,7 @@ void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate,
     throw Error("goto: the range must be " + geo::kGotoRange.describe());
   const geo::CameraPose target = render::gotoPose(store_, geo::parseGoto(text), rangeM,
                                                   headingDeg.value_or(pose_.headingDeg), pitchDeg, ro_, "goto");
-  playback_.reset();
-  if (animate) {
-    anim_.emplace(pose_, target);  // along the geodesic with an altitude arc
-    animT_ = 0;
-  } else {
-    anim_.reset();
-    pose_ = target;
-    keepAboveGround();
-  }
+  moveTo(target, animate);
 }
 
 void ViewerModel::fly(double dt, double fwd, double right, double up, double boost) {

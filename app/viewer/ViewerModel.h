@@ -65,6 +65,9 @@ class ViewerModel {
   /// What the store shows first (render::overviewPose): the whole globe for a global store on
   /// the globe, else straight down over the store's centre, high enough to see all of it.
   void overview();
+  /// Back to the overview (the key O, the script's `home`): flown there along the geodesic when
+  /// `animate`, else at once.
+  void home(bool animate);
   /// Navigation on the globe (render::earthFor: --earth, auto for a geographic store): fly along
   /// geodesics, zoom and orbit in ECEF; else in the store's flat frame.
   bool onGlobe() const;
@@ -112,6 +115,8 @@ class ViewerModel {
 
  private:
   void applyOptions(const render::RenderOptions& o, std::string_view changed);
+  /// To `target`: animated (the goto path) or at once, kept above the ground.
+  void moveTo(const geo::CameraPose& target, bool animate);
 
   const clipmap::Store& store_;
   geo::Georef georef_;
