@@ -223,9 +223,11 @@ TEST(HostileNumbers, RenderOutsideTheUtmZoneIsAViewOrAOneLineError) {
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("a.png: 16x16, earth flat, lod paper, 0.0% hit"), std::string::npos) << r.out;
-  // Olinda from 3000 km to its west: the camera 2121 km out and 2121 km up, the store in view.
+  // Olinda from 3000 km to its west: the camera 2121 km out and 2121 km up, the store in view (the
+  // flat frame's geometry; in the curved frame, the default here, the goto aims s^2/2R lower:
+  // test_globe_gpu's AGotoInTheCurvedFrameLandsOnThePlace).
   r = test::runTerracast("render " + store + " --goto " + kOlindaPlace +
-                             " --range 3e6 --heading 90 --size 16x16 -o b.png --sidecar",
+                             " --range 3e6 --heading 90 --size 16x16 --earth flat -o b.png --sidecar",
                          tmp.path());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.err, "");
@@ -234,6 +236,12 @@ TEST(HostileNumbers, RenderOutsideTheUtmZoneIsAViewOrAOneLineError) {
   EXPECT_NEAR(sc.pose.altM, s.groundHeight({-8.0084, -34.875}) + 3e6 * std::sqrt(0.5), 1e-3);
   EXPECT_LT(sc.pose.lonDeg, -50);
   EXPECT_GT(sc.pose.lonDeg, -56);
+  r = test::runTerracast("render " + store + " --goto " + kOlindaPlace +
+                             " --range 3e6 --heading 90 --size 16x16 -o d.png --sidecar",
+                         tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("earth curved"), std::string::npos) << r.out;
+  EXPECT_LT(render::readSidecar(tmp / "d.png.json").pose.altM, sc.pose.altM - 1e5);  // aimed at where it appears
   // Beyond the reach: one line naming the option, exit 1, no image.
   for (const auto& [args, want] : std::vector<std::pair<std::string, std::string>>{
            {"--camera -8,40,3000,0,-45",
