@@ -128,8 +128,9 @@ std::vector<OptionSpec> makeTable() {
        "traversal",
        T::Choice,
        "",
-       "earth model: auto (the globe for a geographic store, flat for a projected one), globe (rays on the WGS84 "
-       "ellipsoid; geographic stores: docs/GLOBE.md) or flat (the store's local frame, as before the globe)",
+       "earth model: auto (the globe for a geographic store; for a projected one its frame curved where that "
+       "moves a pixel), globe (rays on the WGS84 ellipsoid; a projected store: curved always; docs/GLOBE.md) or "
+       "flat (the store's local frame, as before the globe)",
        0,
        0,
        {kEarthNames[2], kEarthNames[1], kEarthNames[0]},

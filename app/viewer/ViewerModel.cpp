@@ -218,7 +218,7 @@ void ViewerModel::orbit(double dYawDeg, double dPitchDeg) {
     // back on it at the same distance (geo::lookAtGlobe).
     const geo::LatLon ll = georef_.gridToGeo({pivot_.x, pivot_.y});
     const glm::dvec3 p = geo::ecefFromGeodetic(ll.latDeg, ll.lonDeg, pivot_.z);
-    const glm::dvec3 d = p - geo::makeGlobeCamera(pose_, ro_.fovDeg, ro_.width, ro_.height).posEcef;
+    const glm::dvec3 d = p - geo::ecefFromGeodetic(pose_.latDeg, pose_.lonDeg, pose_.altM);
     const double r = glm::length(d);
     if (!(r > 0)) return;
     const geo::EnuBasis b = geo::enuBasis(ll.latDeg, ll.lonDeg);
