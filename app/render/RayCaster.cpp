@@ -57,7 +57,7 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
 
 void RayCaster::ensureGlobe(EarthModel earth) {
   if (earth != EarthModel::Globe || globeBuffer_ || store_.manifest().crs.kind != geo::CrsKind::Geographic) return;
-  const std::vector<double> data = globeBuffer(store_.manifest().georef());  // throws for a projected store
+  const std::vector<double> data = globeBuffer(store_.manifest().georef());
   glCreateBuffers(1, &globeBuffer_);
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
 }
