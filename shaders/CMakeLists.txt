@@ -10,6 +10,7 @@ set(TC_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/refine.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/traversal.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/globe.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/holes.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/colormap.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/colorlayer.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shade.glsl

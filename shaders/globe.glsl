@@ -45,12 +45,10 @@ double crossMeridian(dvec3 d, int i, double tMin) {
   return t > tMin ? t : DBIG;
 }
 
-// Where the ray crosses the latitude cone of row edge j (its own nappe) after tMin.
-double crossCone(dvec3 d, int j, double tMin) {
-  dvec3 e = rowEdge(j);
-  double s = e.x, c = e.y;
+// Where the ray crosses the latitude cone of sin s, cos c with apex z0 on the axis (its own
+// nappe) after tMin; DBIG: never.
+double crossLatitudeCone(dvec3 d, double s, double c, double z0, double tMin) {
   if (abs(s) >= 1.0 - 1e-15) return DBIG;  // a pole: the cone is the axis, never crossed
-  double z0 = -g_axes.z * e.z * s;
   dvec3 o = dvec3(g_cam.x, g_cam.y, g_cam.z - z0);
   if (s == 0.0) {  // the equatorial plane
     if (d.z == 0.0) return DBIG;
@@ -76,6 +74,12 @@ double crossCone(dvec3 d, int j, double tMin) {
   if (r0 > tMin && r0 < DBIG && (o.z + r0 * d.z) * s > 0.0) return r0;
   if (r1 > tMin && r1 < DBIG && (o.z + r1 * d.z) * s > 0.0) return r1;
   return DBIG;
+}
+
+// Where the ray crosses the latitude cone of row edge j after tMin.
+double crossCone(dvec3 d, int j, double tMin) {
+  dvec3 e = rowEdge(j);
+  return crossLatitudeCone(d, e.x, e.y, -g_axes.z * e.z * e.x, tMin);
 }
 
 // The t interval where the ray is inside the shell of height hM: false if it never is.
@@ -147,13 +151,26 @@ bool insideFootprint(dvec3 p) {
   return rows && (u_wrapCols > 0 || (eastOf(p, 0) >= 0.0 && eastOf(p, W.x) <= 0.0));
 }
 
-Hit traverseGlobe(vec3 dF) {
+// The grid point (relative to u_camBase) of ECEF point p inside columns [west, east) and rows
+// [north, south): its level-0 cell from the edges around it, the fraction between them from the
+// plane and cone distances (a cell is small: nearly linear); z = h.
+vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) {
+  int i = findCol(p, west, east), j = findRow(p, north, south);
+  double ew = eastOf(p, i), ee = eastOf(p, i + 1);
+  double nn = northOf(p, j), ns = northOf(p, j + 1);
+  double fx = ew - ee != 0.0 ? clamp(ew / (ew - ee), 0.0, 1.0) : 0.5;
+  double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
+  double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
+  return vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
+}
+
+Hit traverseGlobe(vec3 dF, double tMin) {
   Hit r = noHit();
   dvec3 d = normalize(dvec3(dF));
   ivec2 W = u_heightLayer.grid;
   double tTop0, tTop1;
   if (!shellInterval(d, double(u_boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;
-  double t = max(tTop0, 0.0);
+  double t = max(tTop0, tMin);
   // The box's bottom is the store's H_min shell: where the ray goes under it the walk ends (a
   // ray under every box, as through the flat box's bottom face; boxes at H_min are still hit
   // there, as on the flat path).
@@ -214,17 +231,11 @@ Hit traverseGlobe(vec3 dF) {
         t = th;
         continue;
       }
-      // A box hit: its place within the cell from the level-0 edges around it, the fraction
-      // between them from the plane and cone distances (the cell is small: nearly linear).
-      int i = findCol(ph, west, east), j = findRow(ph, north, south);
-      double ew = eastOf(ph, i), ee = eastOf(ph, i + 1);
-      double nn = northOf(ph, j), ns = northOf(ph, j + 1);
-      double fx = ew - ee != 0.0 ? clamp(ew / (ew - ee), 0.0, 1.0) : 0.5;
-      double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
+      // A box hit: its place within the cell (globeGridPoint).
       r.hit = true;
       r.t = float(th);
-      double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
-      r.p = vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
+      r.tD = th;
+      r.p = globeGridPoint(ph, west, east, north, south, h);
       r.level = l;
       r.cell = c;
       return r;

@@ -9,6 +9,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "refine.glsl"
 #include "traversal.glsl"
 #include "globe.glsl"
+#include "holes.glsl"
 #include "colormap.glsl"
 #include "colorlayer.glsl"
 #include "shade.glsl"
@@ -28,12 +29,12 @@ void main() {
   vec3 dLocal = normalize(u_fwd + s.x * u_right + s.y * u_up);
   Hit h;
   if (u_globe != 0) {
-    h = traverseGlobe(u_globeFwd + s.x * u_globeRight + s.y * u_globeUp);
+    h = castGlobe(u_globeFwd + s.x * u_globeRight + s.y * u_globeUp);
   } else {
     vec3 d = vec3(dLocal.x / u_metresPerCell.x, -dLocal.y / u_metresPerCell.y, dLocal.z);
     // The curved frame: z along the ray gains kappa t^2 (the surface's drop; 0 when flat).
     float kappa = u_curveE * dLocal.x * dLocal.x + u_curveN * dLocal.y * dLocal.y;
-    h = traverse(u_camFrac, d, kappa);
+    h = castFlat(u_camFrac, d, kappa);
   }
   float nan = uintBitsToFloat(0x7fc00000u);
   if (h.hit) {

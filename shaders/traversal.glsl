@@ -12,6 +12,7 @@ const int MAX_WRAPS = 2;
 struct Hit {
   bool hit;
   float t;      // metres along the ray
+  double tD;    // the same in double (the globe's; the flat walk's t widened)
   vec3 p;       // grid point relative to u_camBase, inside the grid (a wrapped ray's hit wrapped back)
   float wrapCols;  // columns to add to p for the ray's own (unwrapped) position: 0, +-W, ...
   int level;
@@ -232,6 +233,7 @@ bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, inout float tStart, i
       if (refined) {
         r.hit = true;
         r.t = tr;
+        r.tD = double(tr);
         r.p = (tr == t ? p : oR + tr * dR) + shift;
         r.wrapCols = -shift.x;
         r.level = l;
@@ -264,6 +266,7 @@ Hit noHit() {
   Hit r;
   r.hit = false;
   r.t = 0.0;
+  r.tD = 0.0;
   r.p = vec3(0.0);
   r.cell = ivec2(0);
   r.steps = 0;
@@ -274,10 +277,10 @@ Hit noHit() {
   return r;
 }
 
-Hit traverse(vec3 o, vec3 d, float kappa) {
+Hit traverse(vec3 o, vec3 d, float kappa, float tMin) {
   Hit r = noHit();
   int step = 0;
-  float tStart = 0.0;
+  float tStart = tMin;
   ivec2 base = u_camBase;
   for (int wrap = 0; traverseCopy(o, d, kappa, base, tStart, r, step) && u_wrapCols > 0 && wrap < MAX_WRAPS; ++wrap)
     base.x += d.x > 0.0 ? -u_wrapCols : u_wrapCols;  // east of the east edge is x - u_wrapCols

@@ -62,7 +62,10 @@ const std::vector<CommandDecl>& commands() {
        0, runBuild, kBuildFooter},
       {"info", "what a store holds: CRS, grid, levels, extent, heights, colour layers", "STORE", "the tile store (a directory)", 1, 1, {}, 0, runInfo,
        ""},
-      {"render", "headless ray cast (EGL) of one view or a flight -> PNG / EXR", "STORE", "the tile store (with --from-json: the sidecar's unless given)", 0, 1,
+      {"render", "headless ray cast (EGL) of one view or a flight -> PNG / EXR", "STORE",
+       "the tile store (with --from-json: the sidecar's unless given); several: cast together on one globe, "
+       "each at its place, the finest wins where it covers the ground",
+       0, 64,
        concat(kCameraOptions,
               {{"-o", "PNG", "", "", "8-bit sRGB image (with --flight: a directory or a PATTERN with one %0Nd)"},
                {"--exr", "EXR", "", "", "float channels: lat, lon, height, col, row, distance, level, steps"},

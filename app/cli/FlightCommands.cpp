@@ -61,6 +61,8 @@ FramePattern parseFramePattern(const std::string& o) {
 }  // namespace
 
 int runRenderFlight(const Args& a) {
+  if (a.positional.size() > 1)
+    throw Error("--flight renders one STORE; several stores on one globe render stills (give --camera or --goto)");
   if (a.positional.size() != 1 || !a.get("-o"))
     throw Error("usage: terracast render STORE --flight F.csv -o DIR|PATTERN.png [--step S]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));

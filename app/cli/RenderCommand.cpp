@@ -1,6 +1,7 @@
 // terracast render STORE: headless (EGL) ray cast of one camera -> PNG and/or EXR.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
@@ -10,6 +11,7 @@
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "app/render/Sidecar.h"
+#include "app/render/StoreStack.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Camera.h"
@@ -96,6 +98,59 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
   return 0;
 }
 
+/// Several stores on one globe (render::StoreStack): the ground under the camera and a goto's
+/// place from the finest store there, the overview from the largest; one summary line and a line
+/// a store.
+int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores, geo::CameraPose pose,
+                const render::RenderOptions& ro, const std::string& source) {
+  render::EglContext ctx;
+  render::StoreStack stack(stores, ro);
+  try {
+    const clipmap::Store& ground = stack.store(stack.finestAt({pose.latDeg, pose.lonDeg}));
+    if (const std::string lifted = render::liftAboveGround(ground, pose, ro.heightScale); !lifted.empty())
+      std::fprintf(stderr, "terracast render: warning: %s: %s\n", source.c_str(), lifted.c_str());
+  } catch (const std::exception& e) {
+    throw Error(source + ": " + e.what());
+  }
+  std::vector<render::StoreStack::View> used;
+  const render::Frame f = stack.render(pose, &used);
+  std::vector<geo::Georef> georefs;
+  std::vector<std::string> paths;
+  for (size_t i = 0; i < stack.size(); ++i) {
+    georefs.push_back(stack.store(i).manifest().georef());
+    paths.push_back(stack.store(i).path());
+  }
+  if (auto o = a.get("-o")) render::writePng(*o, f);
+  if (auto e = a.get("--exr")) render::writeExr(*e, f, georefs);
+  if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", paths, pose, ro);
+  if (!a.has("--quiet")) {
+    const size_t n = size_t(f.width) * size_t(f.height);
+    std::vector<size_t> won(stack.size(), 0);
+    size_t hits = 0;
+    double steps = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (f.store[i] < stack.size()) {
+        ++won[f.store[i]];
+        ++hits;
+      }
+      steps += double(f.info[4 * i + 1]);
+    }
+    std::printf("%s: %dx%d, %zu stores, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, stack.size(),
+                render::toString(ro.lod), 100.0 * double(hits) / double(n), steps / double(n),
+                gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs, ctx.renderer().c_str());
+    for (size_t i = 0; i < stack.size(); ++i) {
+      if (used[i].cam)
+        std::printf("  %s: earth %s, %.1f%% of the pixels, %zu holes\n", paths[i].c_str(),
+                    render::toString(stack.caster(i).frameModel(*used[i].cam)), 100.0 * double(won[i]) / double(n),
+                    stack.caster(i).holes(stack.caster(i).frameModel(*used[i].cam) == render::FrameModel::Globe));
+      else
+        std::printf("  %s: not cast: %s\n", paths[i].c_str(), used[i].skipped.c_str());
+    }
+  }
+  return 0;
+}
+
 /// `terracast render [STORE] --from-json SHOT.json -o out.png`: a screenshot again, headless,
 /// from its sidecar (camera and every option; the store from the sidecar unless given).
 int renderFromSidecar(const Args& a, const std::string& json) {
@@ -103,8 +158,17 @@ int renderFromSidecar(const Args& a, const std::string& json) {
     if (a.has(std::string("--") + s.name))
       throw Error(std::string("--") + s.name + ": the sidecar " + json + " sets every option; edit it instead");
   const render::Sidecar sc = render::readSidecar(json);
-  const clipmap::Store store = clipmap::Store::open(a.positional.empty() ? sc.store : a.positional[0]);
-  return renderStill(a, store, sc.pose, sc.options, json);
+  std::vector<std::string> paths = a.positional;
+  if (paths.empty()) {
+    paths.push_back(sc.store);
+    paths.insert(paths.end(), sc.more.begin(), sc.more.end());
+  }
+  std::vector<clipmap::Store> stores;
+  for (const std::string& p : paths) stores.push_back(clipmap::Store::open(p));
+  if (stores.size() == 1) return renderStill(a, stores[0], sc.pose, sc.options, json);
+  std::vector<const clipmap::Store*> ptrs;
+  for (const clipmap::Store& st : stores) ptrs.push_back(&st);
+  return renderStack(a, ptrs, sc.pose, sc.options, json);
 }
 
 }  // namespace
@@ -124,13 +188,28 @@ int runRender(const Args& a) {
   if (auto e = a.get("--exr")) geo::checkCanWrite(*e, "--exr");
   if (a.has("--sidecar")) geo::checkCanWrite(*a.get("-o") + ".json", "--sidecar");
   if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
-  if (a.positional.size() != 1) throw Error("give one STORE (see terracast render --help)");
+  if (a.positional.empty()) throw Error("give a STORE (see terracast render --help)");
   if (a.get("--camera") && a.get("--goto")) throw Error("give --camera or --goto, not both");
   geo::CameraPose pose;
-  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  std::vector<clipmap::Store> stores;
+  for (const std::string& p : a.positional) {
+    for (const clipmap::Store& s : stores)
+      if (std::filesystem::equivalent(s.path(), p)) throw Error(p + ": given twice");
+    stores.push_back(clipmap::Store::open(p));
+  }
+  const clipmap::Store& store = stores[0];
+  std::vector<const clipmap::Store*> ptrs;
+  for (const clipmap::Store& st : stores) ptrs.push_back(&st);
+  // Several stores: a goto's ground from the finest there, the overview from the largest.
+  std::vector<render::Footprint> fps;
+  for (const clipmap::Store& st : stores) fps.push_back(render::footprintOf(st));
+  auto finestAt = [&](geo::LatLon p) -> const clipmap::Store& {
+    const int i = render::finestFootprintAt(fps, p);
+    return stores[i < 0 ? render::largestFootprint(fps) : size_t(i)];
+  };
   std::string source = "the overview";
   if (auto g = a.get("--goto")) {
-    pose = gotoPose(a, store, *g, ro);
+    pose = gotoPose(a, stores.size() == 1 ? store : finestAt(geo::parseGoto(*g)), *g, ro);
     source = "--goto";
   } else if (auto c = a.get("--camera")) {
     try {
@@ -139,10 +218,13 @@ int runRender(const Args& a) {
       throw Error(std::string("--camera: ") + e.what());
     }
     source = "--camera";
-  } else {
+  } else if (stores.size() == 1) {
     pose = render::overviewPose(store, ro);  // the whole globe, or all of a regional store, from above
+  } else {
+    pose = render::overviewPose(stores[render::largestFootprint(fps)], ro);  // the globe when one is global
   }
-  return renderStill(a, store, pose, ro, source);
+  if (stores.size() == 1) return renderStill(a, store, pose, ro, source);
+  return renderStack(a, ptrs, pose, ro, source);
 }
 
 }  // namespace tc::cli

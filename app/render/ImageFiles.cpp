@@ -41,9 +41,15 @@ void writePng(const std::string& path, const Frame& f) {
 }
 
 void writeExr(const std::string& path, const Frame& f, const geo::Georef& georef) {
-  const int nc = 8;
+  writeExr(path, f, std::vector<geo::Georef>{georef});
+}
+
+void writeExr(const std::string& path, const Frame& f, const std::vector<geo::Georef>& georefs) {
+  const bool several = !f.store.empty();
+  const int nc = several ? 9 : 8;
   OIIO::ImageSpec spec(f.width, f.height, nc, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"lat", "lon", "height", "col", "row", "distance", "level", "steps"};
+  if (several) spec.channelnames.push_back("store");
   spec.attribute("compression", "zip");
   const size_t n = size_t(f.width) * size_t(f.height);
   std::vector<float> px(n * nc);
@@ -52,8 +58,9 @@ void writeExr(const std::string& path, const Frame& f, const geo::Georef& georef
     float* o = &px[i * nc];
     const float* h = &f.hit[4 * i];
     const float* in = &f.info[4 * i];
-    if (in[2] > 0.5f) {
-      const geo::LatLon ll = georef.gridToGeo({double(h[0]), double(h[1])});
+    const size_t s = several ? f.store[i] : 0;
+    if (in[2] > 0.5f && s < georefs.size()) {
+      const geo::LatLon ll = georefs[s].gridToGeo({double(h[0]), double(h[1])});
       o[0] = float(ll.latDeg);
       o[1] = float(ll.lonDeg);
       o[2] = h[2];
@@ -65,6 +72,7 @@ void writeExr(const std::string& path, const Frame& f, const geo::Georef& georef
       for (int c = 0; c < 7; ++c) o[c] = nan;
     }
     o[7] = in[1];
+    if (several) o[8] = s < georefs.size() ? float(s) : nan;
   }
   writeImage(path, spec, OIIO::TypeDesc::FLOAT, px.data());
 }

@@ -29,6 +29,9 @@ void accumulate(clipmap::FrameStats& into, const clipmap::FrameStats& fs) {
   into.bytesUploaded += fs.bytesUploaded;
   into.pending += fs.pending;
 }
+/// holes.glsl's buffer: an ivec4 count padded to a dvec4's 32-byte alignment, then 4 dvec4s a hole.
+constexpr size_t kMaxHoles = 16;
+constexpr size_t kHolesBufferBytes = 32 + kMaxHoles * 4 * sizeof(glm::dvec4);
 }  // namespace
 
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
@@ -53,6 +56,21 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
   }
   if (needsColorLayer(opt_.mode)) openColorLayer();
   ensureGlobe(opt_.earth);
+  glCreateBuffers(1, &holesBuffer_);
+  glNamedBufferStorage(holesBuffer_, GLsizeiptr(kHolesBufferBytes), nullptr, GL_DYNAMIC_STORAGE_BIT);
+}
+
+void RayCaster::setHoles(const std::vector<Footprint>& finer) {
+  globeHoles_.clear();
+  gridHoles_.clear();
+  const geo::Georef georef = store_.manifest().georef();
+  for (const Footprint& f : finer) {
+    for (const glm::dvec4& c : globeHoleTerms(f)) globeHoles_.push_back(c);
+    for (const glm::dvec4& c : gridHoleTerms(f, georef)) gridHoles_.push_back(c);
+  }
+  if (std::max(globeHoles_.size(), gridHoles_.size()) / 4 > kMaxHoles)
+    throw Error(store_.path() + ": " + std::to_string(finer.size()) + " finer stores over it make more than " +
+                std::to_string(kMaxHoles) + " holes in it; cast fewer stores together");
 }
 
 void RayCaster::ensureGlobe(EarthModel earth) {
@@ -119,6 +137,7 @@ RayCaster::~RayCaster() {
   heights_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   if (globeBuffer_) glDeleteBuffers(1, &globeBuffer_);
+  if (holesBuffer_) glDeleteBuffers(1, &holesBuffer_);
   if (centreFence_) glDeleteSync(centreFence_);
   if (centrePbo_) glDeleteBuffers(1, &centrePbo_);
 }
@@ -250,6 +269,15 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
     const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};
     glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, camEcef);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);
+  }
+  {
+    // holes.glsl: the count, then the constraints of the frame model's kind.
+    const std::vector<glm::dvec4>& terms = frameModel(cam) == FrameModel::Globe ? globeHoles_ : gridHoles_;
+    const GLint count[4] = {GLint(terms.size() / 4), 0, 0, 0};
+    glNamedBufferSubData(holesBuffer_, 0, sizeof count, count);
+    if (!terms.empty())
+      glNamedBufferSubData(holesBuffer_, 32, GLsizeiptr(terms.size() * sizeof(glm::dvec4)), terms.data());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, holesBuffer_);
   }
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/render/DisplayTransform.h"
+#include "app/render/Footprint.h"
 #include "app/render/GlObjects.h"
 #include "app/render/GlobeFrame.h"
 #include "app/render/GpuLayer.h"
@@ -43,6 +44,7 @@ struct Frame {
   std::vector<uint8_t> rgba;  ///< sRGB 8-bit
   double gpuMs = 0;           ///< GL_TIME_ELAPSED of the dispatch (0 where the driver gives none)
   double wallMs = 0;          ///< wall clock around dispatch + glFinish
+  std::vector<uint8_t> store;  ///< several stores (StoreStack): whose hit each pixel is, 255 = miss; else empty
 };
 
 class RayCaster {
@@ -96,6 +98,19 @@ class RayCaster {
   /// The colour layer in use (null when the mode needs none).
   const clipmap::ClipmapCache* colorCache() const { return color_ ? color_->cache() : nullptr; }
   const clipmap::Store* colorStore() const { return colorStore_.get(); }
+  /// Several stores cast together (StoreStack): the footprints of the finer stores over this
+  /// one. A hit inside one does not count (shaders/holes.glsl); the walk goes on behind it, or
+  /// stops at the hole's wall where the ray leaves it under this store's surface.
+  void setHoles(const std::vector<Footprint>& finer);
+  /// Several stores: the colour map spans the heights of all of them (lo, hi metres), so that
+  /// one height has one colour in every store.
+  void setSceneHeights(double loM, double hiM) {
+    sceneHeights_ = std::make_pair(loM, hiM);
+    uploadColormap();
+  }
+  /// The holes set (their number in each of the two forms: on the globe, in the grid).
+  size_t holes(bool globe) const { return (globe ? globeHoles_ : gridHoles_).size() / 4; }
+  const clipmap::Store& store() const { return store_; }
 
  private:
   /// Where the colour layer lies on the heights (same CRS, aligned by world coordinates):
@@ -133,6 +148,9 @@ class RayCaster {
   ParamsBuffer params_;
   GLuint cmapBuffer_ = 0;
   GLuint globeBuffer_ = 0;  ///< globe.glsl's Globe buffer (--earth globe)
+  GLuint holesBuffer_ = 0;  ///< holes.glsl's Holes buffer (rewritten by each dispatch)
+  std::vector<glm::dvec4> globeHoles_, gridHoles_;
+  std::optional<std::pair<double, double>> sceneHeights_;  ///< setSceneHeights  ///< holes.glsl's constraints, 4 a hole
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
   std::unique_ptr<GpuLayer> heights_;

@@ -19,8 +19,8 @@ glm::vec3 toFloat(const glm::dvec3& v) { return {float(v.x), float(v.y), float(v
 
 void RayCaster::uploadColormap() {
   const clipmap::Manifest& m = store_.manifest();
-  const layers::Colormap cm =
-      layers::resolveColormap(opt_.colormap, m.hMaxM).fitted(opt_.colormapRange, m.hMinM, m.hMaxM);
+  const double lo = sceneHeights_ ? sceneHeights_->first : m.hMinM, hi = sceneHeights_ ? sceneHeights_->second : m.hMaxM;
+  const layers::Colormap cm = layers::resolveColormap(opt_.colormap, hi).fitted(opt_.colormapRange, lo, hi);
   std::vector<float> data;  // std430: vec4 z, vec4 c0, vec4 c1 per slice
   for (const layers::ColorSlice& sl : cm.slices)
     data.insert(data.end(),

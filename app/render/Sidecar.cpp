@@ -100,11 +100,24 @@ void optionsFromJson(RenderOptions& o, const nlohmann::json& obj, const std::str
 }
 
 void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& p, const RenderOptions& o) {
+  writeSidecar(path, std::vector<std::string>{store}, p, o);
+}
+
+void writeSidecar(const std::string& path, const std::vector<std::string>& stores, const geo::CameraPose& p,
+                  const RenderOptions& o) {
   std::error_code ec;
-  const std::string abs = std::filesystem::absolute(store, ec).lexically_normal().string();
+  auto absPath = [&](const std::string& store) {
+    const std::string abs = std::filesystem::absolute(store, ec).lexically_normal().string();
+    return ec ? store : abs;
+  };
   nlohmann::json j;
   j["format"] = kFormat;
-  j["store"] = ec ? store : abs;
+  j["store"] = absPath(stores.at(0));
+  if (stores.size() > 1) {
+    nlohmann::json more = nlohmann::json::array();
+    for (size_t i = 1; i < stores.size(); ++i) more.push_back(absPath(stores[i]));
+    j["more_stores"] = more;
+  }
   j["camera"] = {{"lat", p.latDeg},         {"lon", p.lonDeg},     {"alt", p.altM},
                  {"heading", p.headingDeg}, {"pitch", p.pitchDeg}, {"roll", p.rollDeg}};
   // Paths an option names are made absolute too, so the sidecar works from any directory.
@@ -142,6 +155,14 @@ Sidecar parseSidecar(std::istream& f, const std::string& path) {
     throw fileError(path, "no \"store\" path");
   Sidecar s;
   s.store = j["store"].get<std::string>();
+  if (j.contains("more_stores")) {
+    const nlohmann::json& m = j["more_stores"];
+    if (!m.is_array() || m.size() > 64) throw fileError(path, "\"more_stores\" is not an array of at most 64 paths");
+    for (const nlohmann::json& e : m) {
+      if (!e.is_string() || e.get<std::string>().empty()) throw fileError(path, "\"more_stores\" holds a non-path");
+      s.more.push_back(e.get<std::string>());
+    }
+  }
   if (!j.contains("camera") || !j["camera"].is_object()) throw fileError(path, "no \"camera\" object");
   const nlohmann::json& c = j["camera"];
   auto field = [&](const char* k, double lo, double hi) {
@@ -163,7 +184,7 @@ Sidecar parseSidecar(std::istream& f, const std::string& path) {
     s.options.earth = EarthModel::Flat;
   if (j.contains("options")) optionsFromJson(s.options, j["options"], ctx);
   for (const auto& [k, v] : j.items())
-    if (k != "format" && k != "store" && k != "camera" && k != "options")
+    if (k != "format" && k != "store" && k != "more_stores" && k != "camera" && k != "options")
       throw fileError(path, "unknown field \"" + k + "\"");
   return s;
 }

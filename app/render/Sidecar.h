@@ -7,6 +7,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "app/render/RenderOptions.h"
 #include "geo/Camera.h"
@@ -15,6 +16,7 @@ namespace tc::render {
 
 struct Sidecar {
   std::string store;  ///< absolute
+  std::vector<std::string> more;  ///< several stores cast together (StoreStack): those after `store`, absolute
   geo::CameraPose pose;
   RenderOptions options;  ///< image size and field of view included
 };
@@ -27,6 +29,9 @@ void optionsFromJson(RenderOptions& o, const nlohmann::json& obj, const std::str
 
 /// Written atomically (temporary name, then rename); tc::Error naming the file on failure.
 void writeSidecar(const std::string& path, const std::string& store, const geo::CameraPose& pose,
+                  const RenderOptions& options);
+/// Several stores: "store" is the first, "more_stores" the others.
+void writeSidecar(const std::string& path, const std::vector<std::string>& stores, const geo::CameraPose& pose,
                   const RenderOptions& options);
 /// tc::Error "PATH: problem" for a missing file, malformed JSON, a missing camera field or a bad option.
 Sidecar readSidecar(const std::string& path);

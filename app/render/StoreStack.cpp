@@ -1,0 +1,159 @@
+#include "app/render/StoreStack.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+#include "geo/Error.h"
+#include "geo/Globe.h"
+
+namespace tc::render {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// Whether two footprints' bounds overlap (longitudes modulo 360).
+bool overlaps(const Footprint& a, const Footprint& b) {
+  if (a.north < b.south || b.north < a.south) return false;
+  if (a.east - a.west >= 360.0 - 1e-9 || b.east - b.west >= 360.0 - 1e-9) return true;
+  for (int k = -1; k <= 1; ++k) {
+    const double w = b.west + 360.0 * k, e = b.east + 360.0 * k;
+    if (!(e < a.west || w > a.east)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+double curvedFrameErrorM(double rhoM, double radiusM) {
+  const double r2 = radiusM * radiusM;
+  return rhoM * rhoM * rhoM / (6.0 * r2) + rhoM * rhoM * rhoM * rhoM / (8.0 * r2 * radiusM);
+}
+
+StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const RenderOptions& options)
+    : stores_(stores), opt_(options) {
+  if (stores_.empty()) throw Error("no store to cast");
+  for (const clipmap::Store* s : stores_) footprints_.push_back(footprintOf(*s));
+  order_.resize(stores_.size());
+  std::iota(order_.begin(), order_.end(), size_t(0));
+  // Finest first; at equal cells the later named first (it lies on top).
+  std::stable_sort(order_.begin(), order_.end(), [&](size_t a, size_t b) {
+    const double ca = footprints_[a].cellMetres, cb = footprints_[b].cellMetres;
+    if (std::abs(ca - cb) > 1e-9 * std::max(ca, cb)) return ca < cb;
+    return a > b;
+  });
+  base_ = largestFootprint(footprints_);
+  double lo = 1e300, hi = -1e300;
+  for (const clipmap::Store* st : stores_) {
+    lo = std::min(lo, st->manifest().hMinM);
+    hi = std::max(hi, st->manifest().hMaxM);
+  }
+  // Stores meet where their frames agree: on the globe, or in one projected CRS. A flat
+  // geographic frame has its own scale (the metres of a degree at its reference latitude), so
+  // two stores cast flat would not meet.
+  for (size_t i = 0; i < stores_.size(); ++i) {
+    const geo::Georef g = stores_[i]->manifest().georef();
+    if (g.crs().kind != geo::CrsKind::Geographic || earthFor(opt_, g) == EarthModel::Globe) continue;
+    throw Error(stores_[i]->path() + ": several stores meet on the globe, and this geographic store would be cast flat (" +
+                (opt_.refine != RefineMode::None ? std::string("--refine: the globe does not refine yet; give --refine none")
+                                                 : std::string("--earth flat; give --earth auto")) +
+                ")");
+  }
+  casters_.resize(stores_.size());
+  for (size_t k = 0; k < order_.size(); ++k) {
+    const size_t i = order_[k];
+    validateFor(opt_, stores_[i]->path());
+    casters_[i] = std::make_unique<RayCaster>(*stores_[i], opt_);
+    std::vector<Footprint> finer;
+    for (size_t m = 0; m < k; ++m)
+      if (overlaps(footprints_[order_[m]], footprints_[i])) finer.push_back(footprints_[order_[m]]);
+    casters_[i]->setHoles(finer);
+    casters_[i]->setSceneHeights(lo, hi);
+  }
+}
+
+size_t StoreStack::finestAt(geo::LatLon p) const {
+  const int i = finestFootprintAt(footprints_, p);
+  return i < 0 ? base_ : size_t(i);
+}
+
+std::vector<StoreStack::View> StoreStack::views(const geo::CameraPose& pose) const {
+  std::vector<View> out(stores_.size());
+  const glm::dvec3 nadir = geo::ecefFromGeodetic(pose.latDeg, pose.lonDeg, 0.0);
+  const double pixelAngle = opt_.fovDeg * kDeg / double(opt_.height);
+  for (size_t i = 0; i < stores_.size(); ++i) {
+    const geo::Georef georef = stores_[i]->manifest().georef();
+    try {
+      out[i].cam = geo::makeCamera(georef, pose, opt_.fovDeg, opt_.width, opt_.height);
+    } catch (const std::exception& e) {
+      out[i].skipped = std::string("the camera is beyond its CRS (") + e.what() + ")";
+      continue;
+    }
+    if (georef.crs().kind == geo::CrsKind::Geographic) continue;
+    if (casters_[i]->frameModel(*out[i].cam) != FrameModel::Curved) continue;
+    double rho = 0;
+    for (const geo::LatLon& c : footprints_[i].corner)
+      rho = std::max(rho, glm::length(geo::ecefFromGeodetic(c.latDeg, c.lonDeg, 0.0) - nadir));
+    const double radius = geo::primeVerticalRadiusM(pose.latDeg);
+    const double px = curvedFrameErrorM(rho, radius) / (std::hypot(rho, std::max(pose.altM, 1.0)) * pixelAngle);
+    if (px > 0.5) {
+      char b[160];
+      std::snprintf(b, sizeof b, "its curved frame would misplace its far corner, %.0f km away, by %.1f px", rho / 1000, px);
+      out[i].cam.reset();
+      out[i].skipped = b;
+    }
+  }
+  return out;
+}
+
+Frame StoreStack::render(const geo::CameraPose& pose, std::vector<View>* used) {
+  std::vector<View> v = views(pose);
+  // The base store first: its sky is the frame's.
+  std::vector<size_t> castOrder{base_};
+  for (size_t i : order_)
+    if (i != base_) castOrder.push_back(i);
+  Frame out;
+  bool first = true;
+  for (size_t i : castOrder) {
+    if (!v[i].cam) continue;
+    RayCaster& c = *casters_[i];
+    if (c.options().streaming) c.settle(*v[i].cam);
+    Frame f = c.render(*v[i].cam);
+    const size_t n = size_t(f.width) * size_t(f.height);
+    if (first) {
+      out = std::move(f);
+      out.store.assign(n, uint8_t(255));
+      for (size_t p = 0; p < n; ++p)
+        if (out.info[4 * p + 2] > 0.5f) out.store[p] = uint8_t(i);
+      first = false;
+      continue;
+    }
+    for (size_t p = 0; p < n; ++p) {
+      out.info[4 * p + 1] += f.info[4 * p + 1];  // every store's steps are this pixel's cost
+      if (!(f.info[4 * p + 2] > 0.5f)) continue;
+      const bool empty = out.store[p] == 255;
+      if (!empty && !(f.hit[4 * p + 3] < out.hit[4 * p + 3])) continue;
+      for (int k = 0; k < 4; ++k) out.hit[4 * p + k] = f.hit[4 * p + k];
+      out.info[4 * p + 0] = f.info[4 * p + 0];
+      out.info[4 * p + 2] = f.info[4 * p + 2];
+      out.info[4 * p + 3] += f.info[4 * p + 3];
+      for (int k = 0; k < 4; ++k) out.rgba[4 * p + k] = f.rgba[4 * p + k];
+      out.store[p] = uint8_t(i);
+    }
+    out.gpuMs += f.gpuMs;
+    out.wallMs += f.wallMs;
+  }
+  if (first) {  // nothing cast: every store skipped (cannot happen while the base is geographic)
+    std::string why;
+    for (size_t i = 0; i < v.size(); ++i) why += (i ? "; " : "") + stores_[i]->path() + ": " + v[i].skipped;
+    throw Error("no store can be cast from this camera: " + why);
+  }
+  if (used) *used = std::move(v);
+  return out;
+}
+
+}  // namespace tc::render

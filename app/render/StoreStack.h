@@ -1,0 +1,67 @@
+#pragma once
+// Several stores on one globe (issue 12): `terracast render world.tcs city.tcs ...`. Each store
+// has its own RayCaster (one GL context) and its own frame for the one physical camera (the
+// pose: geodetic position, true heading); each is placed at its true position through its CRS.
+// Where a finer store covers the ground, the coarser ones have a hole (Footprint.h,
+// shaders/holes.glsl), so its hit wins there; elsewhere the nearest hit of all wins per pixel.
+// Finer: the smaller level-0 cell; at equal cells the later store named.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/render/Footprint.h"
+#include "app/render/RayCaster.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+
+namespace tc::render {
+
+class StoreStack {
+ public:
+  /// Needs a current GL 4.5 context. Throws tc::Error for a store the options cannot render.
+  StoreStack(const std::vector<const clipmap::Store*>& stores, const RenderOptions& options);
+
+  size_t size() const { return stores_.size(); }
+  const clipmap::Store& store(size_t i) const { return *stores_[i]; }
+  RayCaster& caster(size_t i) { return *casters_[i]; }
+  const Footprint& footprint(size_t i) const { return footprints_[i]; }
+  /// The store of the largest footprint (the coarsest at equal size): the overview's, and the
+  /// ground under a camera outside every finer store.
+  size_t base() const { return base_; }
+  /// The finest store whose footprint holds p; base() where none does.
+  size_t finestAt(geo::LatLon p) const;
+  /// Stores from the finest; each store's holes are the footprints before it in this order.
+  const std::vector<size_t>& finestFirst() const { return order_; }
+
+  /// One store's view of the pose: its camera, or why it is not cast this frame.
+  struct View {
+    std::optional<geo::Camera> cam;
+    std::string skipped;  ///< empty when cast
+  };
+  /// A projected store is cast in its own (flat or curved) frame; it is skipped where the pose
+  /// is beyond its CRS (a UTM zone from the other side of the earth) or where that frame would
+  /// misplace its far corner by more than half a pixel (the curved frame's arc and drop errors,
+  /// rho^3 / 6R^2 and rho^4 / 8R^3): from that far the coarser stores show the ground instead.
+  std::vector<View> views(const geo::CameraPose& pose) const;
+
+  /// Settles every cast store (streaming), casts each, and keeps per pixel the nearest hit; the
+  /// frame's `store` says whose (255 = a miss). Sky is the base store's.
+  Frame render(const geo::CameraPose& pose, std::vector<View>* used = nullptr);
+
+ private:
+  std::vector<const clipmap::Store*> stores_;
+  std::vector<Footprint> footprints_;
+  std::vector<std::unique_ptr<RayCaster>> casters_;
+  std::vector<size_t> order_;  ///< finest first
+  size_t base_ = 0;
+  RenderOptions opt_;
+};
+
+/// The curved frame's placement error (metres) at ground distance rho from the camera's nadir:
+/// the arc against the tangent plane (rho^3 / 6R^2) and the parabola against the sphere
+/// (rho^4 / 8R^3).
+double curvedFrameErrorM(double rhoM, double radiusM);
+
+}  // namespace tc::render
