@@ -3,6 +3,7 @@
 # is C++ and GLSL alike: RenderOptions.h and Colormap.h include it, raycast.comp too.
 set(TC_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/composite.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/ShaderEnums.h
   ${CMAKE_CURRENT_SOURCE_DIR}/params.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/tiles.glsl

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -20,6 +21,14 @@
 #include "tests/TestSupport.h"
 
 namespace tc::test {
+
+/// A real test store (storeDir()/NAME.tcs: etopo5, srtm3, olinda), opened once per program.
+inline const clipmap::Store& testStore(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<clipmap::Store>> open;
+  std::unique_ptr<clipmap::Store>& s = open[name];
+  if (!s) s = std::make_unique<clipmap::Store>(clipmap::Store::open(storeDir() + "/" + name + ".tcs"));
+  return *s;
+}
 
 // --- formulas, written apart from geo/Globe ------------------------------------------------------
 

@@ -48,8 +48,13 @@ void checkStack(const clipmap::Store& coarse, const clipmap::Store& fine, const 
   o.width = 240;
   o.height = 135;
   o.fovDeg = 50;
+  // Each store alone, with the stack's colour map and box depth (its boxes reach down to the
+  // lowest store's ground, so that a ray from the lower coarse ground meets its edge cells).
+  const double lo = std::min(coarse.manifest().hMinM, fine.manifest().hMinM),
+               hi = std::max(coarse.manifest().hMaxM, fine.manifest().hMaxM);
   auto alone = [&](const clipmap::Store& s) {
     render::RayCaster c(s, o);
+    c.setSceneHeights(lo, hi);
     return c.render(geo::makeCamera(s.manifest().georef(), pose, o.fovDeg, o.width, o.height));
   };
   const render::Frame A = alone(fine), B = alone(coarse);
@@ -112,18 +117,9 @@ void checkStack(const clipmap::Store& coarse, const clipmap::Store& fine, const 
               what.c_str(), n.fine, n.coarse, n.walls, n.throughHole, n.beyond, n.checkedExact);
 }
 
-const clipmap::Store& etopo() {
-  static const clipmap::Store s = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
-  return s;
-}
-const clipmap::Store& srtm() {
-  static const clipmap::Store s = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
-  return s;
-}
-const clipmap::Store& olinda() {
-  static const clipmap::Store s = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
-  return s;
-}
+const clipmap::Store& etopo() { return test::testStore("etopo5"); }
+const clipmap::Store& srtm() { return test::testStore("srtm3"); }
+const clipmap::Store& olinda() { return test::testStore("olinda"); }
 
 TEST_F(StoreStackGpu, SrtmInEtopoFromAbove) {
   Counts n;

@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <glm/geometric.hpp>
+
 #include "app/render/Sidecar.h"
+#include "clipmap/Store.h"
 #include "geo/Flight.h"
 #include "geo/Globe.h"
 #include "geo/Goto.h"
@@ -274,4 +277,45 @@ TEST(Viewer, FlyZoomAndOrbitKeepTheirPointsAndNeverGoBelowTheSurface) {
   const float ground = st.cellHeight(0, int64_t(c3.x), int64_t(c3.y));
   EXPECT_GE(v3.pose.altM, double(ground) * 5);
   EXPECT_LT(v3.pose.altM, double(ground) * 5 + 20);  // it did come down to the surface
+}
+
+TEST(Viewer, SeveralStoresOnOneGlobe) {
+  // ETOPO5 and SRTM3 together (render::StoreStack): the viewer composites both on the GPU each
+  // frame; its screenshot (settled, read back) is reproduced headless from the sidecar, which
+  // names both stores; the goto's ground and the cursor come from the finer store there.
+  test::TempDir tmp;
+  const std::string world = test::storeDir() + "/etopo5.tcs", city = test::storeDir() + "/srtm3.tcs";
+  {
+    std::ofstream s(tmp / "script.txt");
+    s << "goto 57.7, 11.9 @ 30000\nhud off\nframes 60\nwindowshot " << tmp / "w.png" << "\nscreenshot " << tmp / "a.png"
+      << "\nquit\n";
+  }
+  const std::string log = tmp / "view.log";
+  // The regional store first: the larger (the global one) still leads.
+  const int rc = sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + city + "' '" + world +
+                    "' --size 320x180 --script '" + tmp / "script.txt" + "' > '" + log + "' 2>&1");
+  std::ifstream lf(log);
+  const std::string out((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(rc, 0) << out;
+  const std::string shot = tmp / "a.png";
+  ASSERT_TRUE(fs::exists(shot + ".json")) << out;
+  const render::Sidecar sc = render::readSidecar(shot + ".json");
+  EXPECT_EQ(fs::path(sc.store).filename(), "etopo5.tcs");
+  ASSERT_EQ(sc.more.size(), 1u);
+  EXPECT_EQ(fs::path(sc.more[0]).filename(), "srtm3.tcs");
+  ASSERT_EQ(sh(std::string(TC_TERRACAST) + " render --from-json '" + shot + ".json' -o '" + shot + ".again.png' --quiet"), 0);
+  const auto [mx, frac] = compare(shot, shot + ".again.png");
+  EXPECT_LE(mx, 8);
+  EXPECT_LE(frac, 0.001);
+  // The window as shown (each store stepped, composited on the GPU) is the settled screenshot.
+  const auto [wmx, wfrac] = compare(tmp / "w.png", shot);
+  EXPECT_LE(wfrac, 0.002) << "max difference " << wmx;
+  // The goto's range from SRTM3's ground (its level-0 cell under the target), not ETOPO5's.
+  const clipmap::Store st = clipmap::Store::open(city);
+  const geo::Georef g = st.manifest().georef();
+  const glm::dvec2 gp = g.geoToGrid({57.7, 11.9});
+  const double h = double(st.cellHeight(0, int64_t(gp.x), int64_t(gp.y)));
+  const glm::dvec3 eye = geo::ecefFromGeodetic(sc.pose.latDeg, sc.pose.lonDeg, sc.pose.altM);
+  const glm::dvec3 target = geo::ecefFromGeodetic(57.7, 11.9, h);
+  EXPECT_NEAR(glm::length(eye - target), 30000.0, 1.0);
 }

@@ -92,6 +92,9 @@ class RayCaster {
   const DisplayTransform& display() const { return *display_; }
   /// The last frame's sRGB RGBA8 image (row 0 = top), for a viewer to show.
   GLuint colorTexture() const { return colorImg_.get(); }
+  /// The last frame's hits (RGBA32F: col, row relative to the camera's integer cell, height, t;
+  /// NaN on a miss), for a StoreStack to composite.
+  GLuint hitTexture() const { return hitImg_.get(); }
   /// The last frame's hit at pixel (px, py): level-0 (col, row) and height in metres; false for
   /// a miss or outside the image. Reads one texel back (synchronous: for the cursor, not per ray).
   bool probe(const geo::Camera& cam, int px, int py, glm::dvec3& colRowHeight) const;

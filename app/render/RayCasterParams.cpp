@@ -45,7 +45,11 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   ShaderParams p;
   heights_->fillParams(p.heightLayer);
   p.heightScale = float(opt_.heightScale);
-  p.boxZ = {float(m.hMinM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
+  // Several stores: the box reaches down to the lowest of them, so that a ray coming from a
+  // coarser store's lower ground into this one's footprint under its lowest cell meets the
+  // side of its edge cells (else it passes under this store to wherever the hole ends).
+  const double bottomM = sceneHeights_ ? std::min(m.hMinM, sceneHeights_->first) : m.hMinM;
+  p.boxZ = {float(bottomM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
   p.wrapCols = int(m.georef().wrapColumns());
   const FrameModel model = frameModel(cam);
   if (model == FrameModel::Globe) {

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/render/ShaderProgram.h"
 #include "geo/Error.h"
 #include "geo/Globe.h"
 
@@ -74,6 +75,11 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
     casters_[i]->setHoles(finer);
     casters_[i]->setSceneHeights(lo, hi);
   }
+}
+
+void StoreStack::setOptions(const RenderOptions& o) {
+  for (auto& c : casters_) c->setOptions(o);
+  opt_ = o;
 }
 
 size_t StoreStack::finestAt(geo::LatLon p) const {
@@ -154,6 +160,61 @@ Frame StoreStack::render(const geo::CameraPose& pose, std::vector<View>* used) {
   }
   if (used) *used = std::move(v);
   return out;
+}
+
+FrameTiming StoreStack::step(const geo::CameraPose& pose) {
+  const std::vector<View> v = views(pose);
+  std::vector<size_t> castOrder{base_};
+  for (size_t i : order_)
+    if (i != base_) castOrder.push_back(i);
+  if (!composite_.get()) composite_ = buildComputeProgram("composite.comp");
+  if (opt_.width != imgW_ || opt_.height != imgH_) {
+    depth_ = createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(depth_.get(), 1, GL_RGBA32F, opt_.width, opt_.height);
+    color_ = createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(color_.get(), 1, GL_RGBA8, opt_.width, opt_.height);
+    imgW_ = opt_.width;
+    imgH_ = opt_.height;
+  }
+  FrameTiming total;
+  bool first = true;
+  for (size_t i : castOrder) {
+    if (!v[i].cam) continue;
+    const FrameTiming ft = casters_[i]->step(*v[i].cam);
+    if (i == base_) {
+      total = ft;
+    } else {
+      total.gpuMs += ft.gpuMs;
+      total.wallMs += ft.wallMs;
+      total.hostMs += ft.hostMs;
+      total.residency.tilesLoaded += ft.residency.tilesLoaded;
+      total.residency.tilesUploaded += ft.residency.tilesUploaded;
+      total.residency.pending += ft.residency.pending;
+    }
+    glUseProgram(composite_.get());
+    glUniform1i(0, GLint(i));
+    glUniform1i(1, first ? 1 : 0);
+    glBindImageTexture(0, casters_[i]->hitTexture(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
+    glBindImageTexture(1, casters_[i]->colorTexture(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA8);
+    glBindImageTexture(2, depth_.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+    glBindImageTexture(3, color_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
+    glDispatchCompute(GLuint((imgW_ + 7) / 8), GLuint((imgH_ + 7) / 8), 1);
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
+    first = false;
+  }
+  glFinish();
+  return total;
+}
+
+bool StoreStack::probe(const geo::CameraPose& pose, int px, int py, size_t& storeIndex, glm::dvec3& out) const {
+  if (!depth_.get() || px < 0 || py < 0 || px >= imgW_ || py >= imgH_) return false;
+  float v[4];
+  glGetTextureSubImage(depth_.get(), 0, px, py, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, sizeof v, v);
+  if (std::isnan(v[0]) || v[1] < 0 || size_t(v[1]) >= stores_.size()) return false;
+  storeIndex = size_t(v[1]);
+  const geo::Camera cam =
+      geo::makeCamera(stores_[storeIndex]->manifest().georef(), pose, opt_.fovDeg, opt_.width, opt_.height);
+  return casters_[storeIndex]->probe(cam, px, py, out);
 }
 
 }  // namespace tc::render

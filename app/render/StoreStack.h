@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/render/Footprint.h"
+#include "app/render/GlObjects.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
@@ -24,6 +25,10 @@ class StoreStack {
   StoreStack(const std::vector<const clipmap::Store*>& stores, const RenderOptions& options);
 
   size_t size() const { return stores_.size(); }
+  /// New options for every caster (those a caster fixes at construction, such as the view mode,
+  /// need a new stack: render::needsNewCaster).
+  void setOptions(const RenderOptions& o);
+  const RenderOptions& options() const { return opt_; }
   const clipmap::Store& store(size_t i) const { return *stores_[i]; }
   RayCaster& caster(size_t i) { return *casters_[i]; }
   const Footprint& footprint(size_t i) const { return footprints_[i]; }
@@ -50,6 +55,15 @@ class StoreStack {
   /// frame's `store` says whose (255 = a miss). Sky is the base store's.
   Frame render(const geo::CameraPose& pose, std::vector<View>* used = nullptr);
 
+  /// One streamed frame (the viewer): each cast store steps, then the frames are composited on
+  /// the GPU (shaders/composite.comp) into colorTexture(). The timing sums the stores'.
+  FrameTiming step(const geo::CameraPose& pose);
+  /// The last step's image (RGBA8, row 0 = top).
+  GLuint colorTexture() const { return color_.get(); }
+  /// The last step's hit under pixel (px, py): the store whose it is and its level-0 (col, row)
+  /// and height (metres) in that store's grid; false for a miss. Synchronous (the cursor).
+  bool probe(const geo::CameraPose& pose, int px, int py, size_t& storeIndex, glm::dvec3& colRowHeight) const;
+
  private:
   std::vector<const clipmap::Store*> stores_;
   std::vector<Footprint> footprints_;
@@ -57,6 +71,10 @@ class StoreStack {
   std::vector<size_t> order_;  ///< finest first
   size_t base_ = 0;
   RenderOptions opt_;
+  // step(): the composite (t, owner) and colour images, and its program.
+  GlProgram composite_;
+  GlTexture depth_, color_;
+  int imgW_ = 0, imgH_ = 0;
 };
 
 /// The curved frame's placement error (metres) at ground distance rho from the camera's nadir:

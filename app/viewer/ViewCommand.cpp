@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -150,8 +151,13 @@ void drawFrame(Window& w) {
   m.resize(fw, fh);
   const int width = m.options().width, height = m.options().height;
   const auto t0 = std::chrono::steady_clock::now();
-  w.lastFrame = m.caster()->step(m.camera());
-  glNamedFramebufferTexture(w.fbo, GL_COLOR_ATTACHMENT0, m.caster()->colorTexture(), 0);
+  if (render::StoreStack* st = m.stack()) {
+    w.lastFrame = st->step(m.pose());
+    glNamedFramebufferTexture(w.fbo, GL_COLOR_ATTACHMENT0, st->colorTexture(), 0);
+  } else {
+    w.lastFrame = m.caster()->step(m.camera());
+    glNamedFramebufferTexture(w.fbo, GL_COLOR_ATTACHMENT0, m.caster()->colorTexture(), 0);
+  }
   // Row 0 of the image is the top: flip while blitting to the bottom-up window.
   glDisable(GL_SCISSOR_TEST);  // blits obey the scissor test, which the HUD leaves set up
   glBlitNamedFramebuffer(w.fbo, 0, 0, 0, width, height, 0, height, width, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
@@ -247,12 +253,25 @@ void openWindow(Window& w, const Args& a) {
 }  // namespace
 
 int runView(const Args& a) {
-  if (a.positional.size() != 1)
+  if (a.positional.empty())
     throw Error(
-        "usage: terracast view STORE [--goto POSITION [--range M] | --camera LAT,LON,ALT,HEADING,PITCH] [--size WxH] "
+        "usage: terracast view STORE... [--goto POSITION [--range M] | --camera LAT,LON,ALT,HEADING,PITCH] [--size WxH] "
         "[--script FILE] [--no-vsync] [render options]");
-  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  ViewerModel model(store, renderOptionsFrom(a));
+  std::vector<clipmap::Store> stores;
+  for (const std::string& p : a.positional) {
+    for (const clipmap::Store& s : stores)
+      if (std::filesystem::equivalent(s.path(), p)) throw Error(p + ": given twice");
+    stores.push_back(clipmap::Store::open(p));
+  }
+  // Several stores: the largest leads (the overview, the navigation frame, the cursor's grid).
+  std::vector<render::Footprint> fps;
+  for (const clipmap::Store& s : stores) fps.push_back(render::footprintOf(s));
+  const size_t lead = render::largestFootprint(fps);
+  std::vector<const clipmap::Store*> more;
+  for (size_t i = 0; i < stores.size(); ++i)
+    if (i != lead) more.push_back(&stores[i]);
+  const clipmap::Store& store = stores[lead];
+  ViewerModel model(store, renderOptionsFrom(a), more);
   viewer::Script script;
   if (auto s = a.get("--script")) script = viewer::Script::load(*s);
   // The first view: --camera, --goto, or the whole store from above.

@@ -35,10 +35,26 @@ Error unknownOption(std::string_view name, unsigned scope) {
 
 }  // namespace
 
-ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions options)
-    : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)) {
+ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions options,
+                         std::vector<const clipmap::Store*> more)
+    : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)), more_(std::move(more)) {
   ro_.streaming = true;
-  render::validateFor(ro_, store_.path());
+  for (const clipmap::Store* s : stores()) {
+    render::validateFor(ro_, s->path());
+    footprints_.push_back(render::footprintOf(*s));
+  }
+}
+
+std::vector<const clipmap::Store*> ViewerModel::stores() const {
+  std::vector<const clipmap::Store*> all{&store_};
+  all.insert(all.end(), more_.begin(), more_.end());
+  return all;
+}
+
+const clipmap::Store& ViewerModel::groundStore(const geo::LatLon& ll) const {
+  if (more_.empty()) return store_;
+  const int i = render::finestFootprintAt(footprints_, ll);
+  return i <= 0 ? store_ : *more_[size_t(i - 1)];
 }
 
 ViewerModel::~ViewerModel() {
@@ -51,7 +67,12 @@ ViewerModel::~ViewerModel() {
   }
 }
 
-void ViewerModel::startRendering() { caster_ = std::make_unique<render::RayCaster>(store_, ro_); }
+void ViewerModel::startRendering() {
+  if (more_.empty())
+    caster_ = std::make_unique<render::RayCaster>(store_, ro_);
+  else
+    stack_ = std::make_unique<render::StoreStack>(stores(), ro_);
+}
 
 void ViewerModel::setOption(std::string_view name, const std::string& value) {
   const render::OptionSpec* s = render::findOption(name);
@@ -60,11 +81,27 @@ void ViewerModel::setOption(std::string_view name, const std::string& value) {
     throw Error(std::string("--") + s->name + ": not settable in the viewer (give it on the command line)");
   render::RenderOptions o = ro_;
   s->apply(o, value);  // the options model's one-line error for a bad value
-  render::validateFor(o, store_.path());  // a colour layer the store lacks is refused now, not at the next mode
+  for (const clipmap::Store* st : stores())
+    render::validateFor(o, st->path());  // a colour layer the store lacks is refused now, not at the next mode
   applyOptions(o, s->name);
 }
 
 void ViewerModel::applyOptions(const render::RenderOptions& o, std::string_view changed) {
+  if (stack_) {
+    try {
+      if (needsNewCaster(ro_, o))
+        stack_ = std::make_unique<render::StoreStack>(stores(), o);  // the old one stays until this succeeds
+      else
+        stack_->setOptions(o);
+      ro_ = o;
+    } catch (const std::exception& e) {
+      stack_->setOptions(ro_);
+      const std::string flag = "--" + std::string(changed);
+      const std::string what = e.what();
+      throw Error(what.find(flag) == std::string::npos ? flag + ": " + what : what);
+    }
+    return;
+  }
   if (!caster_) {
     ro_ = o;
     return;
@@ -90,8 +127,10 @@ std::string ViewerModel::option(std::string_view name) const {
 }
 
 void ViewerModel::resize(int width, int height) {
+  const bool changed = ro_.width != std::max(width, 1) || ro_.height != std::max(height, 1);
   ro_.width = std::max(width, 1);
   ro_.height = std::max(height, 1);
+  if (stack_ && changed) stack_->setOptions(ro_);
 }
 
 geo::Camera ViewerModel::camera() const { return geo::makeCamera(georef_, pose_, ro_.fovDeg, ro_.width, ro_.height); }
@@ -114,16 +153,17 @@ void ViewerModel::moveTo(const geo::CameraPose& target, bool animate) {
   }
 }
 
-double ViewerModel::groundAt(const geo::LatLon& ll) const { return store_.groundHeight(ll); }
+double ViewerModel::groundAt(const geo::LatLon& ll) const { return groundStore(ll).groundHeight(ll); }
 
 void ViewerModel::keepAboveGround() {
-  pose_.altM = std::max(pose_.altM, render::lowestAltitudeM(store_, {pose_.latDeg, pose_.lonDeg}, ro_.heightScale));
+  const geo::LatLon ll{pose_.latDeg, pose_.lonDeg};
+  pose_.altM = std::max(pose_.altM, render::lowestAltitudeM(groundStore(ll), ll, ro_.heightScale));
 }
 
 std::string ViewerModel::placeCamera(const geo::CameraPose& p) {
   geo::CameraPose q = p;
   geo::makeCamera(georef_, q, ro_.fovDeg, ro_.width, ro_.height);  // beyond a UTM store's frame: its tc::Error
-  const std::string lifted = render::liftAboveGround(store_, q, ro_.heightScale);
+  const std::string lifted = render::liftAboveGround(groundStore({q.latDeg, q.lonDeg}), q, ro_.heightScale);
   pose_ = q;
   return lifted;
 }
@@ -132,7 +172,8 @@ void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate,
                            double pitchDeg) {
   if (!(rangeM >= geo::kGotoRange.lo && rangeM <= geo::kGotoRange.hi))
     throw Error("goto: the range must be " + geo::kGotoRange.describe());
-  const geo::CameraPose target = render::gotoPose(store_, geo::parseGoto(text), rangeM,
+  const geo::LatLon place = geo::parseGoto(text);
+  const geo::CameraPose target = render::gotoPose(groundStore(place), place, rangeM,
                                                   headingDeg.value_or(pose_.headingDeg), pitchDeg, ro_, "goto");
   moveTo(target, animate);
 }
@@ -178,6 +219,23 @@ void ViewerModel::look(double dHeadingDeg, double dPitchDeg) {
 }
 
 bool ViewerModel::probe(double px, double py, glm::dvec3& colRowHeight) const {
+  if (stack_) {
+    // The stack's hit is in its store's grid: through lat/lon into this store's.
+    size_t i = 0;
+    glm::dvec3 h;
+    if (!stack_->probe(pose_, int(px), int(py), i, h)) return false;
+    if (i == 0) {
+      colRowHeight = h;
+      return true;
+    }
+    try {
+      const glm::dvec2 g = georef_.geoToGrid(stack_->store(i).manifest().georef().gridToGeo({h.x, h.y}));
+      colRowHeight = {g.x, g.y, h.z};
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
   return caster_ && caster_->probe(camera(), int(px), int(py), colRowHeight);
 }
 
@@ -283,6 +341,14 @@ void ViewerModel::play(const std::string& path) {
 }
 
 void ViewerModel::screenshot(const std::string& png) {
+  if (stack_) {
+    const render::Frame f = stack_->render(pose_);
+    render::writePng(png, f);
+    std::vector<std::string> paths;
+    for (const clipmap::Store* st : stores()) paths.push_back(st->path());
+    render::writeSidecar(png + ".json", paths, pose_, ro_);
+    return;
+  }
   if (!caster_) throw Error("screenshot: nothing is rendered yet");
   const render::Frame f = caster_->render(camera());
   render::writePng(png, f);

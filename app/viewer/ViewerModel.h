@@ -13,6 +13,7 @@
 
 #include "app/render/RayCaster.h"
 #include "app/render/RenderOptions.h"
+#include "app/render/StoreStack.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Camera.h"
@@ -28,7 +29,9 @@ class ViewerModel {
   /// `options` as the command line gave them, checked against the store (render::validateFor: a
   /// mode that needs a colour layer the store lacks is a tc::Error now, not a sidecar that lies
   /// later); the viewer always streams.
-  ViewerModel(const clipmap::Store& store, render::RenderOptions options);
+  /// `more`: further stores cast with `store` on one globe (render::StoreStack; `store` the
+  /// largest, whose frame the navigation and the cursor use).
+  ViewerModel(const clipmap::Store& store, render::RenderOptions options, std::vector<const clipmap::Store*> more = {});
   ~ViewerModel();
   ViewerModel(const ViewerModel&) = delete;
   ViewerModel& operator=(const ViewerModel&) = delete;
@@ -36,8 +39,16 @@ class ViewerModel {
   /// Makes the ray caster (a current GL 4.5 context needed); stopRendering releases it (before
   /// the context goes).
   void startRendering();
-  void stopRendering() { caster_.reset(); }
-  render::RayCaster* caster() { return caster_.get(); }
+  void stopRendering() {
+    caster_.reset();
+    stack_.reset();
+  }
+  /// The caster of `store` (with several stores: the stack's caster of it).
+  render::RayCaster* caster() { return stack_ ? &stack_->caster(0) : caster_.get(); }
+  /// Several stores: the stack that casts them (null for one store).
+  render::StoreStack* stack() { return stack_.get(); }
+  /// Every store shown: `store` first.
+  std::vector<const clipmap::Store*> stores() const;
 
   const clipmap::Store& store() const { return store_; }
   const geo::Georef& georef() const { return georef_; }
@@ -115,6 +126,8 @@ class ViewerModel {
 
  private:
   void applyOptions(const render::RenderOptions& o, std::string_view changed);
+  /// The store whose ground is under ll: the finest there (with several stores), else `store`.
+  const clipmap::Store& groundStore(const geo::LatLon& ll) const;
   /// To `target`: animated (the goto path) or at once, kept above the ground.
   void moveTo(const geo::CameraPose& target, bool animate);
 
@@ -122,6 +135,9 @@ class ViewerModel {
   geo::Georef georef_;
   render::RenderOptions ro_;
   std::unique_ptr<render::RayCaster> caster_;
+  std::vector<const clipmap::Store*> more_;
+  std::vector<render::Footprint> footprints_;  ///< of stores(), in that order
+  std::unique_ptr<render::StoreStack> stack_;  ///< with more_: instead of caster_
   geo::CameraPose pose_;
   glm::dvec3 pivot_{0};
   std::optional<geo::GotoPath> anim_;  // an animated goto in progress
