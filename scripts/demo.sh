@@ -53,6 +53,11 @@ render srtm3  srtm3_down              57.5,11.5,90000,0,-90
 # Olinda / Recife, Brazil (90 m, UTM 25S).
 render olinda olinda_oblique          -8.07,-34.87,2500,0,-35 --height-scale 5
 render olinda olinda_down             -7.995,-34.871,14000,0,-90
+# Several stores on one globe (issue 12): SRTM3 and Olinda (UTM 25S) at their places inside ETOPO5;
+# where the finer store covers the ground it wins, the global store shows everywhere else.
+"$TC" render stores/etopo5.tcs stores/srtm3.tcs --camera 57.5,10.4,1500,80,-2 --size 1280x720 -o renders/stack_kattegat.png
+"$TC" render stores/etopo5.tcs stores/srtm3.tcs --camera 57.6,11.2,40000,60,-40 --size 1280x720 -o renders/stack_gothenburg.png
+"$TC" render stores/etopo5.tcs stores/olinda.tcs --camera -8.06,-34.93,12000,45,-40 --size 1280x720 -o renders/stack_olinda.png
 # Exact mode and the pixel LOD rule for comparison with the paper's rule above.
 render etopo5 etopo5_himalaya_exact   18,86,900000,0,-22 --height-scale 20 --lod exact
 render etopo5 etopo5_himalaya_pixel   18,86,900000,0,-22 --height-scale 20 --lod pixel
