@@ -214,12 +214,15 @@ Hit traverseGlobe(vec3 dF, double tMin) {
       dvec3 ph = g_cam.xyz + th * d;
       bool descend = false;
       if (l > 0) {
+        // The level-0 cell under the box hit (two binary searches over the cell's edges), once
+        // for the tile map and the LOD rule.
+        ivec2 a0 = ivec2(findCol(ph, west, east), findRow(ph, north, south));
         int low = 0;
         if (!u_heightLayer.allResident) {
-          low = lowLevelAt(ivec2(findCol(ph, west, east), findRow(ph, north, south)));
+          low = lowLevelAt(a0);
           r.lowFetches += 1;
         }
-        descend = l > low && globeLodAllowsDescent(findCol(ph, west, east), findRow(ph, north, south), double(h), l);
+        descend = l > low && globeLodAllowsDescent(a0.x, a0.y, double(h), l);
       }
       if (descend) {
         int halfSpan = 1 << (l - 1);
