@@ -1,6 +1,11 @@
 #include "layers/GdalSource.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <glob.h>
+#include <unistd.h>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -105,7 +110,10 @@ geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) 
 
 class GdalSource final : public RasterSource {
  public:
-  GdalSource(const std::string& path, const GdalSourceOptions& opt) : path_(path), opt_(opt) {
+  /// `name`: what messages call it (the path unless given); `ownedVsimem`: a /vsimem/ file of
+  /// ours (a mosaic's VRT), unlinked with the source.
+  GdalSource(const std::string& path, const GdalSourceOptions& opt, std::string name = "", bool ownedVsimem = false)
+      : path_(name.empty() ? path : std::move(name)), opt_(opt), vsimem_(ownedVsimem ? path : "") {
     ds_ = openRaster(path);
     const int bands = GDALGetRasterCount(ds_);
     if (bands == 0) throw fileError(path, "has no raster bands");
@@ -139,6 +147,7 @@ class GdalSource final : public RasterSource {
   }
   ~GdalSource() override {
     if (ds_) GDALClose(ds_);
+    if (!vsimem_.empty()) VSIUnlink(vsimem_.c_str());
   }
 
   const geo::Georef& georef() const override { return georef_; }
@@ -174,6 +183,7 @@ class GdalSource final : public RasterSource {
  private:
   std::string path_;
   GdalSourceOptions opt_;
+  std::string vsimem_;
   GDALDatasetH ds_ = nullptr;
   GDALRasterBandH band_ = nullptr;
   geo::Georef georef_;
@@ -185,6 +195,142 @@ class GdalSource final : public RasterSource {
 
 std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const GdalSourceOptions& options) {
   return std::make_unique<GdalSource>(path, options);
+}
+
+std::vector<std::string> expandRasterInputs(const std::vector<std::string>& inputs) {
+  initGdalOnce();
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(in, ec);
+    if (!ec && fs::is_directory(st)) {
+      // A folder of tiles: every regular file in it that GDAL recognises as a raster (an
+      // .aux.xml, a README, a checksum file are skipped), by name.
+      std::vector<std::string> found;
+      for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
+        std::error_code fe;
+        if (!e.is_regular_file(fe)) continue;
+        const std::string p = e.path().string();
+        if (p.size() > 8 && p.compare(p.size() - 8, 8, ".aux.xml") == 0) continue;
+        CPLErrorReset();
+        if (GDALIdentifyDriver(p.c_str(), nullptr)) found.push_back(p);
+      }
+      if (ec) throw fileError(in, "cannot list the folder: " + ec.message());
+      if (found.empty()) throw fileError(in, "is a folder with no raster in it (give the tiles' folder or the files)");
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+      continue;
+    }
+    if (in.find_first_of("*?[") != std::string::npos && ec) {
+      // A glob the shell did not expand (quoted): its matches, by name.
+      glob_t g{};
+      const int rc = ::glob(in.c_str(), 0, nullptr, &g);
+      std::vector<std::string> found;
+      if (rc == 0)
+        for (size_t i = 0; i < g.gl_pathc; ++i) found.emplace_back(g.gl_pathv[i]);
+      globfree(&g);
+      if (found.empty()) throw fileError(in, "matches no file");
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+      continue;
+    }
+    out.push_back(in);
+  }
+  for (size_t i = 0; i < out.size(); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (out[i] == out[j] || fs::equivalent(out[i], out[j], ec)) throw fileError(out[i], "is given twice");
+    }
+  return out;
+}
+
+std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inputs, const GdalSourceOptions& options) {
+  const std::vector<std::string> files = expandRasterInputs(inputs);
+  if (files.size() == 1) return openGdalSource(files[0], options);
+  // Every tile on one grid: one CRS, one pixel size, origins a whole number of pixels apart, one
+  // band layout. Checked here, with the file named, before GDAL's VRT would resample or guess.
+  struct Tile {
+    double gt[6];
+    geo::Crs crs;
+    int bands = 0;
+    GDALDataType type = GDT_Unknown;
+    bool hasNodata = false;
+    double nodata = 0;
+  };
+  std::vector<Tile> tiles(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    GDALDatasetH ds = openRaster(files[i]);
+    Tile& t = tiles[i];
+    t.bands = GDALGetRasterCount(ds);
+    const bool georef = GDALGetGeoTransform(ds, t.gt) == CE_None;
+    try {
+      if (!georef) throw fileError(files[i], "has no geotransform (not georeferenced): a mosaic's tiles must be");
+      if (t.bands == 0) throw fileError(files[i], "has no raster bands");
+      t.crs = identifyCrs(files[i], static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
+      GDALRasterBandH b = GDALGetRasterBand(ds, options.band == 0 ? 1 : std::min(options.band, t.bands));
+      t.type = GDALGetRasterDataType(b);
+      int has = 0;
+      t.nodata = GDALGetRasterNoDataValue(b, &has);
+      t.hasNodata = has != 0;
+    } catch (...) {
+      GDALClose(ds);
+      throw;
+    }
+    GDALClose(ds);
+    const Tile& f = tiles[0];
+    const std::string first = " (" + files[0] + ")";
+    if (t.bands != f.bands)
+      throw fileError(files[i], "has " + std::to_string(t.bands) + " bands, the first tile " + std::to_string(f.bands) + first);
+    if (t.crs.kind != f.crs.kind || t.crs.zone != f.crs.zone || t.crs.north != f.crs.north)
+      throw fileError(files[i], "is in " + t.crs.describe() + ", the first tile in " + f.crs.describe() + first +
+                                    "; reproject the tiles to one CRS (gdalwarp -t_srs)");
+    if (t.gt[2] != 0.0 || t.gt[4] != 0.0) throw fileError(files[i], "has a rotated or sheared geotransform, which is not supported");
+    const double rx = std::abs(t.gt[1] / f.gt[1] - 1), ry = std::abs(t.gt[5] / f.gt[5] - 1);
+    if (rx > 1e-9 || ry > 1e-9) {
+      char b[160];
+      std::snprintf(b, sizeof b, "has pixels of %.9g x %.9g, the first tile %.9g x %.9g", t.gt[1], -t.gt[5], f.gt[1], -f.gt[5]);
+      throw fileError(files[i], std::string(b) + first + "; give tiles of one resolution (or resample them: gdalwarp -tr)");
+    }
+    const double ox = (t.gt[0] - f.gt[0]) / f.gt[1], oy = (t.gt[3] - f.gt[3]) / f.gt[5];
+    if (std::abs(ox - std::round(ox)) > 1e-6 || std::abs(oy - std::round(oy)) > 1e-6)
+      throw fileError(files[i], "is not on the first tile's grid (its origin is " + std::to_string(ox) + ", " +
+                                    std::to_string(oy) + " pixels from it" + first + "); give tiles of one grid");
+    if (t.type != f.type) throw fileError(files[i], std::string("holds ") + GDALGetDataTypeName(t.type) + ", the first tile " +
+                                                        GDALGetDataTypeName(f.type) + first);
+  }
+  // Between the tiles nothing is measured: where no tile lies the VRT gives nodata (the tiles'
+  // own, or one outside every value the type holds: NaN for floats, the type's minimum else).
+  std::vector<std::string> args = {"-r", "nearest"};
+  if (options.band != 0) args.insert(args.end(), {"-b", std::to_string(options.band)});
+  if (!tiles[0].hasNodata) {
+    const GDALDataType ty = tiles[0].type;
+    const std::string v = ty == GDT_Float32 || ty == GDT_Float64 ? "nan"
+                          : ty == GDT_Int16                      ? "-32768"
+                          : ty == GDT_Int32                      ? "-2147483648"
+                          : ty == GDT_UInt16                     ? "65535"
+                                                                 : "0";
+    args.insert(args.end(), {"-vrtnodata", v});
+  }
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  GDALBuildVRTOptions* vo = GDALBuildVRTOptionsNew(argv.data(), nullptr);
+  std::vector<const char*> names;
+  for (const std::string& f : files) names.push_back(f.c_str());
+  static std::atomic<int> serial{0};
+  const std::string vrt = "/vsimem/terracast-mosaic-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".vrt";
+  int usage = 0;
+  CPLErrorReset();
+  GDALDatasetH ds = GDALBuildVRT(vrt.c_str(), int(names.size()), nullptr, names.data(), vo, &usage);
+  GDALBuildVRTOptionsFree(vo);
+  if (!ds) throw fileError(files[0], "cannot make a mosaic of the " + std::to_string(files.size()) + " tiles: " + lastGdalMessage());
+  GDALClose(ds);  // written to /vsimem
+  GdalSourceOptions o = options;
+  o.band = options.band == 0 ? 0 : 1;  // the VRT holds the chosen band only
+  std::string name = inputs.size() == 1 ? inputs[0] : files[0];
+  name += " (a mosaic of " + std::to_string(files.size()) + " rasters)";
+  return std::make_unique<GdalSource>(vrt, o, name, true);
 }
 
 namespace {

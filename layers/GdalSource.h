@@ -2,6 +2,8 @@
 // Any single-band GDAL raster (GeoTIFF, NetCDF, SRTM .hgt, VRT, ...) as a RasterSource.
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "layers/RasterSource.h"
 
@@ -15,5 +17,16 @@ struct GdalSourceOptions {
 /// Opens path; throws tc::Error "PATH: problem" for a missing file, a non-raster, several bands
 /// and no band chosen, an unsupported CRS, a rotated or empty grid.
 std::unique_ptr<RasterSource> openGdalSource(const std::string& path, const GdalSourceOptions& options = {});
+
+/// The rasters named: a folder's (every file GDAL recognises, by name), a quoted glob's matches,
+/// a file as it is. tc::Error for a folder with none, a glob matching nothing, a file given twice.
+std::vector<std::string> expandRasterInputs(const std::vector<std::string>& inputs);
+
+/// Several tiles of one grid as one raster (a mosaic, through an in-memory GDAL VRT): a folder of
+/// .hgt or GeoTIFF tiles, a list, a glob. Every tile must share the first one's CRS, pixel size,
+/// grid (origins whole pixels apart), bands and type: tc::Error naming the tile and what to do
+/// otherwise. Where tiles overlap the later (by name) wins; where none lies, nodata. One input
+/// that is a single raster is openGdalSource.
+std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inputs, const GdalSourceOptions& options = {});
 
 }  // namespace tc::layers

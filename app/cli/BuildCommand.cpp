@@ -114,9 +114,9 @@ struct RemoveOnExit {
 
 int runBuild(const Args& a) {
   const bool colorOnly = a.positional.empty() && a.get("--color");
-  if ((a.positional.size() != 1 && !colorOnly) || !a.get("-o"))
+  if ((a.positional.empty() && !colorOnly) || !a.get("-o"))
     throw Error(
-        "usage: terracast build SRC -o STORE [--band N] [--z-factor F] [--tile-size N] [--force] [--color IMG "
+        "usage: terracast build SRC... -o STORE [--band N] [--z-factor F] [--tile-size N] [--force] [--color IMG "
         "[--color-name NAME] [--color-extent W,S,E,N] [--color-bands R,G,B] [--color-stretch none|auto|LO/HI]]; "
         "without SRC, --color adds a layer to an existing STORE");
   const std::string out = *a.get("-o");
@@ -140,8 +140,9 @@ int runBuild(const Args& a) {
   // Feet, centimetres, millimetres, kilometres and beyond: heights stay floats far from overflow.
   so.zFactor = a.number("--z-factor", 1.0, {1e-6, 1e6});
   const std::string colorDirName = a.get("--color") ? colorName(a) : "";
-  std::unique_ptr<layers::RasterSource> source = openSyntheticSpec(src);
-  if (!source) source = layers::openGdalSource(src, so);
+  std::unique_ptr<layers::RasterSource> source = a.positional.size() == 1 ? openSyntheticSpec(src) : nullptr;
+  // One raster, or the tiles of a folder, a list or a glob as one mosaic.
+  if (!source) source = layers::openGdalMosaic(a.positional, so);
   // The colour layer is read and checked before the heights are built, so bad colour input
   // leaves nothing behind.
   std::optional<layers::ColorImage> color;

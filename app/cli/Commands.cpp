@@ -48,7 +48,9 @@ const char* programFooter() { return "Run 'terracast COMMAND --help' for a comma
 const std::vector<CommandDecl>& commands() {
   static const std::vector<CommandDecl> cmds = {
       {"build", "a DEM (or imagery) -> a max-pyramid tile store", "SRC",
-       "the DEM: a GDAL raster or a synthetic: spec (see below)", 0, 1,
+       "the DEM: a GDAL raster, several tiles of one grid (files, a folder of .hgt or GeoTIFF tiles, a quoted "
+       "glob: one mosaic), or a synthetic: spec (see below)",
+       0, 4096,
        concat(buildHeightOptions(),
               {{"--band", "N", "", "the only band", "the raster band holding heights"},
                {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
