@@ -51,6 +51,16 @@ bool isWgs84LikeEllipsoid(const OGRSpatialReference& srs) {
          std::abs(invf - 298.257223563) < 1e-5;
 }
 
+/// The raster's CRS: --assign-crs's when given (tc::Error naming the option when GDAL cannot
+/// read it), else the file's own (null where it has none). `holder` keeps an assigned one alive.
+const OGRSpatialReference* rasterSrs(GDALDatasetH ds, const std::string& assign, OGRSpatialReference& holder) {
+  if (assign.empty()) return static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds));
+  holder.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  if (holder.SetFromUserInput(assign.c_str()) != OGRERR_NONE)
+    throw Error("--assign-crs: '" + assign + "' is not a CRS GDAL knows (give EPSG:CODE, e.g. EPSG:4326)");
+  return &holder;
+}
+
 /// GDALOpen with one-line errors naming the file; never null.
 GDALDatasetH openRaster(const std::string& path) {
   initGdalOnce();
@@ -70,7 +80,9 @@ GDALDatasetH openRaster(const std::string& path) {
 }
 
 geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) {
-  if (!srsIn) throw fileError(path, "has no coordinate reference system");
+  if (!srsIn)
+    throw fileError(path, "has no coordinate reference system; say which it is with --assign-crs EPSG:CODE "
+                          "(EPSG:4326 for longitude/latitude in degrees)");
   OGRSpatialReference srs(*srsIn);
   geo::Crs crs;
   crs.name = srs.GetName() ? srs.GetName() : "unnamed";
@@ -130,7 +142,8 @@ class GdalSource final : public RasterSource {
     if (gt[2] != 0.0 || gt[4] != 0.0)
       throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
     if (gt[1] <= 0.0 || gt[5] == 0.0) throw fileError(path, "has a degenerate pixel size");
-    const geo::Crs crs = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
+    OGRSpatialReference assigned;
+    const geo::Crs crs = identifyCrs(path_, rasterSrs(ds_, opt.assignCrs, assigned));
     flipped_ = gt[5] > 0;  // south-up rows (e.g. some NetCDF): served north row first
     geo::GeoTransform t{gt[0], gt[1], gt[3], gt[5]};
     if (flipped_) t = {gt[0], gt[1], gt[3] + gt[5] * double(h), -gt[5]};
@@ -267,7 +280,8 @@ std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inp
     try {
       if (!georef) throw fileError(files[i], "has no geotransform (not georeferenced): a mosaic's tiles must be");
       if (t.bands == 0) throw fileError(files[i], "has no raster bands");
-      t.crs = identifyCrs(files[i], static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
+      OGRSpatialReference assigned;
+      t.crs = identifyCrs(files[i], rasterSrs(ds, options.assignCrs, assigned));
       GDALRasterBandH b = GDALGetRasterBand(ds, options.band == 0 ? 1 : std::min(options.band, t.bands));
       t.type = GDALGetRasterDataType(b);
       int has = 0;

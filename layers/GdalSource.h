@@ -12,6 +12,9 @@ namespace tc::layers {
 struct GdalSourceOptions {
   int band = 0;          ///< 1-based; 0 = the only band (an error if there are several)
   double zFactor = 1.0;  ///< multiplies every valid sample (e.g. 0.3048 for feet)
+  /// --assign-crs: the CRS the raster is in (any text GDAL's SetFromUserInput takes: EPSG:4326,
+  /// a WKT, a PROJ string), replacing the file's own or giving one where it has none.
+  std::string assignCrs;
 };
 
 /// Opens path; throws tc::Error "PATH: problem" for a missing file, a non-raster, several bands

@@ -171,5 +171,30 @@ TEST(MosaicInputs, TilesOfAnotherGridAreOneLineErrors) {
   EXPECT_NE(e.find("given twice"), std::string::npos) << e;
 }
 
+TEST(AssignCrs, ARasterWithoutOneGetsItAndTheErrorSaysHow) {
+  // An ESRI ASCII grid of a corner of the SRTM tile, its .prj removed: no CRS.
+  test::TempDir tmp;
+  quadrant(tmp.path(), "corner.asc", 0, 0, 300, 300, {"-of", "AAIGrid"});
+  fs::remove(tmp / "corner.prj");
+  try {
+    layers::openGdalSource(tmp / "corner.asc");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("corner.asc: has no coordinate reference system; say which it is with --assign-crs"),
+              std::string::npos)
+        << e.what();
+  }
+  layers::GdalSourceOptions o;
+  o.assignCrs = "EPSG:4326";
+  const std::unique_ptr<layers::RasterSource> g = layers::openGdalSource(tmp / "corner.asc", o);
+  EXPECT_EQ(g->georef().crs().kind, geo::CrsKind::Geographic);
+  EXPECT_NEAR(g->georef().gridToGeo({0, 0}).lonDeg, 11 - 1.0 / 2400, 1e-9);
+  // It overrides a file's own too (here to a UTM zone: the numbers are then metres).
+  o.assignCrs = "EPSG:32633";
+  EXPECT_EQ(layers::openGdalSource(kHgt, o)->georef().crs().zone, 33);
+  o.assignCrs = "EPSG:99999";
+  EXPECT_THROW(layers::openGdalSource(kHgt, o), Error);
+}
+
 }  // namespace
 }  // namespace tc

@@ -54,6 +54,7 @@ const std::vector<CommandDecl>& commands() {
        concat(buildHeightOptions(),
               {{"--band", "N", "", "the only band", "the raster band holding heights"},
                {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
+               {"--assign-crs", "CRS", "", "the raster's own", "the CRS the DEM is in (EPSG:CODE): for one without a CRS, or to override it"},
                {"--color", "IMG", "", "", "drape this image as a colour layer"},
                {"--color-name", "NAME", "", "the image's file name", "colour layer name (letters, digits, - and _)"},
                {"--color-extent", "W,S,E,N", "CRS units", "the image's georeference",
