@@ -33,6 +33,10 @@ struct ColorReadOptions {
   /// The heights' CRS: a georeferenced raster in another CRS is reprojected into it with GDAL's
   /// warper (bilinear, at about its own resolution; alpha marks where the source covers).
   std::optional<geo::Crs> targetCrs;
+  /// The heights' native extent (west, south, east, north in targetCrs units): a reprojected
+  /// raster is cropped to it (a margin of 2 % around), so a world image warped into a UTM store
+  /// holds that store's part only.
+  std::optional<std::array<double, 4>> targetExtent;
 };
 
 /// Reads any GDAL raster (GeoTIFF, JPEG, PNG, ...) as a colour image; tc::Error "PATH: problem"

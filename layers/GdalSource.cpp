@@ -1,6 +1,8 @@
 #include "layers/GdalSource.h"
 
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <gdal.h>
+#include <gdal_alg.h>
 #include <gdal_utils.h>
 #include <ogr_spatialref.h>
 
@@ -366,10 +369,42 @@ std::string epsgOf(const geo::Crs& c) {
 }
 
 /// gdalwarp -of MEM -t_srs TARGET -r bilinear -dstalpha: the raster in the heights' CRS.
-GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& target) {
-  const std::string srs = epsgOf(target);
-  const char* args[] = {"-of", "MEM", "-t_srs", srs.c_str(), "-r", "bilinear", "-dstalpha", nullptr};
-  GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
+GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& target,
+                    const std::optional<std::array<double, 4>>& extent) {
+  std::vector<std::string> args = {"-of", "MEM", "-t_srs", epsgOf(target), "-r", "bilinear", "-dstalpha"};
+  if (extent) {
+    // The warper's own output extent (all of the source in the target CRS, at its resolution)
+    // cut to the heights' extent and a margin of 2 %: a world image warped into a UTM store
+    // keeps that store's part. Where they do not meet nothing is cut (the caller says so).
+    const std::string dst = "DST_SRS=" + epsgOf(target);
+    char* topts[] = {const_cast<char*>(dst.c_str()), nullptr};
+    void* tr = GDALCreateGenImgProjTransformer2(src, nullptr, topts);
+    double gt[6];
+    int px = 0, ln = 0;
+    double ext[4] = {0, 0, 0, 0};
+    const bool ok = tr && GDALSuggestedWarpOutput2(src, GDALGenImgProjTransform, tr, gt, &px, &ln, ext, 0) == CE_None;
+    if (tr) GDALDestroyGenImgProjTransformer(tr);
+    const auto [w, so, e, n] = *extent;
+    const double mx = 0.02 * (e - w), my = 0.02 * (n - so);
+    const double te[4] = {std::max(ext[0], w - mx), std::max(ext[1], so - my), std::min(ext[2], e + mx), std::min(ext[3], n + my)};
+    if (ok && te[2] > te[0] && te[3] > te[1]) {
+      for (double v : te) {
+        char b[40];
+        std::snprintf(b, sizeof b, "%.12g", v);
+        args.emplace_back(b);
+      }
+      args.insert(args.end() - 4, "-te");
+      // The warper's own resolution (its suggestion for all of the source), kept for the cut.
+      char rx[40], ry[40];
+      std::snprintf(rx, sizeof rx, "%.12g", gt[1]);
+      std::snprintf(ry, sizeof ry, "%.12g", std::abs(gt[5]));
+      args.insert(args.end(), {"-tr", rx, ry});
+    }
+  }
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(argv.data(), nullptr);
   int usageError = 0;
   CPLErrorReset();
   GDALDatasetH in[1] = {src};
@@ -394,7 +429,7 @@ ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt)
     const geo::Crs own = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
     if (!sameCrsKind(own, *opt.targetCrs)) {
       const int bands = GDALGetRasterCount(ds);
-      ds = warpedCloser.d = warpTo(path, ds, *opt.targetCrs);
+      ds = warpedCloser.d = warpTo(path, ds, *opt.targetCrs, opt.targetExtent);
       alphaBand = bands + 1;
     }
   }

@@ -79,6 +79,28 @@ TEST(Cli, ColourLayersBuildTheirOwnPyramidOrFailWithOneLine) {
       r.out.find("colour layer  L7_ETMs: 349 x 352 texels (28.5 x 28.5 per texel, 3.16 x 3.16 texels per sample)"),
       std::string::npos)
       << r.out;
+  // A layer beside the heights is refused, both extents said (SRTM3 at 57 N, the image placed
+  // over the Mediterranean).
+  expectBuildFails(tmp, d + "/N57E011.hgt", "--color-extent", "they do not overlap",
+                   "--color '" + bm + "' --color-extent 20,30,40,50");
+  // A world image warped into a UTM store is cut to the store (and a margin): the part of the
+  // earth the 10 km store covers, not the whole world in UTM 25S. info says it is coarse there.
+  sh("gdal_translate -q -a_srs EPSG:4326 -a_ullr -180 90 180 -90 '" + bm + "' '" + tmp / "world.tif" + "'");
+  r = run("build --color world.tif --color-name world -o ol.tcs", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  {
+    const tc::clipmap::Store h = tc::clipmap::Store::open(tmp / "ol.tcs");
+    const tc::clipmap::Store c = tc::clipmap::Store::open(tmp / "ol.tcs/color/world.tcs", tc::clipmap::Texel::Rgba8Srgb);
+    const auto& ht = h.manifest().transform;
+    const auto& ct = c.manifest().transform;
+    const double hw = double(h.manifest().width) * ht.dx;
+    EXPECT_EQ(c.manifest().crs.kind, tc::geo::CrsKind::Utm);
+    EXPECT_LE(double(c.manifest().width) * ct.dx, 1.04 * hw + 2 * ct.dx);  // the store's width, not the earth's
+    EXPECT_GE(ct.x0, ht.x0 - 0.02 * hw - ct.dx);
+  }
+  r = run("info ol.tcs", tmp.path());
+  EXPECT_NE(r.out.find("note: world is"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("times coarser than the heights"), std::string::npos) << r.out;
 }
 
 TEST(Cli, BuildRejectsBadInputWithOneLine) {

@@ -1,6 +1,7 @@
 // terracast build SRC -o STORE: a source raster -> max-pyramid tile store, out of core.
 #include <unistd.h>
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -29,7 +30,26 @@ using clipmap::sameCrs;
 constexpr int kMaxBand = 65535;
 
 /// --color IMG and its options -> the colour image, read and checked before anything is built.
-layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
+/// West, south, east, north of a grid in its CRS units.
+std::array<double, 4> nativeExtent(const geo::GeoTransform& t, int64_t w, int64_t h) {
+  const double x1 = t.x0 + double(w) * t.dx, y1 = t.y0 + double(h) * t.dy;
+  return {std::min(t.x0, x1), std::min(t.y0, y1), std::max(t.x0, x1), std::max(t.y0, y1)};
+}
+
+/// The part of the heights' extent the colour covers (0..1; longitudes modulo 360 where both
+/// are geographic).
+double overlapFraction(const std::array<double, 4>& c, const std::array<double, 4>& h, bool geographic) {
+  double best = 0;
+  for (int k = geographic ? -1 : 0; k <= (geographic ? 1 : 0); ++k) {
+    const double sx = 360.0 * k;
+    const double ox = std::min(c[2] + sx, h[2]) - std::max(c[0] + sx, h[0]), oy = std::min(c[3], h[3]) - std::max(c[1], h[1]);
+    if (ox > 0 && oy > 0) best = std::max(best, ox * oy / ((h[2] - h[0]) * (h[3] - h[1])));
+  }
+  return best;
+}
+
+layers::ColorImage readColorOption(const Args& a, const geo::Georef& heights) {
+  const geo::Crs& heightCrs = heights.crs();
   const std::string img = *a.get("--color");
   layers::ColorReadOptions co;
   if (auto b = a.get("--color-bands")) {
@@ -69,10 +89,22 @@ layers::ColorImage readColorOption(const Args& a, const geo::Crs& heightCrs) {
     co.extentCrs = heightCrs;
   }
   co.targetCrs = heightCrs;
+  const std::array<double, 4> hx = nativeExtent(heights.transform(), heights.width(), heights.height());
+  co.targetExtent = hx;
   layers::ColorImage ci = layers::readColorRaster(img, co);
   if (!sameCrs(ci.crs, heightCrs))
     throw fileError(img, "is in " + ci.crs.describe() + ", the heights in " + heightCrs.describe() +
                              "; place it with --color-extent in the heights' CRS");
+  // A layer that lies beside the heights would render nothing of itself: refused, both extents said.
+  const std::array<double, 4> cx = nativeExtent(ci.transform, ci.width, ci.height);
+  if (overlapFraction(cx, hx, heightCrs.kind == geo::CrsKind::Geographic) <= 0) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "covers %.6g..%.6g x %.6g..%.6g, the heights %.6g..%.6g x %.6g..%.6g (west..east x south..north, "
+                  "%s): they do not overlap; give the image of this place, or its extent with --color-extent",
+                  cx[0], cx[2], cx[1], cx[3], hx[0], hx[2], hx[1], hx[3], heightCrs.describe().c_str());
+    throw fileError(a.get("--color-extent") ? std::string("--color-extent") : img, b);
+  }
   return ci;
 }
 
@@ -125,7 +157,7 @@ int runBuild(const Args& a) {
   if (colorOnly) {
     const std::string name = colorName(a);
     const clipmap::Store store = clipmap::Store::open(out);
-    const layers::ColorImage ci = readColorOption(a, store.manifest().crs);
+    const layers::ColorImage ci = readColorOption(a, store.manifest().georef());
     const std::string dir = clipmap::colorLayerDir(out, name);
     const clipmap::BuildStats cs = clipmap::buildColorLayer(ci, dir, colorTile, a.has("--force"), cancel);
     if (!a.has("--quiet"))
@@ -147,7 +179,7 @@ int runBuild(const Args& a) {
   // The colour layer is read and checked before the heights are built, so bad colour input
   // leaves nothing behind.
   std::optional<layers::ColorImage> color;
-  if (a.get("--color")) color = readColorOption(a, source->georef().crs());
+  if (a.get("--color")) color = readColorOption(a, source->georef());
   // The colour layer first, in a sibling working directory (removed whatever happens: it never
   // opens as a store, clipmap::isPartialPath), then moved into the heights' working directory
   // before that is published: the store appears with its colour layer at once, or not at all.

@@ -67,6 +67,15 @@ int runInfo(const Args& a) {
         printable(name).c_str(), (long long)cm.width, (long long)cm.height, cm.transform.dx, -cm.transform.dy,
         m.transform.dx / cm.transform.dx, m.transform.dy / cm.transform.dy, cm.levelCount(), cm.tileW, cm.tileH,
         double(c.bytesOnDisk()) / 1048576.0, printable(cm.source).c_str());
+    // Said when a layer is far from the heights' resolution: coarser, it is blurred over many
+    // cells; finer, most of it is never seen until close up (and it costs its bytes).
+    const double perSample = std::sqrt(std::abs(m.transform.dx / cm.transform.dx * m.transform.dy / cm.transform.dy));
+    if (perSample < 0.25)
+      std::printf("              note: %s is %.3g times coarser than the heights (one texel over %.3g x %.3g samples)\n",
+                  printable(name).c_str(), 1 / perSample, cm.transform.dx / m.transform.dx, cm.transform.dy / m.transform.dy);
+    else if (perSample > 16)
+      std::printf("              note: %s is %.3g times finer than the heights (%.3g x %.3g texels a sample)\n",
+                  printable(name).c_str(), perSample, m.transform.dx / cm.transform.dx, m.transform.dy / cm.transform.dy);
   }
   return 0;
 }
