@@ -81,8 +81,10 @@ bool curvedZSlab(vec3 o, vec3 d, float kappa, float lo, float hi, out float tIn,
   tIn = max(a0, 0.0);
   tOut = a1;
   if (parabolaRoots(kappa, d.z, o.z - lo, b0, b1)) {
-    if (b0 <= tIn && tIn < b1) tIn = b1;  // under the bottom at first (a camera below H_min)
-    if (b0 > tIn && b0 < tOut) {
+    // Under the bottom at first (a camera below H_min): strictly, since with H_min = H_max (a
+    // store of one height) the top and bottom crossings coincide and the near one is the entry.
+    if (b0 < tIn && tIn < b1) tIn = b1;
+    if (b0 >= tIn && b0 < tOut) {  // (at tIn itself for a store of one height: in and out there)
       tOut = b0;
       bottom = true;
     }

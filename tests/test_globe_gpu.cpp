@@ -457,6 +457,34 @@ TEST_F(GlobeGpu, InTheCurvedFrameTheSeaHorizonIsAtTheDepressionAngle) {
   }
 }
 
+TEST_F(GlobeGpu, ACurvedFrameOverAStoreOfOneHeightHitsItsNearCrossing) {
+  // SYNTHETIC: a sea of height 0 everywhere (H_min = H_max, a box of no thickness; a UTM tile of
+  // the Kattegat is one), 512 x 512 cells of 100 m on UTM 33N. Looking down at 45 degrees from
+  // 1000 m in the curved frame, the centre ray meets the sea after about 1414 m (the drop over
+  // 1 km is 8 cm); the far crossing, where the parabola comes back up, is not the hit.
+  test::TempDir dir;
+  const int64_t n = 512;
+  const geo::GeoTransform gt{300000, 100, 6350000, -100};
+  test::GridSource src(n, n, geo::Crs::utm(33, true, "UTM 33N"), gt, std::vector<float>(size_t(n * n), 0.0f));
+  clipmap::BuildOptions bo;
+  bo.tileSize = 128;
+  clipmap::buildStore(src, dir / "sea", bo);
+  const clipmap::Store store = clipmap::Store::open(dir / "sea");
+  const geo::Georef g = store.manifest().georef();
+  const geo::LatLon centre = g.gridToGeo({256, 256});
+  render::RenderOptions o;
+  o.earth = render::EarthModel::Globe;  // curved always
+  o.width = 33;
+  o.height = 33;
+  render::RayCaster caster(store, o);
+  const geo::CameraPose pose{centre.latDeg, centre.lonDeg, 1000, 0, -45, 0};
+  const render::Frame f = caster.render(geo::makeCamera(g, pose, o.fovDeg, o.width, o.height));
+  size_t hits = 0;
+  for (size_t i = 0; i < f.info.size(); i += 4) hits += f.info[i + 2] > 0.5f;
+  EXPECT_EQ(hits, size_t(o.width * o.height));  // every ray looks down onto the sea
+  EXPECT_NEAR(f.hit[4 * (16 * 33 + 16) + 3], 1000 * std::sqrt(2.0), 1.0);
+}
+
 TEST_F(GlobeGpu, AGotoInTheCurvedFrameLandsOnThePlace) {
   // Olinda (UTM), --earth globe (curved): a goto from 30 km at pitch -10 aims where the place
   // appears (its drop s^2/2R = 68 m lower); the centre ray hits the place's cell at the range.
