@@ -164,9 +164,9 @@ vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) 
   return vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
 }
 
-Hit traverseGlobe(vec3 dF, double tMin) {
+// d: the ray's unit direction (ECEF); from tMin on.
+Hit traverseGlobe(dvec3 d, double tMin) {
   Hit r = noHit();
-  dvec3 d = normalize(dvec3(dF));
   ivec2 W = u_heightLayer.grid;
   double tTop0, tTop1;
   if (!shellInterval(d, double(u_boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;

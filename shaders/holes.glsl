@@ -86,7 +86,7 @@ Hit castGlobe(vec3 dF) {
   int steps = 0, fetches = 0;
   Hit h = noHit();
   for (int pass = 0; pass < MAX_HOLE_PASSES; ++pass) {
-    h = traverseGlobe(dF, tMin);
+    h = traverseGlobe(d, tMin);
     steps += h.steps;
     fetches += h.lowFetches;
     if (!h.hit || h_count.x == 0) break;

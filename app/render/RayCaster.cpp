@@ -263,7 +263,8 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   display_->bind(program_.get(), 4);
   params_.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
-  if (frameModel(cam) == FrameModel::Globe) {
+  const bool globe = frameModel(cam) == FrameModel::Globe;
+  if (globe) {
     // The camera in double (globe.glsl's g_cam): the only per-frame part of the buffer.
     const GlobeFrame g = globeFrame(store_.manifest().georef(), cam);
     const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};
@@ -272,7 +273,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   }
   {
     // holes.glsl: the count, then the constraints of the frame model's kind.
-    const std::vector<glm::dvec4>& terms = frameModel(cam) == FrameModel::Globe ? globeHoles_ : gridHoles_;
+    const std::vector<glm::dvec4>& terms = globe ? globeHoles_ : gridHoles_;
     const GLint count[4] = {GLint(terms.size() / 4), 0, 0, 0};
     glNamedBufferSubData(holesBuffer_, 0, sizeof count, count);
     if (!terms.empty())

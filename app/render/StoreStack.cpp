@@ -48,6 +48,9 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
     return a > b;
   });
   base_ = largestFootprint(footprints_);
+  castOrder_ = {base_};  // the base store first: its sky is the frame's
+  for (size_t i : order_)
+    if (i != base_) castOrder_.push_back(i);
   double lo = 1e300, hi = -1e300;
   for (const clipmap::Store* st : stores_) {
     lo = std::min(lo, st->manifest().hMinM);
@@ -118,13 +121,9 @@ std::vector<StoreStack::View> StoreStack::views(const geo::CameraPose& pose) con
 
 Frame StoreStack::render(const geo::CameraPose& pose, std::vector<View>* used) {
   std::vector<View> v = views(pose);
-  // The base store first: its sky is the frame's.
-  std::vector<size_t> castOrder{base_};
-  for (size_t i : order_)
-    if (i != base_) castOrder.push_back(i);
   Frame out;
   bool first = true;
-  for (size_t i : castOrder) {
+  for (size_t i : castOrder_) {
     if (!v[i].cam) continue;
     RayCaster& c = *casters_[i];
     if (c.options().streaming) c.settle(*v[i].cam);
@@ -164,9 +163,6 @@ Frame StoreStack::render(const geo::CameraPose& pose, std::vector<View>* used) {
 
 FrameTiming StoreStack::step(const geo::CameraPose& pose) {
   const std::vector<View> v = views(pose);
-  std::vector<size_t> castOrder{base_};
-  for (size_t i : order_)
-    if (i != base_) castOrder.push_back(i);
   if (!composite_.get()) composite_ = buildComputeProgram("composite.comp");
   if (opt_.width != imgW_ || opt_.height != imgH_) {
     depth_ = createTexture(GL_TEXTURE_2D);
@@ -178,7 +174,7 @@ FrameTiming StoreStack::step(const geo::CameraPose& pose) {
   }
   FrameTiming total;
   bool first = true;
-  for (size_t i : castOrder) {
+  for (size_t i : castOrder_) {
     if (!v[i].cam) continue;
     const FrameTiming ft = casters_[i]->step(*v[i].cam);
     if (i == base_) {

@@ -68,7 +68,8 @@ class StoreStack {
   std::vector<const clipmap::Store*> stores_;
   std::vector<Footprint> footprints_;
   std::vector<std::unique_ptr<RayCaster>> casters_;
-  std::vector<size_t> order_;  ///< finest first
+  std::vector<size_t> order_;      ///< finest first
+  std::vector<size_t> castOrder_;  ///< the base, then order_ without it
   size_t base_ = 0;
   RenderOptions opt_;
   // step(): the composite (t, owner) and colour images, and its program.
