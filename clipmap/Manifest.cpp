@@ -64,6 +64,8 @@ std::string crsToken(const geo::Crs& c) {
       return "utm " + std::to_string(c.zone) + (c.north ? " N" : " S");
     case geo::CrsKind::Ups:
       return std::string("ups ") + (c.north ? "N" : "S");
+    case geo::CrsKind::Projected:
+      return "projected";
   }
   return "?";
 }
@@ -80,6 +82,7 @@ std::string Manifest::serialize() const {
   o << "crs " << crsToken(crs) << "\n";
   o << "epsg " << crs.epsg << "\n";
   o << "crs-name " << printable(crs.name).substr(0, kMaxManifestTextBytes) << "\n";
+  if (crs.kind == geo::CrsKind::Projected) o << "crs-definition " << crs.definition << "\n";  // checked at build: one printable line
   o << "geotransform " << fmt(transform.x0) << " " << fmt(transform.dx) << " " << fmt(transform.y0) << " "
     << fmt(transform.dy) << "\n";
   o << "size " << width << " " << height << "\n";
@@ -125,10 +128,11 @@ class Records {
   Error fail(const std::string& why) const { return fileError(path_, "line " + std::to_string(line_) + ": " + why); }
   size_t consumed() const { return pos_; }
   size_t remaining() const { return text_.size() - pos_; }
-  /// Whether the next record starts with "KEY ".
+  /// Whether the next record is "KEY" or starts with "KEY ".
   bool peek(std::string_view key) const {
     const std::string_view rest = text_.substr(pos_);
-    return rest.size() > key.size() && rest.substr(0, key.size()) == key && rest[key.size()] == ' ';
+    return rest.size() > key.size() && rest.substr(0, key.size()) == key &&
+           (rest[key.size()] == ' ' || rest[key.size()] == '\n');
   }
 
   /// The next record, which must be `key` followed by exactly `count` fields (single spaces).
@@ -223,12 +227,18 @@ void parseHeader(Records& r, Manifest& m) {
   }
   m.source = r.nextText("source");
   {
-    const std::string kind = r.peek("crs utm") ? "utm" : r.peek("crs ups") ? "ups" : "geographic";
+    const std::string kind = r.peek("crs utm")         ? "utm"
+                             : r.peek("crs ups")       ? "ups"
+                             : r.peek("crs projected") ? "projected"
+                                                       : "geographic";
     const auto& f = r.next("crs", kind == "utm" ? 3 : kind == "ups" ? 2 : 1);
-    if (f[0] != kind) throw r.fail("unknown crs " + quoted(f[0]) + " (geographic, utm ZONE N|S or ups N|S)");
-    m.crs.kind = kind == "utm" ? geo::CrsKind::Utm : kind == "ups" ? geo::CrsKind::Ups : geo::CrsKind::Geographic;
+    if (f[0] != kind) throw r.fail("unknown crs " + quoted(f[0]) + " (geographic, utm ZONE N|S, ups N|S or projected)");
+    m.crs.kind = kind == "utm"         ? geo::CrsKind::Utm
+                 : kind == "ups"       ? geo::CrsKind::Ups
+                 : kind == "projected" ? geo::CrsKind::Projected
+                                       : geo::CrsKind::Geographic;
     if (kind == "utm") m.crs.zone = r.integer(f[1], "UTM zone", 1, 60);
-    if (kind != "geographic") {
+    if (kind == "utm" || kind == "ups") {
       const std::string_view h = f.back();
       if (h != "N" && h != "S") throw r.fail("bad hemisphere " + quoted(h) + " (N or S)");
       m.crs.north = h == "N";
@@ -236,6 +246,14 @@ void parseHeader(Records& r, Manifest& m) {
   }
   m.crs.epsg = r.integer(r.next("epsg", 1)[0], "EPSG code", 0, std::numeric_limits<int>::max());
   m.crs.name = r.nextText("crs-name");
+  if (m.crs.kind == geo::CrsKind::Projected) {
+    std::string def = r.nextText("crs-definition");
+    try {
+      m.crs = geo::Crs::projected(std::move(def), m.crs.name, m.crs.epsg);
+    } catch (const Error& e) {
+      throw r.fail(std::string("crs-definition: ") + e.what());
+    }
+  }
   {
     const auto& f = r.next("geotransform", 4);
     m.transform = {r.real(f[0], "x0"), r.real(f[1], "dx"), r.real(f[2], "y0"), r.real(f[3], "dy")};

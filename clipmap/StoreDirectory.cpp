@@ -39,7 +39,7 @@ std::optional<Manifest> readManifest(const std::string& dir, std::string& why) {
 }  // namespace
 
 bool sameCrs(const geo::Crs& a, const geo::Crs& b) {
-  return a.kind == b.kind && (a.kind == geo::CrsKind::Geographic || (a.zone == b.zone && a.north == b.north));
+  return a.sameAs(b);
 }
 
 bool isPartialPath(const std::string& path) {

@@ -2,6 +2,7 @@
 
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Ellipsoid.hpp>
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/Math.hpp>
 #include <GeographicLib/PolarStereographic.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 
 #include "geo/Error.h"
+#include "geo/Proj.h"
 
 namespace tc::geo {
 
@@ -38,6 +40,20 @@ Error outsideFrame(LatLon p, const std::string& why) {
 glm::dvec2 project(const Crs& crs, LatLon p, double& gammaDeg) {
   if (!(std::abs(p.latDeg) <= 90) || !std::isfinite(p.lonDeg)) throw outsideFrame(p, "is not a place on the Earth");
   double x = 0, y = 0, k = 1;
+  if (crs.kind == CrsKind::Projected) {
+    glm::dvec2 xy;
+    if (!proj::forward(crs.definition, p.lonDeg, p.latDeg, xy))
+      throw outsideFrame(p, "is beyond what PROJ can place in " + crs.describe());
+    // The convergence from the grid's own image of a short step north (south at the pole).
+    const double step = p.latDeg > 89.99 ? -1e-4 : 1e-4;
+    glm::dvec2 xy2;
+    gammaDeg = 0;
+    if (proj::forward(crs.definition, p.lonDeg, p.latDeg + step, xy2)) {
+      const glm::dvec2 d = (xy2 - xy) * (step > 0 ? 1.0 : -1.0);
+      gammaDeg = -std::atan2(d.x, d.y) * 180.0 / GeographicLib::Math::pi();
+    }
+    return xy;
+  }
   if (crs.kind == CrsKind::Ups) {
     if (crs.north ? p.latDeg < 0 : p.latDeg > 0) throw outsideFrame(p, "is beyond the equator, outside " + crs.describe());
     GeographicLib::PolarStereographic::UPS().Forward(crs.north, p.latDeg, p.lonDeg, x, y, gammaDeg, k);
@@ -55,6 +71,16 @@ glm::dvec2 project(const Crs& crs, LatLon p, double& gammaDeg) {
 LatLon unproject(const Crs& crs, glm::dvec2 xy) {
   LatLon p{NAN, NAN};
   double gamma = 0, k = 1;
+  if (crs.kind == CrsKind::Projected) {
+    if (std::abs(xy.x) < 1e12 && std::abs(xy.y) < 1e12 && proj::inverse(crs.definition, xy, p.lonDeg, p.latDeg)) {
+      p.latDeg = std::clamp(p.latDeg, -90.0, 90.0);
+      p.lonDeg = GeographicLib::Math::AngNormalize(p.lonDeg);
+      return p;
+    }
+    char b[96];
+    std::snprintf(b, sizeof b, "x %.6g, y %.6g", xy.x, xy.y);
+    throw Error(b + std::string(" is beyond what PROJ can place in ") + crs.describe());
+  }
   if (crs.kind == CrsKind::Ups) {
     GeographicLib::PolarStereographic::UPS().Reverse(crs.north, xy.x - kUpsFalseOrigin, xy.y - kUpsFalseOrigin,
                                                      p.latDeg, p.lonDeg, gamma, k);
@@ -83,8 +109,50 @@ std::string Crs::describe() const {
       return "UTM " + std::to_string(zone) + (north ? "N" : "S");
     case CrsKind::Ups:
       return std::string("UPS ") + (north ? "N" : "S");
+    case CrsKind::Projected:
+      return (epsg ? "EPSG:" + std::to_string(epsg) + " (" + name + ")" : "'" + name + "'");
   }
   return "?";
+}
+
+std::string Crs::gdalDefinition() const {
+  switch (kind) {
+    case CrsKind::Geographic:
+      return "EPSG:4326";
+    case CrsKind::Utm:
+      return "EPSG:" + std::to_string((north ? 32600 : 32700) + zone);
+    case CrsKind::Ups:
+      return north ? "EPSG:32661" : "EPSG:32761";
+    case CrsKind::Projected:
+      return definition;
+  }
+  return "EPSG:4326";
+}
+
+bool Crs::sameAs(const Crs& o) const {
+  if (kind != o.kind) return false;
+  switch (kind) {
+    case CrsKind::Geographic:
+      return true;
+    case CrsKind::Utm:
+      return zone == o.zone && north == o.north;
+    case CrsKind::Ups:
+      return north == o.north;
+    case CrsKind::Projected:
+      return definition == o.definition;
+  }
+  return false;
+}
+
+Crs Crs::projected(std::string definition, std::string name, int epsg) {
+  Crs c;
+  c.kind = CrsKind::Projected;
+  c.north = true;
+  c.epsg = epsg;
+  c.name = std::move(name);
+  c.definition = std::move(definition);
+  (void)proj::checkProjected(c.definition);
+  return c;
 }
 
 Crs Crs::utm(int zone, bool north, std::string name) {
@@ -149,6 +217,25 @@ Georef::Georef(Crs crs, GeoTransform gt, int64_t width, int64_t height)
       rx_ = e.CircleRadius(refLatDeg_) * degToRad * gt.dx;
       ry_ = e.MeridionalCurvatureRadius(refLatDeg_) * degToRad * -gt.dy;
     }
+  } else if (crs_.kind == CrsKind::Projected) {
+    // Ground metres per cell at the grid's centre: the geodesic lengths of a cell's step east
+    // and north there. They hold the CRS's unit (feet, US survey feet) and its scale factor
+    // (Web Mercator's 1/cos(latitude), a national grid's 0.9996), so the frame is true to
+    // the ground at its reference point.
+    const glm::dvec2 c{0.5 * double(width), 0.5 * double(height)};
+    const LatLon mid = gridToGeo(c);
+    refLatDeg_ = mid.latDeg;
+    const auto& geod = GeographicLib::Geodesic::WGS84();
+    auto metresBetween = [&](glm::dvec2 a, glm::dvec2 b) {
+      const LatLon pa = gridToGeo(a), pb = gridToGeo(b);
+      double s = 0;
+      geod.Inverse(pa.latDeg, pa.lonDeg, pb.latDeg, pb.lonDeg, s);
+      return s;
+    };
+    rx_ = metresBetween(c - glm::dvec2(0.5, 0), c + glm::dvec2(0.5, 0));
+    ry_ = metresBetween(c - glm::dvec2(0, 0.5), c + glm::dvec2(0, 0.5));
+    if (!(rx_ > 0) || !(ry_ > 0) || !std::isfinite(rx_) || !std::isfinite(ry_))
+      throw std::invalid_argument("the cell's size on the ground at the grid's centre is not a length");
   } else {
     rx_ = gt.dx;
     ry_ = -gt.dy;

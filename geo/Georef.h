@@ -16,6 +16,7 @@ enum class CrsKind {
   Geographic,  ///< EPSG:4326 longitude/latitude in degrees (x = lon, y = lat)
   Utm,         ///< UTM zone 1..60, metres, WGS84 (SIRGAS 2000 / ETRS89 treated as such)
   Ups,         ///< Universal Polar Stereographic, metres
+  Projected,   ///< any other projected CRS PROJ knows (`definition`), in its own linear unit
 };
 
 struct Crs {
@@ -24,11 +25,20 @@ struct Crs {
   bool north = true;  ///< hemisphere for UTM and UPS
   int epsg = 4326;    ///< EPSG code as read from the source (informative)
   std::string name;   ///< human-readable name as read from the source
+  /// Projected only: the CRS as PROJ reads it, "EPSG:2193" where the source names an EPSG code,
+  /// else its WKT2 on one line. Horizontal only (heights are converted to metres at build).
+  std::string definition;
 
-  /// "EPSG:4326", "UTM 25S", "UPS N".
+  /// "EPSG:4326", "UTM 25S", "UPS N", "EPSG:2193 (NZGD2000 / New Zealand Transverse Mercator 2000)".
   std::string describe() const;
+  /// The CRS for GDAL's warper (-t_srs) and PROJ: "EPSG:32725", or the definition.
+  std::string gdalDefinition() const;
+  /// True when both place a grid's coordinates identically (same kind, zone, hemisphere, definition).
+  bool sameAs(const Crs& o) const;
   /// A WGS84 UTM zone (EPSG 326zz / 327zz) with a display name.
   static Crs utm(int zone, bool north, std::string name);
+  /// A projected CRS through PROJ; a tc::Error (PROJ's reason) when PROJ cannot use it.
+  static Crs projected(std::string definition, std::string name, int epsg);
 };
 
 /// GDAL-style north-up geotransform without rotation: x = x0 + col*dx, y = y0 + row*dy, with

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <glob.h>
 #include <unistd.h>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -23,6 +24,7 @@
 
 #include "geo/Error.h"
 #include "geo/InputFile.h"
+#include "geo/Proj.h"
 #include "layers/ColorImage.h"
 
 namespace tc::layers {
@@ -82,6 +84,8 @@ GDALDatasetH openRaster(const std::string& path) {
   return ds;
 }
 
+const char* const kSameIgnoringAxisMapping[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES", "CRITERION=EQUIVALENT", nullptr};
+
 geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) {
   if (!srsIn)
     throw fileError(path, "has no coordinate reference system; say which it is with --assign-crs EPSG:CODE "
@@ -94,20 +98,24 @@ geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) 
   const char* auth = srs.GetAuthorityName(nullptr);
   crs.epsg = (code && auth && std::string(auth) == "EPSG") ? std::atoi(code) : 0;
   const std::string label = "'" + crs.name + "'" + (crs.epsg ? " (EPSG:" + std::to_string(crs.epsg) + ")" : "");
-  const std::string supported = "terracast supports EPSG:4326 and UTM/UPS zones on WGS84 (SIRGAS 2000, ETRS89)";
-  if (!isWgs84LikeEllipsoid(srs))
-    throw fileError(path, "unsupported CRS " + label + ": not on the WGS84/GRS80 ellipsoid; " + supported);
-  if (srs.IsGeographic()) {
+  const std::string reproject = "; reproject it (gdalwarp -t_srs EPSG:4326, or a projected CRS in metres or feet)";
+  if (srs.IsGeographic() && !srs.IsProjected()) {
+    if (!isWgs84LikeEllipsoid(srs))
+      throw fileError(path, "unsupported CRS " + label + ": longitude/latitude on an ellipsoid other than WGS84/GRS80" + reproject);
     if (std::abs(srs.GetAngularUnits() - 0.017453292519943295) > 1e-12)
-      throw fileError(path, "unsupported CRS " + label + ": angular unit is not the degree");
+      throw fileError(path, "unsupported CRS " + label + ": angular unit is not the degree" + reproject);
     crs.kind = geo::CrsKind::Geographic;
     return crs;
   }
-  if (srs.IsProjected()) {
-    if (std::abs(srs.GetLinearUnits() - 1.0) > 1e-12)
-      throw fileError(path, "unsupported CRS " + label + ": linear unit is not the metre");
+  if (!srs.IsProjected())
+    throw fileError(path, "unsupported CRS " + label + ": neither longitude/latitude nor projected" + reproject);
+  // The horizontal part of a compound CRS (NAD83 / New York Long Island ftUS + NAVD88 height):
+  // heights are converted to metres by the band's or the vertical CRS's unit (heightUnitMetres).
+  OGRSpatialReference horizontal(srs);
+  if (horizontal.IsCompound()) horizontal.StripVertical();
+  if (isWgs84LikeEllipsoid(horizontal) && std::abs(horizontal.GetLinearUnits() - 1.0) < 1e-12) {
     int north = 0;
-    const int zone = srs.GetUTMZone(&north);
+    const int zone = horizontal.GetUTMZone(&north);
     if (zone > 0) {
       crs.kind = geo::CrsKind::Utm;
       crs.zone = zone;
@@ -120,7 +128,77 @@ geo::Crs identifyCrs(const std::string& path, const OGRSpatialReference* srsIn) 
       return crs;
     }
   }
-  throw fileError(path, "unsupported CRS " + label + "; " + supported);
+  // Any other projected CRS, through PROJ: by its EPSG code where it has one (and the file's
+  // definition is EPSG's), else by its WKT2 on one line.
+  std::string def;
+  {
+    const char* hc = horizontal.GetAuthorityCode(nullptr);
+    const char* ha = horizontal.GetAuthorityName(nullptr);
+    OGRSpatialReference epsgSrs;
+    if (hc && ha && std::string(ha) == "EPSG" && epsgSrs.importFromEPSG(std::atoi(hc)) == OGRERR_NONE &&
+        horizontal.IsSame(&epsgSrs, kSameIgnoringAxisMapping)) {
+      def = "EPSG:" + std::string(hc);
+      crs.epsg = std::atoi(hc);
+    } else {
+      char* wkt = nullptr;
+      const char* wopts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
+      if (horizontal.exportToWkt(&wkt, wopts) == OGRERR_NONE && wkt) def = wkt;
+      CPLFree(wkt);
+    }
+  }
+  if (def.empty() || def.size() > 4096 || printable(def) != def || def.find('\n') != std::string::npos)
+    throw fileError(path, "unsupported CRS " + label + ": its definition is not one line of at most 4096 bytes" + reproject);
+  if (horizontal.GetName()) crs.name = horizontal.GetName();
+  try {
+    return geo::Crs::projected(def, crs.name, crs.epsg);
+  } catch (const Error& e) {
+    throw fileError(path, "unsupported CRS " + label + ": " + e.what() + reproject);
+  }
+}
+
+/// Metres per unit of the heights: the vertical CRS's of a compound CRS (NAVD88 height (ftUS)),
+/// else the band's unit type where it names one, else 1. `unit` gets the unit's name (empty for metres). A unit
+/// terracast does not know is a tc::Error that says to give --z-factor.
+double heightUnitMetres(const std::string& path, GDALRasterBandH band, const OGRSpatialReference* srs, std::string& unit) {
+  std::string u = GDALGetRasterUnitType(band) ? GDALGetRasterUnitType(band) : "";
+  std::string l;
+  for (char c : u) l += char(std::tolower(static_cast<unsigned char>(c)));
+  while (!l.empty() && l.back() == ' ') l.pop_back();
+  struct Unit {
+    const char* name;
+    double metres;
+  };
+  static const Unit kUnits[] = {{"m", 1},        {"metre", 1},        {"meter", 1},        {"metres", 1},
+                                {"meters", 1},   {"cm", 0.01},        {"centimetre", 0.01}, {"centimeter", 0.01},
+                                {"mm", 0.001},   {"millimetre", 0.001}, {"millimeter", 0.001}, {"dm", 0.1},
+                                {"km", 1000},    {"kilometre", 1000}, {"kilometer", 1000}, {"ft", 0.3048},
+                                {"foot", 0.3048}, {"feet", 0.3048},   {"international foot", 0.3048},
+                                {"us-ft", 1200.0 / 3937}, {"ftus", 1200.0 / 3937}, {"us survey foot", 1200.0 / 3937},
+                                {"us survey feet", 1200.0 / 3937}, {"foot_us", 1200.0 / 3937}, {"us_survey_foot", 1200.0 / 3937},
+                                {"survey foot", 1200.0 / 3937}};
+  if (srs && srs->IsCompound()) {
+    char* wkt = nullptr;
+    const char* wopts[] = {"FORMAT=WKT2_2019", nullptr};
+    std::string def;
+    if (srs->exportToWkt(&wkt, wopts) == OGRERR_NONE && wkt) def = wkt;
+    CPLFree(wkt);
+    std::string name;
+    const double m = def.empty() ? 0 : geo::proj::verticalUnitMetres(def, name);
+    if (m > 0 && std::abs(m - 1) > 1e-12) {
+      unit = name.empty() ? "the vertical CRS's unit" : printable(name);
+      return m;
+    }
+  }
+  if (!l.empty()) {
+    for (const Unit& k : kUnits)
+      if (l == k.name) {
+        unit = k.metres == 1 ? "" : u;
+        return k.metres;
+      }
+    throw fileError(path, "heights in '" + printable(u) + "', a unit terracast does not know; give --z-factor F (metres per unit)");
+  }
+  unit.clear();
+  return 1;
 }
 
 class GdalSource final : public RasterSource {
@@ -138,15 +216,26 @@ class GdalSource final : public RasterSource {
     if (bandIndex < 1 || bandIndex > bands)
       throw fileError(path, "has no band " + std::to_string(bandIndex) + " (it has " + std::to_string(bands) + ")");
     band_ = GDALGetRasterBand(ds_, bandIndex);
-    const int64_t w = GDALGetRasterXSize(ds_), h = GDALGetRasterYSize(ds_);
-    if (w <= 0 || h <= 0) throw fileError(path, "is empty (0 samples)");
+    if (GDALGetRasterXSize(ds_) <= 0 || GDALGetRasterYSize(ds_) <= 0) throw fileError(path, "is empty (0 samples)");
     double gt[6];
     if (GDALGetGeoTransform(ds_, gt) != CE_None) throw fileError(path, "has no geotransform (not georeferenced)");
     if (gt[2] != 0.0 || gt[4] != 0.0)
       throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
     if (gt[1] <= 0.0 || gt[5] == 0.0) throw fileError(path, "has a degenerate pixel size");
     OGRSpatialReference assigned;
-    const geo::Crs crs = identifyCrs(path_, rasterSrs(ds_, opt.assignCrs, assigned));
+    const OGRSpatialReference* srs = rasterSrs(ds_, opt.assignCrs, assigned);
+    heightToMetres_ = opt.zFactor ? *opt.zFactor : heightUnitMetres(path_, band_, srs, heightUnit_);
+    scale_ = GDALGetRasterScale(band_, nullptr);
+    offset_ = GDALGetRasterOffset(band_, nullptr);
+    if (!std::isfinite(scale_) || scale_ == 0) scale_ = 1;
+    if (!std::isfinite(offset_)) offset_ = 0;
+    if (!opt.targetCrs.empty()) {
+      warpToCrs(path, srs, opt, bandIndex);
+      if (GDALGetGeoTransform(ds_, gt) != CE_None) throw fileError(path, "the warped grid has no geotransform");
+      srs = static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_));
+    }
+    const int64_t w = GDALGetRasterXSize(ds_), h = GDALGetRasterYSize(ds_);
+    const geo::Crs crs = identifyCrs(path_, srs);
     flipped_ = gt[5] > 0;  // south-up rows (e.g. some NetCDF): served north row first
     geo::GeoTransform t{gt[0], gt[1], gt[3], gt[5]};
     if (flipped_) t = {gt[0], gt[1], gt[3] + gt[5] * double(h), -gt[5]};
@@ -163,6 +252,8 @@ class GdalSource final : public RasterSource {
   }
   ~GdalSource() override {
     if (ds_) GDALClose(ds_);
+    if (src_) GDALClose(src_);
+    if (orig_) GDALClose(orig_);
     if (!vsimem_.empty()) VSIUnlink(vsimem_.c_str());
   }
 
@@ -192,8 +283,26 @@ class GdalSource final : public RasterSource {
       if (!std::isfinite(v) || (hasNodata_ && !nodataIsNan_ && v == nodata_))
         dst[i] = nan;
       else
-        dst[i] = float(double(v) * opt_.zFactor);
+        dst[i] = float((double(v) * scale_ + offset_) * heightToMetres_);
     }
+  }
+
+  std::string heightNote() const override {
+    if (heightToMetres_ == 1 && scale_ == 1 && offset_ == 0) return {};
+    char b[160];
+    std::string s;
+    if (scale_ != 1 || offset_ != 0) {
+      std::snprintf(b, sizeof b, "the band's scale %.9g and offset %.9g applied", scale_, offset_);
+      s = b;
+    }
+    if (heightToMetres_ != 1) {
+      if (opt_.zFactor)
+        std::snprintf(b, sizeof b, "heights x %.9g (--z-factor)", heightToMetres_);
+      else
+        std::snprintf(b, sizeof b, "heights in %s, x %.9g to metres", heightUnit_.c_str(), heightToMetres_);
+      s += (s.empty() ? "" : "; ") + std::string(b);
+    }
+    return s;
   }
 
  private:
@@ -205,6 +314,65 @@ class GdalSource final : public RasterSource {
   geo::Georef georef_;
   bool flipped_ = false, hasNodata_ = false, nodataIsNan_ = false;
   float nodata_ = 0;
+  double heightToMetres_ = 1, scale_ = 1, offset_ = 0;
+  std::string heightUnit_;
+  GDALDatasetH src_ = nullptr;   ///< with --crs: the chosen band's VRT, which the warped VRT (ds_) reads
+  GDALDatasetH orig_ = nullptr;  ///< with --crs: the raster itself, which src_ reads
+
+  /// --crs: ds_ becomes a warped VRT of the chosen band in the target CRS (bilinear, Float32,
+  /// NaN where no source lies); the source stays open under it. Its scale and offset were read
+  /// above from the source band and are applied after the warp (which keeps raw values).
+  void warpToCrs(const std::string& path, const OGRSpatialReference* srs, const GdalSourceOptions& opt, int bandIndex) {
+    if (!srs)
+      throw fileError(path, "has no coordinate reference system to reproject from; say which it is with --assign-crs EPSG:CODE");
+    OGRSpatialReference target;
+    target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    if (target.SetFromUserInput(opt.targetCrs.c_str()) != OGRERR_NONE)
+      throw Error("--crs: '" + printable(opt.targetCrs) + "' is not a CRS GDAL knows (give EPSG:CODE, e.g. EPSG:3857)");
+    char* srcWkt = nullptr;
+    char* dstWkt = nullptr;
+    srs->exportToWkt(&srcWkt);
+    target.exportToWkt(&dstWkt);
+    std::vector<std::string> args = {"-of", "VRT", "-s_srs", srcWkt ? srcWkt : "", "-t_srs", dstWkt ? dstWkt : "",
+                                     "-r",  "bilinear", "-ot", "Float32", "-dstnodata", "nan", "-wo", "INIT_DEST=NO_DATA",
+                                     // exact transforms (PROJ for every sample), not the warper's
+                                     // interpolation of them within an eighth of a pixel
+                                     "-et", "0"};
+    CPLFree(srcWkt);
+    CPLFree(dstWkt);
+    // The chosen band only: a VRT of it, then the warp of that.
+    int hasNd = 0;
+    const double nd = GDALGetRasterNoDataValue(band_, &hasNd);
+    if (hasNd) {
+      char b[48];
+      std::snprintf(b, sizeof b, "%.17g", nd);
+      args.insert(args.end(), {"-srcnodata", b});
+    }
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const std::string bandArg = std::to_string(bandIndex);
+    char* tArgs[] = {const_cast<char*>("-of"), const_cast<char*>("VRT"), const_cast<char*>("-b"),
+                     const_cast<char*>(bandArg.c_str()), nullptr};
+    GDALTranslateOptions* to = GDALTranslateOptionsNew(tArgs, nullptr);
+    int usage = 0;
+    CPLErrorReset();
+    GDALDatasetH one = GDALTranslate("", ds_, to, &usage);
+    GDALTranslateOptionsFree(to);
+    if (!one) throw fileError(path, "cannot take band " + bandArg + " for --crs (" + lastGdalMessage() + ")");
+    GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(argv.data(), nullptr);
+    CPLErrorReset();
+    GDALDatasetH warped = GDALWarp("", nullptr, 1, &one, wo, &usage);
+    GDALWarpAppOptionsFree(wo);
+    if (!warped) {
+      GDALClose(one);
+      throw fileError(path, "cannot be reprojected to " + printable(opt.targetCrs) + " (" + lastGdalMessage() + ")");
+    }
+    orig_ = ds_;  // the band's VRT reads it: kept open under it
+    src_ = one;
+    ds_ = warped;
+    band_ = GDALGetRasterBand(ds_, 1);
+  }
 };
 
 }  // namespace
@@ -299,7 +467,7 @@ std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inp
     const std::string first = " (" + files[0] + ")";
     if (t.bands != f.bands)
       throw fileError(files[i], "has " + std::to_string(t.bands) + " bands, the first tile " + std::to_string(f.bands) + first);
-    if (t.crs.kind != f.crs.kind || t.crs.zone != f.crs.zone || t.crs.north != f.crs.north)
+    if (!t.crs.sameAs(f.crs))
       throw fileError(files[i], "is in " + t.crs.describe() + ", the first tile in " + f.crs.describe() + first +
                                     "; reproject the tiles to one CRS (gdalwarp -t_srs)");
     if (t.gt[2] != 0.0 || t.gt[4] != 0.0) throw fileError(files[i], "has a rotated or sheared geotransform, which is not supported");
@@ -352,31 +520,15 @@ std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inp
 
 namespace {
 
-bool sameCrsKind(const geo::Crs& a, const geo::Crs& b) {
-  return a.kind == b.kind && (a.kind == geo::CrsKind::Geographic || (a.zone == b.zone && a.north == b.north));
-}
-
-std::string epsgOf(const geo::Crs& c) {
-  switch (c.kind) {
-    case geo::CrsKind::Geographic:
-      return "EPSG:4326";
-    case geo::CrsKind::Utm:
-      return "EPSG:" + std::to_string((c.north ? 32600 : 32700) + c.zone);
-    case geo::CrsKind::Ups:
-      return c.north ? "EPSG:32661" : "EPSG:32761";
-  }
-  return "EPSG:4326";
-}
-
 /// gdalwarp -of MEM -t_srs TARGET -r bilinear -dstalpha: the raster in the heights' CRS.
 GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& target,
                     const std::optional<std::array<double, 4>>& extent) {
-  std::vector<std::string> args = {"-of", "MEM", "-t_srs", epsgOf(target), "-r", "bilinear", "-dstalpha"};
+  std::vector<std::string> args = {"-of", "MEM", "-t_srs", target.gdalDefinition(), "-r", "bilinear", "-dstalpha"};
   if (extent) {
     // The warper's own output extent (all of the source in the target CRS, at its resolution)
     // cut to the heights' extent and a margin of 2 %: a world image warped into a UTM store
     // keeps that store's part. Where they do not meet nothing is cut (the caller says so).
-    const std::string dst = "DST_SRS=" + epsgOf(target);
+    const std::string dst = "DST_SRS=" + target.gdalDefinition();
     char* topts[] = {const_cast<char*>(dst.c_str()), nullptr};
     void* tr = GDALCreateGenImgProjTransformer2(src, nullptr, topts);
     double gt[6];
@@ -427,7 +579,7 @@ ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt)
   int alphaBand = 0;  // a band of coverage made by the warper (0 = none)
   if (opt.targetCrs && !opt.extent && GDALGetSpatialRef(ds)) {
     const geo::Crs own = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
-    if (!sameCrsKind(own, *opt.targetCrs)) {
+    if (!own.sameAs(*opt.targetCrs)) {
       const int bands = GDALGetRasterCount(ds);
       ds = warpedCloser.d = warpTo(path, ds, *opt.targetCrs, opt.targetExtent);
       alphaBand = bands + 1;

@@ -2,6 +2,7 @@
 // Any single-band GDAL raster (GeoTIFF, NetCDF, SRTM .hgt, VRT, ...) as a RasterSource.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,14 @@ namespace tc::layers {
 
 struct GdalSourceOptions {
   int band = 0;          ///< 1-based; 0 = the only band (an error if there are several)
-  double zFactor = 1.0;  ///< multiplies every valid sample (e.g. 0.3048 for feet)
+  /// Multiplies every valid sample (0.3048 for feet). Unset: the file's own height unit, the
+  /// vertical CRS's of a compound CRS or else the band's (GDAL's unit type: m, ft, US survey
+  /// foot, cm, ...), converted to metres; metres where the file says none.
+  std::optional<double> zFactor;
+  /// --crs: reproject the heights at build with GDAL's warper (bilinear, read through a warped
+  /// VRT band by band, never whole in memory) into this CRS (EPSG:CODE or any text GDAL's
+  /// SetFromUserInput takes); empty: the raster's own grid.
+  std::string targetCrs;
   /// --assign-crs: the CRS the raster is in (any text GDAL's SetFromUserInput takes: EPSG:4326,
   /// a WKT, a PROJ string), replacing the file's own or giving one where it has none.
   std::string assignCrs;

@@ -18,6 +18,9 @@ class RasterSource {
   /// Reads rows [row0, row0 + count) (row 0 = north edge) into dst, width() floats per row.
   /// Throws tc::Error naming the source on a read failure (e.g. a truncated file).
   virtual void readRows(int64_t row0, int64_t count, float* dst) = 0;
+  /// What was done to the file's heights to make them metres ("heights in US survey foot,
+  /// x 0.3048006 to metres"); empty when nothing was.
+  virtual std::string heightNote() const { return {}; }
 
   int64_t width() const { return georef().width(); }
   int64_t height() const { return georef().height(); }

@@ -76,11 +76,13 @@ target_link_libraries(test_shader_params PRIVATE tc_render tc_clipmap)
 tc_test(test_globe_gpu gpu test_globe_gpu.cpp)  # issue 12: the globe on the GPU against formulas
 target_link_libraries(test_globe_gpu PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo PkgConfig::GEOGRAPHICLIB)
 tc_test(test_store_stack gpu test_store_stack.cpp)  # issue 12: several stores on one globe
-target_link_libraries(test_store_stack PRIVATE tc_render tc_clipmap tc_layers tc_geo)
+target_link_libraries(test_store_stack PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
 tc_test(test_stack_reference gpu test_stack_reference.cpp)  # the stack against a CPU reference of the composite surface
 target_link_libraries(test_stack_reference PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo PkgConfig::GEOGRAPHICLIB)
 tc_test(test_mosaic gpu test_mosaic.cpp)  # issue 13: a store from the tiles of one grid
 target_link_libraries(test_mosaic PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
+tc_test(test_any_crs gpu test_any_crs.cpp)  # issue 13: national grids through PROJ against GDAL's transform
+target_link_libraries(test_any_crs PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL PkgConfig::GEOGRAPHICLIB)
 tc_test(test_extremes gpu test_extremes.cpp)  # issue 11: extreme cameras against the CPU reference
 target_link_libraries(test_extremes PRIVATE tc_bench tc_render tc_refcast tc_clipmap tc_layers)
 # The fuzz targets' corpus replays (fuzz_corpus_*, label unit); the libFuzzer binaries with -DTC_FUZZ=ON.

@@ -29,6 +29,7 @@ void sh(const std::string& cmd) { ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
 /// and no store (or partial directory) at the destination.
 void expectBuildFails(const tc::test::TempDir& tmp, const std::string& src, const std::string& file,
                       const std::string& problem, const std::string& extra = "") {
+  SCOPED_TRACE(src + " " + extra);
   const CmdResult r = run("build '" + src + "' -o out.tcs " + extra, tmp.path());
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -113,10 +114,13 @@ TEST(Cli, BuildRejectsBadInputWithOneLine) {
   expectBuildFails(tmp, "text.tif", "text.tif", "not a raster");
   expectBuildFails(tmp, d + "/L7_ETMs.tif", "L7_ETMs.tif", "has 6 bands; choose one with --band");
   expectBuildFails(tmp, d + "/L7_ETMs.tif", "L7_ETMs.tif", "has no band 9", "--band 9");
-  sh("gdal_translate -q -a_srs EPSG:3857 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "merc.tif'");
-  expectBuildFails(tmp, "merc.tif", "merc.tif", "unsupported CRS 'WGS 84 / Pseudo-Mercator' (EPSG:3857)");
-  sh("gdal_translate -q -a_srs EPSG:27700 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "osgb.tif'");
-  expectBuildFails(tmp, "osgb.tif", "osgb.tif", "unsupported CRS");
+  // Projected CRSs of any kind are built (test_any_crs); longitude/latitude on another
+  // ellipsoid (OSGB36's Airy) is refused with what to do.
+  sh("gdal_translate -q -a_srs EPSG:4277 -a_ullr -3 53 -2 52 '" + d + "/olinda_dem_utm25s.tif' '" + tmp / "osgb.tif'");
+  expectBuildFails(tmp, "osgb.tif", "osgb.tif",
+                   "unsupported CRS 'OSGB36' (EPSG:4277): longitude/latitude on an ellipsoid other than WGS84/GRS80; "
+                   "reproject it (gdalwarp -t_srs EPSG:4326");
+  expectBuildFails(tmp, d + "/olinda_dem_utm25s.tif", "--crs", "'EPSG:99999' is not a CRS GDAL knows", "--crs EPSG:99999");
   sh("head -c 5000000 '" + d + "/etopo5.tif' > '" + tmp / "trunc.tif'");
   expectBuildFails(tmp, "trunc.tif", "trunc.tif", "read failed");
   sh("printf 'ncols 4\\nnrows 2\\nxllcorner 0\\nyllcorner 0\\ncellsize 1\\nNODATA_value -9999\\n"

@@ -19,6 +19,7 @@
 #include "geo/Camera.h"
 #include "geo/Error.h"
 #include "layers/GdalSource.h"
+#include "tests/GdalSupport.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
@@ -31,21 +32,9 @@ class Mosaic : public test::GlSuite<::testing::Test> {};
 
 const std::string kHgt = test::dataDir() + "/N57E011.hgt";
 
-/// gdal_translate SRC DST with the given arguments (the C API of the command).
+/// gdal_translate SRC DST with the given arguments.
 void translate(const std::string& src, const std::string& dst, std::vector<std::string> args) {
-  GDALAllRegister();
-  std::vector<char*> argv;
-  for (std::string& s : args) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  GDALTranslateOptions* o = GDALTranslateOptionsNew(argv.data(), nullptr);
-  GDALDatasetH in = GDALOpen(src.c_str(), GA_ReadOnly);
-  ASSERT_NE(in, nullptr) << src;
-  int err = 0;
-  GDALDatasetH out = GDALTranslate(dst.c_str(), in, o, &err);
-  GDALTranslateOptionsFree(o);
-  ASSERT_NE(out, nullptr) << dst;
-  GDALClose(out);
-  GDALClose(in);
+  ASSERT_TRUE(test::gdalTranslate(src, dst, std::move(args)));
 }
 
 void quadrant(const std::string& dir, const std::string& name, int x, int y, int w, int h,

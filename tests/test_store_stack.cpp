@@ -15,9 +15,12 @@
 #include <cstdio>
 
 #include "app/render/StoreStack.h"
+#include "clipmap/PyramidBuilder.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
 #include "geo/Error.h"
+#include "layers/GdalSource.h"
+#include "tests/GdalSupport.h"
 #include "tests/GlobeSupport.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
@@ -206,6 +209,22 @@ TEST_F(StoreStackGpu, UtmStoreInEtopo) {
   // Olinda, UTM 25S, in its own (flat or curved) frame; its hole in ETOPO5 made of great circles.
   Counts n;
   checkStack(etopo(), olinda(), {-8.06, -34.93, 12000, 45, -40, 0}, render::EarthModel::Auto, "olinda", n);
+  EXPECT_GT(n.fine, 1000u);
+  EXPECT_GT(n.coarse, 1000u);
+}
+
+TEST_F(StoreStackGpu, ANationalGridStoreInEtopo) {
+  // NZTM (EPSG:2193, through PROJ) at 4.2 km from ETOPO5 itself, around Wellington: placed on
+  // the globe by its own CRS, its hole in ETOPO5 the great circles through its corners.
+  test::TempDir tmp;
+  ASSERT_TRUE(test::warpEtopo5(test::dataDir(), "EPSG:2193", 1700000, 5300000, 1900000, 5500000, 48, 48, tmp / "nz.tif"));
+  clipmap::BuildOptions bo;
+  bo.tileSize = 32;
+  clipmap::buildStore(*layers::openGdalSource(tmp / "nz.tif"), tmp / "nz.tcs", bo);
+  const clipmap::Store nz = clipmap::Store::open(tmp / "nz.tcs");
+  ASSERT_EQ(nz.manifest().crs.kind, geo::CrsKind::Projected);
+  Counts n;
+  checkStack(etopo(), nz, {-41.9, 174.6, 90000, 30, -35, 0}, render::EarthModel::Auto, "nztm", n);
   EXPECT_GT(n.fine, 1000u);
   EXPECT_GT(n.coarse, 1000u);
 }

@@ -170,8 +170,9 @@ int runBuild(const Args& a) {
   layers::GdalSourceOptions so;
   so.band = a.integer("--band", 0, 1, kMaxBand);
   // Feet, centimetres, millimetres, kilometres and beyond: heights stay floats far from overflow.
-  so.zFactor = a.number("--z-factor", 1.0, {1e-6, 1e6});
+  if (a.has("--z-factor")) so.zFactor = a.number("--z-factor", 1.0, {1e-6, 1e6});
   so.assignCrs = a.get("--assign-crs").value_or("");
+  so.targetCrs = a.get("--crs").value_or("");
   const std::string colorDirName = a.get("--color") ? colorName(a) : "";
   std::unique_ptr<layers::RasterSource> source = a.positional.size() == 1 ? openSyntheticSpec(src) : nullptr;
   // One raster, or the tiles of a folder, a list or a glob as one mosaic.

@@ -69,6 +69,7 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
     std::printf("%s: %lld x %lld samples, %d levels, %lld tiles, %.1f MiB, heights %.6g .. %.6g m, %.1f s\n",
                 out.c_str(), (long long)source.width(), (long long)source.height(), st.levels, (long long)st.tiles,
                 double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
+    if (const std::string note = source.heightNote(); !note.empty()) std::printf("  (%s)\n", note.c_str());
   }
   return st;
 }

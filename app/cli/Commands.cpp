@@ -53,8 +53,12 @@ const std::vector<CommandDecl>& commands() {
        0, 4096,
        concat(buildHeightOptions(),
               {{"--band", "N", "", "the only band", "the raster band holding heights"},
-               {"--z-factor", "F", "", "1", "heights are multiplied by F (e.g. 0.3048 for feet)"},
+               {"--z-factor", "F", "", "the file's height unit",
+                "heights are multiplied by F (e.g. 0.3048 for feet); without it the band's or vertical CRS's unit is "
+                "converted to metres"},
                {"--assign-crs", "CRS", "", "the raster's own", "the CRS the DEM is in (EPSG:CODE): for one without a CRS, or to override it"},
+               {"--crs", "CRS", "", "the raster's own grid",
+                "reproject the heights into this CRS (EPSG:CODE) with GDAL's warper, bilinear, band by band"},
                {"--color", "IMG", "", "", "drape this image as a colour layer"},
                {"--color-name", "NAME", "", "the image's file name", "colour layer name (letters, digits, - and _)"},
                {"--color-extent", "W,S,E,N", "CRS units", "the image's georeference",
