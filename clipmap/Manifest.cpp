@@ -89,6 +89,7 @@ std::string Manifest::serialize() const {
   o << "tile-size " << tileW << " " << tileH << "\n";
   o << "levels " << levels.size() << "\n";
   o << "height-range " << fmt(hMinM) << " " << fmt(hMaxM) << "\n";
+  if (codec != Codec::Raw) o << "codec " << toString(codec) << "\n";
   for (size_t l = 0; l < levels.size(); ++l) {
     const LevelInfo& li = levels[l];
     o << "level " << l << " " << li.width << " " << li.height << " " << li.tilesX << " " << li.tilesY << " "
@@ -98,7 +99,9 @@ std::string Manifest::serialize() const {
         const TileInfo& t = tile(int(l), tx, ty);
         char crcs[16];
         std::snprintf(crcs, sizeof crcs, "%08" PRIx32, t.crc);
-        o << "t " << tx << " " << ty << " " << fmt(t.minM) << " " << fmt(t.maxM) << " " << crcs << "\n";
+        o << "t " << tx << " " << ty << " " << fmt(t.minM) << " " << fmt(t.maxM) << " " << crcs;
+        if (codec != Codec::Raw) o << " " << t.offset << " " << t.length;
+        o << "\n";
       }
   }
   o << "end\n";
@@ -291,7 +294,16 @@ void parseHeader(Records& r, Manifest& m) {
       throw r.fail("height range beyond float32 (the texels' type)");
     if (!(m.hMinM <= m.hMaxM)) throw r.fail("H_min " + quoted(f[0]) + " is above H_max " + quoted(f[1]));
   }
+  if (r.peek("codec")) {
+    const auto& f = r.next("codec", 1);
+    const std::optional<Codec> c = codecFromString(std::string(f[0]));
+    if (!c) throw r.fail("unknown codec " + quoted(f[0]) + " (raw or zstd)");
+    m.codec = *c;
+  }
 }
+
+/// A tile record's most bytes: two offsets of up to 20 digits more with a codec.
+uint64_t maxTileRecordBytes(const Manifest& m) { return kMaxTileRecordBytes + (m.codec == Codec::Raw ? 0 : 42); }
 
 uint64_t tileCount(const Manifest& m) {
   uint64_t n = 0;
@@ -306,9 +318,9 @@ uint64_t Manifest::sizeLimit(const std::string& path, const std::string& head) {
   Manifest m;
   parseHeader(r, m);
   const uint64_t tiles = tileCount(m);  // < 2^61 (W, H < 2^31, tiles >= 2 x 2)
-  if (tiles > (kMaxManifestBytes - r.consumed()) / kMaxTileRecordBytes) return kMaxManifestBytes;
+  if (tiles > (kMaxManifestBytes - r.consumed()) / maxTileRecordBytes(m)) return kMaxManifestBytes;
   return std::min(kMaxManifestBytes, r.consumed() + m.levels.size() * kMaxLevelRecordBytes +
-                                         tiles * kMaxTileRecordBytes + sizeof("end\n"));
+                                         tiles * maxTileRecordBytes(m) + sizeof("end\n"));
 }
 
 Manifest Manifest::parse(const std::string& path, const std::string& text) {
@@ -341,7 +353,7 @@ Manifest Manifest::parse(const std::string& path, const std::string& text) {
     std::vector<TileInfo> tiles(static_cast<size_t>(n));
     for (int y = 0; y < want.tilesY; ++y)
       for (int x = 0; x < want.tilesX; ++x) {
-        const auto& t = r.next("t", 5);
+        const auto& t = r.next("t", m.codec == Codec::Raw ? 5 : 7);
         if (r.integer(t[0], "tile x", 0, std::numeric_limits<int>::max()) != x ||
             r.integer(t[1], "tile y", 0, std::numeric_limits<int>::max()) != y)
           throw r.fail("expected the record of tile " + std::to_string(x) + " " + std::to_string(y) + " of level " +
@@ -357,6 +369,10 @@ Manifest Manifest::parse(const std::string& path, const std::string& text) {
         ti.minM = float(lo);  // exact: within the float32 height range (or NaN)
         ti.maxM = float(hi);
         std::from_chars(crc.data(), crc.data() + crc.size(), ti.crc, 16);
+        if (m.codec != Codec::Raw) {
+          ti.offset = r.integer(t[5], "tile offset", uint64_t(0), uint64_t(1) << 62);
+          ti.length = r.integer(t[6], "tile length", uint32_t(1), uint32_t(maxEncodedBytes(m.tileBytes())));
+        }
       }
     m.tiles.push_back(std::move(tiles));
   }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "clipmap/Codec.h"
 #include "geo/Georef.h"
 
 namespace tc::clipmap {
@@ -25,7 +26,10 @@ struct LevelInfo {
 
 struct TileInfo {
   float minM = 0, maxM = 0;  ///< of the tile's valid texels; NaN if it has none
-  uint32_t crc = 0;          ///< CRC-32 of the tile's bytes as stored
+  uint32_t crc = 0;          ///< CRC-32 of the tile's raw bytes (decoded, with a codec)
+  /// With a codec: where the encoded tile lies in its level file (raw: at its index).
+  uint64_t offset = 0;
+  uint32_t length = 0;
 };
 
 /// Smallest L whose top level fits one tile (L >= 1).
@@ -42,6 +46,7 @@ std::string levelFileName(int level, Texel texel = Texel::F32);
 struct Manifest {
   int version = kStoreFormatVersion;
   Texel texel = Texel::F32;  ///< a `texel` record only when not F32 (height stores are unchanged)
+  Codec codec = Codec::Raw;  ///< a `codec` record only when not raw
   std::string source;
   geo::Crs crs;
   geo::GeoTransform transform;

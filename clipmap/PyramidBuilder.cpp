@@ -86,7 +86,7 @@ void writeAll(int fd, const void* data, size_t bytes, off_t off, const std::stri
 /// rethrown to the builder's thread at the next submit() or at finish().
 class TileWriter {
  public:
-  TileWriter(int threads, size_t maxQueued) : max_(maxQueued) {
+  TileWriter(int threads, size_t maxQueued, Codec codec = Codec::Raw) : max_(maxQueued), codec_(codec) {
     for (int i = 0; i < threads; ++i) pool_.emplace_back([this] { work(); });
   }
   ~TileWriter() {
@@ -98,11 +98,13 @@ class TileWriter {
     cv_.notify_all();
     for (auto& t : pool_) t.join();
   }
-  void submit(int fd, off_t off, std::vector<float> texels, uint32_t* crcOut, const std::string* path) {
+  /// Writes the tile at `off` (raw), or encoded at the end of its level file (`fileEnd`, kept
+  /// under the writer's lock), recording where in `info`.
+  void submit(int fd, off_t off, std::vector<float> texels, TileInfo* info, const std::string* path, uint64_t* fileEnd) {
     std::unique_lock<std::mutex> lock(mu_);
     space_.wait(lock, [&] { return jobs_.size() < max_ || !error_.empty(); });
     if (!error_.empty()) throw Error(error_);
-    jobs_.push_back({fd, off, std::move(texels), crcOut, path});
+    jobs_.push_back({fd, off, std::move(texels), info, path, fileEnd});
     lock.unlock();
     cv_.notify_one();
   }
@@ -117,8 +119,9 @@ class TileWriter {
     int fd;
     off_t off;
     std::vector<float> texels;
-    uint32_t* crcOut;
+    TileInfo* info;
     const std::string* path;
+    uint64_t* fileEnd;
   };
   void work() {
     for (;;) {
@@ -135,8 +138,21 @@ class TileWriter {
       std::string err;
       try {
         const size_t bytes = j.texels.size() * sizeof(float);
-        *j.crcOut = crc32(j.texels.data(), bytes);  // each job owns its own TileInfo entry
-        writeAll(j.fd, j.texels.data(), bytes, j.off, *j.path);
+        j.info->crc = crc32(j.texels.data(), bytes);  // each job owns its own TileInfo entry
+        if (codec_ == Codec::Raw) {
+          writeAll(j.fd, j.texels.data(), bytes, j.off, *j.path);
+        } else {
+          const std::vector<char> enc = encodeTile(codec_, j.texels.data(), bytes);
+          uint64_t at = 0;
+          {
+            std::lock_guard<std::mutex> lock(mu_);
+            at = *j.fileEnd;
+            *j.fileEnd += enc.size();
+          }
+          j.info->offset = at;
+          j.info->length = uint32_t(enc.size());
+          writeAll(j.fd, enc.data(), enc.size(), off_t(at), *j.path);
+        }
       } catch (const std::exception& e) {
         err = e.what();
       }
@@ -149,6 +165,7 @@ class TileWriter {
     }
   }
   size_t max_;
+  Codec codec_;
   std::mutex mu_;
   std::condition_variable cv_, space_;
   std::deque<Job> jobs_;
@@ -165,6 +182,7 @@ struct Level {
   int nextTileRow = 0;
   ScopedFd fd;
   std::string path;
+  uint64_t fileEnd = 0;  ///< with a codec: the bytes of encoded tiles written so far
 };
 
 class Builder {
@@ -186,14 +204,15 @@ class Builder {
       lv.path = dir + "/" + levelFileName(l);
       lv.fd = ScopedFd(::open(lv.path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
       if (lv.fd.get() < 0) throw fileError(lv.path, std::string("cannot create: ") + std::strerror(errno));
-      const off_t size = off_t(uint64_t(lv.info.tilesX) * uint64_t(lv.info.tilesY) * m_.tileBytes());
+      const off_t size = opt.codec == Codec::Raw ? off_t(uint64_t(lv.info.tilesX) * uint64_t(lv.info.tilesY) * m_.tileBytes()) : 0;
       if (::ftruncate(lv.fd.get(), size) != 0)
         throw fileError(lv.path, std::string("cannot size: ") + std::strerror(errno));
       m_.levels.push_back(lv.info);
       m_.tiles.emplace_back(size_t(lv.info.tilesX) * size_t(lv.info.tilesY));
       levels_.push_back(std::move(lv));
     }
-    writer_ = std::make_unique<TileWriter>(2, 32);
+    m_.codec = opt.codec;
+    writer_ = std::make_unique<TileWriter>(2, 32, opt.codec);
   }
 
   BuildStats run() {
@@ -223,7 +242,9 @@ class Builder {
     BuildStats st;
     st.levels = m_.levelCount();
     for (const auto& t : m_.tiles) st.tiles += int64_t(t.size());
-    st.bytes = uint64_t(st.tiles) * m_.tileBytes() + text.size();
+    st.bytes = text.size();
+    for (const Level& lv : levels_) st.bytes += m_.codec == Codec::Raw ? uint64_t(lv.info.tilesX) * uint64_t(lv.info.tilesY) * m_.tileBytes() : lv.fileEnd;
+    st.rawBytes = uint64_t(st.tiles) * m_.tileBytes() + text.size();
     st.hMinM = m_.hMinM;
     st.hMaxM = m_.hMaxM;
     return st;
@@ -259,7 +280,7 @@ class Builder {
       ti.minM = mn <= mx ? mn : nan;
       ti.maxM = mn <= mx ? mx : nan;
       const off_t off = off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * m_.tileBytes());
-      writer_->submit(lv.fd.get(), off, std::move(tile), &ti.crc, &lv.path);
+      writer_->submit(lv.fd.get(), off, std::move(tile), &ti, &lv.path, &lv.fileEnd);
     }
     if (size_t(l) + 1 < levels_.size()) {
       Level& up = levels_[size_t(l) + 1];

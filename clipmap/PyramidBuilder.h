@@ -10,12 +10,17 @@
 #include <functional>
 #include <string>
 
+#include "clipmap/Codec.h"
+
 #include "layers/RasterSource.h"
 
 namespace tc::clipmap {
 
 struct BuildOptions {
   int tileSize = 512;  ///< n = m; even, 16..8192
+  /// Each tile encoded (`--codec`): raw float32 at its index, or zstd of its byte planes at the
+  /// end of its level file (Codec.h), decoded by the loader's workers.
+  Codec codec = Codec::Raw;
   bool force = false;  ///< replace an existing store at the destination
   /// Called after each band of level-0 rows with (rows done, rows total). May be empty.
   std::function<void(int64_t, int64_t)> progress;
@@ -30,7 +35,8 @@ struct BuildOptions {
 struct BuildStats {
   int levels = 0;
   int64_t tiles = 0;
-  uint64_t bytes = 0;
+  uint64_t bytes = 0;     ///< on disk
+  uint64_t rawBytes = 0;  ///< what the tiles and manifest take raw (bytes / rawBytes: the codec's ratio)
   double hMinM = 0, hMaxM = 0;
 };
 

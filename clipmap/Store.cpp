@@ -1,5 +1,7 @@
 #include "clipmap/Store.h"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cmath>
 
@@ -74,7 +76,11 @@ Store Store::open(const std::string& dir, Texel texel) {
   }
   for (int l = 0; l < m.levelCount(); ++l) {
     const std::string p = dir + "/" + levelFileName(l, m.texel);
-    const uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) * uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
+    uint64_t want = uint64_t(m.levels[size_t(l)].tilesX) * uint64_t(m.levels[size_t(l)].tilesY) * m.tileBytes();
+    if (m.codec != Codec::Raw) {  // the encoded tiles, end to end: the file ends with the last
+      want = 0;
+      for (const TileInfo& t : m.tiles[size_t(l)]) want = std::max(want, t.offset + t.length);
+    }
     InputFile lf(p, "level file");
     if (lf.size() != want)
       throw fileError(p, "truncated or wrong size (" + std::to_string(lf.size()) + " bytes, expected " +
@@ -105,15 +111,27 @@ TileStatus Store::readTile(int level, int tx, int ty, float* dst) const {
   const Manifest& m = manifest_;
   const LevelInfo& li = m.levels[size_t(level)];
   const size_t bytes = m.tileBytes();
-  const off_t off = off_t((uint64_t(ty) * uint64_t(li.tilesX) + uint64_t(tx)) * bytes);
-  size_t done = 0;
-  auto* p = reinterpret_cast<char*>(dst);
-  while (done < bytes) {
-    const ssize_t r = ::pread(fds_[size_t(level)], p + done, bytes - done, off + off_t(done));
-    if (r <= 0) return TileStatus::Unreadable;
-    done += size_t(r);
+  const TileInfo& ti = m.tile(level, tx, ty);
+  auto readAt = [&](char* p, size_t n, off_t off) {
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t r = ::pread(fds_[size_t(level)], p + done, n - done, off + off_t(done));
+      if (r <= 0) return false;
+      done += size_t(r);
+    }
+    return true;
+  };
+  if (m.codec == Codec::Raw) {
+    if (!readAt(reinterpret_cast<char*>(dst), bytes, off_t((uint64_t(ty) * uint64_t(li.tilesX) + uint64_t(tx)) * bytes)))
+      return TileStatus::Unreadable;
+  } else {
+    // Decoded by the caller's thread (the loader's workers, never the render thread).
+    thread_local std::vector<char> encoded, scratch;
+    encoded.resize(ti.length);
+    if (!readAt(encoded.data(), ti.length, off_t(ti.offset))) return TileStatus::Unreadable;
+    if (!decodeTile(m.codec, encoded.data(), ti.length, dst, bytes, scratch)) return TileStatus::ChecksumMismatch;
   }
-  if (crc32(dst, bytes) != m.tile(level, tx, ty).crc) return TileStatus::ChecksumMismatch;
+  if (crc32(dst, bytes) != ti.crc) return TileStatus::ChecksumMismatch;
   return TileStatus::Ok;
 }
 

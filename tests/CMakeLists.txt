@@ -79,6 +79,8 @@ tc_test(test_store_stack gpu test_store_stack.cpp)  # issue 12: several stores o
 target_link_libraries(test_store_stack PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
 tc_test(test_stack_reference gpu test_stack_reference.cpp)  # the stack against a CPU reference of the composite surface
 target_link_libraries(test_stack_reference PRIVATE tc_render tc_refcast tc_clipmap tc_layers tc_geo PkgConfig::GEOGRAPHICLIB)
+tc_test(test_codec unit test_codec.cpp)  # issue 13: compressed tiles
+target_link_libraries(test_codec PRIVATE tc_clipmap tc_layers tc_geo)
 tc_test(test_mosaic gpu test_mosaic.cpp)  # issue 13: a store from the tiles of one grid
 target_link_libraries(test_mosaic PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
 tc_test(test_any_crs gpu test_any_crs.cpp)  # issue 13: national grids through PROJ against GDAL's transform

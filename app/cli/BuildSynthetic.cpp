@@ -26,6 +26,8 @@ const std::vector<OptionDecl>& buildHeightOptions() {
   static const std::vector<OptionDecl> options = {
       {"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
       {"--tile-size", "N", "samples", "512", "tile side"},
+      {"--codec", "raw|zstd", "", "raw",
+       "each tile as raw float32, or zstd of its byte planes (lossless; decoded by the loader's workers)"},
       {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
       {"--quiet", nullptr, "", "", "no progress bar, no summary"}};
   return options;
@@ -48,6 +50,11 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
   const std::string out = *a.get("-o");
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512, 16, 8192, "samples");
+  if (const auto c = a.get("--codec")) {
+    const std::optional<clipmap::Codec> codec = clipmap::codecFromString(*c);
+    if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw or zstd)");
+    bo.codec = *codec;
+  }
   bo.force = a.has("--force");
   bo.cancel = catchBuildSignals();
   bo.beforePublish = beforePublish;
@@ -69,6 +76,9 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
     std::printf("%s: %lld x %lld samples, %d levels, %lld tiles, %.1f MiB, heights %.6g .. %.6g m, %.1f s\n",
                 out.c_str(), (long long)source.width(), (long long)source.height(), st.levels, (long long)st.tiles,
                 double(st.bytes) / 1048576.0, st.hMinM, st.hMaxM, s);
+    if (bo.codec != clipmap::Codec::Raw)
+      std::printf("  (%s tiles: %.1f MiB raw, %.2fx smaller)\n", clipmap::toString(bo.codec),
+                  double(st.rawBytes) / 1048576.0, double(st.rawBytes) / double(std::max<uint64_t>(st.bytes, 1)));
     if (const std::string note = source.heightNote(); !note.empty()) std::printf("  (%s)\n", note.c_str());
   }
   return st;

@@ -58,6 +58,12 @@ int runInfo(const Args& a) {
   }
   std::printf("bytes on disk %llu (%.1f MiB)\n", (unsigned long long)store.bytesOnDisk(),
               double(store.bytesOnDisk()) / 1048576.0);
+  if (m.codec != clipmap::Codec::Raw) {
+    uint64_t raw = 0;
+    for (const clipmap::LevelInfo& li : m.levels) raw += uint64_t(li.tilesX) * uint64_t(li.tilesY) * m.tileBytes();
+    std::printf("codec         %s, %.2fx smaller than raw tiles (%.1f MiB)\n", clipmap::toString(m.codec),
+                double(raw) / double(std::max<uint64_t>(store.bytesOnDisk(), 1)), double(raw) / 1048576.0);
+  }
   for (const std::string& name : clipmap::listColorLayers(store.path())) {
     const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name), clipmap::Texel::Rgba8Srgb);
     const clipmap::Manifest& cm = c.manifest();

@@ -1,0 +1,28 @@
+#pragma once
+// Per-tile codecs of a store (issue 13, docs/STORE.md "Codecs"). `zstd`: the tile's 4-byte
+// texels split into four byte planes (the exponents and high mantissa bytes of neighbouring
+// heights are alike, so the planes compress far better than the interleaved floats), then
+// zstd. Lossless: a decoded tile is bit-identical to the raw one, and its CRC is the raw one's.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tc::clipmap {
+
+enum class Codec { Raw = 0, Zstd = 1 };
+const char* toString(Codec c);
+/// "raw" / "zstd"; nullopt for anything else.
+std::optional<Codec> codecFromString(const std::string& s);
+
+/// The most bytes one encoded tile of `rawBytes` may take (what a manifest may claim).
+size_t maxEncodedBytes(size_t rawBytes);
+/// Encodes `rawBytes` (a multiple of 4) of texels. Throws tc::Error if the codec fails.
+std::vector<char> encodeTile(Codec c, const void* texels, size_t rawBytes);
+/// Decodes `n` bytes into exactly `rawBytes` at `out`; false for anything that does not decode
+/// to exactly that (a corrupt or truncated tile). Any thread; scratch is the caller's.
+bool decodeTile(Codec c, const char* in, size_t n, void* out, size_t rawBytes, std::vector<char>& scratch);
+
+}  // namespace tc::clipmap

@@ -1,0 +1,132 @@
+// Compressed tiles (issue 13, clipmap/Codec.h): a store built with --codec zstd holds tiles that
+// decode bit-identical to the raw store's, from the real ETOPO5 and SRTM3 rasters; it is smaller
+// than the raw store; a corrupt or truncated encoded tile is a checksum failure or an open
+// error naming the file, never wrong heights.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "clipmap/Codec.h"
+#include "clipmap/Manifest.h"
+#include "clipmap/PyramidBuilder.h"
+#include "clipmap/Store.h"
+#include "geo/Error.h"
+#include "layers/GdalSource.h"
+#include "tests/TestSupport.h"
+
+namespace fs = std::filesystem;
+
+namespace tc {
+namespace {
+
+clipmap::Store build(const std::string& src, const std::string& dir, clipmap::Codec codec, clipmap::BuildStats* st = nullptr) {
+  clipmap::BuildOptions bo;
+  bo.tileSize = 256;
+  bo.codec = codec;
+  const clipmap::BuildStats s = clipmap::buildStore(*layers::openGdalSource(src), dir, bo);
+  if (st) *st = s;
+  return clipmap::Store::open(dir);
+}
+
+TEST(Codec, ZstdTilesDecodeBitIdenticalToRawAndAreSmaller) {
+  test::TempDir tmp;
+  for (const char* name : {"etopo5.tif", "N57E011.hgt"}) {
+    SCOPED_TRACE(name);
+    const std::string src = test::dataDir() + "/" + name;
+    clipmap::BuildStats sr, sz;
+    const clipmap::Store raw = build(src, tmp / "raw.tcs", clipmap::Codec::Raw, &sr);
+    const clipmap::Store z = build(src, tmp / "zstd.tcs", clipmap::Codec::Zstd, &sz);
+    ASSERT_EQ(z.manifest().codec, clipmap::Codec::Zstd);
+    const clipmap::Manifest& m = raw.manifest();
+    std::vector<float> a(m.tileBytes() / 4), b(m.tileBytes() / 4);
+    int tiles = 0;
+    for (int l = 0; l < m.levelCount(); ++l)
+      for (int ty = 0; ty < m.levels[size_t(l)].tilesY; ++ty)
+        for (int tx = 0; tx < m.levels[size_t(l)].tilesX; ++tx) {
+          ASSERT_EQ(raw.readTile(l, tx, ty, a.data()), clipmap::TileStatus::Ok);
+          ASSERT_EQ(z.readTile(l, tx, ty, b.data()), clipmap::TileStatus::Ok);
+          ASSERT_EQ(0, std::memcmp(a.data(), b.data(), m.tileBytes())) << l << " " << tx << " " << ty;  // NaNs too
+          EXPECT_EQ(m.tile(l, tx, ty).crc, z.manifest().tile(l, tx, ty).crc);
+          ++tiles;
+        }
+    EXPECT_GT(tiles, 4);
+    std::printf("%s: %d tiles, raw %.2f MiB, zstd %.2f MiB (%.2fx), source %.2f MiB\n", name, tiles,
+                double(sr.bytes) / 1048576, double(sz.bytes) / 1048576, double(sr.bytes) / double(sz.bytes),
+                double(fs::file_size(src)) / 1048576);
+    EXPECT_EQ(sz.bytes, z.bytesOnDisk());
+    EXPECT_LT(double(sz.bytes), 0.5 * double(sr.bytes));
+    EXPECT_LT(double(sz.bytes), 1.5 * double(fs::file_size(src))) << "the issue's target: at most 1.5x the source";
+    fs::remove_all(tmp / "raw.tcs");
+    fs::remove_all(tmp / "zstd.tcs");
+  }
+}
+
+TEST(Codec, ACorruptOrTruncatedEncodedTileIsCaught) {
+  test::TempDir tmp;
+  const clipmap::Store z = build(test::dataDir() + "/N57E011.hgt", tmp / "z.tcs", clipmap::Codec::Zstd);
+  const clipmap::TileInfo t = z.manifest().tile(0, 1, 1);
+  const std::string level = tmp / "z.tcs/level_00.f32";
+  {  // one byte in the middle of tile (1, 1) changed
+    std::fstream f(level, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(std::streamoff(t.offset + t.length / 2));
+    char c = 0;
+    f.read(&c, 1);
+    c = char(c ^ 0x5a);
+    f.seekp(std::streamoff(t.offset + t.length / 2));
+    f.write(&c, 1);
+  }
+  std::vector<float> buf(z.manifest().tileBytes() / 4);
+  EXPECT_EQ(z.readTile(0, 1, 1, buf.data()), clipmap::TileStatus::ChecksumMismatch);
+  EXPECT_EQ(z.readTile(0, 0, 0, buf.data()), clipmap::TileStatus::Ok) << "the other tiles are untouched";
+  // Cut short: the store does not open, and says which file.
+  fs::resize_file(level, fs::file_size(level) - 1);
+  try {
+    (void)clipmap::Store::open(tmp / "z.tcs");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("level_00.f32: truncated or wrong size"), std::string::npos) << e.what();
+  }
+  // The decoder refuses what is not exactly one tile.
+  std::vector<char> scratch;
+  const std::vector<float> ones(64, 1.0f);
+  const std::vector<char> enc = clipmap::encodeTile(clipmap::Codec::Zstd, ones.data(), 256);
+  std::vector<float> out(64);
+  EXPECT_TRUE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size(), out.data(), 256, scratch));
+  EXPECT_EQ(out, ones);
+  EXPECT_FALSE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size(), out.data(), 128, scratch));
+  EXPECT_FALSE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size() - 1, out.data(), 256, scratch));
+}
+
+TEST(Codec, TheManifestRecordsAreChecked) {
+  test::TempDir tmp;
+  (void)build(test::dataDir() + "/N57E011.hgt", tmp / "z.tcs", clipmap::Codec::Zstd);
+  std::ifstream in(tmp / "z.tcs/manifest.txt");
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  ASSERT_NE(text.find("\ncodec zstd\n"), std::string::npos);
+  auto error = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    try {
+      clipmap::Manifest::parse("m.txt", t);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("codec zstd", "codec lzma").find("unknown codec 'lzma' (raw or zstd)"), std::string::npos);
+  // A length beyond what any tile can encode to.
+  const size_t t0 = text.find("\nt 0 0 ");
+  const size_t eol = text.find('\n', t0 + 1);
+  const std::string rec = text.substr(t0 + 1, eol - t0 - 1);
+  const std::string bad = rec.substr(0, rec.rfind(' ')) + " 999999999";
+  EXPECT_NE(error(rec, bad).find("tile length '999999999' is out of range"), std::string::npos) << error(rec, bad);
+  EXPECT_NE(error(rec, rec.substr(0, rec.rfind(' '))).find("m.txt: line"), std::string::npos) << "a field missing";
+}
+
+}  // namespace
+}  // namespace tc
