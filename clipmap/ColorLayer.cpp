@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -100,55 +102,113 @@ void reduceLinear2x2(const uint8_t* child, int64_t cw, int64_t rows, uint8_t* pa
 
 BuildStats buildColorLayer(const layers::ColorImage& img, const std::string& outDir, int tileSize, bool force,
                            const std::atomic<bool>* cancel) {
+  layers::ColorImageSource src(img);
+  return buildColorLayer(src, outDir, tileSize, force, cancel);
+}
+
+namespace {
+
+/// One level of the colour pyramid being built: its file, and the band of tile rows in hand.
+struct ColorLevel {
+  LevelInfo info;
+  std::vector<uint8_t> band;  ///< info.width x tileSize texels, RGBA8
+  int64_t rowsInBand = 0;
+  int nextTileRow = 0;
+  int fd = -1;
+  std::string path;
+  ~ColorLevel() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+void pwriteAll(int fd, const uint8_t* p, size_t n, off_t off, const std::string& path) {
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t w = ::pwrite(fd, p + done, n - done, off + off_t(done));
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw fileError(path, std::string("write failed: ") + std::strerror(errno));
+    done += size_t(w);
+  }
+}
+
+}  // namespace
+
+BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, int tileSize, bool force,
+                           const std::atomic<bool>* cancel) {
   if (tileSize < 16 || tileSize > 8192 || tileSize % 2) throw Error("--tile-size must be even and in 16..8192");
   std::error_code ec;
   fs::create_directories(fs::path(outDir).parent_path(), ec);
   return buildAtomically(outDir, force, [&](const std::string& tmp) {
     Manifest m;
     m.texel = Texel::Rgba8Srgb;
-    m.source = img.source;
-    m.crs = img.crs;
-    m.transform = img.transform;
-    m.width = img.width;
-    m.height = img.height;
+    m.source = src.source;
+    m.crs = src.crs;
+    m.transform = src.transform;
+    m.width = src.width;
+    m.height = src.height;
     m.tileW = m.tileH = tileSize;
     m.hMinM = m.hMaxM = 0;  // not heights
-    BuildStats st;
-    const int L = levelCountFor(img.width, img.height, tileSize, tileSize);
-    std::vector<uint8_t> level = img.rgba, next;
-    int64_t w = img.width, h = img.height;
+    const int L = levelCountFor(src.width, src.height, tileSize, tileSize);
+    const size_t tileBytes = m.tileBytes();
+    // Out of core (issue 13): each level holds one band of tile rows; a full band becomes its
+    // tiles (written at their index) and, reduced 2x2 in linear light, half a band of the level
+    // above. Memory: about 2 x width x tileSize x 4 bytes, whatever the image's height.
+    std::vector<std::unique_ptr<ColorLevel>> levels;
     for (int l = 0; l < L; ++l) {
-      if (cancel && cancel->load()) throw Error(outDir + ": build interrupted");
-      const LevelInfo li = levelInfoFor(img.width, img.height, tileSize, tileSize, l);
-      m.levels.push_back(li);
-      std::vector<TileInfo> infos(size_t(li.tilesX) * size_t(li.tilesY));
-      const size_t tileBytes = m.tileBytes();
-      std::vector<uint8_t> file(tileBytes * infos.size(), 0);  // padding: transparent black
-      for (int ty = 0; ty < li.tilesY; ++ty)
-        for (int tx = 0; tx < li.tilesX; ++tx) {
-          uint8_t* tile = file.data() + (size_t(ty) * size_t(li.tilesX) + size_t(tx)) * tileBytes;
-          for (int r = 0; r < tileSize; ++r) {
-            const int64_t y = int64_t(ty) * tileSize + r;
-            if (y >= h) break;
-            const int64_t x0 = int64_t(tx) * tileSize, n = std::min<int64_t>(tileSize, w - x0);
-            std::memcpy(tile + size_t(r) * size_t(tileSize) * 4, level.data() + size_t(y * w + x0) * 4, size_t(n) * 4);
-          }
-          TileInfo& t = infos[size_t(ty) * size_t(li.tilesX) + size_t(tx)];
-          t.minM = t.maxM = NAN;
-          t.crc = crc32(tile, tileBytes);
-        }
-      geo::writeFileAtomically(tmp + "/" + levelFileName(l, m.texel),
-                               std::string_view(reinterpret_cast<const char*>(file.data()), file.size()));
-      m.tiles.push_back(std::move(infos));
-      st.tiles += int64_t(li.tilesX) * li.tilesY;
-      st.bytes += file.size();
-      if (l + 1 < L) {
-        next.assign(size_t((w + 1) / 2) * size_t((h + 1) / 2) * 4, 0);
-        reduceLinear2x2(level.data(), w, h, next.data());
-        level.swap(next);
-        w = (w + 1) / 2;
-        h = (h + 1) / 2;
+      auto lv = std::make_unique<ColorLevel>();
+      lv->info = levelInfoFor(src.width, src.height, tileSize, tileSize, l);
+      lv->band.assign(size_t(lv->info.width) * size_t(tileSize) * 4, 0);
+      lv->path = tmp + "/" + levelFileName(l, m.texel);
+      lv->fd = ::open(lv->path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (lv->fd < 0) throw fileError(lv->path, std::string("cannot create: ") + std::strerror(errno));
+      const off_t size = off_t(uint64_t(lv->info.tilesX) * uint64_t(lv->info.tilesY) * tileBytes);
+      if (::ftruncate(lv->fd, size) != 0) throw fileError(lv->path, std::string("cannot size: ") + std::strerror(errno));
+      m.levels.push_back(lv->info);
+      m.tiles.emplace_back(size_t(lv->info.tilesX) * size_t(lv->info.tilesY));
+      levels.push_back(std::move(lv));
+    }
+    BuildStats st;
+    std::vector<uint8_t> tile(tileBytes);
+    std::function<void(int)> emit = [&](int l) {
+      ColorLevel& lv = *levels[size_t(l)];
+      const int ty = lv.nextTileRow;
+      const int64_t rows = lv.rowsInBand, w = lv.info.width;
+      for (int tx = 0; tx < lv.info.tilesX; ++tx) {
+        std::fill(tile.begin(), tile.end(), uint8_t(0));  // padding: transparent black
+        const int64_t x0 = int64_t(tx) * tileSize, n = std::min<int64_t>(tileSize, w - x0);
+        for (int64_t r = 0; r < rows; ++r)
+          std::memcpy(tile.data() + size_t(r) * size_t(tileSize) * 4, lv.band.data() + size_t(r * w + x0) * 4,
+                      size_t(n) * 4);
+        TileInfo& t = m.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
+        t.minM = t.maxM = NAN;
+        t.crc = crc32(tile.data(), tileBytes);
+        pwriteAll(lv.fd, tile.data(), tileBytes, off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * tileBytes),
+                  lv.path);
+        ++st.tiles;
       }
+      if (size_t(l) + 1 < levels.size()) {
+        ColorLevel& up = *levels[size_t(l) + 1];
+        // tileSize is even and every band but a level's last is full: band ty fills rows
+        // [(ty % 2) * tileSize / 2, ...) of the parent band.
+        reduceLinear2x2(lv.band.data(), w, rows, up.band.data() + size_t(up.rowsInBand * up.info.width) * 4);
+        up.rowsInBand += (rows + 1) / 2;
+        const int64_t upDone = int64_t(up.nextTileRow) * tileSize + up.rowsInBand;
+        if (up.rowsInBand == tileSize || upDone == up.info.height) emit(l + 1);
+      }
+      lv.rowsInBand = 0;
+      lv.nextTileRow++;
+    };
+    ColorLevel& l0 = *levels[0];
+    for (int ty = 0; ty < l0.info.tilesY; ++ty) {
+      if (cancel && cancel->load()) throw Error(outDir + ": build interrupted");
+      const int64_t row0 = int64_t(ty) * tileSize, rows = std::min<int64_t>(tileSize, src.height - row0);
+      src.readRows(row0, rows, l0.band.data());
+      l0.rowsInBand = rows;
+      emit(0);
+    }
+    for (const auto& lv : levels) {
+      if (::fsync(lv->fd) != 0) throw fileError(lv->path, "fsync failed");
+      st.bytes += uint64_t(lv->info.tilesX) * uint64_t(lv->info.tilesY) * tileBytes;
     }
     st.levels = L;
     const std::string text = m.serialize();

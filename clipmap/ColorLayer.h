@@ -17,9 +17,13 @@ std::string colorLayerDir(const std::string& storeDir, const std::string& name);
 /// The colour layers of a store, by name, sorted.
 std::vector<std::string> listColorLayers(const std::string& storeDir);
 
-/// Builds the pyramid of `image` at outDir (atomically, as buildStore). In memory: the image and
-/// its levels (4/3 of width * height * 4 bytes). `cancel` (may be null) is polled per level, as
+/// Builds the pyramid of `source` at outDir (atomically, as buildStore), out of core: one band
+/// of tile rows per level in memory (about 2 x width x tileSize x 4 bytes), so an image of any
+/// size builds in bounded memory. `cancel` (may be null) is polled per band of rows, as
 /// BuildOptions::cancel.
+BuildStats buildColorLayer(layers::ColorSource& source, const std::string& outDir, int tileSize, bool force,
+                           const std::atomic<bool>* cancel = nullptr);
+/// The same for an image in memory.
 BuildStats buildColorLayer(const layers::ColorImage& image, const std::string& outDir, int tileSize, bool force,
                            const std::atomic<bool>* cancel = nullptr);
 

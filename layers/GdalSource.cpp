@@ -520,10 +520,11 @@ std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inp
 
 namespace {
 
-/// gdalwarp -of MEM -t_srs TARGET -r bilinear -dstalpha: the raster in the heights' CRS.
+/// gdalwarp -of VRT -t_srs TARGET -r bilinear -dstalpha: the raster in the heights' CRS, warped
+/// as its rows are read (never whole in memory).
 GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& target,
                     const std::optional<std::array<double, 4>>& extent) {
-  std::vector<std::string> args = {"-of", "MEM", "-t_srs", target.gdalDefinition(), "-r", "bilinear", "-dstalpha"};
+  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target.gdalDefinition(), "-r", "bilinear", "-dstalpha"};
   if (extent) {
     // The warper's own output extent (all of the source in the target CRS, at its resolution)
     // cut to the heights' extent and a margin of 2 %: a world image warped into a UTM store
@@ -566,117 +567,212 @@ GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& t
   return out;
 }
 
-}  // namespace
 
-ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt) {
-  GDALDatasetH ds = openRaster(path);
-  struct Closer {
-    GDALDatasetH d;
-    ~Closer() {
-      if (d) GDALClose(d);
+/// A GDAL raster as a colour source: each band mapped to 0..255 by its stretch, alpha from
+/// nodata and (reprojected) the warper's coverage band.
+class GdalColorSource final : public ColorSource {
+ public:
+  GdalColorSource(const std::string& path, const ColorReadOptions& opt) : path_(path) {
+    ds_ = openRaster(path);
+    if (opt.targetCrs && !opt.extent && GDALGetSpatialRef(ds_)) {
+      const geo::Crs own = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
+      if (!own.sameAs(*opt.targetCrs)) {
+        const int bands = GDALGetRasterCount(ds_);
+        orig_ = ds_;
+        ds_ = nullptr;
+        ds_ = warpTo(path, orig_, *opt.targetCrs, opt.targetExtent);
+        alphaBand_ = bands + 1;
+      }
     }
-  } closer{ds}, warpedCloser{nullptr};
-  int alphaBand = 0;  // a band of coverage made by the warper (0 = none)
-  if (opt.targetCrs && !opt.extent && GDALGetSpatialRef(ds)) {
-    const geo::Crs own = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
-    if (!own.sameAs(*opt.targetCrs)) {
-      const int bands = GDALGetRasterCount(ds);
-      ds = warpedCloser.d = warpTo(path, ds, *opt.targetCrs, opt.targetExtent);
-      alphaBand = bands + 1;
+    const int bandCount = GDALGetRasterCount(ds_) - (alphaBand_ ? 1 : 0);
+    if (bandCount == 0) throw fileError(path, "has no raster bands");
+    bands_ = opt.bands;
+    if (bands_.empty()) bands_ = bandCount >= 3 ? std::vector<int>{1, 2, 3} : std::vector<int>{1};
+    if (bands_.size() != 1 && bands_.size() != 3) throw fileError(path, "--color-bands takes one band or three (R,G,B)");
+    for (int b : bands_)
+      if (b < 1 || b > bandCount)
+        throw fileError(path, "has no band " + std::to_string(b) + " (it has " + std::to_string(bandCount) + ")");
+    source = path;
+    width = GDALGetRasterXSize(ds_);
+    height = GDALGetRasterYSize(ds_);
+    if (width <= 0 || height <= 0) throw fileError(path, "is empty (0 samples)");
+    if (opt.extent) {
+      const auto [w, s, e, n] = *opt.extent;
+      if (!(e > w && n > s)) throw fileError(path, "--color-extent needs WEST < EAST and SOUTH < NORTH");
+      crs = opt.extentCrs;
+      transform = {w, (e - w) / double(width), n, -(n - s) / double(height)};
+    } else {
+      double gt[6];
+      if (GDALGetGeoTransform(ds_, gt) != CE_None || !GDALGetSpatialRef(ds_))
+        throw fileError(path, "is not georeferenced; place it with --color-extent WEST,SOUTH,EAST,NORTH");
+      if (gt[2] != 0.0 || gt[4] != 0.0)
+        throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
+      crs = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds_)));
+      flipped_ = gt[5] > 0;
+      transform = flipped_ ? geo::GeoTransform{gt[0], gt[1], gt[3] + gt[5] * double(height), -gt[5]}
+                           : geo::GeoTransform{gt[0], gt[1], gt[3], gt[5]};
+    }
+    try {  // an impossible extent (latitude 95, 400 degrees of longitude) is refused here, not at open
+      (void)geo::Georef(crs, transform, width, height);
+    } catch (const std::exception& e) {
+      throw fileError(opt.extent ? std::string("--color-extent") : path, e.what());
+    }
+    for (size_t c = 0; c < 3; ++c) {
+      Map& m = maps_[c];
+      m.band = GDALGetRasterBand(ds_, bands_[bands_.size() == 1 ? 0 : c]);
+      int has = 0;
+      m.nd = GDALGetRasterNoDataValue(m.band, &has);
+      m.hasNd = has != 0;
+      m.lo = opt.lo;
+      m.hi = opt.hi;
+      if (opt.stretch == ColorReadOptions::Stretch::None) {
+        m.lo = 0;
+        m.hi = 255;
+      } else if (opt.stretch == ColorReadOptions::Stretch::Auto) {
+        if (c > 0 && bands_.size() == 1) {
+          m = maps_[0];
+        } else {
+          autoStretch(m, bands_[bands_.size() == 1 ? 0 : c]);
+        }
+      }
     }
   }
-  const int bandCount = GDALGetRasterCount(ds) - (alphaBand ? 1 : 0);
-  if (bandCount == 0) throw fileError(path, "has no raster bands");
-  std::vector<int> bands = opt.bands;
-  if (bands.empty()) bands = bandCount >= 3 ? std::vector<int>{1, 2, 3} : std::vector<int>{1};
-  if (bands.size() != 1 && bands.size() != 3) throw fileError(path, "--color-bands takes one band or three (R,G,B)");
-  for (int b : bands)
-    if (b < 1 || b > bandCount)
-      throw fileError(path, "has no band " + std::to_string(b) + " (it has " + std::to_string(bandCount) + ")");
-  ColorImage img;
-  img.source = path;
-  img.width = GDALGetRasterXSize(ds);
-  img.height = GDALGetRasterYSize(ds);
-  if (img.width <= 0 || img.height <= 0) throw fileError(path, "is empty (0 samples)");
-  if (uint64_t(img.width) * uint64_t(img.height) * 4 > (uint64_t(2) << 30))
-    throw fileError(path,
-                    "is larger than 2 GiB as RGBA8; colour layers that size are not streamed into the builder yet");
-  bool flipped = false;
-  if (opt.extent) {
-    const auto [w, s, e, n] = *opt.extent;
-    if (!(e > w && n > s)) throw fileError(path, "--color-extent needs WEST < EAST and SOUTH < NORTH");
-    img.crs = opt.extentCrs;
-    img.transform = {w, (e - w) / double(img.width), n, -(n - s) / double(img.height)};
-  } else {
-    double gt[6];
-    if (GDALGetGeoTransform(ds, gt) != CE_None || !GDALGetSpatialRef(ds))
-      throw fileError(path, "is not georeferenced; place it with --color-extent WEST,SOUTH,EAST,NORTH");
-    if (gt[2] != 0.0 || gt[4] != 0.0)
-      throw fileError(path, "has a rotated or sheared geotransform, which is not supported");
-    img.crs = identifyCrs(path, static_cast<const OGRSpatialReference*>(GDALGetSpatialRef(ds)));
-    flipped = gt[5] > 0;
-    img.transform = flipped ? geo::GeoTransform{gt[0], gt[1], gt[3] + gt[5] * double(img.height), -gt[5]}
-                            : geo::GeoTransform{gt[0], gt[1], gt[3], gt[5]};
+  ~GdalColorSource() override {
+    if (ds_) GDALClose(ds_);
+    if (orig_) GDALClose(orig_);
   }
-  try {  // an impossible extent (latitude 95, 400 degrees of longitude) is refused here, not at open
-    (void)geo::Georef(img.crs, img.transform, img.width, img.height);
-  } catch (const std::exception& e) {
-    throw fileError(opt.extent ? std::string("--color-extent") : path, e.what());
-  }
-  const size_t n = size_t(img.width) * size_t(img.height);
-  img.rgba.assign(n * 4, 255);
-  std::vector<float> v(n);
-  for (size_t c = 0; c < 3; ++c) {
-    const int b = bands[bands.size() == 1 ? 0 : c];
-    GDALRasterBandH band = GDALGetRasterBand(ds, b);
-    CPLErrorReset();
-    if (GDALRasterIO(band, GF_Read, 0, 0, int(img.width), int(img.height), v.data(), int(img.width), int(img.height),
-                     GDT_Float32, 0, 0) != CE_None)
-      throw fileError(path, "read failed (" + lastGdalMessage() + ")");
-    int has = 0;
-    const double nd = GDALGetRasterNoDataValue(band, &has);
-    auto valid = [&](float x) {
-      return std::isfinite(x) && !(has && (x == float(nd) || (std::isnan(nd) && std::isnan(x))));
+
+  void readRows(int64_t row0, int64_t count, uint8_t* dst) override {
+    const int64_t w = width;
+    const size_t n = size_t(w) * size_t(count);
+    const int64_t src0 = flipped_ ? height - row0 - count : row0;
+    std::fill(dst, dst + 4 * n, uint8_t(255));
+    buf_.resize(n);
+    auto index = [&](size_t i) {  // source sample i of the band -> destination texel
+      return flipped_ ? (size_t(count) - 1 - i / size_t(w)) * size_t(w) + i % size_t(w) : i;
     };
-    double lo = opt.lo, hi = opt.hi;
-    if (opt.stretch == ColorReadOptions::Stretch::Auto) {
+    for (size_t c = 0; c < 3; ++c) {
+      const Map& m = maps_[c];
+      read(m.band, src0, count);
+      for (size_t i = 0; i < n; ++i) {
+        const size_t d = index(i);
+        if (!m.valid(buf_[i])) {
+          dst[4 * d + 3] = 0;
+          dst[4 * d + c] = 0;
+          continue;
+        }
+        const double t = std::clamp((double(buf_[i]) - m.lo) / (m.hi - m.lo), 0.0, 1.0);
+        dst[4 * d + c] = uint8_t(std::lround(t * 255.0));
+      }
+    }
+    if (alphaBand_) {  // the warper's coverage
+      read(GDALGetRasterBand(ds_, alphaBand_), src0, count);
+      for (size_t i = 0; i < n; ++i) {
+        const size_t d = index(i);
+        dst[4 * d + 3] = std::min(dst[4 * d + 3], uint8_t(std::clamp(buf_[i], 0.f, 255.f)));
+      }
+    }
+    for (size_t i = 0; i < n; ++i)  // a texel is covered only where all three bands are
+      if (dst[4 * i + 3] == 0) dst[4 * i] = dst[4 * i + 1] = dst[4 * i + 2] = 0;
+  }
+
+ private:
+  struct Map {
+    GDALRasterBandH band = nullptr;
+    double lo = 0, hi = 255, nd = 0;
+    bool hasNd = false;
+    bool valid(float x) const {
+      return std::isfinite(x) && !(hasNd && (x == float(nd) || (std::isnan(nd) && std::isnan(x))));
+    }
+  };
+
+  void read(GDALRasterBandH band, int64_t row0, int64_t count) {
+    CPLErrorReset();
+    if (GDALRasterIO(band, GF_Read, 0, int(row0), int(width), int(count), buf_.data(), int(width), int(count),
+                     GDT_Float32, 0, 0) != CE_None)
+      throw fileError(path_, "read failed at rows " + std::to_string(row0) + ".." + std::to_string(row0 + count - 1) +
+                                 " (" + lastGdalMessage() + ")");
+  }
+
+  /// --color-stretch auto: the band's 2nd and 98th percentiles (QGIS's cumulative cut). Exact
+  /// (every sample, in bands of rows) up to 2^26 samples; beyond, from GDAL's histogram of 65536
+  /// buckets between the band's exact minimum and maximum, interpolated within the bucket.
+  void autoStretch(Map& m, int bandIndex) {
+    const std::string what = "band " + std::to_string(bandIndex);
+    if (uint64_t(width) * uint64_t(height) <= (uint64_t(1) << 26)) {
       std::vector<float> s;
-      s.reserve(n);
-      for (float x : v)
-        if (valid(x)) s.push_back(x);
-      if (s.empty()) throw fileError(path, "band " + std::to_string(b) + " has no valid samples");
+      const int64_t rows = std::max<int64_t>(1, (int64_t(1) << 22) / width);
+      std::vector<float> keep;
+      keep.swap(buf_);
+      for (int64_t r = 0; r < height; r += rows) {
+        const int64_t k = std::min(rows, height - r);
+        buf_.resize(size_t(width) * size_t(k));
+        read(m.band, r, k);
+        for (float x : buf_)
+          if (m.valid(x)) s.push_back(x);
+      }
+      if (s.empty()) throw fileError(path_, what + " has no valid samples");
       const size_t i2 = size_t(0.02 * double(s.size() - 1)), i98 = size_t(0.98 * double(s.size() - 1));
       std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(i2), s.end());
-      lo = s[i2];
+      m.lo = s[i2];
       std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(i98), s.end());
-      hi = s[i98];
-      if (!(hi > lo)) hi = lo + 1;
-    } else if (opt.stretch == ColorReadOptions::Stretch::None) {
-      lo = 0;
-      hi = 255;
+      m.hi = s[i98];
+    } else {
+      double mm[2] = {0, 0};
+      CPLErrorReset();
+      if (GDALComputeRasterMinMax(m.band, FALSE, mm) != CE_None || !(std::isfinite(mm[0]) && std::isfinite(mm[1])))
+        throw fileError(path_, what + " has no valid samples (" + lastGdalMessage() + ")");
+      constexpr int kBuckets = 65536;
+      std::vector<GUIntBig> hist(kBuckets);
+      const double lo = mm[0], hi = mm[1] > mm[0] ? mm[1] : mm[0] + 1;
+      if (GDALGetRasterHistogramEx(m.band, lo, hi, kBuckets, hist.data(), TRUE, FALSE, nullptr, nullptr) != CE_None)
+        throw fileError(path_, what + ": no histogram (" + lastGdalMessage() + ")");
+      uint64_t total = 0;
+      for (GUIntBig h : hist) total += h;
+      if (total == 0) throw fileError(path_, what + " has no valid samples");
+      auto at = [&](double q) {
+        const double want = q * double(total - 1);
+        uint64_t sum = 0;
+        for (int i = 0; i < kBuckets; ++i) {
+          if (double(sum + hist[size_t(i)]) > want)
+            return lo + (hi - lo) * (double(i) + (want - double(sum)) / double(hist[size_t(i)])) / kBuckets;
+          sum += hist[size_t(i)];
+        }
+        return hi;
+      };
+      m.lo = at(0.02);
+      m.hi = at(0.98);
     }
-    for (size_t i = 0; i < n; ++i) {
-      const size_t dst =
-          (flipped ? (size_t(img.height) - 1 - i / size_t(img.width)) * size_t(img.width) + i % size_t(img.width) : i);
-      if (!valid(v[i])) {
-        img.rgba[4 * dst + 3] = 0;
-        img.rgba[4 * dst + c] = 0;
-        continue;
-      }
-      const double t = std::clamp((double(v[i]) - lo) / (hi - lo), 0.0, 1.0);
-      img.rgba[4 * dst + c] = uint8_t(std::lround(t * 255.0));
-    }
+    if (!(m.hi > m.lo)) m.hi = m.lo + 1;
   }
-  if (alphaBand) {  // the warper's coverage
-    CPLErrorReset();
-    if (GDALRasterIO(GDALGetRasterBand(ds, alphaBand), GF_Read, 0, 0, int(img.width), int(img.height), v.data(),
-                     int(img.width), int(img.height), GDT_Float32, 0, 0) != CE_None)
-      throw fileError(path, "read failed (" + lastGdalMessage() + ")");
-    for (size_t i = 0; i < n; ++i)
-      img.rgba[4 * i + 3] = std::min(img.rgba[4 * i + 3], uint8_t(std::clamp(v[i], 0.f, 255.f)));
-  }
-  for (size_t i = 0; i < n; ++i)  // a texel is covered only where all three bands are
-    if (img.rgba[4 * i + 3] == 0) img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = 0;
+
+  std::string path_;
+  GDALDatasetH ds_ = nullptr, orig_ = nullptr;
+  int alphaBand_ = 0;  ///< a band of coverage made by the warper (0 = none)
+  bool flipped_ = false;
+  std::vector<int> bands_;
+  std::array<Map, 3> maps_{};
+  std::vector<float> buf_;
+};
+
+}  // namespace
+
+std::unique_ptr<ColorSource> openColorRaster(const std::string& path, const ColorReadOptions& opt) {
+  return std::make_unique<GdalColorSource>(path, opt);
+}
+
+ColorImage readColorRaster(const std::string& path, const ColorReadOptions& opt) {
+  const std::unique_ptr<ColorSource> src = openColorRaster(path, opt);
+  if (uint64_t(src->width) * uint64_t(src->height) * 4 > (uint64_t(2) << 30))
+    throw fileError(path, "is larger than 2 GiB as RGBA8 (openColorRaster streams it)");
+  ColorImage img;
+  img.source = src->source;
+  img.width = src->width;
+  img.height = src->height;
+  img.crs = src->crs;
+  img.transform = src->transform;
+  img.rgba.resize(size_t(img.width) * size_t(img.height) * 4);
+  src->readRows(0, img.height, img.rgba.data());
   return img;
 }
 

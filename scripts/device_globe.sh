@@ -14,7 +14,13 @@ if [ "${1:-}" = --pack ]; then
            libyaml-cpp.so.0.7 libexpat.so.1; do
     cp -L "/usr/lib/x86_64-linux-gnu/$l" .device/lib/
   done
-  (cd build/test-stores && tar cf - --exclude=color etopo5.tcs srtm3.tcs) | zstd -q -T0 -12 --long=27 -o .device/stores/test-stores.tar.zst
+  # With the two stores built --codec zstd (the codec's flights, scripts/bench_codec_flights.sh).
+  z=build/test-stores-zstd
+  mkdir -p "$z"
+  [ -d "$z/etopo5_zstd.tcs" ] || build/app/terracast build data/etopo5.tif --codec zstd -o "$z/etopo5_zstd.tcs" --quiet
+  [ -d "$z/srtm3_zstd.tcs" ] || build/app/terracast build data/N57E011.hgt --codec zstd -o "$z/srtm3_zstd.tcs" --quiet
+  tar cf - -C build/test-stores --exclude=color etopo5.tcs srtm3.tcs -C "$PWD/$z" etopo5_zstd.tcs srtm3_zstd.tcs |
+    zstd -q -T0 -12 --long=27 -o .device/stores/test-stores.tar.zst
   du -sh .device
   exit 0
 fi

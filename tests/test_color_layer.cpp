@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/ColorLayer.h"
 #include "clipmap/Store.h"
+#include "layers/GdalSource.h"
 #include "geo/Error.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
@@ -151,6 +153,67 @@ Agreement seaAgreement(const std::string& store, const std::vector<geo::CameraPo
 }
 
 }  // namespace
+
+TEST(ColorLayer, StreamedBuildMatchesTheWholeImagesPyramid) {
+  // The builder holds one band of tile rows per level (issue 13). Its tiles must be those of the
+  // whole image reduced level by level in memory: the real Blue Marble JPEG (4096 x 2048) at a
+  // tile size of 96, whose bands end ragged (2048 = 21 x 96 + 32) and whose levels are odd.
+  test::TempDir tmp;
+  layers::ColorReadOptions co;
+  co.extent = std::array<double, 4>{-180, -90, 180, 90};
+  const std::unique_ptr<layers::ColorSource> src = layers::openColorRaster(test::dataDir() + "/earth-blue-marble.jpg", co);
+  const int tile = 96;
+  const clipmap::BuildStats st = clipmap::buildColorLayer(*src, tmp / "bm.tcs", tile, false);
+  const clipmap::Store s = clipmap::Store::open(tmp / "bm.tcs", clipmap::Texel::Rgba8Srgb);
+  const clipmap::Manifest& m = s.manifest();
+  ASSERT_EQ(m.width, 4096);
+  ASSERT_EQ(st.levels, m.levelCount());
+  const layers::ColorImage whole = layers::readColorRaster(test::dataDir() + "/earth-blue-marble.jpg", co);
+  std::vector<uint8_t> level = whole.rgba, next;
+  int64_t w = whole.width, h = whole.height;
+  std::vector<uint8_t> t(m.tileBytes());
+  int64_t compared = 0;
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const clipmap::LevelInfo& li = m.levels[size_t(l)];
+    ASSERT_EQ(li.width, w);
+    ASSERT_EQ(li.height, h);
+    for (int ty = 0; ty < li.tilesY; ++ty)
+      for (int tx = 0; tx < li.tilesX; ++tx) {
+        ASSERT_EQ(s.readTile(l, tx, ty, reinterpret_cast<float*>(t.data())), clipmap::TileStatus::Ok);
+        for (int r = 0; r < tile; ++r)
+          for (int c = 0; c < tile; ++c) {
+            const int64_t x = int64_t(tx) * tile + c, y = int64_t(ty) * tile + r;
+            const uint8_t* got = t.data() + 4 * (size_t(r) * tile + size_t(c));
+            if (x >= w || y >= h) {
+              ASSERT_EQ(got[3], 0) << "padding is transparent";
+              continue;
+            }
+            const uint8_t* want = level.data() + 4 * size_t(y * w + x);
+            ASSERT_TRUE(std::equal(got, got + 4, want)) << "level " << l << " texel " << x << "," << y;
+            ++compared;
+          }
+      }
+    if (l + 1 < m.levelCount()) {
+      next.assign(size_t((w + 1) / 2) * size_t((h + 1) / 2) * 4, 0);
+      clipmap::reduceLinear2x2(level.data(), w, h, next.data());
+      level.swap(next);
+      w = (w + 1) / 2;
+      h = (h + 1) / 2;
+    }
+  }
+  EXPECT_GT(compared, 4096 * 2048);
+}
+
+TEST(ColorLayer, SyntheticImageryIsPlacedOnTheHeightsExtent) {
+  const geo::Crs wgs;
+  const std::unique_ptr<layers::ColorSource> s = layers::openSyntheticImagery("synthetic:imagery:720x360", wgs, {-180, -90.04, 180, 90.04});
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->width, 720);
+  EXPECT_DOUBLE_EQ(s->transform.y0, 90) << "clamped to the pole";
+  EXPECT_DOUBLE_EQ(s->transform.dx, 0.5);
+  EXPECT_EQ(layers::openSyntheticImagery("lena.png", wgs, {-180, -90, 180, 90}), nullptr);
+  EXPECT_THROW(layers::openSyntheticImagery("synthetic:imagery:0x5", wgs, {-180, -90, 180, 90}), Error);
+}
 
 TEST(ColorLayer, BlueMarbleSeaAgreesWithEtopo5Sign) {
   render::EglContext ctx;

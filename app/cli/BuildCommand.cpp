@@ -48,7 +48,7 @@ double overlapFraction(const std::array<double, 4>& c, const std::array<double, 
   return best;
 }
 
-layers::ColorImage readColorOption(const Args& a, const geo::Georef& heights) {
+std::unique_ptr<layers::ColorSource> readColorOption(const Args& a, const geo::Georef& heights) {
   const geo::Crs& heightCrs = heights.crs();
   const std::string img = *a.get("--color");
   layers::ColorReadOptions co;
@@ -91,7 +91,10 @@ layers::ColorImage readColorOption(const Args& a, const geo::Georef& heights) {
   co.targetCrs = heightCrs;
   const std::array<double, 4> hx = nativeExtent(heights.transform(), heights.width(), heights.height());
   co.targetExtent = hx;
-  layers::ColorImage ci = layers::readColorRaster(img, co);
+  // SYNTHETIC imagery (scale tests) over the heights' extent, or --color-extent's.
+  std::unique_ptr<layers::ColorSource> src = layers::openSyntheticImagery(img, heightCrs, co.extent.value_or(hx));
+  if (!src) src = layers::openColorRaster(img, co);
+  const layers::ColorSource& ci = *src;
   if (!sameCrs(ci.crs, heightCrs))
     throw fileError(img, "is in " + ci.crs.describe() + ", the heights in " + heightCrs.describe() +
                              "; place it with --color-extent in the heights' CRS");
@@ -105,7 +108,7 @@ layers::ColorImage readColorOption(const Args& a, const geo::Georef& heights) {
                   cx[0], cx[2], cx[1], cx[3], hx[0], hx[2], hx[1], hx[3], heightCrs.describe().c_str());
     throw fileError(a.get("--color-extent") ? std::string("--color-extent") : img, b);
   }
-  return ci;
+  return src;
 }
 
 /// The colour layer's name: --color-name, else the image's file name. It becomes a directory
@@ -157,12 +160,12 @@ int runBuild(const Args& a) {
   if (colorOnly) {
     const std::string name = colorName(a);
     const clipmap::Store store = clipmap::Store::open(out);
-    const layers::ColorImage ci = readColorOption(a, store.manifest().georef());
+    const std::unique_ptr<layers::ColorSource> ci = readColorOption(a, store.manifest().georef());
     const std::string dir = clipmap::colorLayerDir(out, name);
-    const clipmap::BuildStats cs = clipmap::buildColorLayer(ci, dir, colorTile, a.has("--force"), cancel);
+    const clipmap::BuildStats cs = clipmap::buildColorLayer(*ci, dir, colorTile, a.has("--force"), cancel);
     if (!a.has("--quiet"))
       std::printf("%s: colour layer %lld x %lld texels, %d levels, %lld tiles, %.1f MiB\n", dir.c_str(),
-                  (long long)ci.width, (long long)ci.height, cs.levels, (long long)cs.tiles,
+                  (long long)ci->width, (long long)ci->height, cs.levels, (long long)cs.tiles,
                   double(cs.bytes) / 1048576.0);
     return 0;
   }
@@ -179,7 +182,7 @@ int runBuild(const Args& a) {
   if (!source) source = layers::openGdalMosaic(a.positional, so);
   // The colour layer is read and checked before the heights are built, so bad colour input
   // leaves nothing behind.
-  std::optional<layers::ColorImage> color;
+  std::unique_ptr<layers::ColorSource> color;
   if (a.get("--color")) color = readColorOption(a, source->georef());
   // The colour layer first, in a sibling working directory (removed whatever happens: it never
   // opens as a store, clipmap::isPartialPath), then moved into the heights' working directory
