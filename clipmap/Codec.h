@@ -1,8 +1,9 @@
 #pragma once
-// Per-tile codecs of a store (issue 13, docs/STORE.md "Codecs"). `zstd`: the tile's 4-byte
-// texels split into four byte planes (the exponents and high mantissa bytes of neighbouring
-// heights are alike, so the planes compress far better than the interleaved floats), then
-// zstd. Lossless: a decoded tile is bit-identical to the raw one, and its CRC is the raw one's.
+// Per-tile codecs of a store (issue 13, docs/STORE.md "Codecs"). `zstd`: one byte saying the
+// layout, then one zstd frame of the tile: either its texels as they are, or their four byte
+// planes with the high two as row differences (the exponents and high mantissa bytes of
+// neighbouring heights are alike) — whichever is smaller for that tile. Lossless: a decoded tile
+// is bit-identical to the raw one, and its CRC is the raw one's.
 
 #include <cstddef>
 #include <cstdint>

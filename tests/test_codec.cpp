@@ -97,6 +97,31 @@ TEST(Codec, ACorruptOrTruncatedEncodedTileIsCaught) {
   EXPECT_TRUE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size(), out.data(), 256, scratch));
   EXPECT_EQ(out, ones);
   EXPECT_FALSE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size(), out.data(), 128, scratch));
+  // Both layouts decode: a smooth real-valued ramp (byte planes win) and a few noisy values
+  // repeated in runs (the texels as they are win).
+  std::vector<float> ramp(4096), runs(4096);
+  uint32_t h = 12345;
+  float v = 0;
+  for (size_t i = 0; i < ramp.size(); ++i) {
+    ramp[i] = 100.0f + 0.37f * float(i % 64) + 0.11f * float(i / 64);
+    if (i % 16 == 0) {
+      h = h * 1664525u + 1013904223u;
+      v = float(h) / 4096.0f;
+    }
+    runs[i] = v;
+  }
+  std::vector<char> layouts;
+  for (const std::vector<float>* texels : {&ramp, &runs}) {
+    const std::vector<char> e = clipmap::encodeTile(clipmap::Codec::Zstd, texels->data(), texels->size() * 4);
+    layouts.push_back(e[0]);
+    std::vector<float> back(texels->size());
+    ASSERT_TRUE(clipmap::decodeTile(clipmap::Codec::Zstd, e.data(), e.size(), back.data(), texels->size() * 4, scratch));
+    EXPECT_EQ(back, *texels);
+  }
+  EXPECT_NE(layouts[0], layouts[1]) << "the two tiles take the two layouts";
+  std::vector<char> badLayout = enc;
+  badLayout[0] = 7;
+  EXPECT_FALSE(clipmap::decodeTile(clipmap::Codec::Zstd, badLayout.data(), badLayout.size(), out.data(), 256, scratch));
   EXPECT_FALSE(clipmap::decodeTile(clipmap::Codec::Zstd, enc.data(), enc.size() - 1, out.data(), 256, scratch));
 }
 
