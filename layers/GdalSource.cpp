@@ -47,6 +47,14 @@ std::string lastGdalMessage() {
   return (m && *m) ? std::string(m) : std::string("unknown GDAL error");
 }
 
+/// The argv (null-terminated) that GDAL's utility option parsers take, over `args`.
+std::vector<char*> gdalArgv(std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return argv;
+}
+
 bool isWgs84LikeEllipsoid(const OGRSpatialReference& srs) {
   OGRErr e1 = OGRERR_NONE, e2 = OGRERR_NONE;
   const double a = srs.GetSemiMajor(&e1), invf = srs.GetInvFlattening(&e2);
@@ -348,13 +356,10 @@ class GdalSource final : public RasterSource {
       std::snprintf(b, sizeof b, "%.17g", nd);
       args.insert(args.end(), {"-srcnodata", b});
     }
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    std::vector<char*> argv = gdalArgv(args);
     const std::string bandArg = std::to_string(bandIndex);
-    char* tArgs[] = {const_cast<char*>("-of"), const_cast<char*>("VRT"), const_cast<char*>("-b"),
-                     const_cast<char*>(bandArg.c_str()), nullptr};
-    GDALTranslateOptions* to = GDALTranslateOptionsNew(tArgs, nullptr);
+    std::vector<std::string> targs = {"-of", "VRT", "-b", bandArg};
+    GDALTranslateOptions* to = GDALTranslateOptionsNew(gdalArgv(targs).data(), nullptr);
     int usage = 0;
     CPLErrorReset();
     GDALDatasetH one = GDALTranslate("", ds_, to, &usage);
@@ -497,10 +502,7 @@ std::unique_ptr<RasterSource> openGdalMosaic(const std::vector<std::string>& inp
                                                                  : "0";
     args.insert(args.end(), {"-vrtnodata", v});
   }
-  std::vector<char*> argv;
-  for (std::string& s : args) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  GDALBuildVRTOptions* vo = GDALBuildVRTOptionsNew(argv.data(), nullptr);
+  GDALBuildVRTOptions* vo = GDALBuildVRTOptionsNew(gdalArgv(args).data(), nullptr);
   std::vector<const char*> names;
   for (const std::string& f : files) names.push_back(f.c_str());
   static std::atomic<int> serial{0};
@@ -554,10 +556,7 @@ GDALDatasetH warpTo(const std::string& path, GDALDatasetH src, const geo::Crs& t
       args.insert(args.end(), {"-tr", rx, ry});
     }
   }
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(argv.data(), nullptr);
+  GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(gdalArgv(args).data(), nullptr);
   int usageError = 0;
   CPLErrorReset();
   GDALDatasetH in[1] = {src};

@@ -27,7 +27,7 @@ const std::vector<OptionDecl>& buildHeightOptions() {
       {"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
       {"--tile-size", "N", "samples", "512", "tile side"},
       {"--codec", "raw|zstd", "", "raw",
-       "each tile as raw float32, or zstd of its byte planes (lossless; decoded by the loader's workers)"},
+       "each tile as raw float32, or zstd-compressed (lossless; docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
       {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
       {"--quiet", nullptr, "", "", "no progress bar, no summary"}};
   return options;
