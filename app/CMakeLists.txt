@@ -31,7 +31,7 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
 # The commands that need no GDAL, OpenImageIO or GLFW: bench (flights; views, shading, refine)
 # and the synthetic builder, with their camera sets read from assets/bench/ at run time.
 add_library(tc_bench STATIC cli/Args.cpp cli/BenchCommand.cpp cli/BuildSynthetic.cpp bench/BenchViewSet.cpp
-                            bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp
+                            bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchLayers.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp
                             bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp)
 tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -89,6 +89,7 @@ std::string Manifest::serialize() const {
   o << "tile-size " << tileW << " " << tileH << "\n";
   o << "levels " << levels.size() << "\n";
   o << "height-range " << fmt(hMinM) << " " << fmt(hMaxM) << "\n";
+  if (texel == Texel::F32) o << "vertical-datum " << geo::toString(datum) << "\n";
   if (codec != Codec::Raw) o << "codec " << toString(codec) << "\n";
   for (size_t l = 0; l < levels.size(); ++l) {
     const LevelInfo& li = levels[l];
@@ -293,6 +294,13 @@ void parseHeader(Records& r, Manifest& m) {
     if (std::abs(m.hMinM) > kFloatMax || std::abs(m.hMaxM) > kFloatMax)
       throw r.fail("height range beyond float32 (the texels' type)");
     if (!(m.hMinM <= m.hMaxM)) throw r.fail("H_min " + quoted(f[0]) + " is above H_max " + quoted(f[1]));
+  }
+  if (r.peek("vertical-datum")) {
+    const auto& f = r.next("vertical-datum", 1);
+    if (f[0] == "ellipsoid")
+      m.datum = geo::HeightDatum::Ellipsoid;
+    else if (f[0] != "geoid")
+      throw r.fail("unknown vertical-datum " + quoted(f[0]) + " (geoid or ellipsoid)");
   }
   if (r.peek("codec")) {
     const auto& f = r.next("codec", 1);

@@ -53,6 +53,8 @@ struct Manifest {
   int64_t width = 0, height = 0;
   int tileW = 512, tileH = 512;
   double hMinM = 0, hMaxM = 0;
+  /// `vertical-datum geoid|ellipsoid` (absent in older stores: geoid)
+  geo::HeightDatum datum = geo::HeightDatum::Geoid;
   std::vector<LevelInfo> levels;
   std::vector<std::vector<TileInfo>> tiles;  ///< [level][ty * tilesX + tx]
 

@@ -192,6 +192,7 @@ class Builder {
     const geo::Georef& g = src.georef();
     m_.source = src.name();
     m_.crs = g.crs();
+    m_.datum = opt.heightDatum.value_or(src.heightDatum());
     m_.transform = g.transform();
     m_.width = g.width();
     m_.height = g.height();

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "clipmap/Codec.h"
@@ -22,6 +23,8 @@ struct BuildOptions {
   /// end of its level file (Codec.h), decoded by the loader's workers.
   Codec codec = Codec::Raw;
   bool force = false;  ///< replace an existing store at the destination
+  /// What the heights are measured from (`--vertical`); unset: what the source says.
+  std::optional<geo::HeightDatum> heightDatum;
   /// Called after each band of level-0 rows with (rows done, rows total). May be empty.
   std::function<void(int64_t, int64_t)> progress;
   /// Polled between bands; when it becomes true the build stops, removes its partial output

@@ -32,7 +32,7 @@ const char* toString(TileStatus s) {
 
 namespace {
 
-/// "open X and choose it with --color-layer NAME" for a colour layer's directory STORE/color/NAME.tcs.
+/// "open X and choose it with --layers NAME" for a colour layer's directory STORE/color/NAME.tcs.
 std::string parentAdvice(std::string dir) {
   while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
   const size_t c = dir.rfind("/color/");
@@ -40,9 +40,9 @@ std::string parentAdvice(std::string dir) {
   if (c != std::string::npos && c + 6 == slash && dir.size() > 4 && dir.compare(dir.size() - 4, 4, ".tcs") == 0) {
     const std::string name = dir.substr(slash + 1, dir.size() - slash - 5);
     return "open the store it belongs to, " + (c == 0 ? std::string("/") : dir.substr(0, c)) +
-           ", and choose it with --color-layer " + name;
+           ", and choose it with --layers " + name;
   }
-  return "open the height store it was built for (and choose the layer with --color-layer NAME)";
+  return "open the height store it was built for (and choose the layer with --layers NAME)";
 }
 
 }  // namespace

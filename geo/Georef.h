@@ -12,6 +12,11 @@
 namespace tc::geo {
 
 /// The coordinate reference systems terracast renders (DESIGN.md "Frames and precision").
+/// What heights are measured from: the geoid (mean sea level: EGM96 where the file names no
+/// model, as SRTM, ETOPO and most DEMs) or the WGS 84 ellipsoid (GNSS, many lidar DSMs).
+enum class HeightDatum { Geoid, Ellipsoid };
+inline const char* toString(HeightDatum d) { return d == HeightDatum::Ellipsoid ? "ellipsoid" : "geoid"; }
+
 enum class CrsKind {
   Geographic,  ///< EPSG:4326 longitude/latitude in degrees (x = lon, y = lat)
   Utm,         ///< UTM zone 1..60, metres, WGS84 (SIRGAS 2000 / ETRS89 treated as such)

@@ -3,6 +3,7 @@
 #include <proj.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <unordered_map>
 
@@ -20,6 +21,7 @@ class ThreadCache {
     proj_log_level(ctx_, PJ_LOG_NONE);  // its reasons are read back with proj_context_errno
   }
   ~ThreadCache() {
+    if (egm96_) proj_destroy(egm96_);
     for (auto& [def, op] : ops_)
       if (op) proj_destroy(op);
     proj_context_destroy(ctx_);
@@ -28,6 +30,15 @@ class ThreadCache {
   ThreadCache& operator=(const ThreadCache&) = delete;
 
   PJ_CONTEXT* context() const { return ctx_; }
+
+  /// geoid height -> ellipsoidal height on EGM96 (radians in), made once; null where PROJ has no grid.
+  PJ* egm96() {
+    if (!egm96Tried_) {
+      egm96Tried_ = true;
+      egm96_ = proj_create(ctx_, "+proj=vgridshift +grids=egm96_15.gtx +multiplier=1");
+    }
+    return egm96_;
+  }
 
   /// The operation, longitude/latitude in, easting/northing out (axis order normalised), or null.
   PJ* operation(const std::string& def) {
@@ -45,6 +56,8 @@ class ThreadCache {
  private:
   PJ_CONTEXT* ctx_;
   std::unordered_map<std::string, PJ*> ops_;
+  PJ* egm96_ = nullptr;
+  bool egm96Tried_ = false;
 };
 
 ThreadCache& cache() {
@@ -103,6 +116,21 @@ double verticalUnitMetres(const std::string& def, std::string& unitName) {
     return 0;
   unitName = name ? name : "";
   return toMetre;
+}
+
+double egm96UndulationM(double latDeg, double lonDeg) {
+  ThreadCache& c = cache();
+  PJ* op = c.egm96();
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  double n = std::numeric_limits<double>::quiet_NaN();
+  if (op) {
+    const PJ_COORD r = proj_trans(op, PJ_FWD, proj_coord(lonDeg * kRad, latDeg * kRad, 0, 0));
+    n = r.xyz.z;
+  }
+  if (!std::isfinite(n) || std::abs(n) > 200)
+    throw Error("the EGM96 geoid grid egm96_15.gtx cannot be read (" + reason(c.context()) +
+                "); install it: apt-get install proj-data");
+  return n;
 }
 
 bool forward(const std::string& def, double lonDeg, double latDeg, glm::dvec2& xy) {

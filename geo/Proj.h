@@ -22,6 +22,11 @@ double checkProjected(const std::string& definition);
 /// when `definition` has none (not compound, or PROJ cannot read it). `unitName` gets its name.
 double verticalUnitMetres(const std::string& definition, std::string& unitName);
 
+/// The EGM96 geoid's height above the WGS 84 ellipsoid (metres; ellipsoidal height = geoid
+/// height + N) at a point: PROJ's vgridshift over proj-data's 15' grid (egm96_15.gtx),
+/// bilinear. tc::Error saying what to install where the grid is missing.
+double egm96UndulationM(double latDeg, double lonDeg);
+
 /// WGS 84 (longitude, latitude in degrees) to native (easting, northing) in the CRS's units;
 /// false where PROJ has no answer (beyond the projection's domain).
 bool forward(const std::string& definition, double lonDeg, double latDeg, glm::dvec2& xy);

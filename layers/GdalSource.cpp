@@ -237,6 +237,9 @@ class GdalSource final : public RasterSource {
     offset_ = GDALGetRasterOffset(band_, nullptr);
     if (!std::isfinite(scale_) || scale_ == 0) scale_ = 1;
     if (!std::isfinite(offset_)) offset_ = 0;
+    // A 3D CRS (WGS 84 with ellipsoidal height, EPSG:4979): heights above the ellipsoid. A
+    // compound CRS's vertical part is a gravity-related height (the geoid), as is a 2D CRS's.
+    if (srs && !srs->IsCompound() && srs->GetAxesCount() == 3) datum_ = geo::HeightDatum::Ellipsoid;
     if (!opt.targetCrs.empty()) {
       warpToCrs(path, srs, opt, bandIndex);
       if (GDALGetGeoTransform(ds_, gt) != CE_None) throw fileError(path, "the warped grid has no geotransform");
@@ -295,6 +298,8 @@ class GdalSource final : public RasterSource {
     }
   }
 
+  geo::HeightDatum heightDatum() const override { return datum_; }
+
   std::string heightNote() const override {
     if (heightToMetres_ == 1 && scale_ == 1 && offset_ == 0) return {};
     char b[160];
@@ -321,6 +326,7 @@ class GdalSource final : public RasterSource {
   GDALRasterBandH band_ = nullptr;
   geo::Georef georef_;
   bool flipped_ = false, hasNodata_ = false, nodataIsNan_ = false;
+  geo::HeightDatum datum_ = geo::HeightDatum::Geoid;
   float nodata_ = 0;
   double heightToMetres_ = 1, scale_ = 1, offset_ = 0;
   std::string heightUnit_;

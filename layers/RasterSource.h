@@ -21,6 +21,9 @@ class RasterSource {
   /// What was done to the file's heights to make them metres ("heights in US survey foot,
   /// x 0.3048006 to metres"); empty when nothing was.
   virtual std::string heightNote() const { return {}; }
+  /// What the heights are measured from, as far as the file says (a 3D geographic or projected
+  /// CRS such as EPSG:4979: the ellipsoid; else the geoid).
+  virtual geo::HeightDatum heightDatum() const { return geo::HeightDatum::Geoid; }
 
   int64_t width() const { return georef().width(); }
   int64_t height() const { return georef().height(); }

@@ -10,6 +10,12 @@ if [ "${1:-}" = --pack ]; then
   strip --strip-debug -o .device/bin/terracast-device build/app/terracast-device
   cp "$(command -v zstd)" .device/bin/
   git rev-parse --short HEAD > .device/bin/terracast-device.commit
+  # Everything else it links beyond glibc and libstdc++, compressed (device_env.sh unpacks it).
+  l=$(mktemp -d)
+  ldd build/app/terracast-device | awk '/=>/{print $3}' |
+    grep -v 'libc\.so\|libm\.so\|libdl\.so\|libpthread\|librt\.so\|ld-linux\|libgcc_s\|libstdc++' | xargs -I{} cp -L {} "$l"/
+  tar cf - -C "$l" . | zstd -q -19 -T0 -f -o .device/stores/libs.tar.zst
+  rm -rf "$l"
   for l in libepoxy.so.0 libGeographicLib.so.23 liblz4.so.1 libOpenColorIO.so.2.1 libImath-3_1.so.29 libpystring.so.0 \
            libyaml-cpp.so.0.7 libexpat.so.1; do
     cp -L "/usr/lib/x86_64-linux-gnu/$l" .device/lib/

@@ -31,9 +31,21 @@ struct LayerParams {
   LevelParams level[MAX_LEVELS];
 };  // 1056 bytes
 
+// A colour layer of the stack (issue 13): its pyramid, where it lies on the heights, how it mixes.
+const int MAX_COLOR_LAYERS = 4;
+struct ColorLayerParams {
+  LayerParams pyramid;
+  vec4 affine;        // colour texel u = x * p.x + y, v = z * p.y + w (p relative to u_camBase)
+  float texelMetres;  // its level-0 texel in metres
+  float opacity;      // 0..1, times its own alpha (coverage); 0: off, not read
+  bool wrap;          // it spans 360 degrees of longitude
+};  // 1088 bytes
+
 layout(std140, binding = 0) uniform Params {
   LayerParams u_heightLayer;  // the height pyramid (texture unit 0, tile map unit 1)
-  LayerParams u_colorLayer;   // the draped colour layer (units 2 and 3) when u_hasColor
+  // The colour layers drawn over the colour map, bottom first (u_colorTex[k] and
+  // u_colorTileMap[k], colorlayer.glsl); u_colorCount of them are set.
+  ColorLayerParams u_color[MAX_COLOR_LAYERS];
   // §3.4 descent thresholds T_l, four levels per vec4 (a scalar array would take 16 bytes a
   // level): T_l = u_lodThreshold4[l >> 2][l & 3] (lod.glsl's lodThreshold).
   vec4 u_lodThreshold4[MAX_LEVELS / 4];
@@ -44,7 +56,7 @@ layout(std140, binding = 0) uniform Params {
   vec3 u_up;
   float u_ambient;  // shade.glsl: ambient light fraction
   vec3 u_fwd;
-  float u_colorTexelMetres;  // colour level-0 texel in metres
+  int u_colorCount;  // colour layers in u_color
   vec3 u_camStepX;  // (right, up, forward) . one cell / unit along x, y, z
   float u_pixelAngle;  // radians per pixel (vertical)
   vec3 u_camStepY;
@@ -57,7 +69,6 @@ layout(std140, binding = 0) uniform Params {
   int u_cmapCount;  // colour map slices (the SSBO at binding 0)
   vec3 u_cmapAbove;
   int u_cmapModel;  // TC_CMAP_*
-  vec4 u_colorAffine;  // colour texel u = x * p.x + y, v = z * p.y + w (p relative to u_camBase)
   ivec2 u_camBase;     // integer part of the camera's (col, row)
   vec2 u_tanHalf;      // tan(fov/2) * aspect, tan(fov/2)
   vec2 u_metresPerCell;  // Rx, Ry
@@ -66,8 +77,6 @@ layout(std140, binding = 0) uniform Params {
   int u_refine;        // TC_REFINE_*
   int u_refineSteps;
   bool u_shade;        // hillshade on (else flat albedo)
-  bool u_hasColor;     // a colour layer is bound
-  bool u_colorWrap;    // the colour layer spans 360 degrees of longitude
   int u_wrapCols;      // columns of one turn around the globe on a height grid spanning 360 degrees
                        // of longitude (rays go on across its west and east edges), else 0
   // The globe (globe.glsl): the camera's axes in ECEF (its position is the Globe buffer's, in

@@ -31,15 +31,14 @@ vec3 shadeHit(Hit h, ivec2 px) {
   }
   vec3 n = normalize(vec3(-grad, 1.0));
   float lambert = max(dot(n, u_sunDir), 0.0);
-  // textured, split (textured on the left), l_tex read the colour layer.
-  bool textured = u_hasColor && (u_mode == TC_MODE_TEXTURED || u_mode == TC_MODE_L_TEX ||
-                                 (u_mode == TC_MODE_SPLIT && px.x < u_imageSize.x / 2));
+  // textured, split (textured on the left), l_tex read the colour layers.
+  bool textured = u_colorCount > 0 && (u_mode == TC_MODE_TEXTURED || u_mode == TC_MODE_L_TEX ||
+                                       (u_mode == TC_MODE_SPLIT && px.x < u_imageSize.x / 2));
   vec3 albedo;
   if (textured) {
     float lTex;
-    vec4 tc = colorAt(h.p, h.t, lTex);
-    albedo = u_mode == TC_MODE_L_TEX ? levelColour(int(floor(lTex + 0.5)))
-                                     : mix(colormap(hc / u_heightScale), tc.rgb, tc.a);
+    albedo = colorStack(colormap(hc / u_heightScale), h.p, h.t, lTex);
+    if (u_mode == TC_MODE_L_TEX) albedo = lTex < 0.0 ? vec3(0.5) : levelColour(int(floor(lTex + 0.5)));
   } else {
     albedo = u_mode == TC_MODE_L_LOW   ? levelColour(lowLevelAt(h.cell << h.level))
              : u_mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p + vec3(h.wrapCols, 0.0, 0.0)))  // l_opt where the ray is

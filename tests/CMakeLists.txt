@@ -51,6 +51,8 @@ target_link_libraries(test_colormap PRIVATE tc_layers)
 set_tests_properties(test_colormap PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_color_layer gpu test_color_layer.cpp)
 target_link_libraries(test_color_layer PRIVATE tc_render tc_clipmap)
+tc_test(test_layer_stack gpu test_layer_stack.cpp)
+target_link_libraries(test_layer_stack PRIVATE tc_render tc_clipmap)
 tc_test(test_refine gpu test_refine.cpp)
 target_link_libraries(test_refine PRIVATE tc_render tc_refcast tc_clipmap)
 tc_test(test_goto unit test_goto.cpp)
@@ -83,6 +85,8 @@ tc_test(test_codec unit test_codec.cpp)  # issue 13: compressed tiles
 target_link_libraries(test_codec PRIVATE tc_clipmap tc_layers tc_geo)
 tc_test(test_mosaic gpu test_mosaic.cpp)  # issue 13: a store from the tiles of one grid
 target_link_libraries(test_mosaic PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
+tc_test(test_vertical_datum gpu test_vertical_datum.cpp)  # issue 13: geoid and ellipsoid heights, EGM96 through PROJ
+target_link_libraries(test_vertical_datum PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
 tc_test(test_any_crs gpu test_any_crs.cpp)  # issue 13: national grids through PROJ against GDAL's transform
 target_link_libraries(test_any_crs PRIVATE tc_render tc_clipmap tc_layers tc_geo PkgConfig::GDAL PkgConfig::GEOGRAPHICLIB)
 tc_test(test_extremes gpu test_extremes.cpp)  # issue 11: extreme cameras against the CPU reference

@@ -175,7 +175,7 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   // Colour and view options (issue 4): one line naming the option and the problem, no image.
   sh("printf '0 red 10 nocolour\\n' > '" + tmp / "bad.cpt'");
   const std::pair<const char*, const char*> bad[] = {
-      {"--mode textured --color-layer nope", "--color-layer: 'nope' is not a colour layer of"},
+      {"--mode textured --layers nope", "--layers: 'nope' is not a colour layer of"},
       {"--mode pretty", "--mode: 'pretty' is not one of"},
       {"--colormap no-such-table", "--colormap: no colour table 'no-such-table'"},
       {"--colormap bad.cpt", "bad.cpt: line 1: unknown colour name 'nocolour'"},

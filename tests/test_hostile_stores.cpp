@@ -337,7 +337,7 @@ TEST(HostileStores, ColourLayerIsNotAHeightStore) {
   copyOlinda(tmp);
   Result r = terracast("info x.tcs/color/landsat.tcs", tmp.path());
   expectOneLine(r, {"x.tcs/color/landsat.tcs: is a colour layer",
-                    "open the store it belongs to, x.tcs, and choose it with --color-layer landsat"});
+                    "open the store it belongs to, x.tcs, and choose it with --layers landsat"});
   r = terracast("render x.tcs/color/landsat.tcs --goto -7.99,-34.85 --range 3000 -o a.png --size 64x48", tmp.path());
   expectOneLine(r, {"x.tcs/color/landsat.tcs: is a colour layer"});
   EXPECT_FALSE(fs::exists(tmp / "a.png"));

@@ -80,7 +80,7 @@ std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
           {"sun", "200,25"},
           {"ambient", "0.55"},
           {"shade", "off"},
-          {"color-layer", "landsat"},
+          {"layers", "landsat"},
           {"ocio-config", ocioConfig},
           {"display", "sRGB"},
           {"view", "Standard"},
@@ -119,7 +119,7 @@ std::vector<std::string> badValues(const OptionSpec& s) {
       break;
   }
   static const std::map<std::string, std::vector<std::string>> text = {{"colormap", {"", "no-such-table"}},
-                                                                       {"color-layer", {"nope"}},
+                                                                       {"layers", {"nope", "nope,nope", "a:2", "a:x", ":0.5", "a,b,c,d,e"}},
                                                                        {"ocio-config", {"/no/such.ocio"}},
                                                                        {"display", {"nope"}},
                                                                        {"view", {"nope"}},

@@ -125,7 +125,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
                                                    {"sun", "300,30"},
                                                    {"ambient", "0.5"},
                                                    {"shade", "off"},
-                                                   {"color-layer", "landsat"},
+                                                   {"layers", "landsat"},
                                                    {"ocio-config", tmp_ / "config.ocio"},
                                                    {"display", "gamma22"},
                                                    {"view", "Raw"},
@@ -155,7 +155,8 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
         EXPECT_EQ(render::optionValue(model_->caster()->options(), t.name), model_->option(t.name));
       }
     const bool rebuilt = model_->caster() != before;
-    const bool fixedAtConstruction = s.name == std::string("mode") || s.name == std::string("color-layer") ||
+    // (layers: the value names the stack already open, so its caster stays)
+    const bool fixedAtConstruction = s.name == std::string("mode") ||
                                      s.group == std::string("colour management");
     EXPECT_EQ(rebuilt, fixedAtConstruction);
   }
@@ -371,8 +372,8 @@ TEST_F(ScriptTest, UnknownNamesSuggestTheNearest) {
 
 TEST_F(ScriptTest, ACasterThatCannotBeMadeIsAnErrorNamingTheOptionAndKeepsTheOldOne) {
   // A colour layer the store lacks is refused when it is set, whatever the mode.
-  EXPECT_EQ(run({"set color-layer nope"})
-                .err.rfind("terracast view: s.txt: line 1: --color-layer: 'nope' is not a colour layer of", 0),
+  EXPECT_EQ(run({"set layers nope"})
+                .err.rfind("terracast view: s.txt: line 1: --layers: 'nope' is not a colour layer of", 0),
             0u);
   const render::RayCaster* caster = model_->caster();
   const auto options = allOptions();

@@ -65,26 +65,33 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
       TC_MEMBER(camFrac),     TC_MEMBER(heightScale),
       TC_MEMBER(right),       TC_MEMBER(lodBias),
       TC_MEMBER(up),          TC_MEMBER(ambient),
-      TC_MEMBER(fwd),         TC_MEMBER(colorTexelMetres),
+      TC_MEMBER(fwd),         TC_MEMBER(colorCount),
       TC_MEMBER(camStepX),    TC_MEMBER(pixelAngle),
       TC_MEMBER(camStepY),    TC_MEMBER(stepCap),
       TC_MEMBER(camStepZ),    TC_MEMBER(lodMode),
       TC_MEMBER(sunDir),      TC_MEMBER(mode),
       TC_MEMBER(cmapBelow),   TC_MEMBER(cmapCount),
       TC_MEMBER(cmapAbove),   TC_MEMBER(cmapModel),
-      TC_MEMBER(colorAffine), TC_MEMBER(camBase),
-      TC_MEMBER(tanHalf),     TC_MEMBER(metresPerCell),
-      TC_MEMBER(imageSize),   TC_MEMBER(boxZ),
-      TC_MEMBER(refine),      TC_MEMBER(refineSteps),
-      TC_MEMBER(shade),       TC_MEMBER(hasColor),
-      TC_MEMBER(colorWrap),   TC_MEMBER(wrapCols),
+      TC_MEMBER(camBase),     TC_MEMBER(tanHalf),
+      TC_MEMBER(metresPerCell), TC_MEMBER(imageSize),
+      TC_MEMBER(boxZ),        TC_MEMBER(refine),
+      TC_MEMBER(refineSteps), TC_MEMBER(shade),
+      TC_MEMBER(wrapCols),
       TC_MEMBER(globeRight),  TC_MEMBER(globe),
       TC_MEMBER(globeUp),     TC_MEMBER(curveE),
       TC_MEMBER(globeFwd),    TC_MEMBER(curveN),
       {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
 #undef TC_MEMBER
   for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);
-  for (auto& m : layerMembers("u_colorLayer", offsetof(ShaderParams, colorLayer))) expected.push_back(m);
+  for (int k = 0; k < render::kMaxColorLayers; ++k) {
+    const std::string n = "u_color[" + std::to_string(k) + "]";
+    const size_t b = offsetof(ShaderParams, color) + size_t(k) * sizeof(render::ColorLayerParams);
+    for (auto& m : layerMembers(n + ".pyramid", b + offsetof(render::ColorLayerParams, pyramid))) expected.push_back(m);
+    expected.push_back({n + ".affine", b + offsetof(render::ColorLayerParams, affine)});
+    expected.push_back({n + ".texelMetres", b + offsetof(render::ColorLayerParams, texelMetres)});
+    expected.push_back({n + ".opacity", b + offsetof(render::ColorLayerParams, opacity)});
+    expected.push_back({n + ".wrap", b + offsetof(render::ColorLayerParams, wrap)});
+  }
   // Every member of the block is listed here (the array u_lodThreshold4 is one uniform).
   EXPECT_EQ(size_t(members), expected.size());
   for (const auto& [name, offset] : expected) EXPECT_EQ(uniformOffset(prog.get(), name), GLint(offset)) << name;

@@ -1,5 +1,5 @@
 #pragma once
-// `terracast bench views|shading|refine|extremes|soak`: per-view benchmarks of stores with every tile resident,
+// `terracast bench views|shading|layers|refine|extremes|soak`: per-view benchmarks of stores with every tile resident,
 // each from the store's camera set (app/bench/BenchViewSet.h). Declared with their options here,
 // run from the command line (app/cli/CommandLine.h).
 
@@ -11,6 +11,8 @@ namespace tc::bench {
 cli::CommandDecl benchViewsCommand();
 /// What a hit pixel shows (issue 4): plain, colour-mapped, textured, split.
 cli::CommandDecl benchShadingCommand();
+/// Colour layer stacks (issue 13): time with 1, 2, ... layers drawn; GPU memory per layer.
+cli::CommandDecl benchLayersCommand();
 /// Surface refinement (issue 5): none, linear, bicubic; cost and quality against a dense reference.
 cli::CommandDecl benchRefineCommand();
 /// Extreme cameras against the CPU reference (issue 11): NaN pixels, refused cameras, hit masks.

@@ -52,8 +52,8 @@ CommandDecl benchCommand() {
            {"--quiet", nullptr, "", "", "no table"}},
           render::kCli,
           runBench,
-          "Per view, every tile resident: terracast bench views|shading|refine NAME=STORE ... (see their --help).",
-          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchRefineCommand(),
+          "Per view, every tile resident: terracast bench views|shading|layers|refine NAME=STORE ... (see their --help).",
+          {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchLayersCommand(), bench::benchRefineCommand(),
            bench::benchExtremesCommand(), bench::benchSoakCommand()}};
 }
 

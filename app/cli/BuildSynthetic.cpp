@@ -28,6 +28,9 @@ const std::vector<OptionDecl>& buildHeightOptions() {
       {"--tile-size", "N", "samples", "512", "tile side"},
       {"--codec", "raw|zstd", "", "raw",
        "each tile as raw float32, or zstd-compressed (lossless; docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
+      {"--vertical", "geoid|ellipsoid", "", "",
+       "what the heights are measured from (default: what the file's CRS says: a 3D CRS such as EPSG:4979 the "
+       "ellipsoid, else the geoid)"},
       {"--force", nullptr, "", "", "replace an existing store (or colour layer)"},
       {"--quiet", nullptr, "", "", "no progress bar, no summary"}};
   return options;
@@ -55,6 +58,11 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
     if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw or zstd)");
     bo.codec = *codec;
   }
+  if (const auto v = a.get("--vertical")) {
+    if (*v != "geoid" && *v != "ellipsoid")
+      throw Error("--vertical: '" + printable(*v) + "' is neither geoid nor ellipsoid");
+    bo.heightDatum = *v == "ellipsoid" ? geo::HeightDatum::Ellipsoid : geo::HeightDatum::Geoid;
+  }
   bo.force = a.has("--force");
   bo.cancel = catchBuildSignals();
   bo.beforePublish = beforePublish;
@@ -80,6 +88,10 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
       std::printf("  (%s tiles: %.1f MiB raw, %.2fx smaller)\n", clipmap::toString(bo.codec),
                   double(st.rawBytes) / 1048576.0, double(st.rawBytes) / double(std::max<uint64_t>(st.bytes, 1)));
     if (const std::string note = source.heightNote(); !note.empty()) std::printf("  (%s)\n", note.c_str());
+    std::printf("  (heights above the %s%s)\n",
+                bo.heightDatum.value_or(source.heightDatum()) == geo::HeightDatum::Ellipsoid ? "WGS 84 ellipsoid"
+                                                                                             : "geoid",
+                bo.heightDatum ? ", --vertical" : "");
   }
   return st;
 }

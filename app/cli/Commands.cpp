@@ -8,9 +8,11 @@ namespace tc::cli {
 namespace {
 
 const char* kBuildFooter =
-    "SRC: any single-band GDAL raster (GeoTIFF, NetCDF, SRTM .hgt, VRT, ...) in EPSG:4326 or a UTM/UPS zone,\n"
+    "SRC: any single-band GDAL raster (GeoTIFF, NetCDF, SRTM .hgt, VRT, ...) in WGS 84 lon/lat or any projected CRS\n"
+    "PROJ knows (kept in its own grid; --crs reprojects), several of them or a folder of tiles (one mosaic),\n"
     "or synthetic:fractal:WxH[:SEED] / synthetic:city:... / synthetic:global:... (SYNTHETIC test terrain).\n"
-    "Without SRC, --color IMG adds a colour layer to the existing STORE.\n"
+    "Without SRC, --color IMG adds a colour layer to the existing STORE (one per --color-name; render draws\n"
+    "them all, coarsest at the bottom, or the stack --layers NAME[:OPACITY],... names).\n"
     "Example: terracast build data/etopo5.tif -o stores/etopo5.tcs --color data/earth-blue-marble.jpg \\\n"
     "           --color-extent -180,-90,180,90";
 

@@ -22,6 +22,10 @@ int runInfo(const Args& a) {
   std::printf("source        %s\n", printable(m.source).c_str());
   std::printf("crs           %s  [%s%s]\n", m.crs.describe().c_str(), printable(m.crs.name).c_str(),
               m.crs.epsg ? (", EPSG:" + std::to_string(m.crs.epsg)).c_str() : "");
+  if (m.texel == clipmap::Texel::F32)
+    std::printf("heights       above the %s\n", m.datum == geo::HeightDatum::Ellipsoid
+                                                     ? "WGS 84 ellipsoid"
+                                                     : "geoid (mean sea level; EGM96 where the source names no model)");
   std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width, (long long)m.height,
               m.tileW, m.tileH, m.levelCount());
   const glm::dvec2 nw = g.gridToNative({0, 0}), se = g.gridToNative({double(m.width), double(m.height)});

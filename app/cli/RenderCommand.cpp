@@ -146,6 +146,7 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
                     stack.caster(i).holes(stack.caster(i).frameModel(*used[i].cam) == render::FrameModel::Globe));
       else
         std::printf("  %s: not cast: %s\n", paths[i].c_str(), used[i].skipped.c_str());
+      if (const std::string shift = stack.describeShift(i); !shift.empty()) std::printf("  %s\n", shift.c_str());
     }
   }
   return 0;

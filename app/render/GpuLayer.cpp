@@ -47,6 +47,7 @@ void GpuLayer::allocate(int slots, uint64_t perFrame, const std::string& need, c
   array_ = createTexture(GL_TEXTURE_2D_ARRAY);
   glTextureStorage3D(array_.get(), 1, format_.internalFormat, m.tileW, m.tileH, slots);
   setNearest(array_);
+  slots_ = slots;
   // The ring holds three frames' uploads (a chunk is reused only once its fence has passed):
   // at least 16 tiles, at most what the slots hold or 4096.
   const uint64_t tile = m.tileBytes();
@@ -113,6 +114,11 @@ bool GpuLayer::readSlots(const clipmap::ResidencyPlan& plan) {
   return !newFailure;
 }
 
+uint64_t GpuLayer::gpuBytes() const {
+  const clipmap::Manifest& m = store_.manifest();
+  return uint64_t(slots_) * m.tileBytes() + uint64_t(m.levels[0].tilesX) * uint64_t(m.levels[0].tilesY);
+}
+
 void GpuLayer::fillParams(LayerParams& p) const {
   const clipmap::Manifest& m = store_.manifest();
   const clipmap::ResidencyPlan& pl = plan();
@@ -128,9 +134,9 @@ void GpuLayer::fillParams(LayerParams& p) const {
   }
 }
 
-void GpuLayer::bind(GLuint unit) const {
-  glBindTextureUnit(unit, array_.get());
-  glBindTextureUnit(unit + 1, tileMap_.get());
+void GpuLayer::bind(GLuint arrayUnit, GLuint mapUnit) const {
+  glBindTextureUnit(arrayUnit, array_.get());
+  glBindTextureUnit(mapUnit, tileMap_.get());
 }
 
 }  // namespace tc::render

@@ -54,7 +54,11 @@ class GpuLayer {
   /// This layer's part of the shader parameters (grid, tiles, per-level sizes and slots).
   void fillParams(LayerParams& p) const;
   /// Binds the array to texture unit `unit` and the tile map to `unit + 1`.
-  void bind(GLuint unit) const;
+  void bind(GLuint unit) const { bind(unit, unit + 1); }
+  /// Binds the array to `arrayUnit` and the tile map to `mapUnit`.
+  void bind(GLuint arrayUnit, GLuint mapUnit) const;
+  /// GPU memory of the texture array and the tile map (bytes; the upload ring not counted).
+  uint64_t gpuBytes() const;
 
   const clipmap::Store& store() const { return store_; }
   /// The residency now: the cache's when streaming, else the last static plan.
@@ -79,6 +83,7 @@ class GpuLayer {
   std::vector<clipmap::TileKey> slotKey_;  ///< static: what each slot holds; level -1 = empty
   std::set<clipmap::TileKey> failed_;      ///< static
   uint64_t bytesUploaded_ = 0;
+  int slots_ = 0;  ///< array layers allocated
 };
 
 }  // namespace tc::render

@@ -54,7 +54,7 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
     glCreateBuffers(1, &centrePbo_);
     glNamedBufferStorage(centrePbo_, 16, nullptr, GL_MAP_READ_BIT | GL_CLIENT_STORAGE_BIT);
   }
-  if (needsColorLayer(opt_.mode)) openColorLayer();
+  if (needsColorLayer(opt_.mode)) openColorLayers();
   ensureGlobe(opt_.earth);
   glCreateBuffers(1, &holesBuffer_);
   glNamedBufferStorage(holesBuffer_, GLsizeiptr(kHolesBufferBytes), nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -80,48 +80,56 @@ void RayCaster::ensureGlobe(EarthModel earth) {
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
 }
 
-void RayCaster::openColorLayer() {
+void RayCaster::openColorLayers() {
+  layerChoices_ = resolveLayers(opt_, store_.path());
+  if (layerChoices_.empty())
+    throw Error(store_.path() + ": --mode " + toString(opt_.mode) +
+                " needs a colour layer, and this store has none (add one: terracast build --color IMG -o STORE)");
+  for (const LayerChoice& c : layerChoices_) openColorLayer(c.name);
+}
+
+void RayCaster::openColorLayer(const std::string& name) {
   const clipmap::Manifest& hm = store_.manifest();
-  std::string name = opt_.colorLayer;
-  if (name.empty()) {
-    const std::vector<std::string> layers = clipmap::listColorLayers(store_.path());
-    if (layers.empty())
-      throw Error(store_.path() + ": --mode " + toString(opt_.mode) +
-                  " needs a colour layer, and this store has none (add one: terracast build --color IMG -o STORE)");
-    name = layers.front();
-  }
   const std::string dir = clipmap::colorLayerDir(store_.path(), name);
   std::error_code ec;
   if (std::filesystem::symlink_status(dir, ec).type() == std::filesystem::file_type::not_found)
     throw Error(store_.path() + ": no colour layer '" + name + "'");
-  colorStore_ = std::make_unique<clipmap::Store>(clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb));
-  const clipmap::Manifest& cm = colorStore_->manifest();
-  ColorAlignment& a = colorAlign_;
+  ColorLayerGpu layer;
+  layer.store = std::make_unique<clipmap::Store>(clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb));
+  const clipmap::Manifest& cm = layer.store->manifest();
+  ColorAlignment& a = layer.align;
   a.ax = hm.transform.dx / cm.transform.dx;
   a.bx = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
   a.ay = hm.transform.dy / cm.transform.dy;
   a.by = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
   a.wrapX = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
   a.texelMetres = hm.georef().metresPerColumn() / a.ax;
-  color_ = std::make_unique<GpuLayer>(*colorStore_, texelFormatFor(cm.texel), opt_.uploadThreads);
+  layer.gpu = std::make_unique<GpuLayer>(*layer.store, texelFormatFor(cm.texel), opt_.uploadThreads);
   // Streaming renders give the layer active and clip areas; static ones keep all of it resident.
   if (opt_.streaming)
-    color_->stream(opt_.clip, kStreamHint);
+    layer.gpu->stream(opt_.clip, kStreamHint);
   else
-    color_->fillAll("render it with --stream");
+    layer.gpu->fillAll("render it with --stream");
+  colors_.push_back(std::move(layer));
 }
 
 void RayCaster::updateColor(double cc, double cr) {
-  if (!color_ || !opt_.streaming) return;
-  const ColorAlignment& a = colorAlign_;
-  double u = a.ax * cc + a.bx;
-  const double v = a.ay * cr + a.by;
-  const double w = double(colorStore_->manifest().width);
-  if (a.wrapX) u = u - std::floor(u / w) * w;
-  accumulate(lastStats_, color_->update(u, v));
+  if (!opt_.streaming) return;
+  for (ColorLayerGpu& layer : colors_) {
+    const ColorAlignment& a = layer.align;
+    double u = a.ax * cc + a.bx;
+    const double v = a.ay * cr + a.by;
+    const double w = double(layer.store->manifest().width);
+    if (a.wrapX) u = u - std::floor(u / w) * w;
+    accumulate(lastStats_, layer.gpu->update(u, v));
+  }
 }
 
-uint64_t RayCaster::bytesUploaded() const { return heights_->bytesUploaded() + (color_ ? color_->bytesUploaded() : 0); }
+uint64_t RayCaster::bytesUploaded() const {
+  uint64_t b = heights_->bytesUploaded();
+  for (const ColorLayerGpu& layer : colors_) b += layer.gpu->bytesUploaded();
+  return b;
+}
 
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
@@ -130,10 +138,15 @@ void RayCaster::setOptions(const RenderOptions& o) {
   opt_ = o;
   opt_.earth = earth;
   if (cmapChanged) uploadColormap();
+  // Opacity and on/off of the open layers, by name (a different stack needs a new caster).
+  for (LayerChoice& open : layerChoices_) {
+    const auto it = std::find_if(o.layers.begin(), o.layers.end(), [&](const LayerChoice& c) { return c.name == open.name; });
+    open = it != o.layers.end() ? *it : LayerChoice{open.name};
+  }
 }
 
 RayCaster::~RayCaster() {
-  color_.reset();  // joins the loaders; releases slots through the sinks
+  colors_.clear();  // joins the loaders; releases slots through the sinks
   heights_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   if (globeBuffer_) glDeleteBuffers(1, &globeBuffer_);
@@ -259,8 +272,9 @@ void RayCaster::ensureImages(int w, int h) {
 void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) {
   glUseProgram(program_.get());
   heights_->bind(0);            // units 0, 1
-  if (color_) color_->bind(2);  // units 2, 3
-  display_->bind(program_.get(), 4);
+  for (size_t k = 0; k < colors_.size(); ++k)  // units 2.. and 6.. (colorlayer.glsl's arrays)
+    colors_[k].gpu->bind(GLuint(2 + k), GLuint(2 + kMaxColorLayers + k));
+  display_->bind(program_.get(), 2 + 2 * kMaxColorLayers);
   params_.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
   const bool globe = frameModel(cam) == FrameModel::Globe;

@@ -98,9 +98,17 @@ class RayCaster {
   /// The last frame's hit at pixel (px, py): level-0 (col, row) and height in metres; false for
   /// a miss or outside the image. Reads one texel back (synchronous: for the cursor, not per ray).
   bool probe(const geo::Camera& cam, int px, int py, glm::dvec3& colRowHeight) const;
-  /// The colour layer in use (null when the mode needs none).
-  const clipmap::ClipmapCache* colorCache() const { return color_ ? color_->cache() : nullptr; }
-  const clipmap::Store* colorStore() const { return colorStore_.get(); }
+  /// The colour layers open, bottom first (none when the mode needs none): their names,
+  /// opacities and on/off as drawn now (resolveLayers, then setOptions).
+  const std::vector<LayerChoice>& colorLayers() const { return layerChoices_; }
+  /// Colour layer k's residency cache when streaming (else null), and its store.
+  const clipmap::ClipmapCache* colorCache(size_t k = 0) const {
+    return k < colors_.size() ? colors_[k].gpu->cache() : nullptr;
+  }
+  const clipmap::Store* colorStore(size_t k = 0) const { return k < colors_.size() ? colors_[k].store.get() : nullptr; }
+  /// GPU memory of colour layer k's texture array and tile map, bytes.
+  uint64_t colorGpuBytes(size_t k) const { return k < colors_.size() ? colors_[k].gpu->gpuBytes() : 0; }
+  uint64_t heightGpuBytes() const { return heights_->gpuBytes(); }
   /// Several stores cast together (StoreStack): the footprints of the finer stores over this
   /// one. A hit inside one does not count (shaders/holes.glsl); the walk goes on behind it, or
   /// stops at the hole's wall where the ray leaves it under this store's surface.
@@ -116,19 +124,26 @@ class RayCaster {
   const clipmap::Store& store() const { return store_; }
 
  private:
-  /// Where the colour layer lies on the heights (same CRS, aligned by world coordinates):
+  /// Where a colour layer lies on the heights (same CRS, aligned by world coordinates):
   /// colour texel = a * height cell + b, per axis.
   struct ColorAlignment {
     double ax = 1, bx = 0, ay = 1, by = 0;
     bool wrapX = false;      ///< the layer spans 360 degrees of longitude
     double texelMetres = 1;  ///< its level-0 texel, metres
   };
+  /// One colour layer of the stack: its own store, drawn through a GpuLayer like the heights.
+  struct ColorLayerGpu {
+    std::unique_ptr<clipmap::Store> store;
+    std::unique_ptr<GpuLayer> gpu;
+    ColorAlignment align;
+  };
 
   void makeResident(const geo::Camera& cam);
   /// Streaming: the clip centre from the previous frame's centre hit, else a coarse cast of the
   /// centre ray d (cc, cr hold the mid-height estimate, midZ that height).
   void clipCentre(const geo::Camera& cam, const glm::dvec3& d, double midZ, double& cc, double& cr);
-  void openColorLayer();
+  void openColorLayers();
+  void openColorLayer(const std::string& name);
   /// --earth globe: the level-0 edges buffer of globe.glsl (once; throws tc::Error for a
   /// projected store).
   void ensureGlobe(EarthModel earth);
@@ -157,10 +172,9 @@ class RayCaster {
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
   std::unique_ptr<GpuLayer> heights_;
-  // Colour layer (issue 4): its own store, drawn through a GpuLayer like the heights.
-  std::unique_ptr<clipmap::Store> colorStore_;
-  std::unique_ptr<GpuLayer> color_;
-  ColorAlignment colorAlign_;
+  // Colour layers (issues 4, 13), bottom first, and how each is drawn.
+  std::vector<ColorLayerGpu> colors_;
+  std::vector<LayerChoice> layerChoices_;
   int imgW_ = 0, imgH_ = 0;
   // Streaming.
   clipmap::FrameStats lastStats_;  ///< the last frame's, every layer

@@ -107,16 +107,20 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
 }
 
 void RayCaster::colorParams(const geo::Camera& cam, ShaderParams& p) const {
-  p.hasColor = color_ ? 1 : 0;
-  if (!color_) return;
-  color_->fillParams(p.colorLayer);
-  // Relative to the camera's integer cell, in double on the host (as the heights).
-  const ColorAlignment& a = colorAlign_;
-  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
-  p.colorAffine = {float(a.ax), float(a.ax * bx + a.bx), float(a.ay), float(a.ay * by + a.by)};
-  p.colorWrap = a.wrapX ? 1 : 0;
-  p.colorTexelMetres = float(a.texelMetres);
+  p.colorCount = int32_t(colors_.size());
   p.pixelAngle = float(2.0 * cam.tanHalfFovY() / double(cam.height));
+  // Relative to the camera's integer cell, in double on the host (as the heights).
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  for (size_t k = 0; k < colors_.size(); ++k) {
+    const ColorAlignment& a = colors_[k].align;
+    ColorLayerParams& c = p.color[k];
+    colors_[k].gpu->fillParams(c.pyramid);
+    c.affine = {float(a.ax), float(a.ax * bx + a.bx), float(a.ay), float(a.ay * by + a.by)};
+    c.wrap = a.wrapX ? 1 : 0;
+    c.texelMetres = float(a.texelMetres);
+    const LayerChoice& choice = layerChoices_[k];
+    c.opacity = choice.visible ? float(std::clamp(choice.opacity, 0.0, 1.0)) : 0.0f;
+  }
 }
 
 }  // namespace tc::render

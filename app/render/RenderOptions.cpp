@@ -10,6 +10,7 @@
 
 #include "app/render/OptionText.h"
 #include "clipmap/ColorLayer.h"
+#include "clipmap/Store.h"
 #include "geo/Error.h"
 #include "geo/Number.h"
 #include "layers/Colormap.h"
@@ -175,14 +176,89 @@ void validate(const RenderOptions& o) {
                 std::to_string(o.clip.activeTiles) + "); the clip area holds the active area");
 }
 
+std::vector<LayerChoice> parseLayers(const std::string& text) {
+  std::vector<LayerChoice> out;
+  if (text.empty()) return out;
+  const char* const fix = " (write NAME[:OPACITY][:off],... bottom first, e.g. bluemarble,city:0.5)";
+  size_t at = 0;
+  while (true) {
+    const size_t comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    LayerChoice c;
+    size_t colon = part.find(':');
+    c.name = part.substr(0, colon);
+    if (c.name.empty()) throw Error("--layers: '" + text + "' has a layer without a name" + fix);
+    for (const LayerChoice& o : out)
+      if (o.name == c.name) throw Error("--layers: '" + c.name + "' is listed twice in '" + text + "'");
+    bool haveOpacity = false;
+    while (colon != std::string::npos) {
+      const size_t next = part.find(':', colon + 1);
+      const std::string f = part.substr(colon + 1, next == std::string::npos ? std::string::npos : next - colon - 1);
+      double v = 0;
+      if (f == "off" || f == "on") {
+        c.visible = f == "on";
+      } else if (!haveOpacity && detail::parseNumber(f, v) && v >= 0 && v <= 1) {
+        c.opacity = v;
+        haveOpacity = true;
+      } else {
+        throw Error("--layers: '" + f + "' in '" + part + "' is neither an opacity in 0..1 nor on/off" + fix);
+      }
+      colon = next;
+    }
+    out.push_back(c);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (int(out.size()) > kMaxDrawnLayers)
+    throw Error("--layers: '" + text + "' names " + std::to_string(out.size()) + " layers; at most " +
+                std::to_string(kMaxDrawnLayers) + " are drawn at once");
+  return out;
+}
+
+std::string formatLayers(const std::vector<LayerChoice>& layers) {
+  std::string s;
+  for (const LayerChoice& c : layers) {
+    if (!s.empty()) s += ",";
+    s += c.name;
+    if (c.opacity != 1) s += ":" + detail::fmt(c.opacity);
+    if (!c.visible) s += ":off";
+  }
+  return s;
+}
+
+std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string& storePath) {
+  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
+  std::string list;
+  for (const std::string& l : names) list += (list.empty() ? "" : ", ") + l;
+  if (!o.layers.empty()) {
+    for (const LayerChoice& c : o.layers)
+      if (std::find(names.begin(), names.end(), c.name) == names.end())
+        throw Error("--layers: '" + c.name + "' is not a colour layer of " + storePath +
+                    (names.empty() ? " (it has none)" : " (it has " + list + ")"));
+    return o.layers;
+  }
+  // Every layer, coarsest at the bottom: by the ground size of a texel (the layers share the
+  // heights' CRS, so their grid steps compare), then by name.
+  std::vector<std::pair<double, std::string>> bySize;
+  for (const std::string& n : names) {
+    double texel = 0;
+    if (names.size() > 1) {
+      const clipmap::Manifest m =
+          clipmap::Store::open(clipmap::colorLayerDir(storePath, n), clipmap::Texel::Rgba8Srgb).manifest();
+      texel = std::abs(m.transform.dx * m.transform.dy);
+    }
+    bySize.emplace_back(-texel, n);
+  }
+  std::sort(bySize.begin(), bySize.end());
+  if (int(bySize.size()) > kMaxDrawnLayers) bySize.erase(bySize.begin(), bySize.end() - kMaxDrawnLayers);
+  std::vector<LayerChoice> out;
+  for (const auto& [size, n] : bySize) out.push_back({n});
+  return out;
+}
+
 void validateFor(const RenderOptions& o, const std::string& storePath) {
   validate(o);
-  const std::vector<std::string> layers = clipmap::listColorLayers(storePath);
-  std::string names;
-  for (const std::string& l : layers) names += (names.empty() ? "" : ", ") + l;
-  if (!o.colorLayer.empty() && std::find(layers.begin(), layers.end(), o.colorLayer) == layers.end())
-    throw Error("--color-layer: '" + o.colorLayer + "' is not a colour layer of " + storePath +
-                (layers.empty() ? " (it has none)" : " (it has " + names + ")"));
+  const std::vector<LayerChoice> layers = resolveLayers(o, storePath);
   if (needsColorLayer(o.mode) && layers.empty())
     throw Error("--mode " + std::string(toString(o.mode)) + ": " + storePath +
                 " has no colour layer (add one: terracast build --color IMG -o STORE)");

@@ -51,6 +51,20 @@ const char* toString(EarthModel m);
 /// The view modes that need a colour layer.
 bool needsColorLayer(ViewMode m);
 
+/// One colour layer of the stack (--layers NAME[:OPACITY][:off]).
+struct LayerChoice {
+  std::string name;     ///< STORE/color/NAME.tcs
+  double opacity = 1;   ///< 0..1, times the layer's own coverage (alpha)
+  bool visible = true;  ///< off: kept (resident, in the HUD's list) but not drawn
+  bool operator==(const LayerChoice&) const = default;
+};
+/// At most this many colour layers are drawn at once (shaders/params.glsl's MAX_COLOR_LAYERS).
+inline constexpr int kMaxDrawnLayers = 4;
+/// "a,b:0.5,c:0.3:off": bottom first. Throws tc::Error "--layers: ..." naming the bad part.
+std::vector<LayerChoice> parseLayers(const std::string& text);
+/// The canonical text parseLayers reads back identically ("" for none).
+std::string formatLayers(const std::vector<LayerChoice>& layers);
+
 struct RenderOptions {
   RenderOptions();  ///< the defaults (reader and copy threads from the core count)
   // Image.
@@ -71,7 +85,9 @@ struct RenderOptions {
   bool shade = true;                 ///< hillshade; off = flat colours
   std::string colormap = "default";  ///< built-in, a GMT .cpt path, or a table name (layers/Colormap.h)
   std::optional<std::pair<double, double>> colormapRange;  ///< metres; stretches the table
-  std::string colorLayer;  ///< colour layer name (STORE/color/NAME.tcs); empty = the store's first
+  /// The colour layers drawn over the colour map, bottom first; empty = every colour layer of the
+  /// store, coarsest at the bottom, opaque (resolveLayers).
+  std::vector<LayerChoice> layers;
   DisplayOptions display;  ///< OCIO display transform (built-in sRGB by default)
   // Streaming. Stream through the clipmap (active/clip areas, reader threads, per-frame upload
   // budget) instead of making every tile resident. Fixed at construction of a RayCaster.
@@ -132,6 +148,10 @@ std::string nearestName(std::string_view name, const std::vector<std::string>& c
 void validate(const RenderOptions& o);
 /// Checks the options against a store: a named colour layer exists, a mode that needs one has one.
 void validateFor(const RenderOptions& o, const std::string& storePath);
+/// The stack a store draws with these options: o.layers, or (empty) every colour layer of the
+/// store, coarsest at the bottom (the finest kMaxDrawnLayers where it has more), opaque.
+/// Throws tc::Error for a name the store lacks or more than kMaxDrawnLayers layers.
+std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string& storePath);
 /// Sets one option by name; unknown names and bad values throw one-line tc::Errors.
 void setOption(RenderOptions& o, std::string_view name, const std::string& value);
 /// The canonical text of an option's current value (what `apply` reads back identically).

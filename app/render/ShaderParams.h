@@ -16,7 +16,8 @@
 
 namespace tc::render {
 
-constexpr int kMaxLevels = 32;  ///< params.glsl's MAX_LEVELS
+constexpr int kMaxLevels = 32;       ///< params.glsl's MAX_LEVELS
+constexpr int kMaxColorLayers = 4;   ///< params.glsl's MAX_COLOR_LAYERS
 
 /// One level of a tiled layer: its size and where its active area sits in the texture array.
 struct LevelParams {
@@ -36,10 +37,20 @@ struct LayerParams {
   LevelParams level[kMaxLevels];
 };
 
+/// A colour layer of the stack: its pyramid, where it lies on the heights, how it mixes.
+struct ColorLayerParams {
+  LayerParams pyramid;
+  glm::vec4 affine{0};       ///< colour texel u = x * p.x + y, v = z * p.y + w (p relative to camBase)
+  float texelMetres = 1;     ///< its level-0 texel, metres
+  float opacity = 0;         ///< 0..1; 0 = off
+  int32_t wrap = 0;          ///< bool: spans 360 degrees of longitude
+  int32_t pad_ = 0;
+};
+
 /// params.glsl's `Params`, the one uniform block (binding 0). Members as named there.
 struct ShaderParams {
   LayerParams heightLayer;
-  LayerParams colorLayer;
+  ColorLayerParams color[kMaxColorLayers];  ///< bottom first; colorCount of them set
   float lodThreshold[kMaxLevels]{};  ///< T_l; the GLSL side reads it as vec4 u_lodThreshold4[8]
   glm::vec3 camFrac{0};
   float heightScale = 1;
@@ -48,7 +59,7 @@ struct ShaderParams {
   glm::vec3 up{0};
   float ambient = 0;
   glm::vec3 fwd{0};
-  float colorTexelMetres = 1;
+  int32_t colorCount = 0;  ///< colour layers in `color`
   glm::vec3 camStepX{0};
   float pixelAngle = 0;
   glm::vec3 camStepY{0};
@@ -61,7 +72,6 @@ struct ShaderParams {
   int32_t cmapCount = 0;
   glm::vec3 cmapAbove{0};
   int32_t cmapModel = 0;
-  glm::vec4 colorAffine{0};
   glm::ivec2 camBase{0};
   glm::vec2 tanHalf{0};
   glm::vec2 metresPerCell{0};
@@ -70,9 +80,8 @@ struct ShaderParams {
   int32_t refine = 0;
   int32_t refineSteps = 1;
   int32_t shade = 0;      ///< bool
-  int32_t hasColor = 0;   ///< bool
-  int32_t colorWrap = 0;   ///< bool
   int32_t wrapCols = 0;    ///< Georef::wrapColumns() of the heights (traversal.glsl)
+  int32_t pad0_[2]{};      ///< (std140: globeRight aligns to 16)
   glm::vec3 globeRight{0};  ///< the camera's axes in ECEF (globe.glsl)
   int32_t globe = 0;        ///< bool: the ellipsoidal traversal
   glm::vec3 globeUp{0};
@@ -88,29 +97,29 @@ static_assert(offsetof(LevelParams, size) == 0 && offsetof(LevelParams, area) ==
 static_assert(offsetof(LayerParams, grid) == 0 && offsetof(LayerParams, tile) == 8 &&
               offsetof(LayerParams, levels) == 16 && offsetof(LayerParams, allResident) == 20 &&
               offsetof(LayerParams, level) == 32 && sizeof(LayerParams) == 32 + 32 * kMaxLevels);
-static_assert(offsetof(ShaderParams, heightLayer) == 0);
-static_assert(offsetof(ShaderParams, colorLayer) == 1056);
-static_assert(offsetof(ShaderParams, lodThreshold) == 2112);
-static_assert(offsetof(ShaderParams, camFrac) == 2240 && offsetof(ShaderParams, heightScale) == 2252);
-static_assert(offsetof(ShaderParams, right) == 2256 && offsetof(ShaderParams, lodBias) == 2268);
-static_assert(offsetof(ShaderParams, up) == 2272 && offsetof(ShaderParams, ambient) == 2284);
-static_assert(offsetof(ShaderParams, fwd) == 2288 && offsetof(ShaderParams, colorTexelMetres) == 2300);
-static_assert(offsetof(ShaderParams, camStepX) == 2304 && offsetof(ShaderParams, pixelAngle) == 2316);
-static_assert(offsetof(ShaderParams, camStepY) == 2320 && offsetof(ShaderParams, stepCap) == 2332);
-static_assert(offsetof(ShaderParams, camStepZ) == 2336 && offsetof(ShaderParams, lodMode) == 2348);
-static_assert(offsetof(ShaderParams, sunDir) == 2352 && offsetof(ShaderParams, mode) == 2364);
-static_assert(offsetof(ShaderParams, cmapBelow) == 2368 && offsetof(ShaderParams, cmapCount) == 2380);
-static_assert(offsetof(ShaderParams, cmapAbove) == 2384 && offsetof(ShaderParams, cmapModel) == 2396);
-static_assert(offsetof(ShaderParams, colorAffine) == 2400);
-static_assert(offsetof(ShaderParams, camBase) == 2416 && offsetof(ShaderParams, tanHalf) == 2424);
-static_assert(offsetof(ShaderParams, metresPerCell) == 2432 && offsetof(ShaderParams, imageSize) == 2440);
-static_assert(offsetof(ShaderParams, boxZ) == 2448 && offsetof(ShaderParams, refine) == 2456 &&
-              offsetof(ShaderParams, refineSteps) == 2460);
-static_assert(offsetof(ShaderParams, shade) == 2464 && offsetof(ShaderParams, hasColor) == 2468 &&
-              offsetof(ShaderParams, colorWrap) == 2472 && offsetof(ShaderParams, wrapCols) == 2476);
-static_assert(offsetof(ShaderParams, globeRight) == 2480 && offsetof(ShaderParams, globe) == 2492 &&
-              offsetof(ShaderParams, globeUp) == 2496 && offsetof(ShaderParams, globeFwd) == 2512);
-static_assert(sizeof(ShaderParams) == 2528);
+static_assert(offsetof(ColorLayerParams, pyramid) == 0 && offsetof(ColorLayerParams, affine) == 1056 &&
+              offsetof(ColorLayerParams, texelMetres) == 1072 && offsetof(ColorLayerParams, opacity) == 1076 &&
+              offsetof(ColorLayerParams, wrap) == 1080 && sizeof(ColorLayerParams) == 1088);
+static_assert(offsetof(ShaderParams, heightLayer) == 0 && offsetof(ShaderParams, color) == 1056);
+static_assert(offsetof(ShaderParams, lodThreshold) == 5408);
+static_assert(offsetof(ShaderParams, camFrac) == 5536 && offsetof(ShaderParams, heightScale) == 5548);
+static_assert(offsetof(ShaderParams, right) == 5552 && offsetof(ShaderParams, lodBias) == 5564);
+static_assert(offsetof(ShaderParams, up) == 5568 && offsetof(ShaderParams, ambient) == 5580);
+static_assert(offsetof(ShaderParams, fwd) == 5584 && offsetof(ShaderParams, colorCount) == 5596);
+static_assert(offsetof(ShaderParams, camStepX) == 5600 && offsetof(ShaderParams, pixelAngle) == 5612);
+static_assert(offsetof(ShaderParams, camStepY) == 5616 && offsetof(ShaderParams, stepCap) == 5628);
+static_assert(offsetof(ShaderParams, camStepZ) == 5632 && offsetof(ShaderParams, lodMode) == 5644);
+static_assert(offsetof(ShaderParams, sunDir) == 5648 && offsetof(ShaderParams, mode) == 5660);
+static_assert(offsetof(ShaderParams, cmapBelow) == 5664 && offsetof(ShaderParams, cmapCount) == 5676);
+static_assert(offsetof(ShaderParams, cmapAbove) == 5680 && offsetof(ShaderParams, cmapModel) == 5692);
+static_assert(offsetof(ShaderParams, camBase) == 5696 && offsetof(ShaderParams, tanHalf) == 5704);
+static_assert(offsetof(ShaderParams, metresPerCell) == 5712 && offsetof(ShaderParams, imageSize) == 5720);
+static_assert(offsetof(ShaderParams, boxZ) == 5728 && offsetof(ShaderParams, refine) == 5736 &&
+              offsetof(ShaderParams, refineSteps) == 5740);
+static_assert(offsetof(ShaderParams, shade) == 5744 && offsetof(ShaderParams, wrapCols) == 5748);
+static_assert(offsetof(ShaderParams, globeRight) == 5760 && offsetof(ShaderParams, globe) == 5772 &&
+              offsetof(ShaderParams, globeUp) == 5776 && offsetof(ShaderParams, globeFwd) == 5792);
+static_assert(sizeof(ShaderParams) == 5808);
 static_assert(std::is_trivially_copyable_v<ShaderParams>);  // memcmp and memcpy are its comparison and copy
 
 /// The uniform buffer behind `Params`: holds the last bytes uploaded and uploads a new

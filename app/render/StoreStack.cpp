@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
@@ -10,6 +11,7 @@
 #include "app/render/ShaderProgram.h"
 #include "geo/Error.h"
 #include "geo/Globe.h"
+#include "geo/Proj.h"
 
 namespace tc::render {
 
@@ -51,10 +53,29 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
   castOrder_ = {base_};  // the base store first: its sky is the frame's
   for (size_t i : order_)
     if (i != base_) castOrder_.push_back(i);
+  // One vertical datum, the base store's: a store measured from the other surface is moved by
+  // the EGM96 geoid's height N at its centre (ellipsoidal = geoid height + N), exact to N's
+  // spread over it (sampled 9 x 9: a city's is centimetres, a 1-degree tile's a metre or two).
+  shifts_.resize(stores_.size());
+  const geo::HeightDatum common = stores_[base_]->manifest().datum;
+  for (size_t i = 0; i < stores_.size(); ++i) {
+    const geo::HeightDatum d = stores_[i]->manifest().datum;
+    if (d == common) continue;
+    const Footprint& f = footprints_[i];
+    const double sign = d == geo::HeightDatum::Ellipsoid ? -1.0 : 1.0;  // ellipsoidal - N = geoid height
+    VerticalShift& v = shifts_[i];
+    v.applied = true;
+    v.metres = sign * geo::proj::egm96UndulationM(0.5 * (f.south + f.north), 0.5 * (f.west + f.east));
+    for (int a = 0; a <= 8; ++a)
+      for (int b = 0; b <= 8; ++b) {
+        const double lat = f.south + (f.north - f.south) * a / 8.0, lon = f.west + (f.east - f.west) * b / 8.0;
+        v.spreadM = std::max(v.spreadM, std::abs(sign * geo::proj::egm96UndulationM(lat, lon) - v.metres));
+      }
+  }
   double lo = 1e300, hi = -1e300;
-  for (const clipmap::Store* st : stores_) {
-    lo = std::min(lo, st->manifest().hMinM);
-    hi = std::max(hi, st->manifest().hMaxM);
+  for (size_t i = 0; i < stores_.size(); ++i) {
+    lo = std::min(lo, stores_[i]->manifest().hMinM + shifts_[i].metres);
+    hi = std::max(hi, stores_[i]->manifest().hMaxM + shifts_[i].metres);
   }
   // Stores meet where their frames agree: on the globe, or in one projected CRS. A flat
   // geographic frame has its own scale (the metres of a degree at its reference latitude), so
@@ -97,7 +118,7 @@ std::vector<StoreStack::View> StoreStack::views(const geo::CameraPose& pose) con
   for (size_t i = 0; i < stores_.size(); ++i) {
     const geo::Georef georef = stores_[i]->manifest().georef();
     try {
-      out[i].cam = geo::makeCamera(georef, pose, opt_.fovDeg, opt_.width, opt_.height);
+      out[i].cam = geo::makeCamera(georef, storePose(i, pose), opt_.fovDeg, opt_.width, opt_.height);
     } catch (const std::exception& e) {
       out[i].skipped = std::string("the camera is beyond its CRS (") + e.what() + ")";
       continue;
@@ -129,6 +150,8 @@ Frame StoreStack::render(const geo::CameraPose& pose, std::vector<View>* used) {
     if (c.options().streaming) c.settle(*v[i].cam);
     Frame f = c.render(*v[i].cam);
     const size_t n = size_t(f.width) * size_t(f.height);
+    if (shifts_[i].applied)  // its heights on the common datum
+      for (size_t p = 0; p < n; ++p) f.hit[4 * p + 2] = float(double(f.hit[4 * p + 2]) + shifts_[i].metres);
     if (first) {
       out = std::move(f);
       out.store.assign(n, uint8_t(255));
@@ -208,9 +231,30 @@ bool StoreStack::probe(const geo::CameraPose& pose, int px, int py, size_t& stor
   glGetTextureSubImage(depth_.get(), 0, px, py, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, sizeof v, v);
   if (std::isnan(v[0]) || v[1] < 0 || size_t(v[1]) >= stores_.size()) return false;
   storeIndex = size_t(v[1]);
-  const geo::Camera cam =
-      geo::makeCamera(stores_[storeIndex]->manifest().georef(), pose, opt_.fovDeg, opt_.width, opt_.height);
-  return casters_[storeIndex]->probe(cam, px, py, out);
+  const geo::Camera cam = geo::makeCamera(stores_[storeIndex]->manifest().georef(), storePose(storeIndex, pose),
+                                         opt_.fovDeg, opt_.width, opt_.height);
+  if (!casters_[storeIndex]->probe(cam, px, py, out)) return false;
+  out.z += shifts_[storeIndex].metres;
+  return true;
+}
+
+geo::CameraPose StoreStack::storePose(size_t i, const geo::CameraPose& pose) const {
+  // Moving a store's heights up by d is casting it from a camera d lower (along the camera's
+  // own vertical: off the store's by the angle between their normals, d / R of a pixel at most).
+  geo::CameraPose p = pose;
+  p.altM -= shifts_[i].metres;
+  return p;
+}
+
+std::string StoreStack::describeShift(size_t i) const {
+  const VerticalShift& v = shifts_[i];
+  if (!v.applied) return {};
+  char b[256];
+  std::snprintf(b, sizeof b, "%s: heights above the %s, placed on the %s of %s: %+.2f m (EGM96 at its centre; %.2f m "
+                "spread across it)",
+                stores_[i]->path().c_str(), geo::toString(stores_[i]->manifest().datum),
+                geo::toString(stores_[base_]->manifest().datum), stores_[base_]->path().c_str(), v.metres, v.spreadM);
+  return b;
 }
 
 }  // namespace tc::render

@@ -64,10 +64,24 @@ class StoreStack {
   /// and height (metres) in that store's grid; false for a miss. Synchronous (the cursor).
   bool probe(const geo::CameraPose& pose, int px, int py, size_t& storeIndex, glm::dvec3& colRowHeight) const;
 
+  /// Heights on one datum, the base store's: a store measured from the other surface (geoid vs
+  /// WGS 84 ellipsoid, Manifest::datum) moves by the EGM96 geoid's height at its centre.
+  struct VerticalShift {
+    bool applied = false;
+    double metres = 0;   ///< added to the store's heights (frames' hit heights include it)
+    double spreadM = 0;  ///< how far the geoid's height across the store strays from `metres`
+  };
+  const VerticalShift& verticalShift(size_t i) const { return shifts_[i]; }
+  /// "PATH: heights above the ellipsoid, placed on the geoid of BASE: -35.21 m (...)"; "" when none.
+  std::string describeShift(size_t i) const;
+
  private:
   std::vector<const clipmap::Store*> stores_;
   std::vector<Footprint> footprints_;
   std::vector<std::unique_ptr<RayCaster>> casters_;
+  geo::CameraPose storePose(size_t i, const geo::CameraPose& pose) const;  ///< the pose store i is cast from
+
+  std::vector<VerticalShift> shifts_;
   std::vector<size_t> order_;      ///< finest first
   std::vector<size_t> castOrder_;  ///< the base, then order_ without it
   size_t base_ = 0;

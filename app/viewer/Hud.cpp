@@ -162,6 +162,41 @@ std::optional<std::string> Hud::widget(const render::OptionSpec& s, const std::s
   return changed;
 }
 
+/// The colour layers drawn now, bottom first: a checkbox (on/off) and an opacity slider each,
+/// then the typed field of the option (another stack: names, order).
+std::optional<std::string> Hud::layerStack(ViewerModel& model, const render::OptionSpec& s) {
+  std::optional<std::string> changed;
+  const render::RayCaster* rc = model.caster();
+  if (rc && !rc->colorLayers().empty()) {
+    std::vector<render::LayerChoice> layers = rc->colorLayers();
+    for (size_t k = layers.size(); k-- > 0;) {  // the top layer first, as a layer panel lists them
+      render::LayerChoice& c = layers[k];
+      ImGui::PushID(int(k));
+      bool on = c.visible;
+      float opacity = float(c.opacity);
+      const bool toggled = ImGui::Checkbox("##on", &on);
+      ImGui::SameLine();
+      const bool slid = ImGui::SliderFloat(c.name.c_str(), &opacity, 0.f, 1.f, "%.2f");
+      if (ImGui::IsItemHovered()) {
+        const clipmap::Store* st = rc->colorStore(k);
+        ImGui::SetTooltip("%s: %lld x %lld texels, %.1f MiB on the GPU", c.name.c_str(),
+                          st ? (long long)st->manifest().width : 0LL, st ? (long long)st->manifest().height : 0LL,
+                          double(rc->colorGpuBytes(k)) / 1048576.0);
+      }
+      ImGui::PopID();
+      if (toggled || slid) {
+        c.visible = on;
+        c.opacity = std::clamp(double(opacity), 0.0, 1.0);
+        changed = render::formatLayers(layers);
+      }
+    }
+  } else {
+    ImGui::TextDisabled("no colour layer drawn (mode %s)", render::toString(model.options().mode));
+  }
+  if (auto typed = textField(s, model.option(s.name))) changed = typed;
+  return changed;
+}
+
 void Hud::options(ViewerModel& model) {
   const char* group = nullptr;
   bool open = false;
@@ -172,7 +207,8 @@ void Hud::options(ViewerModel& model) {
       open = ImGui::CollapsingHeader(group);  // closed at first: a small panel
     }
     if (!open) continue;
-    if (auto v = widget(s, model.option(s.name))) {
+    const bool isLayers = std::strcmp(s.name, "layers") == 0;
+    if (auto v = isLayers ? layerStack(model, s) : widget(s, model.option(s.name))) {
       try {
         model.setOption(s.name, *v);  // the options model's checks, as for the command line
         message.clear();

@@ -52,6 +52,7 @@ class Hud {
   void options(ViewerModel& model);
   std::optional<std::string> widget(const render::OptionSpec& s, const std::string& value);
   std::optional<std::string> textField(const render::OptionSpec& s, const std::string& value);
+  std::optional<std::string> layerStack(ViewerModel& model, const render::OptionSpec& s);
   void helpOverlay(const ViewerModel& model);
 
   std::vector<float> frameMs_ = std::vector<float>(120, 0.f);

@@ -19,12 +19,21 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-/// What a RayCaster fixes at construction: the colour layer (opened for the modes that show it)
-/// and the OCIO display transform (compiled into the shader). The rest is setOptions().
-bool needsNewCaster(const render::RenderOptions& a, const render::RenderOptions& b) {
+/// What a RayCaster fixes at construction: which colour layers it opened (for the modes that
+/// show them; their opacity and on/off are setOptions()'), in what order, and the OCIO display
+/// transform (compiled into the shader). `open`: the layers the caster has open now.
+bool needsNewCaster(const render::RenderOptions& a, const render::RenderOptions& b,
+                    const std::vector<render::LayerChoice>& open) {
   const render::DisplayOptions &da = a.display, &db = b.display;
-  return a.mode != b.mode || a.colorLayer != b.colorLayer || da.config != db.config || da.display != db.display ||
-         da.view != db.view || da.input != db.input;
+  if (a.mode != b.mode || da.config != db.config || da.display != db.display || da.view != db.view ||
+      da.input != db.input)
+    return true;
+  if (!render::needsColorLayer(b.mode) || b.layers == a.layers) return false;
+  if (b.layers.empty()) return true;  // back to the store's own stack
+  if (b.layers.size() != open.size()) return true;
+  for (size_t i = 0; i < open.size(); ++i)
+    if (b.layers[i].name != open[i].name) return true;
+  return false;
 }
 
 /// "unknown option 'NAME'; did you mean NEAREST?" among the options of `scope`.
@@ -89,7 +98,7 @@ void ViewerModel::setOption(std::string_view name, const std::string& value) {
 void ViewerModel::applyOptions(const render::RenderOptions& o, std::string_view changed) {
   if (stack_) {
     try {
-      if (needsNewCaster(ro_, o))
+      if (needsNewCaster(ro_, o, stack_->caster(0).colorLayers()))
         stack_ = std::make_unique<render::StoreStack>(stores(), o);  // the old one stays until this succeeds
       else
         stack_->setOptions(o);
@@ -107,7 +116,7 @@ void ViewerModel::applyOptions(const render::RenderOptions& o, std::string_view 
     return;
   }
   try {
-    if (needsNewCaster(ro_, o)) {
+    if (needsNewCaster(ro_, o, caster_->colorLayers())) {
       caster_ = std::make_unique<render::RayCaster>(store_, o);  // the old one stays until this succeeds
     } else {
       caster_->setOptions(o);  // a colour map that cannot be read throws here
