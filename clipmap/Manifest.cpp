@@ -90,7 +90,10 @@ std::string Manifest::serialize() const {
   o << "levels " << levels.size() << "\n";
   o << "height-range " << fmt(hMinM) << " " << fmt(hMaxM) << "\n";
   if (texel == Texel::F32) o << "vertical-datum " << geo::toString(datum) << "\n";
-  if (codec != Codec::Raw) o << "codec " << toString(codec) << "\n";
+  if (codec == Codec::Lerc)
+    o << "codec lerc " << fmt(codecMaxError) << "\n";
+  else if (codec != Codec::Raw)
+    o << "codec " << toString(codec) << "\n";
   for (size_t l = 0; l < levels.size(); ++l) {
     const LevelInfo& li = levels[l];
     o << "level " << l << " " << li.width << " " << li.height << " " << li.tilesX << " " << li.tilesY << " "
@@ -302,10 +305,15 @@ void parseHeader(Records& r, Manifest& m) {
     else if (f[0] != "geoid")
       throw r.fail("unknown vertical-datum " + quoted(f[0]) + " (geoid or ellipsoid)");
   }
-  if (r.peek("codec")) {
+  if (r.peek("codec lerc")) {
+    const auto& f = r.next("codec", 2);
+    m.codec = Codec::Lerc;
+    m.codecMaxError = r.real(f[1], "lerc max error");
+    if (!(m.codecMaxError >= 0) || m.codecMaxError > 1e6) throw r.fail("lerc max error " + quoted(f[1]) + " is not 0..1e6 m");
+  } else if (r.peek("codec")) {
     const auto& f = r.next("codec", 1);
     const std::optional<Codec> c = codecFromString(std::string(f[0]));
-    if (!c) throw r.fail("unknown codec " + quoted(f[0]) + " (raw or zstd)");
+    if (!c || *c == Codec::Lerc) throw r.fail("unknown codec " + quoted(f[0]) + " (raw, zstd or lerc MAXERR)");
     m.codec = *c;
   }
 }

@@ -47,6 +47,7 @@ struct Manifest {
   int version = kStoreFormatVersion;
   Texel texel = Texel::F32;  ///< a `texel` record only when not F32 (height stores are unchanged)
   Codec codec = Codec::Raw;  ///< a `codec` record only when not raw
+  double codecMaxError = 0;  ///< lerc: each sample within this many metres of what was built (`codec lerc E`)
   std::string source;
   geo::Crs crs;
   geo::GeoTransform transform;

@@ -100,11 +100,13 @@ class TileWriter {
   }
   /// Writes the tile at `off` (raw), or encoded at the end of its level file (`fileEnd`, kept
   /// under the writer's lock), recording where in `info`.
-  void submit(int fd, off_t off, std::vector<float> texels, TileInfo* info, const std::string* path, uint64_t* fileEnd) {
+  /// `encoded`: the tile already encoded (lerc, on the builder's thread); else encoded here.
+  void submit(int fd, off_t off, std::vector<float> texels, TileInfo* info, const std::string* path, uint64_t* fileEnd,
+              std::vector<char> encoded = {}) {
     std::unique_lock<std::mutex> lock(mu_);
     space_.wait(lock, [&] { return jobs_.size() < max_ || !error_.empty(); });
     if (!error_.empty()) throw Error(error_);
-    jobs_.push_back({fd, off, std::move(texels), info, path, fileEnd});
+    jobs_.push_back({fd, off, std::move(texels), info, path, fileEnd, std::move(encoded)});
     lock.unlock();
     cv_.notify_one();
   }
@@ -122,6 +124,7 @@ class TileWriter {
     TileInfo* info;
     const std::string* path;
     uint64_t* fileEnd;
+    std::vector<char> encoded;
   };
   void work() {
     for (;;) {
@@ -142,7 +145,7 @@ class TileWriter {
         if (codec_ == Codec::Raw) {
           writeAll(j.fd, j.texels.data(), bytes, j.off, *j.path);
         } else {
-          const std::vector<char> enc = encodeTile(codec_, j.texels.data(), bytes);
+          const std::vector<char> enc = j.encoded.empty() ? encodeTile(codec_, j.texels.data(), bytes) : std::move(j.encoded);
           uint64_t at = 0;
           {
             std::lock_guard<std::mutex> lock(mu_);
@@ -213,6 +216,7 @@ class Builder {
       levels_.push_back(std::move(lv));
     }
     m_.codec = opt.codec;
+    m_.codecMaxError = opt.codec == Codec::Lerc ? opt.maxError : 0;
     writer_ = std::make_unique<TileWriter>(2, 32, opt.codec);
   }
 
@@ -248,10 +252,43 @@ class Builder {
     st.rawBytes = uint64_t(st.tiles) * m_.tileBytes() + text.size();
     st.hMinM = m_.hMinM;
     st.hMaxM = m_.hMaxM;
+    st.maxErrorM = maxErrorM_;
     return st;
   }
 
  private:
+  /// Encodes a tile with lerc and replaces it by what decodes. Level 0 within the max error e of
+  /// the source (the largest error seen kept); a coarser level lifted by e before encoding, so
+  /// that each decoded sample is at least the max of its decoded children (retried lifted a
+  /// little more where float rounding left one below).
+  std::vector<char> lercTile(int l, std::vector<float>& tile) {
+    const size_t bytes = tile.size() * sizeof(float);
+    const double e = opt_.maxError;
+    std::vector<float> in(tile.size()), out(tile.size());
+    std::vector<char> scratch;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      const double lift = l == 0 ? 0.0 : e * (1.0 + 0.25 * attempt) + 1e-4 * attempt;
+      for (size_t i = 0; i < tile.size(); ++i) in[i] = std::isnan(tile[i]) ? tile[i] : float(double(tile[i]) + lift);
+      std::vector<char> enc = encodeTile(Codec::Lerc, in.data(), bytes, m_.tileW, m_.tileH, e);
+      if (!decodeTile(Codec::Lerc, enc.data(), enc.size(), out.data(), bytes, scratch))
+        throw fileError(src_.name(), "lerc cannot decode a tile it encoded");
+      bool bounds = true;
+      double err = 0;
+      for (size_t i = 0; i < tile.size(); ++i) {
+        if (std::isnan(tile[i]) != std::isnan(out[i])) throw fileError(src_.name(), "lerc lost a tile's nodata mask");
+        if (std::isnan(tile[i])) continue;
+        err = std::max(err, std::abs(double(out[i]) - double(tile[i])));
+        bounds = bounds && out[i] >= tile[i];
+      }
+      if (l == 0 || bounds) {
+        if (l == 0) maxErrorM_ = std::max(maxErrorM_, err);
+        tile = out;
+        return enc;
+      }
+    }
+    throw fileError(src_.name(), "lerc cannot keep a coarser level above its children; build with a smaller max error");
+  }
+
   void emitBand(int l) {
     Level& lv = levels_[size_t(l)];
     const int ty = lv.nextTileRow;
@@ -277,11 +314,28 @@ class Builder {
           std::fill(dst, dst + m_.tileW, nan);
         }
       }
+      std::vector<char> encoded;
+      if (m_.codec == Codec::Lerc) {
+        // Lossy: what readers will decode replaces the tile here and in the band, so the tile's
+        // range and the parent level come from it.
+        encoded = lercTile(l, tile);
+        mn = std::numeric_limits<float>::infinity();
+        mx = -mn;
+        for (int64_t r = 0; r < rows; ++r) {
+          const float* t = tile.data() + r * m_.tileW;
+          std::copy_n(t, cols, lv.band.data() + r * lv.info.width + col0);
+          for (int64_t c = 0; c < cols; ++c)
+            if (!std::isnan(t[c])) {
+              mn = std::min(mn, t[c]);
+              mx = std::max(mx, t[c]);
+            }
+        }
+      }
       TileInfo& ti = m_.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
       ti.minM = mn <= mx ? mn : nan;
       ti.maxM = mn <= mx ? mx : nan;
       const off_t off = off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * m_.tileBytes());
-      writer_->submit(lv.fd.get(), off, std::move(tile), &ti, &lv.path, &lv.fileEnd);
+      writer_->submit(lv.fd.get(), off, std::move(tile), &ti, &lv.path, &lv.fileEnd, std::move(encoded));
     }
     if (size_t(l) + 1 < levels_.size()) {
       Level& up = levels_[size_t(l) + 1];
@@ -301,6 +355,7 @@ class Builder {
   const BuildOptions& opt_;
   Manifest m_;
   std::vector<Level> levels_;
+  double maxErrorM_ = 0;  ///< lerc: level 0's largest error so far
   std::unique_ptr<TileWriter> writer_;  // declared last: joined before the level files close
 };
 

@@ -22,6 +22,10 @@ struct BuildOptions {
   /// Each tile encoded (`--codec`): raw float32 at its index, or zstd of its byte planes at the
   /// end of its level file (Codec.h), decoded by the loader's workers.
   Codec codec = Codec::Raw;
+  /// lerc: each level-0 sample within this many metres of the source's (0: lossless). Coarser
+  /// levels are the max of their decoded children lifted by up to 2x this, so every level still
+  /// bounds the levels below it (the max-pyramid walk stays conservative).
+  double maxError = 0;
   bool force = false;  ///< replace an existing store at the destination
   /// What the heights are measured from (`--vertical`); unset: what the source says.
   std::optional<geo::HeightDatum> heightDatum;
@@ -41,6 +45,7 @@ struct BuildStats {
   uint64_t bytes = 0;     ///< on disk
   uint64_t rawBytes = 0;  ///< what the tiles and manifest take raw (bytes / rawBytes: the codec's ratio)
   double hMinM = 0, hMaxM = 0;
+  double maxErrorM = 0;  ///< lerc: the largest |decoded - source| over level 0 (measured)
 };
 
 /// Throws tc::Error naming the file for bad input or I/O failure; leaves nothing at outDir then.

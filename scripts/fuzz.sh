@@ -20,7 +20,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-ALL=(manifest tile cpt flight sidecar script goto)
+ALL=(manifest tile cpt flight sidecar script goto codec)
 runs=10000000 short=0 jobs=1 bin="" maxtime="" targets=()
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -13,6 +13,7 @@
 #include "clipmap/PyramidBuilder.h"
 #include "clipmap/SyntheticGlobal.h"
 #include "geo/Error.h"
+#include "geo/Number.h"
 #include "layers/SyntheticSource.h"
 
 namespace tc::cli {
@@ -26,8 +27,9 @@ const std::vector<OptionDecl>& buildHeightOptions() {
   static const std::vector<OptionDecl> options = {
       {"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
       {"--tile-size", "N", "samples", "512", "tile side"},
-      {"--codec", "raw|zstd", "", "raw",
-       "each tile as raw float32, or zstd-compressed (lossless; docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
+      {"--codec", "raw|zstd|lerc[:MAXERR]", "", "raw",
+       "each tile as raw float32, zstd-compressed (lossless), or LERC within MAXERR metres of the source (default "
+       "0.01; 0: lossless) (docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
       {"--vertical", "geoid|ellipsoid", "", "",
        "what the heights are measured from (default: what the file's CRS says: a 3D CRS such as EPSG:4979 the "
        "ellipsoid, else the geoid)"},
@@ -54,9 +56,22 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
   clipmap::BuildOptions bo;
   bo.tileSize = a.integer("--tile-size", 512, 16, 8192, "samples");
   if (const auto c = a.get("--codec")) {
-    const std::optional<clipmap::Codec> codec = clipmap::codecFromString(*c);
-    if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw or zstd)");
+    const size_t colon = c->find(':');
+    const std::optional<clipmap::Codec> codec = clipmap::codecFromString(c->substr(0, colon));
+    if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw, zstd or lerc[:MAXERR])");
     bo.codec = *codec;
+    if (*codec == clipmap::Codec::Lerc) {
+      bo.maxError = 0.01;
+      if (colon != std::string::npos) {
+        const std::optional<double> v = geo::parseFinite(c->substr(colon + 1));
+        const double e = v.value_or(-1);
+        if (!(e >= 0) || e > 1000)
+          throw Error("--codec: '" + printable(*c) + "': MAXERR is metres, 0..1000 (0: lossless)");
+        bo.maxError = e;
+      }
+    } else if (colon != std::string::npos) {
+      throw Error("--codec: '" + printable(*c) + "': only lerc takes a MAXERR");
+    }
   }
   if (const auto v = a.get("--vertical")) {
     if (*v != "geoid" && *v != "ellipsoid")
@@ -87,6 +102,10 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
     if (bo.codec != clipmap::Codec::Raw)
       std::printf("  (%s tiles: %.1f MiB raw, %.2fx smaller)\n", clipmap::toString(bo.codec),
                   double(st.rawBytes) / 1048576.0, double(st.rawBytes) / double(std::max<uint64_t>(st.bytes, 1)));
+    if (bo.codec == clipmap::Codec::Lerc)
+      std::printf("  (lerc: level 0 within %.6g m of the source, %.6g m at most measured; coarser levels lifted to bound "
+                  "it)\n",
+                  bo.maxError, st.maxErrorM);
     if (const std::string note = source.heightNote(); !note.empty()) std::printf("  (%s)\n", note.c_str());
     std::printf("  (heights above the %s%s)\n",
                 bo.heightDatum.value_or(source.heightDatum()) == geo::HeightDatum::Ellipsoid ? "WGS 84 ellipsoid"

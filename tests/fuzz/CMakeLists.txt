@@ -4,7 +4,7 @@
 #    run each corpus file through them (gcc, no libFuzzer needed).
 #  - -DTC_FUZZ=ON with clang++ (scripts/fuzz.sh): one libFuzzer binary per target,
 #    -fsanitize=fuzzer,address,undefined (the whole tree is built with the sanitizers then).
-set(TC_FUZZ_TARGETS manifest tile cpt flight sidecar script goto)
+set(TC_FUZZ_TARGETS manifest tile cpt flight sidecar script goto codec)
 # What each target links (its reader's library).
 set(TC_FUZZ_LIBS_manifest tc_clipmap)
 set(TC_FUZZ_LIBS_tile tc_clipmap)
@@ -21,6 +21,7 @@ set(TC_FUZZ_LIBS_script tc_bench)
 set(TC_FUZZ_SOURCES_script ${PROJECT_SOURCE_DIR}/app/viewer/ViewerModel.cpp ${PROJECT_SOURCE_DIR}/app/viewer/Script.cpp
                            NoImageFiles.cpp)
 set(TC_FUZZ_LIBS_goto tc_geo)
+set(TC_FUZZ_LIBS_codec tc_clipmap)
 
 add_library(tc_fuzz_support STATIC FuzzStore.cpp)
 tc_target_defaults(tc_fuzz_support)
