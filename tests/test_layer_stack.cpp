@@ -14,6 +14,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
 #include "app/render/RenderOptions.h"
+#include "app/render/StoreStack.h"
 #include "clipmap/Store.h"
 #include "geo/Error.h"
 #include "tests/TestSupport.h"
@@ -156,4 +157,34 @@ TEST_F(LayerStack, OpacityChangesKeepTheLayersOpen) {
   EXPECT_EQ(synthOnly, renderWith("synth")[0].rgba);
   EXPECT_GT(caster.colorGpuBytes(0), 0u);
   EXPECT_GT(caster.colorGpuBytes(1), caster.colorGpuBytes(0));  // Blue Marble has 4x the texels
+}
+
+TEST_F(LayerStack, StoresCastTogetherEachDrawTheLayersTheyHave) {
+  // ETOPO5 (bluemarble, synth) with Olinda (landsat): one stack names layers of both; each
+  // store draws its own, a store with none of them its colour map.
+  render::EglContext ctx;
+  const clipmap::Store world = clipmap::Store::open(store());
+  const clipmap::Store olinda = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
+  render::RenderOptions ro;
+  ro.mode = render::ViewMode::Textured;
+  ro.width = 64;
+  ro.height = 48;
+  ro.layers = render::parseLayers("bluemarble,landsat:0.5");
+  render::StoreStack stack({&world, &olinda}, ro);
+  ASSERT_EQ(stack.caster(0).colorLayers().size(), 1u);
+  EXPECT_EQ(stack.caster(0).colorLayers()[0].name, "bluemarble");
+  ASSERT_EQ(stack.caster(1).colorLayers().size(), 1u);
+  EXPECT_EQ(stack.caster(1).colorLayers()[0].opacity, 0.5);
+  ro.layers = render::parseLayers("synth");
+  render::StoreStack synthOnly({&world, &olinda}, ro);
+  EXPECT_TRUE(synthOnly.caster(1).colorLayers().empty());
+  EXPECT_EQ(synthOnly.caster(1).options().mode, render::ViewMode::Colormap);
+  ro.layers = render::parseLayers("bluemarble,nope");
+  try {
+    render::StoreStack bad({&world, &olinda}, ro);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--layers: 'nope' is not a colour layer of any of the 2 stores"), std::string::npos)
+        << e.what();
+  }
 }

@@ -264,6 +264,35 @@ void validateFor(const RenderOptions& o, const std::string& storePath) {
                 " has no colour layer (add one: terracast build --color IMG -o STORE)");
 }
 
+void validateForStores(const RenderOptions& o, const std::vector<std::string>& storePaths) {
+  if (storePaths.size() == 1) return validateFor(o, storePaths[0]);
+  validate(o);
+  std::vector<std::string> all;
+  for (const std::string& p : storePaths)
+    for (const std::string& n : clipmap::listColorLayers(p))
+      if (std::find(all.begin(), all.end(), n) == all.end()) all.push_back(n);
+  std::string list;
+  for (const std::string& l : all) list += (list.empty() ? "" : ", ") + l;
+  for (const LayerChoice& c : o.layers)
+    if (std::find(all.begin(), all.end(), c.name) == all.end())
+      throw Error("--layers: '" + c.name + "' is not a colour layer of any of the " + std::to_string(storePaths.size()) +
+                  " stores" + (all.empty() ? " (they have none)" : " (they have " + list + ")"));
+  if (needsColorLayer(o.mode) && all.empty())
+    throw Error("--mode " + std::string(toString(o.mode)) +
+                ": none of the stores has a colour layer (add one: terracast build --color IMG -o STORE)");
+}
+
+RenderOptions optionsForStore(const RenderOptions& o, const std::string& storePath) {
+  RenderOptions r = o;
+  if (!needsColorLayer(o.mode)) return r;
+  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
+  r.layers.clear();
+  for (const LayerChoice& c : o.layers)
+    if (std::find(names.begin(), names.end(), c.name) != names.end()) r.layers.push_back(c);
+  if (names.empty() || (!o.layers.empty() && r.layers.empty())) r.mode = ViewMode::Colormap;
+  return r;
+}
+
 LodMode parseLodMode(const std::string& s) {
   const int i = indexOf(kLodNames, s);
   if (i < 0) throw bad(*findOption("lod"), s);

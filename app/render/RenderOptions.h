@@ -152,6 +152,12 @@ void validateFor(const RenderOptions& o, const std::string& storePath);
 /// store, coarsest at the bottom (the finest kMaxDrawnLayers where it has more), opaque.
 /// Throws tc::Error for a name the store lacks or more than kMaxDrawnLayers layers.
 std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string& storePath);
+/// validateFor for stores cast together (a StoreStack): each named layer in one of them at
+/// least, and some colour layer among them for a mode that needs one.
+void validateForStores(const RenderOptions& o, const std::vector<std::string>& storePaths);
+/// The options store `storePath` is cast with among others: the named layers it has (the rest
+/// are other stores'); a mode that drapes colour on a store with none of them is its colour map.
+RenderOptions optionsForStore(const RenderOptions& o, const std::string& storePath);
 /// Sets one option by name; unknown names and bad values throw one-line tc::Errors.
 void setOption(RenderOptions& o, std::string_view name, const std::string& value);
 /// The canonical text of an option's current value (what `apply` reads back identically).

@@ -88,11 +88,15 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
                                                  : std::string("--earth flat; give --earth auto")) +
                 ")");
   }
+  {
+    std::vector<std::string> paths;
+    for (const clipmap::Store* st : stores_) paths.push_back(st->path());
+    validateForStores(opt_, paths);
+  }
   casters_.resize(stores_.size());
   for (size_t k = 0; k < order_.size(); ++k) {
     const size_t i = order_[k];
-    validateFor(opt_, stores_[i]->path());
-    casters_[i] = std::make_unique<RayCaster>(*stores_[i], opt_);
+    casters_[i] = std::make_unique<RayCaster>(*stores_[i], optionsForStore(opt_, stores_[i]->path()));
     std::vector<Footprint> finer;
     for (size_t m = 0; m < k; ++m)
       if (overlaps(footprints_[order_[m]], footprints_[i])) finer.push_back(footprints_[order_[m]]);
@@ -102,7 +106,7 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
 }
 
 void StoreStack::setOptions(const RenderOptions& o) {
-  for (auto& c : casters_) c->setOptions(o);
+  for (size_t i = 0; i < casters_.size(); ++i) casters_[i]->setOptions(optionsForStore(o, stores_[i]->path()));
   opt_ = o;
 }
 

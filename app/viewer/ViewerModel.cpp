@@ -30,9 +30,11 @@ bool needsNewCaster(const render::RenderOptions& a, const render::RenderOptions&
     return true;
   if (!render::needsColorLayer(b.mode) || b.layers == a.layers) return false;
   if (b.layers.empty()) return true;  // back to the store's own stack
-  if (b.layers.size() != open.size()) return true;
-  for (size_t i = 0; i < open.size(); ++i)
-    if (b.layers[i].name != open[i].name) return true;
+  // The same names in the same order as the stack open (named before, or the store's own).
+  const std::vector<render::LayerChoice>& was = a.layers.empty() ? open : a.layers;
+  if (b.layers.size() != was.size()) return true;
+  for (size_t i = 0; i < was.size(); ++i)
+    if (b.layers[i].name != was[i].name) return true;
   return false;
 }
 
@@ -48,16 +50,20 @@ ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions opti
                          std::vector<const clipmap::Store*> more)
     : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)), more_(std::move(more)) {
   ro_.streaming = true;
-  for (const clipmap::Store* s : stores()) {
-    render::validateFor(ro_, s->path());
-    footprints_.push_back(render::footprintOf(*s));
-  }
+  render::validateForStores(ro_, storePaths());
+  for (const clipmap::Store* s : stores()) footprints_.push_back(render::footprintOf(*s));
 }
 
 std::vector<const clipmap::Store*> ViewerModel::stores() const {
   std::vector<const clipmap::Store*> all{&store_};
   all.insert(all.end(), more_.begin(), more_.end());
   return all;
+}
+
+std::vector<std::string> ViewerModel::storePaths() const {
+  std::vector<std::string> p;
+  for (const clipmap::Store* s : stores()) p.push_back(s->path());
+  return p;
 }
 
 const clipmap::Store& ViewerModel::groundStore(const geo::LatLon& ll) const {
@@ -90,8 +96,7 @@ void ViewerModel::setOption(std::string_view name, const std::string& value) {
     throw Error(std::string("--") + s->name + ": not settable in the viewer (give it on the command line)");
   render::RenderOptions o = ro_;
   s->apply(o, value);  // the options model's one-line error for a bad value
-  for (const clipmap::Store* st : stores())
-    render::validateFor(o, st->path());  // a colour layer the store lacks is refused now, not at the next mode
+  render::validateForStores(o, storePaths());  // a colour layer no store has is refused now, not at the next mode
   applyOptions(o, s->name);
 }
 

@@ -49,6 +49,7 @@ class ViewerModel {
   render::StoreStack* stack() { return stack_.get(); }
   /// Every store shown: `store` first.
   std::vector<const clipmap::Store*> stores() const;
+  std::vector<std::string> storePaths() const;  ///< stores()' paths
 
   const clipmap::Store& store() const { return store_; }
   const geo::Georef& georef() const { return georef_; }
