@@ -1,6 +1,6 @@
 // `terracast bench shading NAME=STORE ...`: the cost of what a hit pixel shows (issue 4): plain
-// (colour map, no hillshade), colour-mapped (hillshaded), textured (the store's first colour
-// layer, trilinear, hillshaded) and split, interleaved round by round, at each size; the baseline
+// (colour map, no hillshade), colour-mapped (hillshaded), textured (the store's colour
+// layers, trilinear, hillshaded) and split, interleaved round by round, at each size; the baseline
 // is the colour-mapped row of the same view and size.
 #include <cstdio>
 
@@ -79,7 +79,7 @@ int runBenchShading(const cli::Args& a) {
 
 cli::CommandDecl benchShadingCommand() {
   return {"shading",
-          "what a hit pixel shows per view: plain, colour-mapped, textured, split (the store's first colour layer)",
+          "what a hit pixel shows per view: plain, colour-mapped, textured, split (the store's colour layers)",
           "NAME=STORE",
           "stores by name (the name picks the camera set: etopo5, marble, srtm3, olinda)",
           1,
