@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation check (issue 10): small mutations of the production code that the test suite must
 # notice (1-15 from an outside audit, where all but 4 survived every test; 16-17 more of the same
-# kind). Applies them one at a time to a scratch copy of the tree (the checkout's tracked and
+# kind; 18-21 the layer stack's mix, LERC's conservative levels and the vertical datum's sign). Applies them one at a time to a scratch copy of the tree (the checkout's tracked and
 # untracked, not ignored, files; the checkout itself is never touched), rebuilds only the targets
 # the relevant tests need, runs those tests and expects at least one to FAIL (KILLED). A mutation
 # whose pattern no longer matches is reported as PATTERN NOT FOUND and fails the script, like a
@@ -64,6 +64,14 @@ mutant 16 shaders/lod.glsl '0,/vec3 k = vec3(floor(p.xy), p.z);/s//vec3 k = p;/'
   "test_golden" '^test_golden$' "GPU lodOptimal (l_opt view): kappa not floored"
 mutant 17 shaders/tiles.glsl 's|return int(texelFetch(u_tileMap, a / u_heightLayer.tile, 0).r);|return 0;|' \
   "test_streaming" '^test_streaming$' "shader ignores the tile map (l_low = 0 everywhere)"
+mutant 18 shaders/colorlayer.glsl 's|base = mix(base, c.rgb, clamp(w \* c.a, 0.0, 1.0));|base = mix(base, c.rgb, clamp(c.a, 0.0, 1.0));|' \
+  "test_layer_stack terracast" '^test_layer_stack$' "a colour layer's opacity ignored"
+mutant 19 shaders/colorlayer.glsl 's|base = mix(base, c.rgb, clamp(w \* c.a, 0.0, 1.0));|base = pow(mix(sqrt(base), sqrt(c.rgb), clamp(w * c.a, 0.0, 1.0)), vec3(2.0));|' \
+  "test_layer_stack terracast" '^test_layer_stack$' "the layer stack mixes gamma-encoded colour (an opaque layer unchanged), not linear light"
+mutant 20 clipmap/PyramidBuilder.cpp 's|const double lift = l == 0 ? 0.0 : e \* (1.0 + 0.25 \* attempt) + 1e-4 \* attempt;|const double lift = 0.0;|' \
+  "test_codec" '^test_codec$' "lossy LERC parents not lifted: a coarser level may dip below its children"
+mutant 21 app/render/StoreStack.cpp 's|const double sign = d == geo::HeightDatum::Ellipsoid ? -1.0 : 1.0;|const double sign = 1.0;|' \
+  "test_vertical_datum" '^test_vertical_datum$' "ellipsoidal heights moved up by N instead of down"
 
 selected=("$@")
 wanted() {
