@@ -67,12 +67,10 @@ int runInfo(const Args& a) {
     for (const clipmap::LevelInfo& li : m.levels) raw += uint64_t(li.tilesX) * uint64_t(li.tilesY) * m.tileBytes();
     std::printf("codec         %s, %.2fx smaller than raw tiles (%.1f MiB)\n", clipmap::toString(m.codec),
                 double(raw) / double(std::max<uint64_t>(store.bytesOnDisk(), 1)), double(raw) / 1048576.0);
-    if (m.codec == clipmap::Codec::Lerc)
-      std::printf("              %s\n", m.codecMaxError == 0
-                                            ? "lossless"
-                                            : ("level 0 within " + std::to_string(m.codecMaxError) +
-                                               " m of the source; coarser levels lifted by up to twice that a level")
-                                                  .c_str());
+    if (m.codec == clipmap::Codec::Lerc && m.codecMaxError == 0) std::printf("              lossless\n");
+    if (m.codec == clipmap::Codec::Lerc && m.codecMaxError > 0)
+      std::printf("              level 0 within %g m of the source; coarser levels lifted by up to twice that a level\n",
+                  m.codecMaxError);
   }
   for (const std::string& name : clipmap::listColorLayers(store.path())) {
     const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name), clipmap::Texel::Rgba8Srgb);

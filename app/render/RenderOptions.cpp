@@ -226,17 +226,24 @@ std::string formatLayers(const std::vector<LayerChoice>& layers) {
   return s;
 }
 
-std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string& storePath) {
-  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
+namespace {
+
+/// Every layer --layers names is one of `names` (the store's own), or one error listing them.
+void checkLayerNames(const RenderOptions& o, const std::string& storePath, const std::vector<std::string>& names) {
   std::string list;
   for (const std::string& l : names) list += (list.empty() ? "" : ", ") + l;
-  if (!o.layers.empty()) {
-    for (const LayerChoice& c : o.layers)
-      if (std::find(names.begin(), names.end(), c.name) == names.end())
-        throw Error("--layers: '" + c.name + "' is not a colour layer of " + storePath +
-                    (names.empty() ? " (it has none)" : " (it has " + list + ")"));
-    return o.layers;
-  }
+  for (const LayerChoice& c : o.layers)
+    if (std::find(names.begin(), names.end(), c.name) == names.end())
+      throw Error("--layers: '" + c.name + "' is not a colour layer of " + storePath +
+                  (names.empty() ? " (it has none)" : " (it has " + list + ")"));
+}
+
+}  // namespace
+
+std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string& storePath) {
+  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
+  checkLayerNames(o, storePath, names);
+  if (!o.layers.empty()) return o.layers;
   // Every layer, coarsest at the bottom: by the ground size of a texel (the layers share the
   // heights' CRS, so their grid steps compare), then by name.
   std::vector<std::pair<double, std::string>> bySize;
@@ -258,8 +265,11 @@ std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string
 
 void validateFor(const RenderOptions& o, const std::string& storePath) {
   validate(o);
-  const std::vector<LayerChoice> layers = resolveLayers(o, storePath);
-  if (needsColorLayer(o.mode) && layers.empty())
+  // Names only: the default stack is every layer, so it is empty exactly when the store has none,
+  // and no layer's manifest needs opening to say so.
+  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
+  checkLayerNames(o, storePath, names);
+  if (needsColorLayer(o.mode) && names.empty())
     throw Error("--mode " + std::string(toString(o.mode)) + ": " + storePath +
                 " has no colour layer (add one: terracast build --color IMG -o STORE)");
 }
@@ -283,9 +293,12 @@ void validateForStores(const RenderOptions& o, const std::vector<std::string>& s
 }
 
 RenderOptions optionsForStore(const RenderOptions& o, const std::string& storePath) {
+  return optionsForStore(o, clipmap::listColorLayers(storePath));
+}
+
+RenderOptions optionsForStore(const RenderOptions& o, const std::vector<std::string>& names) {
   RenderOptions r = o;
   if (!needsColorLayer(o.mode)) return r;
-  const std::vector<std::string> names = clipmap::listColorLayers(storePath);
   r.layers.clear();
   for (const LayerChoice& c : o.layers)
     if (std::find(names.begin(), names.end(), c.name) != names.end()) r.layers.push_back(c);

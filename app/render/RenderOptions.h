@@ -158,6 +158,8 @@ void validateForStores(const RenderOptions& o, const std::vector<std::string>& s
 /// The options store `storePath` is cast with among others: the named layers it has (the rest
 /// are other stores'); a mode that drapes colour on a store with none of them is its colour map.
 RenderOptions optionsForStore(const RenderOptions& o, const std::string& storePath);
+/// The same from the store's colour layer names (clipmap::listColorLayers), read once by the caller.
+RenderOptions optionsForStore(const RenderOptions& o, const std::vector<std::string>& layerNames);
 /// Sets one option by name; unknown names and bad values throw one-line tc::Errors.
 void setOption(RenderOptions& o, std::string_view name, const std::string& value);
 /// The canonical text of an option's current value (what `apply` reads back identically).

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/render/ShaderProgram.h"
+#include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
 #include "geo/Globe.h"
 #include "geo/Proj.h"
@@ -90,13 +91,16 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
   }
   {
     std::vector<std::string> paths;
-    for (const clipmap::Store* st : stores_) paths.push_back(st->path());
+    for (const clipmap::Store* st : stores_) {
+      paths.push_back(st->path());
+      layerNames_.push_back(clipmap::listColorLayers(st->path()));
+    }
     validateForStores(opt_, paths);
   }
   casters_.resize(stores_.size());
   for (size_t k = 0; k < order_.size(); ++k) {
     const size_t i = order_[k];
-    casters_[i] = std::make_unique<RayCaster>(*stores_[i], optionsForStore(opt_, stores_[i]->path()));
+    casters_[i] = std::make_unique<RayCaster>(*stores_[i], optionsForStore(opt_, layerNames_[i]));
     std::vector<Footprint> finer;
     for (size_t m = 0; m < k; ++m)
       if (overlaps(footprints_[order_[m]], footprints_[i])) finer.push_back(footprints_[order_[m]]);
@@ -106,7 +110,7 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
 }
 
 void StoreStack::setOptions(const RenderOptions& o) {
-  for (size_t i = 0; i < casters_.size(); ++i) casters_[i]->setOptions(optionsForStore(o, stores_[i]->path()));
+  for (size_t i = 0; i < casters_.size(); ++i) casters_[i]->setOptions(optionsForStore(o, layerNames_[i]));
   opt_ = o;
 }
 

@@ -78,6 +78,7 @@ class StoreStack {
  private:
   std::vector<const clipmap::Store*> stores_;
   std::vector<Footprint> footprints_;
+  std::vector<std::vector<std::string>> layerNames_;  ///< each store's colour layers, listed once (setOptions runs per slider move)
   std::vector<std::unique_ptr<RayCaster>> casters_;
   geo::CameraPose storePose(size_t i, const geo::CameraPose& pose) const;  ///< the pose store i is cast from
 
