@@ -23,6 +23,13 @@ if(TC_SANITIZE)
   target_compile_options(tc_imgui PRIVATE -fno-sanitize=undefined)
 endif()
 
+# Plots (Pareto scatter of frame time against error) drawn on the CPU with Dear ImGui's font atlas
+# for text (no GL, no ImGui context) and written as PNG: no tc_render, so plotting tools and tests
+# need no GPU stack.
+add_library(tc_plot STATIC cli/ParetoPlot.cpp)
+tc_target_defaults(tc_plot)
+target_link_libraries(tc_plot PUBLIC tc_geo PRIVATE PkgConfig::OIIO PkgConfig::IMGUI)
+
 # The version (git describe), regenerated each build, rewritten only when it changes.
 add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h
                   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBASE=${PROJECT_VERSION}
@@ -31,7 +38,7 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
 # The commands that need no GDAL, OpenImageIO or GLFW: bench (flights; views, shading, refine)
 # and the synthetic builder, with their camera sets read from assets/bench/ at run time.
 add_library(tc_bench STATIC cli/Args.cpp cli/BenchCommand.cpp cli/BuildSynthetic.cpp bench/BenchViewSet.cpp
-                            bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchLayers.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp
+                            bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchLayers.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp bench/BenchSweep.cpp
                             bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp)
 tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -46,7 +53,7 @@ add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tc_cli PUBLIC tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+target_link_libraries(tc_cli PUBLIC tc_plot tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
 
 add_executable(terracast cli/main.cpp)
 tc_target_defaults(terracast)

@@ -22,6 +22,7 @@
 #define TC_REFINE_NONE 0
 #define TC_REFINE_LINEAR 1
 #define TC_REFINE_BICUBIC 2
+#define TC_REFINE_AUTO 3  // from --max-error, per hit: linear where the cell covers more than it, else none
 
 // layers::ColorModel: the space a colour table is interpolated in.
 #define TC_CMAP_LINEAR_RGB 0

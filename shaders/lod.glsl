@@ -35,22 +35,46 @@ int lodOptimal(vec3 p) {
 // corner's plus a constant per axis (u_camStepX/Y/Z), so one full projection is enough.
 float lodThreshold(int l) { return u_lodThreshold4[l >> 2][l & 3]; }
 
-// The test on a box corner and its three neighbours in camera space (right, up, forward).
-bool descentFromCorners(vec3 ca, vec3 cb, vec3 cc, vec3 cf, int l) {
-  if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return true;  // l_opt = 0 (behind the camera)
+// The largest projected face of a box corner and its three neighbours in camera space (right,
+// up, forward), in normalised screen units [0,1]^2; BIG when a corner is at or behind the
+// camera plane (l_opt = 0 there).
+float faceArea(vec3 ca, vec3 cb, vec3 cc, vec3 cf) {
+  if (min(min(ca.z, cb.z), min(cc.z, cf.z)) <= 1e-6) return BIG;
   vec2 a = ca.xy / (ca.z * u_tanHalf), b = cb.xy / (cb.z * u_tanHalf);
   vec2 c = cc.xy / (cc.z * u_tanHalf), f = cf.xy / (cf.z * u_tanHalf);
   // Screen [0,1]^2 is half of these normalised-device units per axis: areas scale by 1/4.
   vec2 pp = b - a, q = c - a, r = f - a;
-  float A = 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
-  return A > lodThreshold(l);
+  return 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
 }
 
-bool lodAllowsDescent(vec3 p, int l) {
-  if (u_lodMode == TC_LOD_EXACT) return true;
+// The test on a box corner and its three neighbours in camera space.
+bool descentFromCorners(vec3 ca, vec3 cb, vec3 cc, vec3 cf, int l) { return faceArea(ca, cb, cc, cf) > lodThreshold(l); }
+
+// faceArea of the level-0 box corner under p (grid point relative to u_camBase).
+float faceAreaAt(vec3 p) {
   vec3 k = vec3(floor(p.xy), p.z);
   vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
                   k.z - u_camFrac.z);
   vec3 ca = vec3(dot(rel, u_right), dot(rel, u_up), dot(rel, u_fwd));
-  return descentFromCorners(ca, ca + u_camStepX, ca + u_camStepY, ca + u_camStepZ, l);
+  return faceArea(ca, ca + u_camStepX, ca + u_camStepY, ca + u_camStepZ);
+}
+
+bool lodAllowsDescent(vec3 p, int l) { return u_lodMode == TC_LOD_EXACT || faceAreaAt(p) > lodThreshold(l); }
+
+// --refine auto and automatic bicubic steps at a hit on level-l cell at p: the method and the
+// steps (refine.glsl). Auto: linear where the level-l cell covers more than --max-error pixels
+// (its level-0 face area times 4^l above u_refineArea, the LOD rule's measure), none elsewhere.
+// Steps 0: the cell's size on screen over max(--max-error, 0.25) px, 2..64 (autoRefineSteps).
+void refineChoice(vec3 p, int l, out int method, out int steps) {
+  method = u_refine;
+  steps = u_refineSteps;
+  if (method != TC_REFINE_AUTO && (method != TC_REFINE_BICUBIC || steps > 0)) return;
+  float a = faceAreaAt(p);
+  float cellArea = a >= BIG ? BIG : a * float(1 << (2 * l));
+  if (method == TC_REFINE_AUTO) method = cellArea > u_refineArea ? TC_REFINE_LINEAR : TC_REFINE_NONE;
+  if (steps <= 0) {
+    float px = a >= BIG ? 1e6 : sqrt(cellArea * float(u_imageSize.x) * float(u_imageSize.y));
+    float n = ceil(px / max(u_maxErrorPx, 0.25));
+    steps = n >= 64.0 ? 64 : max(int(n), 2);
+  }
 }

@@ -79,6 +79,8 @@ layout(std140, binding = 0) uniform Params {
   bool u_shade;        // hillshade on (else flat albedo)
   int u_wrapCols;      // columns of one turn around the globe on a height grid spanning 360 degrees
                        // of longitude (rays go on across its west and east edges), else 0
+  float u_maxErrorPx;  // --max-error: refine auto refines hit cells larger on screen; auto steps
+  float u_refineArea;  // u_maxErrorPx^2 / (W H), against lod.glsl's projected face area
   // The globe (globe.glsl): the camera's axes in ECEF (its position is the Globe buffer's, in
   // double); u_globe 0 = the flat local frame.
   vec3 u_globeRight;

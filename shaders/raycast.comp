@@ -18,7 +18,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 vec3 display(vec3 linear) { return clamp(OCIODisplay(vec4(linear, 1.0)).rgb, 0.0, 1.0); }
 
 layout(rgba32f, binding = 0) writeonly uniform image2D o_hit;   // col, row (rel.), height m, t
-layout(rgba32f, binding = 1) writeonly uniform image2D o_info;  // level, steps, hit, tile-map reads
+layout(rgba32f, binding = 1) writeonly uniform image2D o_info;  // level, steps, hit, other texel reads (traversal.glsl's lowFetches)
 layout(rgba8, binding = 2) writeonly uniform image2D o_color;   // sRGB
 
 void main() {

@@ -3,7 +3,7 @@
 // linear = the ray against the line between two bilinear samples half a cell before and after
 // the hit; bicubic = a Hermite patch per cell (corner heights the min of four cells, one-sided
 // differences as corner tangents shared by the patches that meet there, zero twist), clamped into
-// the cell's box, marched in u_refineSteps fixed steps. No crossing: the walk goes on.
+// the cell's box, marched in nSteps fixed steps (--refine-steps, or lod.glsl's refineChoice). No crossing: the walk goes on.
 
 // Height of level-l cell c for refinement; false outside the grid, for nodata, not resident.
 bool refineHeight(int l, ivec2 c, out float h) {
@@ -100,15 +100,15 @@ float patchAt(Patch P, vec2 st) {
   return z;
 }
 
-bool refineBicubic(vec3 o, vec3 d, int l, ivec2 c, float h, float te, float tb, vec2 boxZ, out float tr) {
+bool refineBicubic(vec3 o, vec3 d, int l, ivec2 c, float h, float te, float tb, vec2 boxZ, int nSteps, out float tr) {
   Patch P = makePatch(l, c, h);
   tr = te;
   vec2 st = clamp(inCell(l, c, o.xy + te * d.xy), 0.0, 1.0);
   float fp = clamp(o.z + te * d.z, boxZ.x, boxZ.y) - clamp(patchAt(P, st), boxZ.x, h);
   if (fp <= 0.0) return true;
   float tp = te;
-  for (int k = 1; k <= u_refineSteps; ++k) {
-    float tk = te + (tb - te) * float(k) / float(u_refineSteps);
+  for (int k = 1; k <= nSteps; ++k) {
+    float tk = te + (tb - te) * float(k) / float(nSteps);
     st = clamp(inCell(l, c, o.xy + tk * d.xy), 0.0, 1.0);
     float fk = clamp(o.z + tk * d.z, boxZ.x, boxZ.y) - clamp(patchAt(P, st), boxZ.x, h);
     if (fk <= 0.0) {

@@ -18,7 +18,8 @@ struct Hit {
   int level;
   ivec2 cell;   // cell at `level`
   int steps;
-  int lowFetches;  // tile-map reads (l_low at box hits, residency checks)
+  int lowFetches;  // texel reads beyond the walk's one per step: tile-map reads (l_low at box hits,
+                   // residency checks) and refinement's height samples (8 linear, 16 bicubic a try)
   bool boxHit;  // the hit is on the box (entry or top face), not on a refined surface inside it
 };
 
@@ -225,9 +226,12 @@ bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, inout float tStart, i
       // Curved: the refinement gets the ray's tangent at t (within one cell the parabola is it to
       // kappa L^2: under a millimetre for 90 m cells).
       vec3 oR = vec3(o.xy, o.z - kappa * t * t), dR = vec3(d.xy, d.z + 2.0 * kappa * t);
-      bool refined = u_refine == TC_REFINE_NONE ||
-                     (u_refine == TC_REFINE_LINEAR ? refineLinear(oR + shift, dR, l, c, h, t, tr)
-                                                   : refineBicubic(oR + shift, dR, l, c, h, t, tExit, vec2(lo.z, hi.z), tr));
+      int method, steps;
+      refineChoice(p, l, method, steps);
+      r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
+      bool refined = method == TC_REFINE_NONE ||
+                     (method == TC_REFINE_LINEAR ? refineLinear(oR + shift, dR, l, c, h, t, tr)
+                                                 : refineBicubic(oR + shift, dR, l, c, h, t, tExit, vec2(lo.z, hi.z), steps, tr));
       // Never a refined hit beyond the store's edge (where the samples outside the grid are
       // stand-ins): there the box hit, on the edge wall, stands.
       vec2 q = o.xy + tr * d.xy;

@@ -119,6 +119,8 @@ TEST_P(AnyCrs, BuildsInItsNativeGridAndPlacesAsGdalDoes) {
 
   // A goto to places GDAL names: the centre ray hits the place's own cell.
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.width = 129;
   o.height = 129;
   o.fovDeg = 50;

@@ -183,8 +183,9 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
       {"--sun 30", "--sun: '30' is not AZIMUTH,ELEVATION"},
       {"--shade maybe", "--shade: 'maybe' is not on or off"},
       {"--ambient 2", "--ambient: '2' is not a number in 0..1"},
-      {"--refine smooth", "--refine: 'smooth' is not one of none, linear, bicubic"},
-      {"--refine bicubic --refine-steps 0", "--refine-steps: '0' is not an integer in 1..256"},
+      {"--refine smooth", "--refine: 'smooth' is not one of auto, none, linear, bicubic"},
+      {"--refine bicubic --refine-steps 257", "--refine-steps: '257' is not an integer in 0..256"},
+      {"--max-error -1", "--max-error: '-1' is not a number in 0..64"},
   };
   for (const auto& [opt, want] : bad) {
     r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 " + opt + " -o x.png", tmp.path());

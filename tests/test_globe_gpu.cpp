@@ -33,6 +33,8 @@ class GlobeGpu : public test::GlSuite<::testing::Test> {};
 render::Frame renderAt(const clipmap::Store& store, render::EarthModel earth, const geo::CameraPose& pose, double fovDeg,
                        int w, int h) {
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = earth;
   o.width = w;
   o.height = h;
@@ -112,6 +114,8 @@ Agreement compareWithReference(const clipmap::Store& store, const reference::Hei
                                bool stream = false) {
   const double fovDeg = 50;
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;
   o.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
   if (stream) {
@@ -231,6 +235,8 @@ TEST_F(GlobeGpu, OneMetreAboveTheGroundTheCentreHitDoesNotJitter) {
   const geo::Georef g = store.manifest().georef();
   const int w = 33, h = 25;  // odd: the middle pixel's centre is the image centre
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;
   o.width = w;
   o.height = h;
@@ -284,6 +290,8 @@ TEST_F(GlobeGpu, GotoAcrossTheAntimeridianAndAtThePolesLandsOnTheCentre) {
   const geo::Georef g = store.manifest().georef();
   const int w = 129, h = 129;
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.width = w;
   o.height = h;
   o.fovDeg = 50;
@@ -323,6 +331,8 @@ TEST_F(GlobeGpu, TheOverviewOfAGlobalStoreIsTheWholeGlobe) {
   // 1 px of the ellipsoid's, centred on 20 N 0 E.
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.width = 160;
   o.height = 90;
   const geo::CameraPose pose = render::overviewPose(store, o);
@@ -363,6 +373,8 @@ TEST_F(GlobeGpu, TheCurvedFrameMatchesTheExactSphereReferenceOnOlinda) {
   for (const View& v : views) {
     SCOPED_TRACE(v.name);
     render::RenderOptions o;
+    o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+    o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
     o.earth = render::EarthModel::Globe;
     o.lod = render::LodMode::Exact;
     o.heightScale = v.scale;
@@ -434,6 +446,8 @@ TEST_F(GlobeGpu, InTheCurvedFrameTheSeaHorizonIsAtTheDepressionAngle) {
     int rowCurved = -1, rowFlat = -1;
     for (render::EarthModel e : {render::EarthModel::Auto, render::EarthModel::Flat}) {
       render::RenderOptions o;
+      o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+      o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
       o.earth = e;
       o.lod = render::LodMode::Exact;
       o.width = w;
@@ -473,6 +487,8 @@ TEST_F(GlobeGpu, ACurvedFrameOverAStoreOfOneHeightHitsItsNearCrossing) {
   const geo::Georef g = store.manifest().georef();
   const geo::LatLon centre = g.gridToGeo({256, 256});
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;  // curved always
   o.width = 33;
   o.height = 33;
@@ -492,6 +508,8 @@ TEST_F(GlobeGpu, AGotoInTheCurvedFrameLandsOnThePlace) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
   const geo::Georef g = store.manifest().georef();
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;
   o.lod = render::LodMode::Exact;
   o.width = 65;
@@ -517,6 +535,8 @@ TEST_F(GlobeGpu, OnAProjectedStoreTheGlobeIsTheCurvedFrame) {
   // curved as the ellipsoid for every frame.
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/olinda.tcs");
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;
   o.width = 32;
   o.height = 24;

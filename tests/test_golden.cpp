@@ -38,6 +38,7 @@ struct Golden {
   std::string colormap = "default";
   int activeTiles = 0;  // > 0: only an active area resident, so l_low varies
   bool shade = true;
+  render::RefineMode refine = render::RefineMode::None;  // the goldens before issue 14 are unrefined
 };
 
 const Golden kGoldens[] = {
@@ -46,6 +47,11 @@ const Golden kGoldens[] = {
     {"etopo5_alps_exact", "etopo5", {40, 9, 500000, 10, -25, 0}, 20, render::LodMode::Exact},
     {"srtm3_gothenburg", "srtm3", {57.55, 11.70, 6000, 30, -30, 0}, 3, render::LodMode::Paper},
     {"olinda_oblique", "olinda", {-8.07, -34.87, 2500, 0, -35, 0}, 5, render::LodMode::Pixel},
+    // Issue 14: the defaults (lod and refine auto, --max-error 1): a close-up refined, smooth.
+    {"olinda_close_default", "olinda", {-8.02, -34.90, 300, 45, -10, 0}, 5, render::LodMode::Auto,
+     render::ViewMode::Colormap, "default", 0, true, render::RefineMode::Auto},
+    {"srtm3_gothenburg_default", "srtm3", {57.55, 11.70, 6000, 30, -30, 0}, 3, render::LodMode::Auto,
+     render::ViewMode::Colormap, "default", 0, true, render::RefineMode::Auto},
     // Issue 4: GMT tables (RGB with a hard hinge, HSV, unshaded) and the LOD and steps views.
     {"etopo5_himalaya_globe_cpt",
      "etopo5",
@@ -131,6 +137,7 @@ TEST_F(Goldens, RenderedViewsMatchTheirGoldens) {
     ro.colormap = gd.colormap;
     ro.activeTiles = gd.activeTiles;
     ro.shade = gd.shade;
+    ro.refine = gd.refine;
     render::RayCaster caster(store, ro);
     const geo::Camera cam = geo::makeCamera(store.manifest().georef(), gd.pose, 50, 240, 135);
     const render::Frame f = caster.render(cam);

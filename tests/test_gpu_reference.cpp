@@ -146,6 +146,8 @@ TEST_P(GpuVsCpu, HitMasksPositionsAndExactFaces) {
       const geo::Camera cam = geo::makeCamera(g, pose, shot.fovDeg, w, h);
       const reference::Pinhole refCam = reference::Pinhole::fromPose(g, pose, shot.fovDeg, w, h);
       render::RenderOptions ro;
+      ro.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+      ro.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
       ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
       ro.lod = exactMode ? render::LodMode::Exact : shot.lod;
       ro.lodBias = shot.bias;
@@ -238,6 +240,8 @@ TEST(GpuVsCpuCityScale, SideFacesSetTheLevelWhereCellsAreSmall) {
   int both = 0, equal = 0, coarse = 0;
   for (const render::LodMode lod : {render::LodMode::Paper, render::LodMode::Pixel}) {
     render::RenderOptions ro;
+    ro.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+    ro.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
     ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.lod = lod;
     render::RayCaster caster(*ts->store, ro);
@@ -270,6 +274,8 @@ TEST(GpuVsCpuResidency, ActiveAreaMatchesReferenceWithTheSameTileMap) {
   const geo::Georef g = m.georef();
   const reference::HeightPyramid pyr(store);
   render::RenderOptions ro;
+  ro.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  ro.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.activeTiles = 2;
   render::RayCaster caster(store, ro);

@@ -222,7 +222,7 @@ TEST(HostileNumbers, RenderOutsideTheUtmZoneIsAViewOrAOneLineError) {
                                          tmp.path());
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  EXPECT_NE(r.out.find("a.png: 16x16, earth flat, lod paper, 0.0% hit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a.png: 16x16, earth flat, lod auto, refine auto, max-error 1 px, 0.0% hit"), std::string::npos) << r.out;
   // Olinda from 3000 km to its west: the camera 2121 km out and 2121 km up, the store in view (the
   // flat frame's geometry; in the curved frame, the default here, the goto aims s^2/2R lower:
   // test_globe_gpu's AGotoInTheCurvedFrameLandsOnThePlace).

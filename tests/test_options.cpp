@@ -66,6 +66,7 @@ int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n'
 std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
   return {{"fov", "35"},
           {"size", "100x60"},
+          {"max-error", "2.5"},
           {"lod", "pixel"},
           {"lod-bias", "1.5"},
           {"height-scale", "3"},

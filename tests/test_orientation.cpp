@@ -133,6 +133,8 @@ class Antimeridian : public test::GlSuite<> {
   /// The GPU frame (height scale 20) and the reference's camera for a view.
   std::pair<render::Frame, reference::Pinhole> render(const View& v) {
     render::RenderOptions ro;
+    ro.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+    ro.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
     ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
     ro.heightScale = 20;
     render::RayCaster caster(store_, ro);

@@ -196,6 +196,8 @@ TEST(Refine, NoHolesWhereASmoothSlopeCrossesTileAndLevelBorders) {
   render::RenderOptions ro;
   ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.lod = render::LodMode::Pixel;  // about a pixel per cell: levels 0-3 across this view
+  ro.refine = render::RefineMode::None;
+  ro.refineSteps = 16;
   render::RayCaster plain(*b->store, ro);
   const render::Frame base = plain.render(cam);
   for (const render::RefineMode rm : {render::RefineMode::Linear, render::RefineMode::Bicubic}) {
@@ -250,6 +252,7 @@ TEST(Refine, GpuAgreesWithTheCpuReferenceForEachMethod) {
         ro.heightScale = v.scale;
         ro.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
         ro.refine = toRender(rf);
+        ro.refineSteps = 16;  // the reference's
         render::RayCaster caster(store, ro);
         const render::Frame f = caster.render(cam);
         reference::CastOptions co;

@@ -113,6 +113,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   // A good value, not the default, for every option a script may set (in table order: the OCIO
   // config before its display and view). A new option without one here fails the test.
   const std::map<std::string, std::string> good = {{"fov", "30"},
+                                                   {"max-error", "0.5"},
                                                    {"lod", "pixel"},
                                                    {"lod-bias", "1.5"},
                                                    {"height-scale", "3"},

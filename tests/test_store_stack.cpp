@@ -47,6 +47,8 @@ double insideByM(const clipmap::Store& fine, geo::LatLon ll) {
 void checkStack(const clipmap::Store& coarse, const clipmap::Store& fine, const geo::CameraPose& pose,
                 render::EarthModel earth, const std::string& what, Counts& n) {
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = earth;
   o.width = 240;
   o.height = 135;
@@ -152,6 +154,8 @@ TEST_F(StoreStackGpu, GeographicStoresCastFlatAreRefused) {
   // Each flat geographic frame has its own scale (a degree's metres at its reference latitude):
   // two would not meet. One line says so and what to give instead.
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.earth = render::EarthModel::Flat;
   try {
     render::StoreStack stack({&etopo(), &srtm()}, o);
@@ -234,6 +238,8 @@ TEST_F(StoreStackGpu, AProjectedStoreFarAwayIsNotCast) {
   // stack leaves it out and says why; the global store shows the ground there.
   const clipmap::Store &coarse = etopo(), &fine = olinda();
   render::RenderOptions o;
+  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   o.width = 160;
   o.height = 90;
   render::StoreStack stack({&coarse, &fine}, o);

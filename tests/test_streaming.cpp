@@ -23,6 +23,8 @@ namespace {
 
 render::RenderOptions streamingOptions() {
   render::RenderOptions ro;
+  ro.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
+  ro.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
   ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
   ro.streaming = true;
   ro.clip.activeTiles = 2;

@@ -3,7 +3,10 @@
 // each from the store's camera set (app/bench/BenchViewSet.h). Declared with their options here,
 // run from the command line (app/cli/CommandLine.h).
 
+#include <string>
+
 #include "app/cli/CommandLine.h"
+#include "app/cli/ParetoPlot.h"
 
 namespace tc::bench {
 
@@ -15,6 +18,13 @@ cli::CommandDecl benchShadingCommand();
 cli::CommandDecl benchLayersCommand();
 /// Surface refinement (issue 5): none, linear, bicubic; cost and quality against a dense reference.
 cli::CommandDecl benchRefineCommand();
+/// The speed/accuracy trade (issue 14): --max-error values, the expert switches and the
+/// baselines, timed, counted and against the dense CPU reference; CSV and Pareto plots.
+cli::CommandDecl benchSweepCommand();
+/// What writes a plot (cli::writePlotPng in terracast; none in terracast-device, which links no
+/// image library): bench sweep --plot refuses without one.
+using PlotWriter = void (*)(const std::string& path, const cli::PlotSpec& spec);
+void setPlotWriter(PlotWriter writer);
 /// Extreme cameras against the CPU reference (issue 11): NaN pixels, refused cameras, hit masks.
 cli::CommandDecl benchExtremesCommand();
 /// A looped streamed flight with memory sampled (issue 11's soak): RSS, VRAM, RAM cache, a verdict.

@@ -163,4 +163,19 @@ std::vector<Timings> timeInterleaved(render::RayCaster& caster, const geo::Camer
   return t;
 }
 
+reference::CastOptions castOptionsFor(const render::RenderOptions& ro) {
+  reference::CastOptions co;
+  const render::LodMode rule = render::effectiveLod(ro);
+  co.lod = rule == render::LodMode::Paper   ? reference::LodRule::Paper
+           : rule == render::LodMode::Pixel ? reference::LodRule::Pixel
+                                            : reference::LodRule::Exact;
+  co.lodBias = render::effectiveLodBias(ro);
+  co.heightScale = ro.heightScale;
+  co.stepCap = ro.stepCap;
+  co.refine = reference::Refine(int(ro.refine));  // the same numbering (RefineMode, Refine)
+  co.refineSteps = ro.refineSteps;
+  co.maxErrorPx = ro.maxErrorPx;
+  return co;
+}
+
 }  // namespace tc::bench

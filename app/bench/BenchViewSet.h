@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/cli/CommandLine.h"
+#include "app/reference/CpuRayCaster.h"
 #include "app/render/RayCaster.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
@@ -59,6 +60,10 @@ struct BenchSetup {
 BenchSetup setUpBench(const cli::Args& a, int warmupDefault, const char* csvHeader);
 
 double median(std::vector<double> v);
+
+/// The CPU reference's options for render options: the rule the shader runs (auto resolved:
+/// effectiveLod, effectiveLodBias), height scale, step cap, refinement and --max-error.
+reference::CastOptions castOptionsFor(const render::RenderOptions& ro);
 
 /// The dispatch times (ms) of one option set: GPU timer query and wall clock, one per dispatch.
 struct Timings {

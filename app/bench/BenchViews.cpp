@@ -51,6 +51,7 @@ void benchView(render::RayCaster& caster, const std::string& storeName, const Vi
     for (render::LodMode lod : kLods) {
       render::RenderOptions ro;
       ro.lod = lod;
+      ro.refine = render::RefineMode::None;  // the traversal alone, as the paper's table 2
       ro.heightScale = v.heightScale;
       ro.earth = earth;
       sets.push_back(ro);

@@ -269,6 +269,7 @@ std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const cli
       render::RenderOptions ro;
       ro.earth = render::EarthModel::Flat;  // the flat frame, as the reference it is checked against
       ro.lod = ec.lod;
+      ro.refine = render::RefineMode::None;  // the traversal, as the reference casts it
       caster.setOptions(ro);
       const render::Frame f = caster.render(cam);
       reference::CastOptions co;

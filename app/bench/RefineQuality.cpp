@@ -1,7 +1,10 @@
 #include "app/bench/RefineQuality.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
+#include <thread>
 
 #include <glm/geometric.hpp>
 
@@ -75,6 +78,11 @@ double crossing(const Level0Surface& s, const clipmap::Manifest& m, double S, gl
 }  // namespace
 
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale) {
+  return denseReference(pyramid, cam, heightScale, 1);
+}
+
+DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale,
+                              int threads) {
   const clipmap::Manifest& m = pyramid.manifest();
   const double S = heightScale;
   const Level0Surface surface(pyramid, S);
@@ -84,7 +92,10 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
   DenseReference ref;
   ref.t.assign(size_t(cam.width) * size_t(cam.height), -1);
   ref.rgb.resize(ref.t.size());
-  for (int py = 0; py < cam.height; ++py)
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> nextRow{0};
+  auto work = [&] {
+    for (int py; (py = nextRow.fetch_add(1)) < cam.height;)
     for (int px = 0; px < cam.width; ++px) {
       const glm::dvec3 o = cam.posGrid, d = cam.localToGridDir(cam.rayLocal(px + 0.5, py + 0.5));
       const double t = crossing(surface, m, S, o, d);
@@ -100,26 +111,148 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
       for (int c = 0; c < 3; ++c)
         ref.rgb[i][size_t(c)] = int(std::lround(layers::linearToSrgb(float(alb[size_t(c)] * shade)) * 255));
     }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   return ref;
+}
+
+namespace {
+
+/// Felzenszwalb & Huttenlocher's 1D squared distance transform of f into d (the lower envelope
+/// of the parabolas (q - p)^2 + f(p) over the finite samples p; all infinite: d infinite).
+void distance1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v, std::vector<double>& z) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int n = int(f.size());
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[size_t(q)] == kInf) continue;
+    double s = -kInf;
+    while (k >= 0) {
+      const int p = v[size_t(k)];
+      s = ((f[size_t(q)] + double(q) * q) - (f[size_t(p)] + double(p) * p)) / (2.0 * (q - p));
+      if (s > z[size_t(k)]) break;
+      --k;
+    }
+    if (k < 0) s = -kInf;
+    ++k;
+    v[size_t(k)] = q;
+    z[size_t(k)] = s;
+    z[size_t(k) + 1] = kInf;
+  }
+  if (k < 0) {
+    std::fill(d.begin(), d.end(), kInf);
+    return;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[size_t(k) + 1] < q) ++k;
+    const int p = v[size_t(k)];
+    d[size_t(q)] = (q - p) * double(q - p) + f[size_t(p)];
+  }
+}
+
+/// Squared Euclidean distance (px^2) from every pixel to the nearest set pixel of `seed`.
+std::vector<double> distanceTransform(const std::vector<uint8_t>& seed, int w, int h) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> g(seed.size());
+  for (size_t i = 0; i < seed.size(); ++i) g[i] = seed[i] ? 0 : kInf;
+  const size_t n = size_t(std::max(w, h));
+  std::vector<double> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (int x = 0; x < w; ++x) {
+    f.resize(size_t(h));
+    d.resize(size_t(h));
+    for (int y = 0; y < h; ++y) f[size_t(y)] = g[size_t(y) * size_t(w) + size_t(x)];
+    distance1d(f, d, v, z);
+    for (int y = 0; y < h; ++y) g[size_t(y) * size_t(w) + size_t(x)] = d[size_t(y)];
+  }
+  for (int y = 0; y < h; ++y) {
+    f.assign(g.begin() + ptrdiff_t(size_t(y) * size_t(w)), g.begin() + ptrdiff_t(size_t(y + 1) * size_t(w)));
+    d.resize(size_t(w));
+    distance1d(f, d, v, z);
+    std::copy(d.begin(), d.end(), g.begin() + ptrdiff_t(size_t(y) * size_t(w)));
+  }
+  return g;
+}
+
+std::vector<uint8_t> silhouetteOf(const std::vector<uint8_t>& mask, int w, int h) {
+  std::vector<uint8_t> s(mask.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * size_t(w) + size_t(x);
+      if (!mask[i]) continue;
+      const bool edge = (x > 0 && !mask[i - 1]) || (x + 1 < w && !mask[i + 1]) || (y > 0 && !mask[i - size_t(w)]) ||
+                        (y + 1 < h && !mask[i + size_t(w)]);
+      s[i] = edge;
+    }
+  return s;
+}
+
+}  // namespace
+
+SilhouetteError silhouetteError(const std::vector<uint8_t>& refMask, const std::vector<uint8_t>& testMask, int width,
+                                int height) {
+  const std::vector<uint8_t> a = silhouetteOf(refMask, width, height), b = silhouetteOf(testMask, width, height);
+  const bool anyA = std::find(a.begin(), a.end(), 1) != a.end(), anyB = std::find(b.begin(), b.end(), 1) != b.end();
+  SilhouetteError e;
+  if (!anyA && !anyB) return e;
+  const double diagonal = std::hypot(double(width), double(height));
+  std::vector<double> dist;
+  if (anyA != anyB) {
+    const std::vector<uint8_t>& s = anyA ? a : b;
+    e.pixels = int(std::count(s.begin(), s.end(), 1));
+    e.meanPx = e.p95Px = e.maxPx = diagonal;
+    return e;
+  }
+  const std::vector<double> toA = distanceTransform(a, width, height), toB = distanceTransform(b, width, height);
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i]) dist.push_back(std::sqrt(toB[i]));
+    if (b[i]) dist.push_back(std::sqrt(toA[i]));
+  }
+  std::sort(dist.begin(), dist.end());
+  double sum = 0;
+  for (double x : dist) sum += x;
+  e.pixels = int(dist.size());
+  e.meanPx = sum / double(dist.size());
+  e.p95Px = dist[dist.size() * 95 / 100];
+  e.maxPx = dist.back();
+  return e;
 }
 
 RefineError compareWithReference(const render::Frame& f, const DenseReference& ref, const geo::Camera& cam) {
   std::vector<double> err;
-  double imgErr = 0;
+  double imgErr = 0, sq = 0;
   int mismatch = 0, both = 0;
   const size_t w = size_t(cam.width);
+  std::vector<uint8_t> refMask(ref.t.size()), testMask(ref.t.size());
   for (size_t i = 0; i < ref.t.size(); ++i) {
     const bool gh = !std::isnan(f.hit[4 * i]), rh = ref.t[i] >= 0;
+    refMask[i] = rh;
+    testMask[i] = gh;
     mismatch += gh != rh;
     if (!gh || !rh) continue;
     ++both;
     const glm::dvec3 d = cam.localToGridDir(cam.rayLocal(double(i % w) + 0.5, double(i / w) + 0.5));
     err.push_back(std::abs(double(f.hit[4 * i + 3]) - ref.t[i]) * std::hypot(d.x, d.y));
-    for (int c = 0; c < 3; ++c) imgErr += std::abs(int(f.rgba[4 * i + size_t(c)]) - ref.rgb[i][size_t(c)]);
+    for (int c = 0; c < 3; ++c) {
+      const int dc = int(f.rgba[4 * i + size_t(c)]) - ref.rgb[i][size_t(c)];
+      imgErr += std::abs(dc);
+      sq += double(dc) * dc;
+    }
   }
   std::sort(err.begin(), err.end());
-  return {100.0 * mismatch / double(ref.t.size()), err.empty() ? 0.0 : err[err.size() / 2],
-          err.empty() ? 0.0 : err[err.size() * 95 / 100], both ? imgErr / (3.0 * both) : 0.0};
+  RefineError e;
+  e.hitMaskPct = 100.0 * mismatch / double(ref.t.size());
+  e.depthP50 = err.empty() ? 0.0 : err[err.size() / 2];
+  e.depthP95 = err.empty() ? 0.0 : err[err.size() * 95 / 100];
+  e.imageMeanAbs = both ? imgErr / (3.0 * both) : 0.0;
+  e.silhouette = silhouetteError(refMask, testMask, cam.width, cam.height);
+  const double mse = both ? sq / (3.0 * both) : 0.0;
+  e.psnrDb = mse > 0 ? std::min(99.0, 10.0 * std::log10(255.0 * 255.0 / mse)) : 99.0;
+  return e;
 }
 
 }  // namespace tc::bench

@@ -4,6 +4,7 @@
 // level-0 samples, found by fine marching and bisection — and the hillshaded colour there.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,30 @@ struct DenseReference {
 /// (1/16-cell steps): meant for small images.
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale);
 
+/// The reference over a multi-threaded sweep of the rows (`threads` 0: every core).
+DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale,
+                              int threads);
+
+/// How far two hit masks' silhouettes lie apart (issue 14). A silhouette pixel is a hit pixel
+/// with a missed 4-neighbour inside the image; each silhouette pixel of either mask is as far
+/// off as the Euclidean distance (px) to the nearest silhouette pixel of the other (0 where they
+/// coincide). mean: over the silhouette pixels of both; p95 and max likewise. Both masks empty
+/// or both without silhouette: 0. One has a silhouette, the other none: the image's diagonal.
+struct SilhouetteError {
+  double meanPx = 0, p95Px = 0, maxPx = 0;
+  int pixels = 0;  ///< silhouette pixels of both masks together
+};
+SilhouetteError silhouetteError(const std::vector<uint8_t>& refMask, const std::vector<uint8_t>& testMask, int width,
+                                int height);
+
 /// How a frame (cast with `cam`) differs from the reference.
 struct RefineError {
   double hitMaskPct = 0;  ///< pixels hit in one and missed in the other, % of all
   double depthP50 = 0;    ///< |distance error| in level-0 cells (horizontal), median over both-hit pixels
   double depthP95 = 0;
   double imageMeanAbs = 0;  ///< mean absolute 8-bit colour difference over both-hit pixels
+  SilhouetteError silhouette;  ///< of the hit masks
+  double psnrDb = 0;  ///< of the colour over both-hit pixels (8-bit peak; 99 when identical)
 };
 RefineError compareWithReference(const render::Frame& f, const DenseReference& ref, const geo::Camera& cam);
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/bench/BenchCommands.h"
+#include "app/bench/BenchViewSet.h"
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
@@ -52,9 +53,10 @@ CommandDecl benchCommand() {
            {"--quiet", nullptr, "", "", "no table"}},
           render::kCli,
           runBench,
-          "Per view, every tile resident: terracast bench views|shading|layers|refine NAME=STORE ... (see their --help).",
+          "Per view, every tile resident: terracast bench views|shading|layers|refine|sweep NAME=STORE ... (see their "
+          "--help).",
           {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchLayersCommand(), bench::benchRefineCommand(),
-           bench::benchExtremesCommand(), bench::benchSoakCommand()}};
+           bench::benchSweepCommand(), bench::benchExtremesCommand(), bench::benchSoakCommand()}};
 }
 
 double flightStep(const Args& a, double fallback) {
@@ -103,12 +105,7 @@ int runBench(const Args& a) {
   const clipmap::Manifest& m = store.manifest();
   const geo::Georef g = m.georef();
   render::EglContext ctx;
-  reference::CastOptions lodOpt;
-  lodOpt.lod = ro.lod == render::LodMode::Paper   ? reference::LodRule::Paper
-               : ro.lod == render::LodMode::Pixel ? reference::LodRule::Pixel
-                                                  : reference::LodRule::Exact;
-  lodOpt.lodBias = ro.lodBias;
-  lodOpt.heightScale = ro.heightScale;
+  const reference::CastOptions lodOpt = bench::castOptionsFor(ro);
   std::ostringstream csv, frames;  // frames: one row per frame: where the time went, what moved, the stall test
   nlohmann::json runs = nlohmann::json::array();  // one object per resolution
   if (framesPath)

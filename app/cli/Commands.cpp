@@ -1,7 +1,9 @@
 // The commands and their own options (the render options come from the options model).
 #include "app/cli/Commands.h"
 
+#include "app/bench/BenchCommands.h"
 #include "app/cli/CommandLine.h"
+#include "app/cli/ParetoPlot.h"
 
 namespace tc::cli {
 
@@ -48,6 +50,7 @@ const char* programName() { return "terracast"; }
 const char* programFooter() { return "Run 'terracast COMMAND --help' for a command's options."; }
 
 const std::vector<CommandDecl>& commands() {
+  bench::setPlotWriter(&writePlotPng);  // bench sweep --plot (terracast-device has no image writer)
   static const std::vector<CommandDecl> cmds = {
       {"build", "a DEM (or imagery) -> a max-pyramid tile store", "SRC",
        "the DEM: a GDAL raster, several tiles of one grid (files, a folder of .hgt or GeoTIFF tiles, a quoted "

@@ -89,9 +89,9 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
       hits += f.info[4 * i + 2] > 0.5f ? 1 : 0;
       steps += double(f.info[4 * i + 1]);
     }
-    std::printf("%s: %dx%d, earth %s, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
+    std::printf("%s: %dx%d, earth %s, %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
                 a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
-                render::toString(caster.frameModel(cam)), render::toString(ro.lod),
+                render::toString(caster.frameModel(cam)), render::accuracyText(ro).c_str(),
                 100.0 * double(hits) / double(n), steps / double(n), gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs,
                 ctx.renderer().c_str());
   }
@@ -135,9 +135,9 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
       }
       steps += double(f.info[4 * i + 1]);
     }
-    std::printf("%s: %dx%d, %zu stores, lod %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
+    std::printf("%s: %dx%d, %zu stores, %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
                 a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, stack.size(),
-                render::toString(ro.lod), 100.0 * double(hits) / double(n), steps / double(n),
+                render::accuracyText(ro).c_str(), 100.0 * double(hits) / double(n), steps / double(n),
                 gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs, ctx.renderer().c_str());
     for (size_t i = 0; i < stack.size(); ++i) {
       if (used[i].cam)

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "geo/Error.h"
 
@@ -190,7 +191,11 @@ class Caster {
       // §3.6: refine the box hit; no crossing of the refined surface here = no hit, the walk
       // goes on with the next box.
       double tr = te;
-      if (opt_.refine != Refine::None && !refineHit(l, cx, cy, h, te, iv.b, tr)) return false;
+      Refine method = opt_.refine;
+      int nSteps = opt_.refineSteps;
+      if (method == Refine::Auto || (method == Refine::Bicubic && nSteps <= 0))
+        std::tie(method, nSteps) = refineFor(opt_, cellPixels(cam_, pe + glm::dvec3(shiftX_, 0, 0), l));
+      if (method != Refine::None && !refineHit(method, nSteps, l, cx, cy, h, te, iv.b, tr)) return false;
       // Never a refined hit beyond the store's edge (the samples outside the grid are stand-ins):
       // there the box hit, on the edge wall, stands.
       const double qx = o_.x + tr * d_.x, qy = o_.y + tr * d_.y;
@@ -251,11 +256,12 @@ class Caster {
   }
 
   /// The refined hit on level-l cell (cx, cy) of height h, entered at te, left at tb.
-  bool refineHit(int l, int64_t cx, int64_t cy, double h, double te, double tb, double& tr) const {
+  bool refineHit(Refine method, int nSteps, int l, int64_t cx, int64_t cy, double h, double te, double tb,
+                 double& tr) const {
     const double s = std::ldexp(1.0, l);
     const CellHeights H = heightsAt(l);
     auto z = [&](double t) { return o_.z + t * d_.z; };
-    if (opt_.refine == Refine::Linear) {
+    if (method == Refine::Linear) {
       // Half a cell before and after along the ray (horizontally); no further than the whole
       // height range takes vertically (beyond that both ends are certainly on either side).
       const double hxy = std::hypot(d_.x, d_.y);
@@ -288,7 +294,7 @@ class Caster {
       tr = te;
       return true;
     }
-    const int n = std::max(1, opt_.refineSteps);
+    const int n = std::max(1, nSteps);
     for (int k = 1; k <= n; ++k) {
       const double tk = te + (tb - te) * double(k) / double(n), fk = f(tk);
       if (fk <= 0) {
@@ -406,6 +412,29 @@ int lodFromProjectedCorners(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2
   if (l <= 0) return 0;
   if (l >= double(top)) return top;
   return int(l);
+}
+
+double cellPixels(const Pinhole& cam, glm::dvec3 pGrid, int level) {
+  const glm::dvec3 k{std::floor(pGrid.x), std::floor(pGrid.y), pGrid.z};
+  glm::dvec2 a, b, c, f;
+  if (!cam.project(k, a) || !cam.project(k + glm::dvec3(1, 0, 0), b) || !cam.project(k + glm::dvec3(0, 1, 0), c) ||
+      !cam.project(k + glm::dvec3(0, 0, 1), f))
+    return kInf;
+  auto cross = [](glm::dvec2 u, glm::dvec2 v) { return std::abs(u.x * v.y - u.y * v.x); };
+  const glm::dvec2 p = b - a, q = c - a, r = f - a;
+  const double area = std::max({cross(p, q), cross(p, r), cross(q, r)});  // [0,1]^2 screen units
+  return std::ldexp(std::sqrt(area * double(cam.width) * double(cam.height)), level);
+}
+
+std::pair<Refine, int> refineFor(const CastOptions& options, double cellPx) {
+  Refine method = options.refine;
+  if (method == Refine::Auto) method = cellPx > options.maxErrorPx ? Refine::Linear : Refine::None;
+  int n = options.refineSteps;
+  if (n <= 0) {
+    const double s = std::ceil(cellPx / std::max(options.maxErrorPx, 0.25));
+    n = !(s > 2) ? 2 : s >= 64 ? 64 : int(s);
+  }
+  return {method, n};
 }
 
 }  // namespace tc::reference

@@ -5,6 +5,7 @@
 // iterative cell walk. Used by the GPU-vs-CPU tests and by the benchmark's exact counts.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "app/reference/Pinhole.h"
@@ -25,7 +26,8 @@ struct CastOptions {
   /// resident over level-0 tile (tx0, ty0). Empty = everything resident (l_low = 0).
   std::vector<uint8_t> lLow;
   Refine refine = Refine::None;  ///< surface refinement at the hit level (Refine.h)
-  int refineSteps = 16;          ///< bicubic: fixed steps through the cell's box
+  int refineSteps = 16;          ///< bicubic: fixed steps through the cell's box; 0 = from the cell's size on screen
+  double maxErrorPx = 1;         ///< Refine::Auto and refineSteps 0 (cellPixels)
 };
 
 struct CastHit {
@@ -70,5 +72,14 @@ int lodOptimal(const Pinhole& cam, glm::dvec3 pGrid, const clipmap::Manifest& m,
 int lodFromProjectedCorners(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 f, int width, int height,
                             const clipmap::Manifest& m, const CastOptions& options);
 int lodOptimal(const geo::Camera& cam, glm::dvec3 pGrid, const clipmap::Manifest& m, const CastOptions& options);
+
+/// The size on screen, in pixels, of the level-l cell at grid point p: 2^l times the square root
+/// of the largest projected face (pixels^2) of the level-0 box corner lodOptimal measures there;
+/// +inf when a corner is at or behind the camera plane.
+double cellPixels(const Pinhole& cam, glm::dvec3 pGrid, int level);
+/// What a hit on a level-l cell of cellPx pixels is refined with: options.refine, auto resolved
+/// (linear above maxErrorPx, else none), and the bicubic steps (refineSteps, or for 0
+/// ceil(cellPx / max(maxErrorPx, 0.25)) within 2..64).
+std::pair<Refine, int> refineFor(const CastOptions& options, double cellPx);
 
 }  // namespace tc::reference

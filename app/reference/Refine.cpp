@@ -11,7 +11,8 @@ Refine parseRefine(const std::string& s) {
   if (s == "none") return Refine::None;
   if (s == "linear") return Refine::Linear;
   if (s == "bicubic") return Refine::Bicubic;
-  throw Error("--refine: '" + s + "' is not one of none, linear, bicubic");
+  if (s == "auto") return Refine::Auto;
+  throw Error("--refine: '" + s + "' is not one of none, linear, bicubic, auto");
 }
 
 const char* toString(Refine r) {
@@ -22,6 +23,8 @@ const char* toString(Refine r) {
       return "linear";
     case Refine::Bicubic:
       return "bicubic";
+    case Refine::Auto:
+      return "auto";
   }
   return "?";
 }

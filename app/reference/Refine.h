@@ -20,8 +20,10 @@
 
 namespace tc::reference {
 
-enum class Refine { None = 0, Linear = 1, Bicubic = 2 };
-Refine parseRefine(const std::string& s);  ///< "none" | "linear" | "bicubic"; throws tc::Error
+/// Auto: per hit, linear where the hit cell covers more than CastOptions::maxErrorPx pixels on
+/// screen, none elsewhere (issue 14).
+enum class Refine { None = 0, Linear = 1, Bicubic = 2, Auto = 3 };
+Refine parseRefine(const std::string& s);  ///< "none" | "linear" | "bicubic" | "auto"; throws tc::Error
 const char* toString(Refine r);
 
 /// Height (scaled) of cell (cx, cy) of the refined level, or NaN where there is none (outside the

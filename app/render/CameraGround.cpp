@@ -37,8 +37,8 @@ geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, 
   const geo::CameraPose flat = geo::lookAtPose(georef, target, rangeM, headingDeg, pitchDeg);
   const geo::Camera cam = geo::makeCamera(georef, flat, o.fovDeg, o.width, o.height);
   const clipmap::Manifest& m = store.manifest();
-  if (frameModel(earthFor(o, georef), georef, m.hMinM * o.heightScale, m.hMaxM * o.heightScale, cam) !=
-      FrameModel::Curved)
+  if (frameModel(earthFor(o, georef), georef, m.hMinM * o.heightScale, m.hMaxM * o.heightScale, cam,
+                 o.maxErrorPx) != FrameModel::Curved)
     return flat;
   // The curved frame: the place appears lower by its drop at the camera's horizontal distance
   // (range cos(pitch)); aim at where it appears, so the bent line of sight meets it.

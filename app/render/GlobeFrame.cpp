@@ -14,7 +14,7 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 EarthModel earthFor(const RenderOptions& o, const geo::Georef& georef) {
   if (o.earth != EarthModel::Auto || georef.crs().kind != geo::CrsKind::Geographic) return o.earth;
-  return o.refine == RefineMode::None ? EarthModel::Globe : EarthModel::Flat;
+  return o.refine == RefineMode::None || o.refine == RefineMode::Auto ? EarthModel::Globe : EarthModel::Flat;
 }
 
 bool castOnGlobe(const RenderOptions& o, const geo::Georef& georef) {
@@ -66,11 +66,12 @@ double flatFrameErrorPx(const geo::Georef& g, double hMinM, double hMaxM, const 
   return d / (2.0 * r) / pixelAngle;
 }
 
-FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam) {
+FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam,
+                      double maxErrorPx) {
   const bool geographic = georef.crs().kind == geo::CrsKind::Geographic;
   if (earth == EarthModel::Globe) return geographic ? FrameModel::Globe : FrameModel::Curved;
   if (earth == EarthModel::Flat) return FrameModel::Flat;
-  return flatFrameErrorPx(georef, hMinM, hMaxM, cam) < 0.5 ? FrameModel::Flat : FrameModel::Curved;
+  return flatFrameErrorPx(georef, hMinM, hMaxM, cam) < 0.5 * maxErrorPx ? FrameModel::Flat : FrameModel::Curved;
 }
 
 GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam) {

@@ -37,8 +37,9 @@ const char* toString(FrameModel m);
 /// bound.
 double flatFrameErrorPx(const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam);
 /// The frame's model for `earth` as earthFor resolved it: the globe (geographic, globe), flat
-/// (flat, or auto where flatFrameErrorPx < 0.5), else curved.
-FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam);
+/// (flat, or auto where flatFrameErrorPx < half of --max-error: 0.5 px at the default), else curved.
+FrameModel frameModel(EarthModel earth, const geo::Georef& georef, double hMinM, double hMaxM, const geo::Camera& cam,
+                      double maxErrorPx);
 
 /// The curvature coefficients of shaders/traversal.glsl (u_curveE, u_curveN): 1 / 2N and 1 / 2M
 /// at the store's centre, so that the drop along a unit local direction (dE, dN, dz) is

@@ -40,7 +40,7 @@ struct FrameTiming {
 struct Frame {
   int width = 0, height = 0;
   std::vector<float> hit;     ///< 4 per pixel: col, row (level-0 grid), height m, distance m; NaN = miss
-  std::vector<float> info;    ///< 4 per pixel: level (NaN = miss), steps, 1 = hit, tile-map reads
+  std::vector<float> info;    ///< 4 per pixel: level (NaN = miss), steps, 1 = hit, texel reads beyond one a step (tile map, refinement)
   std::vector<uint8_t> rgba;  ///< sRGB 8-bit
   double gpuMs = 0;           ///< GL_TIME_ELAPSED of the dispatch (0 where the driver gives none)
   double wallMs = 0;          ///< wall clock around dispatch + glFinish

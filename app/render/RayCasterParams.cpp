@@ -37,7 +37,8 @@ void RayCaster::uploadColormap() {
 
 FrameModel RayCaster::frameModel(const geo::Camera& cam) const {
   const clipmap::Manifest& m = store_.manifest();
-  return render::frameModel(opt_.earth, m.georef(), m.hMinM * opt_.heightScale, m.hMaxM * opt_.heightScale, cam);
+  return render::frameModel(opt_.earth, m.georef(), m.hMinM * opt_.heightScale, m.hMaxM * opt_.heightScale, cam,
+                             opt_.maxErrorPx);
 }
 
 ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
@@ -73,15 +74,17 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.tanHalf = {float(cam.tanHalfFovY() * cam.aspect()), float(cam.tanHalfFovY())};
   p.metresPerCell = {float(cam.metresPerColumn), float(cam.metresPerRow)};
   p.imageSize = {cam.width, cam.height};
-  p.lodMode = int(opt_.lod);
-  p.lodBias = float(opt_.lodBias);
+  const LodMode rule = effectiveLod(opt_);
+  const double bias = effectiveLodBias(opt_);
+  p.lodMode = int(rule);
+  p.lodBias = float(bias);
   p.stepCap = stepCap();
   // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
   // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
   // A > 4^(bias - l) / (W H) for the pixel rule.
   for (int l = 0; l < m.levelCount(); ++l) {
-    const double e = opt_.lodBias - double(l);
-    p.lodThreshold[l] = opt_.lod == LodMode::Pixel
+    const double e = bias - double(l);
+    p.lodThreshold[l] = rule == LodMode::Pixel
                             ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
                             : float(std::exp2(e) / (double(m.tileW) * double(m.tileH)));
   }
@@ -98,7 +101,12 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.shade = opt_.shade ? 1 : 0;
   p.mode = int(opt_.mode);
   p.refine = int(opt_.refine);
-  p.refineSteps = std::max(1, opt_.refineSteps);
+  p.refineSteps = std::max(0, opt_.refineSteps);  // 0: from the cell's size on screen per hit (lod.glsl's refineChoice)
+  // --refine auto: refine a hit cell covering more than max-error pixels, i.e. whose level-0
+  // cell's projected face area (normalised screen units, as the LOD rule measures it) times
+  // 4^l exceeds max-error^2 / (W H).
+  p.maxErrorPx = float(opt_.maxErrorPx);
+  p.refineArea = float(opt_.maxErrorPx * opt_.maxErrorPx / (double(cam.width) * double(cam.height)));
   const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
   p.sunDir = {float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)), float(std::sin(el))};
   p.ambient = float(opt_.ambient);

@@ -306,6 +306,25 @@ RenderOptions optionsForStore(const RenderOptions& o, const std::vector<std::str
   return r;
 }
 
+LodMode effectiveLod(const RenderOptions& o) {
+  if (o.lod != LodMode::Auto) return o.lod;
+  return o.maxErrorPx > 0 ? LodMode::Pixel : LodMode::Exact;
+}
+
+double effectiveLodBias(const RenderOptions& o) {
+  return o.lod == LodMode::Auto && o.maxErrorPx > 0 ? o.lodBias + std::log2(o.maxErrorPx) : o.lodBias;
+}
+
+std::string accuracyText(const RenderOptions& o) {
+  std::string s = std::string("lod ") + toString(o.lod);
+  if (o.lodBias != 0) s += " bias " + detail::fmt(o.lodBias);
+  s += std::string(", refine ") + toString(o.refine);
+  if (o.refine == RefineMode::Bicubic) s += " " + (o.refineSteps > 0 ? std::to_string(o.refineSteps) : "auto") + " steps";
+  if (o.lod == LodMode::Auto || o.refine == RefineMode::Auto || (o.refine == RefineMode::Bicubic && o.refineSteps == 0))
+    s += ", max-error " + detail::fmt(o.maxErrorPx) + " px";
+  return s;
+}
+
 LodMode parseLodMode(const std::string& s) {
   const int i = indexOf(kLodNames, s);
   if (i < 0) throw bad(*findOption("lod"), s);
@@ -330,9 +349,9 @@ EarthModel parseEarthModel(const std::string& s) {
   return EarthModel(i);
 }
 
-const char* toString(LodMode m) { return kLodNames[std::clamp(int(m), 0, 2)]; }
+const char* toString(LodMode m) { return kLodNames[std::clamp(int(m), 0, 3)]; }
 const char* toString(ViewMode m) { return kModeNames[std::clamp(int(m), 0, 6)]; }
-const char* toString(RefineMode m) { return kRefineNames[std::clamp(int(m), 0, 2)]; }
+const char* toString(RefineMode m) { return kRefineNames[std::clamp(int(m), 0, 3)]; }
 const char* toString(EarthModel m) { return kEarthNames[std::clamp(int(m), 0, 2)]; }
 
 bool needsColorLayer(ViewMode m) { return m == ViewMode::Textured || m == ViewMode::Split || m == ViewMode::LTex; }

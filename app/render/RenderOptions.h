@@ -20,8 +20,8 @@
 
 namespace tc::render {
 
-/// §3.4: where a ray stops descending.
-enum class LodMode { Paper = TC_LOD_PAPER, Pixel = TC_LOD_PIXEL, Exact = TC_LOD_EXACT };
+/// §3.4: where a ray stops descending. Auto (the default): from --max-error (effectiveLod).
+enum class LodMode { Paper = TC_LOD_PAPER, Pixel = TC_LOD_PIXEL, Exact = TC_LOD_EXACT, Auto = 3 };
 /// What a hit pixel shows (issue 4): the colour map, the imagery, both, the paper's Fig. 5 level
 /// views, or a heat map of traversal steps per ray.
 enum class ViewMode {
@@ -34,7 +34,14 @@ enum class ViewMode {
   Steps = TC_MODE_STEPS
 };
 /// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
-enum class RefineMode { None = TC_REFINE_NONE, Linear = TC_REFINE_LINEAR, Bicubic = TC_REFINE_BICUBIC };
+/// Auto (the default): per hit, linear where the hit cell covers more than --max-error pixels on
+/// screen, none elsewhere (none on the globe, which does not refine yet).
+enum class RefineMode {
+  None = TC_REFINE_NONE,
+  Linear = TC_REFINE_LINEAR,
+  Bicubic = TC_REFINE_BICUBIC,
+  Auto = TC_REFINE_AUTO
+};
 /// The earth model (issue 12, docs/GLOBE.md): the flat local frame, rays on the WGS84 ellipsoid
 /// (shaders/globe.glsl; geographic stores), or auto, the default: the globe for a geographic
 /// store, the flat frame for a projected one (render::earthFor decides, per store).
@@ -48,6 +55,16 @@ const char* toString(LodMode m);
 const char* toString(ViewMode m);
 const char* toString(RefineMode m);
 const char* toString(EarthModel m);
+struct RenderOptions;
+/// The rule the shader runs: auto is the pixel rule biased by log2(max-error), so a level-l
+/// cell ends the descent when it covers at most max-error pixels (exact at max-error 0).
+LodMode effectiveLod(const RenderOptions& o);
+/// The bias that rule runs with: lodBias, plus log2(max-error) for auto.
+double effectiveLodBias(const RenderOptions& o);
+
+/// "lod auto, refine auto, max-error 1 px" (what render and the HUD say a frame was cast with).
+std::string accuracyText(const RenderOptions& o);
+
 /// The view modes that need a colour layer.
 bool needsColorLayer(ViewMode m);
 
@@ -71,13 +88,18 @@ struct RenderOptions {
   double fovDeg = 50;  ///< vertical field of view
   int width = 1280, height = 720;
   // Traversal.
-  LodMode lod = LodMode::Paper;
-  double lodBias = 0;
+  /// The one accuracy knob (issue 14): the largest screen-space geometric error accepted, in
+  /// pixels. With lod and refine at auto it decides, per ray, where the descent stops (a cell
+  /// of at most this many pixels), where the hit is refined (a cell of more) and, with earth
+  /// auto, whether a projected store's frame is curved (the flat frame's error over half of it).
+  double maxErrorPx = 1;
+  LodMode lod = LodMode::Auto;
+  double lodBias = 0;  ///< added to the rule's level, auto's included
   double heightScale = 1;
   int stepCap = 0;      ///< 0 = the paper's 2 * max(n, m)
   int activeTiles = 0;  ///< static renders: 0 = every tile resident; else an N x N active area per level
-  RefineMode refine = RefineMode::None;
-  int refineSteps = 16;  ///< bicubic: fixed steps through a cell's box
+  RefineMode refine = RefineMode::Auto;
+  int refineSteps = 0;  ///< bicubic: fixed steps through a cell's box; 0 = from the cell's size on screen / max-error
   EarthModel earth = EarthModel::Auto;  ///< globe: geographic stores only; auto: the globe where it can be
   // Shading and colour.
   ViewMode mode = ViewMode::Colormap;

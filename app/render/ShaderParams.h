@@ -81,7 +81,8 @@ struct ShaderParams {
   int32_t refineSteps = 1;
   int32_t shade = 0;      ///< bool
   int32_t wrapCols = 0;    ///< Georef::wrapColumns() of the heights (traversal.glsl)
-  int32_t pad0_[2]{};      ///< (std140: globeRight aligns to 16)
+  float maxErrorPx = 1;    ///< --max-error (refine auto, auto refine steps)
+  float refineArea = 0;    ///< max-error^2 / (W H): refine auto's threshold on the projected face area
   glm::vec3 globeRight{0};  ///< the camera's axes in ECEF (globe.glsl)
   int32_t globe = 0;        ///< bool: the ellipsoidal traversal
   glm::vec3 globeUp{0};
@@ -117,6 +118,7 @@ static_assert(offsetof(ShaderParams, metresPerCell) == 5712 && offsetof(ShaderPa
 static_assert(offsetof(ShaderParams, boxZ) == 5728 && offsetof(ShaderParams, refine) == 5736 &&
               offsetof(ShaderParams, refineSteps) == 5740);
 static_assert(offsetof(ShaderParams, shade) == 5744 && offsetof(ShaderParams, wrapCols) == 5748);
+static_assert(offsetof(ShaderParams, maxErrorPx) == 5752 && offsetof(ShaderParams, refineArea) == 5756);
 static_assert(offsetof(ShaderParams, globeRight) == 5760 && offsetof(ShaderParams, globe) == 5772 &&
               offsetof(ShaderParams, globeUp) == 5776 && offsetof(ShaderParams, globeFwd) == 5792);
 static_assert(sizeof(ShaderParams) == 5808);

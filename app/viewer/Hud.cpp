@@ -27,7 +27,8 @@ struct Span {
   const char* name;
   double lo, hi;
 };
-constexpr Span kSpans[] = {{"fov", 5, 120}, {"lod-bias", -4, 4}, {"height-scale", 0.1, 100}, {"refine-steps", 1, 64}};
+constexpr Span kSpans[] = {{"fov", 5, 120},          {"lod-bias", -4, 4}, {"height-scale", 0.1, 100},
+                           {"refine-steps", 0, 64}, {"max-error", 0, 8}};
 constexpr float kItemWidth = 150;
 constexpr int kSliderIntMaxSpan = 1000;  // wider integer ranges get a typed field
 
@@ -97,6 +98,7 @@ void Hud::stats(ViewerModel& model, const render::FrameTiming& last) {
   if (const render::RayCaster* rc = model.caster())
     ImGui::Text("earth %s%s", render::toString(rc->frameModel(model.camera())),
                 model.options().earth == render::EarthModel::Auto ? " (auto)" : "");
+  ImGui::Text("%s", render::accuracyText(model.options()).c_str());
   if (const clipmap::ClipmapCache* c = model.caster() ? model.caster()->cache() : nullptr) {
     ImGui::Text("tiles %zu GPU, %zu RAM, %zu loading", c->tilesResident(), c->tilesInRam(), last.residency.pending);
     ImGui::Text("RAM %.1f MiB  VRAM %.1f MiB",
