@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mutation check (issue 10): small mutations of the production code that the test suite must
 # notice (1-15 from an outside audit, where all but 4 survived every test; 16-17 more of the same
-# kind; 18-21 the layer stack's mix, LERC's conservative levels and the vertical datum's sign). Applies them one at a time to a scratch copy of the tree (the checkout's tracked and
+# kind; 18-21 the layer stack's mix, LERC's conservative levels and the vertical datum's sign; 22-23 the
+# --max-error knob's refinement and LOD). Applies them one at a time to a scratch copy of the tree (the checkout's tracked and
 # untracked, not ignored, files; the checkout itself is never touched), rebuilds only the targets
 # the relevant tests need, runs those tests and expects at least one to FAIL (KILLED). A mutation
 # whose pattern no longer matches is reported as PATTERN NOT FOUND and fails the script, like a
@@ -40,7 +41,7 @@ mutant 4 shaders/raycast.comp 's|vec4(float(h.level), float(h.steps), 1.0|vec4(f
   "test_gpu_reference" '^test_gpu_reference$' "the GPU writes level + 1 to the info image"
 mutant 5 app/reference/CpuRayCaster.cpp 's|kappa{std::floor(pGrid.x), std::floor(pGrid.y), pGrid.z}|kappa{pGrid.x, pGrid.y, pGrid.z}|' \
   "test_cpu_lod test_gpu_reference" '^test_cpu_lod$|^test_gpu_reference$' "reference lodOptimal: kappa not floored"
-mutant 6 shaders/lod.glsl 's|float A = 0.25 \* max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));|float A = 0.25 * cross2(pp, q);|' \
+mutant 6 shaders/lod.glsl 's|return 0.25 \* max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));|return 0.25 * cross2(pp, q);|' \
   "test_gpu_reference" '^test_gpu_reference$' "GPU LOD area of the top face only (no side faces)"
 mutant 7 geo/Flight.cpp 's|const Keyframe& a = \*(it - 1);|const Keyframe\& a = keys_.front();|' \
   "test_flight terracast" '^test_flight$' "Flight::at interpolates from the first key"
@@ -72,6 +73,10 @@ mutant 20 clipmap/PyramidBuilder.cpp 's|const double lift = l == 0 ? 0.0 : e \* 
   "test_codec" '^test_codec$' "lossy LERC parents not lifted: a coarser level may dip below its children"
 mutant 21 app/render/StoreStack.cpp 's|const double sign = d == geo::HeightDatum::Ellipsoid ? -1.0 : 1.0;|const double sign = 1.0;|' \
   "test_vertical_datum" '^test_vertical_datum$' "ellipsoidal heights moved up by N instead of down"
+mutant 22 shaders/lod.glsl 's|method = cellArea > u_refineArea ? TC_REFINE_LINEAR : TC_REFINE_NONE;|method = TC_REFINE_LINEAR;|' \
+  "test_accuracy" '^test_accuracy$' "--refine auto refines every hit, whatever --max-error says"
+mutant 23 app/render/RenderOptions.cpp 's|? o.lodBias + std::log2(o.maxErrorPx) : o.lodBias|? o.lodBias : o.lodBias|' \
+  "test_accuracy" '^test_accuracy$' "--lod auto ignores --max-error (the pixel rule at 1 px always)"
 
 selected=("$@")
 wanted() {

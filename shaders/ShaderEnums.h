@@ -9,6 +9,11 @@
 #define TC_LOD_PIXEL 1
 #define TC_LOD_EXACT 2
 
+// Traversal: the max-pyramid walk (§3.3-3.4), or baseline (a) of bench sweep (issue 14): level 0
+// marched in uniform steps of half a cell with early exit (relief mapping; no pyramid, no LOD).
+#define TC_TRAVERSAL_PYRAMID 0
+#define TC_TRAVERSAL_MARCH 1
+
 // ViewMode: what a hit pixel shows.
 #define TC_MODE_COLORMAP 0
 #define TC_MODE_TEXTURED 1

@@ -89,4 +89,5 @@ layout(std140, binding = 0) uniform Params {
   float u_curveE;  // the curved flat frame (traversal.glsl): 1 / 2N and 1 / 2M at the store's
   vec3 u_globeFwd; // centre; the surface drops by (u_curveE dE^2 + u_curveN dN^2) t^2 along a
   float u_curveN;  // unit local direction (dE, dN, dz); both 0: flat
+  int u_traversal; // TC_TRAVERSAL_*
 };

@@ -283,7 +283,69 @@ Hit noHit() {
   return r;
 }
 
+// Baseline (a) of bench sweep (issue 14): the ray marched through level 0 in uniform steps of half
+// a cell (horizontally; a steep ray in 16ths of the height range), early exit at the first sample
+// at or under its cell's height: relief mapping, no max pyramid, no LOD. The hit is refined as
+// the walk's (refineChoice); no refined crossing: the march goes on. One grid copy (no wrap).
+Hit marchLevel0(vec3 o, vec3 d, float kappa, float tMin) {
+  Hit r = noHit();
+  ivec2 base = u_camBase;
+  vec3 lo = vec3(-vec2(base), u_boxZ.x), hi = vec3(vec2(u_heightLayer.grid - base), u_boxZ.y);
+  float tIn, tOut;
+  bool zOut;
+  // The straight ray's box; the curved ray's x and y slabs only (its z is tested per sample).
+  bool inBox = kappa > 0.0 ? intersectBox(vec3(o.xy, lo.z), vec3(d.xy, 0.0), lo, hi, tIn, tOut, zOut)
+                           : intersectBox(o, d, lo, hi, tIn, tOut, zOut);
+  if (!inBox) return r;
+  tIn = max(tIn, tMin);
+  float hxy = length(d.xy);
+  float dt = hxy > 0.0 ? 0.5 / hxy : BIG;
+  if (d.z != 0.0) dt = min(dt, (hi.z - lo.z + 1.0) / (16.0 * abs(d.z)));
+  int signs = (d.x < 0.0 ? 1 : 0) | (d.y < 0.0 ? 2 : 0);
+  vec3 shift = vec3(vec2(base - u_camBase), 0.0);
+  // Leaving through the bottom face, the last sample is at t_out with z = H_min exactly (sea level,
+  // flat ground: boxes at H_min are hit there, as by the walk).
+  bool bottomOut = zOut && d.z < 0.0 && kappa == 0.0;
+  int step = 0;
+  for (float t = tIn; step < u_stepCap; t += dt) {
+    ++step;
+    bool last = t >= tOut;
+    t = min(t, tOut);
+    vec3 p = o + t * d;
+    p.z = last && bottomOut ? lo.z : zAt(o, d, kappa, t);
+    ivec2 c = cellAt(p, 0, signs, base);
+    float h = cellHeight(0, c);
+    if (p.z > h) {  // (nodata: -1e38, never under it)
+      if (last) break;
+      continue;
+    }
+    int method, steps;
+    refineChoice(p, 0, method, steps);
+    r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
+    float tr = t;
+    vec3 oR = vec3(o.xy, o.z - kappa * t * t), dR = vec3(d.xy, d.z + 2.0 * kappa * t);
+    bool refined = method == TC_REFINE_NONE ||
+                   (method == TC_REFINE_LINEAR ? refineLinear(oR + shift, dR, 0, c, h, t, tr)
+                                               : refineBicubic(oR + shift, dR, 0, c, h, t, t + dt, vec2(lo.z, hi.z), steps, tr));
+    if (!refined) {
+      if (last) break;
+      continue;
+    }
+    r.hit = true;
+    r.t = tr;
+    r.tD = double(tr);
+    r.p = tr == t ? vec3(p.xy, min(p.z, h)) : oR + tr * dR;
+    r.level = 0;
+    r.cell = c;
+    r.boxHit = tr == t;
+    break;
+  }
+  r.steps = step;
+  return r;
+}
+
 Hit traverse(vec3 o, vec3 d, float kappa, float tMin) {
+  if (u_traversal == TC_TRAVERSAL_MARCH) return marchLevel0(o, d, kappa, tMin);
   Hit r = noHit();
   int step = 0;
   float tStart = tMin;

@@ -102,6 +102,7 @@ TEST_F(Accuracy, AHigherMaxErrorNeverGivesMoreStepsPerRay) {
         const geo::Camera cam = geo::makeCamera(g, v.pose, 50, 160, 90);
         double prev = 1e300;
         std::vector<float> prevSteps;
+        std::vector<double> levels;  // mean hit level per max-error
         for (double e : errors) {
           render::RenderOptions o = flatDefaults(v.heightScale);
           o.earth = earth;
@@ -119,6 +120,18 @@ TEST_F(Accuracy, AHigherMaxErrorNeverGivesMoreStepsPerRay) {
           prevSteps.resize(size_t(cam.width) * size_t(cam.height));
           for (size_t i = 0; i < prevSteps.size(); ++i) prevSteps[i] = f.info[4 * i + 1];
           prev = s;
+          double lsum = 0, hits = 0;
+          for (size_t i = 0; i < prevSteps.size(); ++i)
+            if (f.info[4 * i + 2] > 0.5f) {
+              lsum += f.info[4 * i];
+              ++hits;
+            }
+          levels.push_back(hits > 0 ? lsum / hits : 0);
+        }
+        // On the multi-level stores, flat: the knob moves where rays stop (coarser at 16 px than at 1).
+        const bool multiLevel = std::string(name) != "olinda" && v.name.find("down") == std::string::npos;
+        if (multiLevel && earth == render::EarthModel::Flat) {
+          EXPECT_GT(levels.back(), levels[2] + 0.05) << "mean hit level at 16 px against 1 px";
         }
       }
     }

@@ -67,6 +67,7 @@ std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
   return {{"fov", "35"},
           {"size", "100x60"},
           {"max-error", "2.5"},
+          {"traversal", "march"},
           {"lod", "pixel"},
           {"lod-bias", "1.5"},
           {"height-scale", "3"},

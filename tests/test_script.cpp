@@ -114,6 +114,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   // config before its display and view). A new option without one here fails the test.
   const std::map<std::string, std::string> good = {{"fov", "30"},
                                                    {"max-error", "0.5"},
+                                                   {"traversal", "march"},
                                                    {"lod", "pixel"},
                                                    {"lod-bias", "1.5"},
                                                    {"height-scale", "3"},

@@ -81,6 +81,7 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
       TC_MEMBER(globeRight),  TC_MEMBER(globe),
       TC_MEMBER(globeUp),     TC_MEMBER(curveE),
       TC_MEMBER(globeFwd),    TC_MEMBER(curveN),
+      TC_MEMBER(traversal),
       {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
 #undef TC_MEMBER
   for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);

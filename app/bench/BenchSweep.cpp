@@ -1,7 +1,8 @@
 // `terracast bench sweep NAME=STORE ...` (issue 14): the speed/accuracy trade measured. Per
 // view (the store's camera set, or frames along --flight) a grid of settings — the one knob
 // --max-error at several values, the expert switches (LOD rule x bias x refinement), and the
-// baselines: (b) the max-pyramid walk without LOD termination (l_min = l_low, Dick et al.),
+// baselines: (a) level 0 marched in uniform steps of half a cell (relief mapping; unrefined and
+// linear), (b) the max-pyramid walk without LOD termination (l_min = l_low, Dick et al.),
 // (c) exact mode refined (= --max-error 0), exact with 64 bicubic steps, and (d) the CPU
 // reference on every core — each timed (interleaved, median), counted (steps and texel fetches
 // per ray, device-independent) and compared with the dense reference (the exact crossing of the
@@ -76,6 +77,12 @@ std::vector<Setting> makeSettings(const render::RenderOptions& base, const std::
     x.ro.refineSteps = steps;
     s.push_back(x);
   };
+  for (render::RefineMode rm : {render::RefineMode::None, render::RefineMode::Linear}) {
+    Setting x{std::string("(a) march 1/2 cell, ") + render::toString(rm), "baseline", base};
+    x.ro.traversal = render::Traversal::March;
+    x.ro.refine = rm;
+    s.push_back(x);
+  }
   exact("(b) no LOD termination", render::RefineMode::None, 16);
   exact("(c) exact, linear", render::RefineMode::Linear, 16);
   exact("exact, bicubic 64", render::RefineMode::Bicubic, 64);

@@ -8,6 +8,7 @@
 
 #include "app/render/RayCaster.h"
 #include "app/render/GlobeFrame.h"
+#include "geo/Error.h"
 #include "layers/Colormap.h"
 
 namespace tc::render {
@@ -53,6 +54,9 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.boxZ = {float(bottomM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
   p.wrapCols = int(m.georef().wrapColumns());
   const FrameModel model = frameModel(cam);
+  if (model == FrameModel::Globe && opt_.traversal == Traversal::March)
+    throw Error("--traversal march: the flat or curved frame only, not the globe (give --earth flat)");
+  p.traversal = int(opt_.traversal);
   if (model == FrameModel::Globe) {
     const GlobeFrame g = globeFrame(m.georef(), cam);
     p.globe = 1;
@@ -78,7 +82,10 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   const double bias = effectiveLodBias(opt_);
   p.lodMode = int(rule);
   p.lodBias = float(bias);
-  p.stepCap = stepCap();
+  // March: a ray may take 2 samples a cell across the whole grid.
+  p.stepCap = opt_.traversal == Traversal::March && opt_.stepCap <= 0
+                  ? int(4 * std::max(m.width, m.height))
+                  : stepCap();
   // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
   // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
   // A > 4^(bias - l) / (W H) for the pixel rule.
