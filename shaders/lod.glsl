@@ -59,17 +59,24 @@ float faceAreaAt(vec3 p) {
   return faceArea(ca, ca + u_camStepX, ca + u_camStepY, ca + u_camStepZ);
 }
 
-bool lodAllowsDescent(vec3 p, int l) { return u_lodMode == TC_LOD_EXACT || faceAreaAt(p) > lodThreshold(l); }
+// The descent test at p for level l; `area` gets faceAreaAt(p) where the test measured it (else
+// stays -1), for refineChoice at the same stop.
+bool lodAllowsDescent(vec3 p, int l, inout float area) {
+  if (u_lodMode == TC_LOD_EXACT) return true;
+  area = faceAreaAt(p);
+  return area > lodThreshold(l);
+}
 
 // --refine auto and automatic bicubic steps at a hit on level-l cell at p: the method and the
 // steps (refine.glsl). Auto: linear where the level-l cell covers more than --max-error pixels
 // (its level-0 face area times 4^l above u_refineArea, the LOD rule's measure), none elsewhere.
 // Steps 0: the cell's size on screen over max(--max-error, 0.25) px, 2..64 (autoRefineSteps).
-void refineChoice(vec3 p, int l, out int method, out int steps) {
+// `area`: faceAreaAt(p) if the descent test measured it at this stop, else -1.
+void refineChoice(vec3 p, int l, float area, out int method, out int steps) {
   method = u_refine;
   steps = u_refineSteps;
   if (method != TC_REFINE_AUTO && (method != TC_REFINE_BICUBIC || steps > 0)) return;
-  float a = faceAreaAt(p);
+  float a = area >= 0.0 ? area : faceAreaAt(p);
   float cellArea = a >= BIG ? BIG : a * float(1 << (2 * l));
   if (method == TC_REFINE_AUTO) method = cellArea > u_refineArea ? TC_REFINE_LINEAR : TC_REFINE_NONE;
   if (steps <= 0) {

@@ -204,13 +204,14 @@ bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, inout float tStart, i
       // level 0, no tile-map read when every tile is resident (l_low = 0), l_opt only if l_low
       // allows a descent.
       bool descend = false;
+      float area = -1.0;  // the stop's faceAreaAt, once measured (descent test, refinement)
       if (l > 0) {
         int low = 0;
         if (!u_heightLayer.allResident) {
           low = lowLevelAt(base + ivec2(floor(p.xy)));
           r.lowFetches += 1;
         }
-        descend = l > low && lodAllowsDescent(p, l);
+        descend = l > low && lodAllowsDescent(p, l, area);
       }
       if (descend) {
         ivec2 parent = c;
@@ -227,7 +228,7 @@ bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, inout float tStart, i
       // kappa L^2: under a millimetre for 90 m cells).
       vec3 oR = vec3(o.xy, o.z - kappa * t * t), dR = vec3(d.xy, d.z + 2.0 * kappa * t);
       int method, steps;
-      refineChoice(p, l, method, steps);
+      refineChoice(p, l, area, method, steps);
       r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
       bool refined = method == TC_REFINE_NONE ||
                      (method == TC_REFINE_LINEAR ? refineLinear(oR + shift, dR, l, c, h, t, tr)
@@ -320,7 +321,7 @@ Hit marchLevel0(vec3 o, vec3 d, float kappa, float tMin) {
       continue;
     }
     int method, steps;
-    refineChoice(p, 0, method, steps);
+    refineChoice(p, 0, -1.0, method, steps);
     r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
     float tr = t;
     vec3 oR = vec3(o.xy, o.z - kappa * t * t), dR = vec3(d.xy, d.z + 2.0 * kappa * t);

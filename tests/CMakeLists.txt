@@ -56,6 +56,8 @@ tc_test(test_color_layer gpu test_color_layer.cpp)
 target_link_libraries(test_color_layer PRIVATE tc_render tc_clipmap)
 tc_test(test_layer_stack gpu test_layer_stack.cpp)
 target_link_libraries(test_layer_stack PRIVATE tc_render tc_clipmap)
+tc_test(test_dense_reference unit test_dense_reference.cpp)  # the dense reference: skip = march
+target_link_libraries(test_dense_reference PRIVATE tc_bench)
 tc_test(test_accuracy gpu test_accuracy.cpp)
 target_link_libraries(test_accuracy PRIVATE tc_bench)
 tc_test(test_refine gpu test_refine.cpp)

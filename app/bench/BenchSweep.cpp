@@ -139,19 +139,10 @@ struct Row {
 };
 
 void countInto(const render::Frame& f, Row& r) {
-  const size_t n = size_t(f.width) * size_t(f.height);
-  double steps = 0, fetches = 0, hits = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const bool hit = f.info[4 * i + 2] > 0.5f;
-    steps += f.info[4 * i + 1];
-    // One height texel per step, the tile-map and refinement reads the shader counts, 5 to shade
-    // a hit (as bench views).
-    fetches += double(f.info[4 * i + 1]) + double(f.info[4 * i + 3]) + (hit ? 5 : 0);
-    hits += hit;
-  }
-  r.stepsPerRay = steps / double(n);
-  r.fetchesPerRay = fetches / double(n);
-  r.hitPct = 100.0 * hits / double(n);
+  const RayCounts c = countRays(f);
+  r.stepsPerRay = c.stepsPerRay;
+  r.fetchesPerRay = c.fetchesPerRay;
+  r.hitPct = 100.0 * c.hitFraction;
 }
 
 std::string csvHeader() {

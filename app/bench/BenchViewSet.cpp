@@ -163,12 +163,15 @@ std::vector<Timings> timeInterleaved(render::RayCaster& caster, const geo::Camer
   return t;
 }
 
+reference::LodRule referenceRule(render::LodMode rule) {
+  return rule == render::LodMode::Paper   ? reference::LodRule::Paper
+         : rule == render::LodMode::Pixel ? reference::LodRule::Pixel
+                                          : reference::LodRule::Exact;
+}
+
 reference::CastOptions castOptionsFor(const render::RenderOptions& ro) {
   reference::CastOptions co;
-  const render::LodMode rule = render::effectiveLod(ro);
-  co.lod = rule == render::LodMode::Paper   ? reference::LodRule::Paper
-           : rule == render::LodMode::Pixel ? reference::LodRule::Pixel
-                                            : reference::LodRule::Exact;
+  co.lod = referenceRule(render::effectiveLod(ro));
   co.lodBias = render::effectiveLodBias(ro);
   co.heightScale = ro.heightScale;
   co.stepCap = ro.stepCap;
@@ -176,6 +179,25 @@ reference::CastOptions castOptionsFor(const render::RenderOptions& ro) {
   co.refineSteps = ro.refineSteps;
   co.maxErrorPx = ro.maxErrorPx;
   return co;
+}
+
+RayCounts countRays(const render::Frame& f) {
+  const size_t n = size_t(f.width) * size_t(f.height);
+  std::vector<float> steps(n);
+  double sumSteps = 0, fetches = 0, hits = 0, levels = 0;
+  for (size_t i = 0; i < n; ++i) {
+    steps[i] = f.info[4 * i + 1];
+    sumSteps += steps[i];
+    const bool hit = f.info[4 * i + 2] > 0.5f;
+    // Per step one height texel; the tile-map and refinement reads the shader counts (info.w);
+    // 5 height texels to shade a hit (centre and four neighbours).
+    fetches += double(steps[i]) + double(f.info[4 * i + 3]) + (hit ? 5 : 0);
+    hits += hit ? 1 : 0;
+    levels += hit ? double(f.info[4 * i]) : 0;
+  }
+  std::nth_element(steps.begin(), steps.begin() + long(n * 99 / 100), steps.end());
+  return {sumSteps / double(n), double(steps[n * 99 / 100]), fetches / double(n), hits / double(n),
+          hits > 0 ? levels / hits : 0.0};
 }
 
 }  // namespace tc::bench

@@ -61,9 +61,21 @@ BenchSetup setUpBench(const cli::Args& a, int warmupDefault, const char* csvHead
 
 double median(std::vector<double> v);
 
+/// The CPU reference's rule for a shader rule (Paper, Pixel; Exact, and Auto unresolved, as Exact:
+/// resolve it with render::effectiveLod first).
+reference::LodRule referenceRule(render::LodMode rule);
+
 /// The CPU reference's options for render options: the rule the shader runs (auto resolved:
 /// effectiveLod, effectiveLodBias), height scale, step cap, refinement and --max-error.
 reference::CastOptions castOptionsFor(const render::RenderOptions& ro);
+
+/// What one read-back frame says per ray: steps, texel fetches (one height texel a step, the
+/// tile-map and refinement reads the shader counts, 5 to shade a hit: centre and four
+/// neighbours), the hit fraction and the mean level of the hits.
+struct RayCounts {
+  double stepsPerRay = 0, p99Steps = 0, fetchesPerRay = 0, hitFraction = 0, meanLevel = 0;
+};
+RayCounts countRays(const render::Frame& f);
 
 /// The dispatch times (ms) of one option set: GPU timer query and wall clock, one per dispatch.
 struct Timings {

@@ -17,30 +17,6 @@ namespace {
 
 constexpr render::LodMode kLods[] = {render::LodMode::Exact, render::LodMode::Paper, render::LodMode::Pixel};
 
-/// What one read-back frame says per ray.
-struct RayCounts {
-  double stepsPerRay = 0, p99Steps = 0, fetchesPerRay = 0, hitFraction = 0, meanLevel = 0;
-};
-
-RayCounts countRays(const render::Frame& f) {
-  const size_t n = size_t(f.width) * size_t(f.height);
-  std::vector<float> steps(n);
-  double sumSteps = 0, fetches = 0, hits = 0, levels = 0;
-  for (size_t i = 0; i < n; ++i) {
-    steps[i] = f.info[4 * i + 1];
-    sumSteps += steps[i];
-    const bool hit = f.info[4 * i + 2] > 0.5f;
-    // Per step one height texel; per box hit one tile-map texel; 5 height texels to shade a hit
-    // (centre and four neighbours).
-    fetches += double(steps[i]) + double(f.info[4 * i + 3]) + (hit ? 5 : 0);
-    hits += hit ? 1 : 0;
-    levels += hit ? double(f.info[4 * i]) : 0;
-  }
-  std::nth_element(steps.begin(), steps.begin() + long(n * 99 / 100), steps.end());
-  return {sumSteps / double(n), double(steps[n * 99 / 100]), fetches / double(n), hits / double(n),
-          hits > 0 ? levels / hits : 0.0};
-}
-
 /// One view: counts from one read-back frame per rule (and earth model), then the interleaved
 /// timing; a row per rule and model. Globe rows also say the flat row's time over theirs.
 void benchView(render::RayCaster& caster, const std::string& storeName, const View& v, const geo::Camera& cam,

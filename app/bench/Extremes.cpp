@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <exception>
 
+#include "app/bench/BenchViewSet.h"
 #include "app/reference/Pinhole.h"
 #include "app/render/CameraGround.h"
 
@@ -204,12 +205,6 @@ std::vector<ExtremeCamera> extremeCameras(const reference::HeightPyramid& pyr, i
 
 namespace {
 
-reference::LodRule toRule(render::LodMode m) {
-  return m == render::LodMode::Paper   ? reference::LodRule::Paper
-         : m == render::LodMode::Pixel ? reference::LodRule::Pixel
-                                       : reference::LodRule::Exact;
-}
-
 /// Compares one frame with the reference pixel by pixel.
 void compare(const render::Frame& f, const reference::HeightPyramid& pyr, const reference::Pinhole& cam,
              const reference::CastOptions& co, CameraResult& res) {
@@ -273,7 +268,7 @@ std::vector<CameraResult> runExtremeCameras(render::RayCaster& caster, const cli
       caster.setOptions(ro);
       const render::Frame f = caster.render(cam);
       reference::CastOptions co;
-      co.lod = toRule(ec.lod);
+      co.lod = referenceRule(ec.lod);
       compare(f, pyr, ref, co, res);
     } catch (const std::exception& e) {
       res = CameraResult{};

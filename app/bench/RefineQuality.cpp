@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include <glm/geometric.hpp>
@@ -39,14 +40,20 @@ class Level0Surface {
   double S_;
 };
 
-/// The ray o + t d's first crossing of the surface inside the data's box, or -1: marching in
-/// 1/16-cell steps (finer where the ray is steep) from where it enters the box, then 50
-/// bisections of the step that crossed.
-double crossing(const Level0Surface& s, const clipmap::Manifest& m, double S, glm::dvec3 o, glm::dvec3 d) {
+/// Where a ray's crossing search runs: marching o + t_k d, t_k = t0 + k dt, k = 0, 1, ... while
+/// t_k <= tEnd and k < kMaxSamples, inside the data's box [0, W] x [0, H] x [H_min, H_max] (slabs).
+struct March {
+  double t0 = 0, tEnd = -1, dt = 0;
+  bool empty() const { return !(t0 <= tEnd); }
+  double at(int64_t k) const { return t0 + double(k) * dt; }
+};
+constexpr int64_t kMaxSamples = 4000000;
+
+March marchFor(const clipmap::Manifest& m, double S, glm::dvec3 o, glm::dvec3 d) {
   const double hxy = std::hypot(d.x, d.y), zRange = (m.hMaxM - m.hMinM) * S + 1;
-  double dt = hxy > 0 ? 0.0625 / hxy : 1e300;
-  if (d.z != 0) dt = std::min(dt, 0.002 * zRange / std::abs(d.z));
-  // Within the data's box [0, W] x [0, H] x [H_min, H_max] (slabs).
+  March r;
+  r.dt = hxy > 0 ? 0.0625 / hxy : 1e300;
+  if (d.z != 0) r.dt = std::min(r.dt, 0.002 * zRange / std::abs(d.z));
   double t = 0, tEnd = 1e300;
   const double lo3[3] = {0, 0, m.hMinM * S - 1}, hi3[3] = {double(m.width), double(m.height), m.hMaxM * S};
   for (int k = 0; k < 3; ++k) {
@@ -58,24 +65,131 @@ double crossing(const Level0Surface& s, const clipmap::Manifest& m, double S, gl
     t = std::max(t, std::min(ta, tb));
     tEnd = std::min(tEnd, std::max(ta, tb));
   }
-  double tPrev = t;
-  for (int k = 0; k < 4000000 && t <= tEnd; ++k, t += dt) {
-    const glm::dvec3 p = o + t * d;
-    if (p.z <= s.at(p.x, p.y, nullptr)) {
-      double lo = tPrev, hi = t;
-      for (int b = 0; b < 50; ++b) {
-        const double mid = 0.5 * (lo + hi);
-        const glm::dvec3 q = o + mid * d;
-        (q.z <= s.at(q.x, q.y, nullptr) ? hi : lo) = mid;
-      }
-      return hi;
-    }
-    tPrev = t;
+  r.t0 = t;
+  r.tEnd = tEnd;
+  return r;
+}
+
+/// Sample k of the march is below the surface: 50 bisections between samples k - 1 and k.
+double bisect(const Level0Surface& s, const March& mr, glm::dvec3 o, glm::dvec3 d, int64_t k) {
+  double lo = k > 0 ? mr.at(k - 1) : mr.t0, hi = mr.at(k);
+  for (int b = 0; b < 50; ++b) {
+    const double mid = 0.5 * (lo + hi);
+    const glm::dvec3 q = o + mid * d;
+    (q.z <= s.at(q.x, q.y, nullptr) ? hi : lo) = mid;
   }
+  return hi;
+}
+
+/// Checks samples k = from, from + 1, ... up to the last with t_k <= tTo (and <= tEnd); the
+/// crossing's t, or -1 with `from` moved past the samples checked.
+double marchSamples(const Level0Surface& s, const March& mr, glm::dvec3 o, glm::dvec3 d, int64_t& from, double tTo) {
+  tTo = std::min(tTo, mr.tEnd);
+  for (int64_t k = from; k < kMaxSamples; ++k) {
+    const double t = mr.at(k);
+    if (t > tTo) {
+      from = k;
+      return -1;
+    }
+    const glm::dvec3 p = o + t * d;
+    if (p.z <= s.at(p.x, p.y, nullptr)) return bisect(s, mr, o, d, k);
+  }
+  from = kMaxSamples;
   return -1;
 }
 
 }  // namespace
+
+double DenseBounds::crossingMarched(glm::dvec3 o, glm::dvec3 d) const {
+  const Level0Surface s(pyramid_, S_);
+  const March mr = marchFor(pyramid_.manifest(), S_, o, d);
+  if (mr.empty()) return -1;
+  int64_t k = 0;
+  return marchSamples(s, mr, o, d, k, mr.tEnd);
+}
+
+DenseBounds::DenseBounds(const reference::HeightPyramid& pyramid, double heightScale)
+    : pyramid_(pyramid), S_(heightScale) {
+  if (!(heightScale > 0)) throw std::invalid_argument("DenseBounds: the height scale must be positive");
+  const clipmap::Manifest& m = pyramid.manifest();
+  // Nodata reads as H_min: its float bound rounded up, so that the bound is never below it.
+  float nodata = float(m.hMinM);
+  if (double(nodata) < m.hMinM) nodata = std::nextafter(nodata, std::numeric_limits<float>::infinity());
+  auto raw = [&](int64_t c, int64_t r) {
+    const float x = pyramid.at(0, std::clamp<int64_t>(c, 0, m.width - 1), std::clamp<int64_t>(r, 0, m.height - 1));
+    return std::isnan(x) ? nodata : x;
+  };
+  // Level 1: a cell's 2 x 2 samples and the ring of samples around them (the bilinear interpolant
+  // inside the cell reads them); level l + 1: the max of 2 x 2 cells of level l.
+  for (int64_t w = (m.width + 1) / 2, h = (m.height + 1) / 2;; w = (w + 1) / 2, h = (h + 1) / 2) {
+    Level lv;
+    lv.width = w;
+    lv.height = h;
+    lv.max.resize(size_t(w) * size_t(h));
+    for (int64_t r = 0; r < h; ++r)
+      for (int64_t c = 0; c < w; ++c) {
+        float v = -std::numeric_limits<float>::infinity();
+        if (levels_.empty()) {
+          for (int64_t j = 2 * r - 1; j <= 2 * r + 2; ++j)
+            for (int64_t i = 2 * c - 1; i <= 2 * c + 2; ++i) v = std::max(v, raw(i, j));
+        } else {
+          const Level& f = levels_.back();
+          for (int64_t j = 2 * r; j <= std::min(2 * r + 1, f.height - 1); ++j)
+            for (int64_t i = 2 * c; i <= std::min(2 * c + 1, f.width - 1); ++i)
+              v = std::max(v, f.max[size_t(j * f.width + i)]);
+        }
+        lv.max[size_t(r * w + c)] = v;
+      }
+    levels_.push_back(std::move(lv));
+    if (w == 1 && h == 1) break;
+  }
+}
+
+double DenseBounds::crossing(glm::dvec3 o, glm::dvec3 d) const {
+  const Level0Surface s(pyramid_, S_);
+  const March mr = marchFor(pyramid_.manifest(), S_, o, d);
+  if (mr.empty()) return -1;
+  const int top = int(levels_.size());  // levels_[i] is level i + 1
+  int level = top;
+  int64_t k = 0;  // the next sample of the march not yet checked
+  double t = mr.t0;
+  // Which cell a point on a cell's border is in: the one the ray goes on into (a nudge of 1e-7
+  // cells; the bounds include one sample around each cell, so the nudge is safe).
+  const double nx = d.x > 0 ? 1e-7 : d.x < 0 ? -1e-7 : 0, ny = d.y > 0 ? 1e-7 : d.y < 0 ? -1e-7 : 0;
+  while (k < kMaxSamples) {
+    const Level& lv = levels_[size_t(level - 1)];
+    const double size = std::ldexp(1.0, level);
+    const glm::dvec3 p = o + t * d;
+    const int64_t cx = std::clamp<int64_t>(int64_t(std::floor((p.x + nx) / size)), 0, lv.width - 1);
+    const int64_t cy = std::clamp<int64_t>(int64_t(std::floor((p.y + ny) / size)), 0, lv.height - 1);
+    double tx = mr.tEnd;
+    if (d.x != 0) tx = std::min(tx, (double(d.x > 0 ? cx + 1 : cx) * size - o.x) / d.x);
+    if (d.y != 0) tx = std::min(tx, (double(d.y > 0 ? cy + 1 : cy) * size - o.y) / d.y);
+    bool mustMarch = false;
+    if (!(tx > t)) {  // no progress (a point on the box's edge, rounding): march one step
+      tx = std::min(mr.tEnd, t + mr.dt);
+      mustMarch = true;
+    }
+    const double zMin = std::min(p.z, o.z + tx * d.z);
+    const bool above = !mustMarch && zMin > double(lv.max[size_t(cy * lv.width + cx)]) * S_;
+    if (above) {  // the samples up to tx lie above the surface: none needs checking
+      const double kx = std::floor((tx - mr.t0) / mr.dt);
+      k = std::max(k, kx >= double(kMaxSamples) ? kMaxSamples : int64_t(std::max(kx, 0.0)));
+    }
+    if (!above && level > 1 && !mustMarch) {
+      --level;
+      continue;
+    }
+    if (!above) {
+      const double hit = marchSamples(s, mr, o, d, k, tx);
+      if (hit >= 0) return hit;
+    }
+    if (tx >= mr.tEnd) break;
+    t = tx;
+    if (level < top) ++level;
+  }
+  return -1;
+}
 
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale) {
   return denseReference(pyramid, cam, heightScale, 1);
@@ -86,6 +200,7 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
   const clipmap::Manifest& m = pyramid.manifest();
   const double S = heightScale;
   const Level0Surface surface(pyramid, S);
+  const DenseBounds bounds(pyramid, S);
   const layers::Colormap cmap = layers::resolveColormap("default", m.hMaxM);
   const double az = 315 * 3.14159265358979 / 180, el = 40 * 3.14159265358979 / 180;
   const glm::dvec3 sun{std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)};
@@ -98,7 +213,7 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
     for (int py; (py = nextRow.fetch_add(1)) < cam.height;)
     for (int px = 0; px < cam.width; ++px) {
       const glm::dvec3 o = cam.posGrid, d = cam.localToGridDir(cam.rayLocal(px + 0.5, py + 0.5));
-      const double t = crossing(surface, m, S, o, d);
+      const double t = bounds.crossing(o, d);
       if (t < 0) continue;
       const size_t i = size_t(py * cam.width + px);
       ref.t[i] = t;

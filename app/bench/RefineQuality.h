@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "app/reference/CpuRayCaster.h"
 #include "app/render/RayCaster.h"
 #include "geo/Camera.h"
@@ -21,8 +23,31 @@ struct DenseReference {
   std::vector<std::array<int, 3>> rgb;
 };
 
-/// The reference of `cam` over level 0 of `pyramid`, heights times `heightScale`. CPU only; slow
-/// (1/16-cell steps): meant for small images.
+/// The dense reference's ray search (issue 14: fast enough for city-size stores). Its march of
+/// 1/16-cell steps (finer where the ray is steep) and 50 bisections, over the bilinear
+/// interpolant of the level-0 samples (nodata at H_min, heights times the scale), skips what a
+/// max pyramid of its own proves empty: a level-l cell bounds its 2^l x 2^l samples and the ring
+/// of samples around them, which the interpolant inside the cell reads. `crossing` and
+/// `crossingMarched` (every sample checked) give the same t, bit for bit.
+class DenseBounds {
+ public:
+  DenseBounds(const reference::HeightPyramid& pyramid, double heightScale);
+  /// The first crossing of the ray o + t d (grid columns, rows, scaled metres), or -1.
+  double crossing(glm::dvec3 o, glm::dvec3 d) const;
+  double crossingMarched(glm::dvec3 o, glm::dvec3 d) const;
+  int levels() const { return int(levels_.size()); }
+
+ private:
+  struct Level {
+    int64_t width = 0, height = 0;
+    std::vector<float> max;  ///< raw metres, nodata as H_min
+  };
+  const reference::HeightPyramid& pyramid_;
+  double S_;
+  std::vector<Level> levels_;  ///< [0] is level 1 (2 x 2 samples), the last is 1 x 1
+};
+
+/// The reference of `cam` over level 0 of `pyramid`, heights times `heightScale`. CPU only (DenseBounds).
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale);
 
 /// The reference over a multi-threaded sweep of the rows (`threads` 0: every core).
