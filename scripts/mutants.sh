@@ -77,6 +77,10 @@ mutant 22 shaders/lod.glsl 's|method = cellArea > u_refineArea ? TC_REFINE_LINEA
   "test_accuracy" '^test_accuracy$' "--refine auto refines every hit, whatever --max-error says"
 mutant 23 app/render/RenderOptions.cpp 's|? o.lodBias + std::log2(o.maxErrorPx) : o.lodBias|? o.lodBias : o.lodBias|' \
   "test_accuracy" '^test_accuracy$' "--lod auto ignores --max-error (the pixel rule at 1 px always)"
+mutant 24 app/render/RayCasterParams.cpp 's|float(1.05 \* std::sqrt(F \* s|float(0.5 * std::sqrt(F * s|' \
+  "test_accuracy" '^test_accuracy$' "--lod-test depth's distances halved: no longer a bound (coarser than the faces test)"
+mutant 25 app/bench/RefineQuality.cpp 's|j = 2 \* r - 1; j <= 2 \* r + 2|j = 2 * r; j <= 2 * r + 1|' \
+  "test_dense_reference" '^test_dense_reference$' "the dense reference's bounds without the ring of samples the bilinear reads"
 
 selected=("$@")
 wanted() {

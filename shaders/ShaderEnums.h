@@ -14,6 +14,13 @@
 #define TC_TRAVERSAL_PYRAMID 0
 #define TC_TRAVERSAL_MARCH 1
 
+// LodTest: how the pyramid walk measures a cell against the LOD rule's threshold (issue 14):
+// faces, the paper's (the largest projected face of the level-0 box at p), or depth: descend
+// while the camera-space depth of p is under a per-level distance computed once a frame, from
+// an upper bound of that face area at that depth (never coarser than faces; flat/curved frames).
+#define TC_LOD_TEST_FACES 0
+#define TC_LOD_TEST_DEPTH 1
+
 // ViewMode: what a hit pixel shows.
 #define TC_MODE_COLORMAP 0
 #define TC_MODE_TEXTURED 1

@@ -63,6 +63,12 @@ float faceAreaAt(vec3 p) {
 // stays -1), for refineChoice at the same stop.
 bool lodAllowsDescent(vec3 p, int l, inout float area) {
   if (u_lodMode == TC_LOD_EXACT) return true;
+  if (u_lodTest == TC_LOD_TEST_DEPTH) {
+    vec2 k = floor(p.xy);
+    vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
+                    p.z - u_camFrac.z);
+    return dot(rel, u_fwd) < u_lodDepth4[l >> 2][l & 3];
+  }
   area = faceAreaAt(p);
   return area > lodThreshold(l);
 }

@@ -90,4 +90,8 @@ layout(std140, binding = 0) uniform Params {
   vec3 u_globeFwd; // centre; the surface drops by (u_curveE dE^2 + u_curveN dN^2) t^2 along a
   float u_curveN;  // unit local direction (dE, dN, dz); both 0: flat
   int u_traversal; // TC_TRAVERSAL_*
+  int u_lodTest;    // TC_LOD_TEST_*
+  // --lod-test depth: descend from level l while p's depth (metres along u_fwd) is under
+  // u_lodDepth4[l >> 2][l & 3] (lod.glsl's lodAllowsDescent).
+  vec4 u_lodDepth4[MAX_LEVELS / 4];
 };

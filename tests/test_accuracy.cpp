@@ -17,6 +17,7 @@
 #include "app/bench/RefineQuality.h"
 #include "app/reference/CpuRayCaster.h"
 #include "app/render/RayCaster.h"
+#include "geo/Error.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
 
@@ -247,4 +248,43 @@ TEST_F(Accuracy, AutoRefinesTheHitsOnCellsLargerThanMaxErrorAsTheCpuReferenceDoe
     std::printf("%-7s max-error %g: %d of %d hits where the methods differ left on the box, %d refined\n", k.store,
                 k.maxError, asNone, differ, asLinear);
   }
+}
+
+TEST_F(Accuracy, TheDepthTestIsNeverCoarserThanTheFacesTest) {
+  // --lod-test depth bounds the faces' area from above, so a ray descends at least as far: per
+  // ray the hit level is at most the faces test's (a first-order bound: 0.2 % of rays may differ),
+  // and the mean steps per ray are no fewer. The globe has no depth test (an error).
+  for (const char* name : {"srtm3", "etopo5"}) {
+    const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/" + name + ".tcs");
+    const geo::Georef g = store.manifest().georef();
+    render::RayCaster caster(store, flatDefaults(1));
+    int coarser = 0, rays = 0, finer = 0;
+    for (const bench::View& v : viewsOf(name, g)) {
+      SCOPED_TRACE(std::string(name) + " " + v.name);
+      const geo::Camera cam = geo::makeCamera(g, v.pose, 50, 160, 90);
+      render::RenderOptions faces = flatDefaults(v.heightScale);
+      caster.setOptions(faces);
+      const render::Frame a = caster.render(cam);
+      render::RenderOptions depth = faces;
+      depth.lodTest = render::LodTest::Depth;
+      caster.setOptions(depth);
+      const render::Frame b = caster.render(cam);
+      EXPECT_GE(meanSteps(b), meanSteps(a) - 1e-9);
+      for (size_t i = 0; i < size_t(cam.width) * size_t(cam.height); ++i) {
+        if (!(a.info[4 * i + 2] > 0.5f && b.info[4 * i + 2] > 0.5f)) continue;
+        ++rays;
+        coarser += b.info[4 * i] > a.info[4 * i];
+        finer += b.info[4 * i] < a.info[4 * i];
+      }
+    }
+    EXPECT_LE(coarser, int(0.002 * rays)) << name;
+    EXPECT_GT(finer, 0) << name << ": the bound should be looser than the faces somewhere";
+  }
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  render::RenderOptions globe;
+  globe.lodTest = render::LodTest::Depth;
+  globe.earth = render::EarthModel::Globe;
+  render::RayCaster caster(store, globe);
+  const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {45, 10, 2e6, 0, -60, 0}, 50, 32, 18);
+  EXPECT_THROW(caster.render(cam), tc::Error);
 }

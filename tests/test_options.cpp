@@ -68,6 +68,7 @@ std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
           {"size", "100x60"},
           {"max-error", "2.5"},
           {"traversal", "march"},
+          {"lod-test", "depth"},
           {"lod", "pixel"},
           {"lod-bias", "1.5"},
           {"height-scale", "3"},

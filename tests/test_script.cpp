@@ -115,6 +115,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
   const std::map<std::string, std::string> good = {{"fov", "30"},
                                                    {"max-error", "0.5"},
                                                    {"traversal", "march"},
+                                                   {"lod-test", "depth"},
                                                    {"lod", "pixel"},
                                                    {"lod-bias", "1.5"},
                                                    {"height-scale", "3"},

@@ -81,8 +81,9 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
       TC_MEMBER(globeRight),  TC_MEMBER(globe),
       TC_MEMBER(globeUp),     TC_MEMBER(curveE),
       TC_MEMBER(globeFwd),    TC_MEMBER(curveN),
-      TC_MEMBER(traversal),
-      {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)}};
+      TC_MEMBER(traversal),   TC_MEMBER(lodTest),
+      {"u_lodThreshold4[0]", offsetof(ShaderParams, lodThreshold)},
+      {"u_lodDepth4[0]", offsetof(ShaderParams, lodDepth)}};
 #undef TC_MEMBER
   for (auto& m : layerMembers("u_heightLayer", offsetof(ShaderParams, heightLayer))) expected.push_back(m);
   for (int k = 0; k < render::kMaxColorLayers; ++k) {
@@ -94,7 +95,7 @@ TEST(ShaderParams, EveryMemberSitsWhereTheDriverPutsIt) {
     expected.push_back({n + ".opacity", b + offsetof(render::ColorLayerParams, opacity)});
     expected.push_back({n + ".wrap", b + offsetof(render::ColorLayerParams, wrap)});
   }
-  // Every member of the block is listed here (the array u_lodThreshold4 is one uniform).
+  // Every member of the block is listed here (the arrays u_lodThreshold4 and u_lodDepth4 are one uniform each).
   EXPECT_EQ(size_t(members), expected.size());
   for (const auto& [name, offset] : expected) EXPECT_EQ(uniformOffset(prog.get(), name), GLint(offset)) << name;
 }

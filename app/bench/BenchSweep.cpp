@@ -70,6 +70,11 @@ std::vector<Setting> makeSettings(const render::RenderOptions& base, const std::
           x.ro.refineSteps = 16;
           s.push_back(x);
         }
+  {  // The A/B of l_opt's cost: the default with the per-level depth test instead of the faces.
+    Setting x{"max-error " + fmtNum(base.maxErrorPx) + ", lod-test depth", "ab", base};
+    x.ro.lodTest = render::LodTest::Depth;
+    s.push_back(x);
+  }
   auto exact = [&](const char* name, render::RefineMode rm, int steps) {
     Setting x{name, "baseline", base};
     x.ro.lod = render::LodMode::Exact;
@@ -265,6 +270,7 @@ void plotStore(const std::string& prefix, const std::string& store, const std::v
       pt.series = r.kind == "knob" ? 0 : r.kind == "expert" ? 1 : 2;
       if (r.kind == "knob") pt.label = fmtNum(r.maxError) + " px";
       if (r.kind == "baseline") pt.label = r.setting;
+      if (r.kind == "ab") pt.label = "lod-test depth";
       if (r.isDefault) {
         pt.label = "default (" + fmtNum(r.maxError) + " px)";
         pt.highlight = true;

@@ -12,6 +12,7 @@ inline constexpr const char* kLodNames[] = {"paper", "pixel", "exact", "auto"}; 
 inline constexpr const char* kModeNames[] = {"colormap", "textured", "split", "l_low", "l_opt", "l_tex", "steps"};
 inline constexpr const char* kRefineNames[] = {"none", "linear", "bicubic", "auto"};  // RefineMode's order
 inline constexpr const char* kTraversalNames[] = {"pyramid", "march"};  // Traversal's order
+inline constexpr const char* kLodTestNames[] = {"faces", "depth"};     // LodTest's order
 inline constexpr const char* kEarthNames[] = {"flat", "globe", "auto"};  // EarthModel's order
 static_assert(TC_LOD_EXACT == 2 && TC_MODE_STEPS == 6 && TC_REFINE_BICUBIC == 2, "names follow ShaderEnums.h order");
 

@@ -57,6 +57,9 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   if (model == FrameModel::Globe && opt_.traversal == Traversal::March)
     throw Error("--traversal march: the flat or curved frame only, not the globe (give --earth flat)");
   p.traversal = int(opt_.traversal);
+  if (model == FrameModel::Globe && opt_.lodTest == LodTest::Depth)
+    throw Error("--lod-test depth: the flat or curved frame only, not the globe (give --earth flat)");
+  p.lodTest = int(opt_.lodTest);
   if (model == FrameModel::Globe) {
     const GlobeFrame g = globeFrame(m.georef(), cam);
     p.globe = 1;
@@ -94,6 +97,18 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
     p.lodThreshold[l] = rule == LodMode::Pixel
                             ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
                             : float(std::exp2(e) / (double(m.tileW) * double(m.tileH)));
+  }
+  // --lod-test depth: a face of area F (metres^2) at depth z inside the view projects to at most
+  // F |n.c| / (z^3 tx ty) <= F s / (z^2 tx ty) normalised-device units (|c| <= z s, s = the
+  // frustum corner's sqrt(1 + tx^2 + ty^2); to first order in the face's size), a quarter of
+  // that in screen units. The box's largest face: one cell by one cell, or a cell by one unit of
+  // z. So A > T_l wherever z < D_l = sqrt(F s / (4 tx ty T_l)) (5 % of margin); descending there
+  // is never coarser than the faces test.
+  {
+    const double tx = double(p.tanHalf.x), ty = double(p.tanHalf.y), s = std::sqrt(1 + tx * tx + ty * ty);
+    const double mx = cam.metresPerColumn, my = cam.metresPerRow, F = std::max({mx * my, mx, my});
+    for (int l = 0; l < m.levelCount(); ++l)
+      p.lodDepth[l] = float(1.05 * std::sqrt(F * s / (4 * tx * ty * double(p.lodThreshold[l]))));
   }
   auto camStep = [&](glm::dvec3 v) {  // a local-frame step expressed in (right, up, forward)
     return glm::vec3(float(glm::dot(v, cam.right)), float(glm::dot(v, cam.up)), float(glm::dot(v, cam.forward)));

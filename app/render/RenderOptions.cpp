@@ -352,6 +352,7 @@ EarthModel parseEarthModel(const std::string& s) {
 const char* toString(LodMode m) { return kLodNames[std::clamp(int(m), 0, 3)]; }
 const char* toString(ViewMode m) { return kModeNames[std::clamp(int(m), 0, 6)]; }
 const char* toString(Traversal t) { return kTraversalNames[std::clamp(int(t), 0, 1)]; }
+const char* toString(LodTest t) { return kLodTestNames[std::clamp(int(t), 0, 1)]; }
 const char* toString(RefineMode m) { return kRefineNames[std::clamp(int(m), 0, 3)]; }
 const char* toString(EarthModel m) { return kEarthNames[std::clamp(int(m), 0, 2)]; }
 

@@ -45,6 +45,10 @@ enum class RefineMode {
 /// The walk (issue 14): the max pyramid, or bench sweep's baseline (a), level 0 marched in steps of
 /// half a cell (relief mapping: no pyramid, no LOD; the flat and curved frames only).
 enum class Traversal { Pyramid = TC_TRAVERSAL_PYRAMID, March = TC_TRAVERSAL_MARCH };
+/// How the walk measures a cell against the LOD rule (issue 14's A/B of l_opt's cost): the
+/// paper's projected faces per box, or a per-level depth threshold computed once a frame from an
+/// upper bound of the face area at a depth (never coarser than faces; flat and curved frames).
+enum class LodTest { Faces = TC_LOD_TEST_FACES, Depth = TC_LOD_TEST_DEPTH };
 /// The earth model (issue 12, docs/GLOBE.md): the flat local frame, rays on the WGS84 ellipsoid
 /// (shaders/globe.glsl; geographic stores), or auto, the default: the globe for a geographic
 /// store, the flat frame for a projected one (render::earthFor decides, per store).
@@ -59,6 +63,7 @@ const char* toString(ViewMode m);
 const char* toString(RefineMode m);
 const char* toString(EarthModel m);
 const char* toString(Traversal t);
+const char* toString(LodTest t);
 struct RenderOptions;
 /// The rule the shader runs: auto is the pixel rule biased by log2(max-error), so a level-l
 /// cell ends the descent when it covers at most max-error pixels (exact at max-error 0).
@@ -106,6 +111,7 @@ struct RenderOptions {
   int refineSteps = 0;  ///< bicubic: fixed steps through a cell's box; 0 = from the cell's size on screen / max-error
   EarthModel earth = EarthModel::Auto;  ///< globe: geographic stores only; auto: the globe where it can be
   Traversal traversal = Traversal::Pyramid;
+  LodTest lodTest = LodTest::Faces;
   // Shading and colour.
   ViewMode mode = ViewMode::Colormap;
   double sunAzimuthDeg = 315, sunElevationDeg = 40, ambient = 0.30;

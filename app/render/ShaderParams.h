@@ -90,7 +90,9 @@ struct ShaderParams {
   glm::vec3 globeFwd{0};
   float curveN = 0;  ///< 1 / 2M
   int32_t traversal = 0;  ///< TC_TRAVERSAL_*
-  int32_t pad1_[3]{};     ///< (std140: the block rounds up to 16)
+  int32_t lodTest = 0;    ///< TC_LOD_TEST_*
+  int32_t pad1_[2]{};
+  float lodDepth[kMaxLevels]{};  ///< --lod-test depth: D_l (metres); GLSL vec4 u_lodDepth4[8]
 };
 
 // std140 offsets, as params.glsl lays them out.
@@ -123,7 +125,8 @@ static_assert(offsetof(ShaderParams, shade) == 5744 && offsetof(ShaderParams, wr
 static_assert(offsetof(ShaderParams, maxErrorPx) == 5752 && offsetof(ShaderParams, refineArea) == 5756);
 static_assert(offsetof(ShaderParams, globeRight) == 5760 && offsetof(ShaderParams, globe) == 5772 &&
               offsetof(ShaderParams, globeUp) == 5776 && offsetof(ShaderParams, globeFwd) == 5792);
-static_assert(offsetof(ShaderParams, traversal) == 5808 && sizeof(ShaderParams) == 5824);
+static_assert(offsetof(ShaderParams, traversal) == 5808 && offsetof(ShaderParams, lodTest) == 5812 &&
+              offsetof(ShaderParams, lodDepth) == 5824 && sizeof(ShaderParams) == 5952);
 static_assert(std::is_trivially_copyable_v<ShaderParams>);  // memcmp and memcpy are its comparison and copy
 
 /// The uniform buffer behind `Params`: holds the last bytes uploaded and uploads a new
