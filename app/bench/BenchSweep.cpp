@@ -340,13 +340,14 @@ int runBenchSweep(const cli::Args& a) {
     const geo::Georef g = m.georef();
     render::RayCaster caster(s.store, base);
     const reference::HeightPyramid pyramid(s.store);
+    const DenseBounds bounds(pyramid, 1);  // built once a store; each view rescales it
     std::vector<Row> rows;
     for (const View& v : sweepViews(s, a)) {
       render::RenderOptions vb = base;
       vb.heightScale = v.heightScale;
       std::vector<Setting> settings = makeSettings(vb, maxErrors, grid == "full");
       const geo::Camera cam = geo::makeCamera(g, v.pose, vb.fovDeg, w, h);
-      const DenseReference ref = denseReference(pyramid, cam, v.heightScale, 0);
+      const DenseReference ref = denseReference(bounds.withScale(v.heightScale), cam, 0);
       std::vector<render::RenderOptions> gpuSets;
       std::vector<size_t> gpuIndex;
       const size_t first = rows.size();

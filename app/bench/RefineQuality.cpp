@@ -119,6 +119,7 @@ DenseBounds::DenseBounds(const reference::HeightPyramid& pyramid, double heightS
     const float x = pyramid.at(0, std::clamp<int64_t>(c, 0, m.width - 1), std::clamp<int64_t>(r, 0, m.height - 1));
     return std::isnan(x) ? nodata : x;
   };
+  std::vector<Level> levels;
   // Level 1: a cell's 2 x 2 samples and the ring of samples around them (the bilinear interpolant
   // inside the cell reads them); level l + 1: the max of 2 x 2 cells of level l.
   for (int64_t w = (m.width + 1) / 2, h = (m.height + 1) / 2;; w = (w + 1) / 2, h = (h + 1) / 2) {
@@ -129,27 +130,35 @@ DenseBounds::DenseBounds(const reference::HeightPyramid& pyramid, double heightS
     for (int64_t r = 0; r < h; ++r)
       for (int64_t c = 0; c < w; ++c) {
         float v = -std::numeric_limits<float>::infinity();
-        if (levels_.empty()) {
+        if (levels.empty()) {
           for (int64_t j = 2 * r - 1; j <= 2 * r + 2; ++j)
             for (int64_t i = 2 * c - 1; i <= 2 * c + 2; ++i) v = std::max(v, raw(i, j));
         } else {
-          const Level& f = levels_.back();
+          const Level& f = levels.back();
           for (int64_t j = 2 * r; j <= std::min(2 * r + 1, f.height - 1); ++j)
             for (int64_t i = 2 * c; i <= std::min(2 * c + 1, f.width - 1); ++i)
               v = std::max(v, f.max[size_t(j * f.width + i)]);
         }
         lv.max[size_t(r * w + c)] = v;
       }
-    levels_.push_back(std::move(lv));
+    levels.push_back(std::move(lv));
     if (w == 1 && h == 1) break;
   }
+  levels_ = std::make_shared<const std::vector<Level>>(std::move(levels));
+}
+
+DenseBounds DenseBounds::withScale(double heightScale) const {
+  if (!(heightScale > 0)) throw std::invalid_argument("DenseBounds: the height scale must be positive");
+  DenseBounds b(*this);
+  b.S_ = heightScale;
+  return b;
 }
 
 double DenseBounds::crossing(glm::dvec3 o, glm::dvec3 d) const {
   const Level0Surface s(pyramid_, S_);
   const March mr = marchFor(pyramid_.manifest(), S_, o, d);
   if (mr.empty()) return -1;
-  const int top = int(levels_.size());  // levels_[i] is level i + 1
+  const int top = int(levels_->size());  // (*levels_)[i] is level i + 1
   int level = top;
   int64_t k = 0;  // the next sample of the march not yet checked
   double t = mr.t0;
@@ -157,7 +166,7 @@ double DenseBounds::crossing(glm::dvec3 o, glm::dvec3 d) const {
   // cells; the bounds include one sample around each cell, so the nudge is safe).
   const double nx = d.x > 0 ? 1e-7 : d.x < 0 ? -1e-7 : 0, ny = d.y > 0 ? 1e-7 : d.y < 0 ? -1e-7 : 0;
   while (k < kMaxSamples) {
-    const Level& lv = levels_[size_t(level - 1)];
+    const Level& lv = (*levels_)[size_t(level - 1)];
     const double size = std::ldexp(1.0, level);
     const glm::dvec3 p = o + t * d;
     const int64_t cx = std::clamp<int64_t>(int64_t(std::floor((p.x + nx) / size)), 0, lv.width - 1);
@@ -197,10 +206,14 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
 
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale,
                               int threads) {
+  return denseReference(DenseBounds(pyramid, heightScale), cam, threads);
+}
+
+DenseReference denseReference(const DenseBounds& bounds, const geo::Camera& cam, int threads) {
+  const reference::HeightPyramid& pyramid = bounds.pyramid();
   const clipmap::Manifest& m = pyramid.manifest();
-  const double S = heightScale;
+  const double S = bounds.heightScale();
   const Level0Surface surface(pyramid, S);
-  const DenseBounds bounds(pyramid, S);
   const layers::Colormap cmap = layers::resolveColormap("default", m.hMaxM);
   const double az = 315 * 3.14159265358979 / 180, el = 40 * 3.14159265358979 / 180;
   const glm::dvec3 sun{std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)};

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,10 +33,14 @@ struct DenseReference {
 class DenseBounds {
  public:
   DenseBounds(const reference::HeightPyramid& pyramid, double heightScale);
+  /// The same bounds (shared, not rebuilt: they hold raw metres) at another height scale.
+  DenseBounds withScale(double heightScale) const;
+  const reference::HeightPyramid& pyramid() const { return pyramid_; }
+  double heightScale() const { return S_; }
   /// The first crossing of the ray o + t d (grid columns, rows, scaled metres), or -1.
   double crossing(glm::dvec3 o, glm::dvec3 d) const;
   double crossingMarched(glm::dvec3 o, glm::dvec3 d) const;
-  int levels() const { return int(levels_.size()); }
+  int levels() const { return int(levels_->size()); }
 
  private:
   struct Level {
@@ -44,7 +49,7 @@ class DenseBounds {
   };
   const reference::HeightPyramid& pyramid_;
   double S_;
-  std::vector<Level> levels_;  ///< [0] is level 1 (2 x 2 samples), the last is 1 x 1
+  std::shared_ptr<const std::vector<Level>> levels_;  ///< [0] is level 1 (2 x 2 samples), the last is 1 x 1
 };
 
 /// The reference of `cam` over level 0 of `pyramid`, heights times `heightScale`. CPU only (DenseBounds).
@@ -53,6 +58,8 @@ DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo
 /// The reference over a multi-threaded sweep of the rows (`threads` 0: every core).
 DenseReference denseReference(const reference::HeightPyramid& pyramid, const geo::Camera& cam, double heightScale,
                               int threads);
+/// The same with bounds built once (their pyramid, at their height scale; DenseBounds::withScale).
+DenseReference denseReference(const DenseBounds& bounds, const geo::Camera& cam, int threads);
 
 /// How far two hit masks' silhouettes lie apart (issue 14). A silhouette pixel is a hit pixel
 /// with a missed 4-neighbour inside the image; each silhouette pixel of either mask is as far
