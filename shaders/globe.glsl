@@ -127,11 +127,16 @@ dvec3 ecefAt(int i, int j, double hM) {
   double r = (e.z + hM) * e.y;
   return dvec3(r * l.y, r * l.x, (e.z * (1.0 - g_axes.z) + hM) * e.x);
 }
-bool globeLodAllowsDescent(int col0, int row0, double hM, int l) {
-  if (u_lodMode == TC_LOD_EXACT) return true;
+float globeFaceArea(int col0, int row0, double hM) {
   vec3 ca = camSpace(ecefAt(col0, row0 + 1, hM)), cb = camSpace(ecefAt(col0 + 1, row0 + 1, hM));
   vec3 cc = camSpace(ecefAt(col0, row0, hM)), cf = camSpace(ecefAt(col0, row0 + 1, hM + 1.0));
-  return descentFromCorners(ca, cb, cc, cf, l);
+  return faceArea(ca, cb, cc, cf);
+}
+// The descent test; `area` gets globeFaceArea where it was measured (for refineChoice).
+bool globeLodAllowsDescent(int col0, int row0, double hM, int l, inout float area) {
+  if (u_lodMode == TC_LOD_EXACT) return true;
+  area = globeFaceArea(col0, row0, hM);
+  return area > lodThreshold(l);
 }
 
 // Metres per level-0 column along the parallels of level-0 row j (the hillshade's east-west cell
@@ -162,6 +167,85 @@ vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) 
   double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
   double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
   return vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
+}
+
+// --- §3.6 refinement on the globe: linear (refine.glsl's rule in wedge geometry) -------------------
+
+// The height of ECEF point p as the walk measures heights: the H whose shell (semi-axes a + H,
+// b + H) passes through p. Newton from the guess h (within the store's height range: 3 steps
+// take 9 km of error to micrometres).
+double shellHeight(dvec3 p, double h) {
+  double r2 = p.x * p.x + p.y * p.y, z2 = p.z * p.z;
+  for (int k = 0; k < 3; ++k) {
+    double A = g_axes.x + h, B = g_axes.y + h;
+    double F = r2 / (A * A) + z2 / (B * B) - 1.0;
+    double dF = -2.0 * (r2 / (A * A * A) + z2 / (B * B * B));
+    h -= F / dF;
+  }
+  return h;
+}
+
+// How fast the ray d crosses the grid at ECEF point p (height hM, level-0 row j): level-0
+// columns and rows per metre (from its east and north components over the cell's size there:
+// the parallel's radius times the column's span, the meridian's radius of curvature M + h times
+// the row's) and metres of height per metre (its vertical component). The CPU reference's
+// globeGridRates is the same formula.
+vec3 globeGridRates(dvec3 p, dvec3 d, double hM, int j) {
+  double A = g_axes.x + hM, B = g_axes.y + hM;
+  dvec3 n = normalize(dvec3(p.x / (A * A), p.y / (A * A), p.z / (B * B)));
+  double rho = sqrt(p.x * p.x + p.y * p.y);
+  dvec3 east = rho > 0.0 ? dvec3(-p.y / rho, p.x / rho, 0.0) : dvec3(0.0, 1.0, 0.0);
+  dvec3 north = cross(n, east);
+  dvec2 a = colEdge(0), b = colEdge(1);
+  float dLon = asin(float(b.x * a.y - b.y * a.x));  // sin(lon1 - lon0)
+  dvec3 rn = rowEdge(j), rs = rowEdge(j + 1);
+  float dLat = asin(float(rn.x * rs.y - rn.y * rs.x));  // sin(lat_north - lat_south); 0 at a clamped pole row
+  if (!(dLat > 0.0)) dLat = dLon;
+  double w = 1.0 - g_axes.z * n.z * n.z;  // n.z: the sine of the geodetic latitude
+  double M = g_axes.x * (1.0 - g_axes.z) / (w * sqrt(w));
+  float cols = float(abs(dot(d, east)) / max(rho, 1.0)) / dLon;
+  float rows = float(abs(dot(d, north)) / (M + hM)) / dLat;
+  return vec3(cols, rows, float(abs(dot(d, n))));
+}
+
+// The ray's point at t in grid units relative to u_camBase (z its shell height, from the guess h),
+// found among level-0 columns [c0, c1) and rows [r0, r1).
+vec3 globeRayPoint(dvec3 d, double t, int c0, int c1, int r0, int r1, double h) {
+  dvec3 q = g_cam.xyz + t * d;
+  ivec2 W = u_heightLayer.grid;
+  vec3 g = globeGridPoint(q, clamp(c0, 0, W.x - 1), clamp(c1, 1, W.x), clamp(r0, 0, W.y - 1), clamp(r1, 1, W.y), 0.0);
+  g.z = float(shellHeight(q, h));
+  return g;
+}
+
+// Linear refinement of the box hit at te on level-l cell c (height h, level-0 cell a0 under the
+// hit, the cell's level-0 columns [west, east) and rows [north, south)): the bilinear interpolant
+// of the level's cell-centre samples half a cell before and after along the ray (horizontally, at
+// the ray's speed over the grid; no further than the store's height range takes vertically), and
+// the ray's shell height there; the crossing on the line between the two. Above at both: no
+// crossing (false), the walk goes on. Already under half a cell before: the box hit stands.
+bool refineLinearGlobe(dvec3 d, int l, ivec2 c, float h, double te, ivec2 a0, int west, int east, int north,
+                       int south, out double tr, out vec3 q) {
+  tr = te;
+  q = vec3(0.0);
+  vec3 rate = globeGridRates(g_cam.xyz + te * d, d, double(h), a0.y);
+  float s = float(1 << l), speed = length(rate.xy);
+  float dt = speed > 0.0 ? 0.5 * s / speed : BIG;
+  if (rate.z > 0.0) dt = min(dt, (u_boxZ.y - u_boxZ.x + 1.0) / rate.z);
+  if (dt >= BIG) return true;
+  int span = 1 << l;
+  double t0 = te - double(dt), t1 = te + double(dt);
+  vec3 g0 = globeRayPoint(d, t0, west - span, east + span, north - span, south + span, double(h));
+  vec3 g1 = globeRayPoint(d, t1, west - span, east + span, north - span, south + span, double(h));
+  vec2 grad;
+  float f0 = g0.z - bilinearRel(l, c, g0.xy, h, grad);
+  float f1 = g1.z - bilinearRel(l, c, g1.xy, h, grad);
+  if (f0 > 0.0 && f1 <= 0.0) {
+    tr = t0 + double(f0 / (f0 - f1)) * (t1 - t0);
+    q = globeRayPoint(d, tr, west - span, east + span, north - span, south + span, double(h));
+    return true;
+  }
+  return f0 <= 0.0;
 }
 
 // d: the ray's unit direction (ECEF); from tMin on.
@@ -213,16 +297,17 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       double th = max(t, s0);
       dvec3 ph = g_cam.xyz + th * d;
       bool descend = false;
+      float area = -1.0;  // the stop's globeFaceArea, once measured (descent test, refinement)
+      // The level-0 cell under the box hit (two binary searches over the cell's edges), once
+      // for the tile map, the LOD rule and the refinement.
+      ivec2 a0 = l > 0 ? ivec2(findCol(ph, west, east), findRow(ph, north, south)) : c;
       if (l > 0) {
-        // The level-0 cell under the box hit (two binary searches over the cell's edges), once
-        // for the tile map and the LOD rule.
-        ivec2 a0 = ivec2(findCol(ph, west, east), findRow(ph, north, south));
         int low = 0;
         if (!u_heightLayer.allResident) {
           low = lowLevelAt(a0);
           r.lowFetches += 1;
         }
-        descend = l > low && globeLodAllowsDescent(a0.x, a0.y, double(h), l);
+        descend = l > low && globeLodAllowsDescent(a0.x, a0.y, double(h), l, area);
       }
       if (descend) {
         int halfSpan = 1 << (l - 1);
@@ -234,14 +319,35 @@ Hit traverseGlobe(dvec3 d, double tMin) {
         t = th;
         continue;
       }
-      // A box hit: its place within the cell (globeGridPoint).
-      r.hit = true;
-      r.t = float(th);
-      r.tD = th;
-      r.p = globeGridPoint(ph, west, east, north, south, h);
-      r.level = l;
-      r.cell = c;
-      return r;
+      // §3.6 on the globe: linear refinement (bicubic is the flat and curved frames'; the host
+      // refuses it here, RayCasterParams). No crossing of the refined surface: on to the next box.
+      int method = TC_REFINE_NONE, steps = 0;
+      if (u_refine != TC_REFINE_NONE) {
+        if (u_refine == TC_REFINE_AUTO && area < 0.0) area = globeFaceArea(a0.x, a0.y, double(h));
+        refineChoice(vec3(0.0), l, area, method, steps);
+      }
+      double tr = th;
+      vec3 q = vec3(0.0);
+      bool refined = true;
+      if (method != TC_REFINE_NONE) {
+        r.lowFetches += 8;
+        refined = refineLinearGlobe(d, l, c, h, th, a0, west, east, north, south, tr, q);
+        // Never a refined hit off the store's footprint (the samples outside it are stand-ins):
+        // there the box hit, on the edge wall, stands.
+        if (refined && tr != th && !insideFootprint(g_cam.xyz + tr * d)) tr = th;
+      }
+      if (refined) {
+        r.hit = true;
+        r.t = float(tr);
+        r.tD = tr;
+        // A box hit: its place within the cell, at the ray's height there (under the top on a
+        // side wall).
+        r.p = tr == th ? globeGridPoint(ph, west, east, north, south, float(shellHeight(ph, double(h)))) : q;
+        r.level = l;
+        r.cell = c;
+        r.boxHit = tr == th;
+        return r;
+      }
     }
     if (tExit >= DBIG) return r;  // leaves the shell of the store for good
     t = tExit;

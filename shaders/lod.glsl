@@ -47,8 +47,6 @@ float faceArea(vec3 ca, vec3 cb, vec3 cc, vec3 cf) {
   return 0.25 * max(cross2(pp, q), max(cross2(pp, r), cross2(q, r)));
 }
 
-// The test on a box corner and its three neighbours in camera space.
-bool descentFromCorners(vec3 ca, vec3 cb, vec3 cc, vec3 cf, int l) { return faceArea(ca, cb, cc, cf) > lodThreshold(l); }
 
 // faceArea of the level-0 box corner under p (grid point relative to u_camBase).
 float faceAreaAt(vec3 p) {

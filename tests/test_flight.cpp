@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -158,4 +159,28 @@ TEST(Flight, BenchWritesJsonThatParses) {
     EXPECT_EQ(run["failed_tiles"], 0);
     EXPECT_FALSE(run["renderer"].get<std::string>().empty());
   }
+}
+
+// Several stores on one globe fly too (render::StoreStack): ETOPO5 with the SRTM3 tile inside
+// it, a flight of two keyframes at 1 s from each other rendered at --step 1 is two frames, each
+// byte for byte the stack's still (--stream, settled) from its keyframe's pose.
+TEST(Flight, SeveralStoresFlyAndEachFrameIsTheStacksStill) {
+  test::TempDir d;
+  const std::string stores = "'" + test::storeDir() + "/etopo5.tcs' '" + test::storeDir() + "/srtm3.tcs'";
+  const std::string cmd = std::string("'") + TC_TERRACAST + "' render " + stores + " --size 96x54 --quiet ";
+  const char* keys[] = {"57.5,10.4,1500,80,-2", "57.7,11.2,3000,120,-10"};
+  write(d, "two.csv", std::string("0,") + keys[0] + ",0\n1," + keys[1] + ",0\n");
+  ASSERT_EQ(std::system((cmd + "--flight '" + d / "two.csv" + "' --step 1 -o '" + d / "f_%d.png'").c_str()), 0);
+  for (int k = 0; k < 2; ++k) {
+    const std::string still = d / ("s" + std::to_string(k) + ".png");
+    ASSERT_EQ(std::system((cmd + "--stream --camera " + keys[k] + " -o '" + still + "'").c_str()), 0);
+    auto bytes = [](const std::string& p) {
+      std::ifstream f(p, std::ios::binary);
+      return std::string((std::istreambuf_iterator<char>(f)), {});
+    };
+    const std::string frame = bytes(d / ("f_" + std::to_string(k) + ".png"));
+    EXPECT_GT(frame.size(), 1000u) << "frame " << k;
+    EXPECT_EQ(frame, bytes(still)) << "frame " << k << " differs from the still at keyframe " << k;
+  }
+  EXPECT_FALSE(std::filesystem::exists(d / "f_2.png"));
 }

@@ -105,17 +105,19 @@ TEST_F(GlobeGpu, PolesAndTheAntimeridianGiveNoNanAndSeeTerrain) {
 // the coarser of the two hit levels for >= 99 % of the pixels both hit.
 struct Agreement {
   int pixels = 0, mask = 0, both = 0, within = 0, gpuHits = 0, refHits = 0, levelEqual = 0, coarse = 0;
+  int heightWithin = 0;  ///< of both: hit heights within heightTolM
 };
 
 // stream: the caster streams (2 x 2 active tiles a level, 3 x 3 clip areas) and settles first;
 // the reference gets the cache's tile map (l_low per level-0 tile).
 Agreement compareWithReference(const clipmap::Store& store, const reference::HeightPyramid& pyr,
                                const geo::CameraPose& pose, reference::LodRule lod, int w, int h,
-                               bool stream = false) {
+                               bool stream = false, render::RefineMode refine = render::RefineMode::None,
+                               double heightTolM = 1.0) {
   const double fovDeg = 50;
   render::RenderOptions o;
   o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
-  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
+  o.refine = refine;  // unrefined unless asked (not the --max-error defaults)
   o.earth = render::EarthModel::Globe;
   o.lod = lod == reference::LodRule::Exact ? render::LodMode::Exact : render::LodMode::Paper;
   if (stream) {
@@ -135,6 +137,10 @@ Agreement compareWithReference(const clipmap::Store& store, const reference::Hei
             1e-9);
   reference::CastOptions co;
   co.lod = lod;
+  co.refine = refine == render::RefineMode::Linear ? reference::Refine::Linear
+              : refine == render::RefineMode::Auto ? reference::Refine::Auto
+                                                   : reference::Refine::None;
+  co.maxErrorPx = o.maxErrorPx;
   if (stream) co.lLow = caster.cache()->plan().lLow;
   Agreement a;
   const double wrap = double(store.manifest().georef().wrapColumns());
@@ -155,6 +161,7 @@ Agreement compareWithReference(const clipmap::Store& store, const reference::Hei
       double dc = std::abs(double(f.hit[4 * i]) - r.col);
       if (wrap > 0) dc = std::min(dc, std::abs(dc - wrap));
       a.within += dc <= cell && std::abs(double(f.hit[4 * i + 1]) - r.row) <= cell;
+      a.heightWithin += std::abs(double(f.hit[4 * i + 2]) - r.heightM) <= heightTolM;
     }
   return a;
 }
@@ -184,6 +191,42 @@ TEST_F(GlobeGpu, MatchesTheCpuReferencePixelByPixel) {
     EXPECT_GE(double(a.mask), 0.995 * a.pixels) << v.name;
     EXPECT_GE(double(a.within), 0.99 * a.both) << v.name;
     EXPECT_GT(a.refHits, 0) << v.name << ": the view must see terrain";
+  }
+}
+
+// Linear refinement on the globe (globe.glsl's refineLinearGlobe against GlobeCaster's, written
+// apart): close views of the real SRTM3 and ETOPO5 stores where cells cover many pixels, linear
+// and auto. Masks >= 99.5 %, positions within a cell >= 99 %, and the refined heights (no longer
+// the cells' tops) within 1 m for >= 98 % of the pixels both hit (that the refined heights are
+// the surface's, not the boxes': test_globe_reference's tilted plane).
+TEST_F(GlobeGpu, LinearRefinementMatchesTheCpuReference) {
+  struct View {
+    const char* store;
+    geo::CameraPose pose;
+  };
+  const View views[] = {
+      {"srtm3", {57.6, 11.8, 900, 30, -12, 0}},       // oblique over the skerries
+      {"srtm3", {57.9, 11.6, 2500, 200, -40, 0}},     // steeper, the coast
+      {"etopo5", {46.3, 8.6, 5200, 40, -8, 0}},       // the Alps, low and grazing
+      {"etopo5", {-17.1, 179.95, 1.2e5, 90, -45, 0}}, // across the antimeridian (Fiji)
+  };
+  for (const View& v : views) {
+    const clipmap::Store& store = test::testStore(v.store);
+    static std::map<std::string, std::unique_ptr<reference::HeightPyramid>> pyrs;
+    auto& pyr = pyrs[v.store];
+    if (!pyr) pyr = std::make_unique<reference::HeightPyramid>(store);
+    for (const render::RefineMode refine : {render::RefineMode::Linear, render::RefineMode::Auto}) {
+      const Agreement a =
+          compareWithReference(store, *pyr, v.pose, reference::LodRule::Paper, 48, 36, false, refine);
+      std::printf("%-6s %6.2f,%7.2f %-6s mask %6.2f %% (GPU %d, ref %d), within a cell %6.2f %%, heights within 1 m %6.2f %%\n",
+                  v.store, v.pose.latDeg, v.pose.lonDeg, refine == render::RefineMode::Linear ? "linear" : "auto",
+                  100.0 * a.mask / a.pixels, a.gpuHits, a.refHits, a.both ? 100.0 * a.within / a.both : 100.0,
+                  a.both ? 100.0 * a.heightWithin / a.both : 100.0);
+      EXPECT_GE(double(a.mask), 0.995 * a.pixels) << v.store;
+      EXPECT_GE(double(a.within), 0.99 * a.both) << v.store;
+      EXPECT_GE(double(a.heightWithin), 0.98 * a.both) << v.store;
+      EXPECT_GT(a.refHits, 100) << v.store << ": the view must see terrain";
+    }
   }
 }
 

@@ -10,12 +10,14 @@
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Geodesic.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -477,3 +479,45 @@ TEST(GlobeReference, Etopo5ImageCost) {
 }
 
 }  // namespace
+
+/// SYNTHETIC: a tilted plane on a geographic grid (0.001-degree cells at 45 N, heights rising 10 m
+/// a column and 5 m a row), seen obliquely from 600 m. Its cell-centre samples' bilinear
+/// interpolant is the plane itself, so a linearly refined hit lies on it: within 5 cm, where the
+/// box hit (the cell's top, up to half a cell's rise above the plane) is metres off. The same
+/// with auto: linear where a cell covers more than a pixel, which every cell here does.
+TEST(GlobeReference, LinearRefinementLandsOnATiltedPlaneSynthetic) {
+  const int64_t n = 64;
+  const auto pyr = syntheticGeographicStore(n, n, {10, 0.001, 45.064, -0.001}, 16, [](int64_t c, int64_t r) {
+    return float(1000 + 10 * c + 5 * r);
+  });
+  auto plane = [](double col, double row) { return 1000 + 10 * (col - 0.5) + 5 * (row - 0.5); };
+  const GlobeCamera cam = makeGlobeCamera({45.02, 10.005, 1900, 60, -35, 0}, 50, 64, 48);
+  for (const tc::reference::Refine refine :
+       {tc::reference::Refine::None, tc::reference::Refine::Linear, tc::reference::Refine::Auto}) {
+    auto o = opts(LodRule::Exact, kNoCap);
+    o.refine = refine;
+    std::vector<double> err;
+    int onPlane = 0;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const CastHit h = castGlobePixel(*pyr, cam, x, y, o);
+        if (!h.hit || h.col < 1 || h.row < 1 || h.col > double(n - 1) || h.row > double(n - 1)) continue;
+        err.push_back(std::abs(h.heightM - plane(h.col, h.row)));
+        onPlane += err.back() <= 0.05;
+      }
+    ASSERT_GT(err.size(), 1000u) << "the view must see the plane's inside";
+    std::sort(err.begin(), err.end());
+    const double median = err[err.size() / 2], frac = double(onPlane) / double(err.size());
+    std::printf("refine %-7s %zu hits: median |h - plane| %.4f m, %.2f %% within 5 cm\n", toString(refine), err.size(),
+                median, 100 * frac);
+    if (refine == tc::reference::Refine::None) {
+      EXPECT_GT(median, 1.0) << "box hits are the cells' tops";
+    } else {
+      EXPECT_GE(frac, refine == tc::reference::Refine::Linear ? 0.99 : 0.95);
+      EXPECT_LT(median, 0.005);
+    }
+  }
+  auto o = opts(LodRule::Exact, kNoCap);
+  o.refine = tc::reference::Refine::Bicubic;
+  EXPECT_THROW(castGlobePixel(*pyr, cam, 4, 4, o), std::invalid_argument);
+}

@@ -326,7 +326,7 @@ int runBenchSweep(const cli::Args& a) {
   render::EglContext ctx;
   const render::RenderOptions defaults;
   render::RenderOptions base;
-  base.earth = render::EarthModel::Flat;  // the flat frame, as the dense reference (the globe does not refine yet)
+  base.earth = render::EarthModel::Flat;  // the flat frame, as the dense reference (flat: bicubic rows too)
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   std::printf(
       "size %dx%d, earth flat; %d warm-up dispatches per view, then %d rounds x 3 dispatches per setting, interleaved "

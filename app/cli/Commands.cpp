@@ -82,7 +82,7 @@ const std::vector<CommandDecl>& commands() {
               {{"-o", "PNG", "", "", "8-bit sRGB image (with --flight: a directory or a PATTERN with one %0Nd)"},
                {"--exr", "EXR", "", "", "float channels: lat, lon, height, col, row, distance, level, steps"},
                {"--from-json", "SHOT.json", "", "", "re-render a viewer screenshot from its sidecar"},
-               {"--flight", "F.csv", "", "", "render every frame of a flight (t,lat,lon,alt,heading,pitch,roll)"},
+               {"--flight", "F.csv", "", "", "render every frame of a flight (t,lat,lon,alt,heading,pitch,roll); several stores: one globe, each frame settled"},
                {"--step", "S", "s", "1/30", "with --flight: time between frames"},
                {"--sidecar", nullptr, "", "", "also write PNG.json: the store, camera and every option (--from-json)"},
                {"--quiet", nullptr, "", "", "no summary line"}}),

@@ -1,4 +1,5 @@
-// `terracast render STORE --flight F -o frames/frame_%05d.png`: a flight's frames as PNGs.
+// `terracast render STORE... --flight F -o frames/frame_%05d.png`: a flight's frames as PNGs (one
+// store live, as a viewer streams it; several stores on one globe, each frame settled).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -6,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
@@ -13,6 +15,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
+#include "app/render/StoreStack.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Error.h"
@@ -61,10 +64,8 @@ FramePattern parseFramePattern(const std::string& o) {
 }  // namespace
 
 int runRenderFlight(const Args& a) {
-  if (a.positional.size() > 1)
-    throw Error("--flight renders one STORE; several stores on one globe render stills (give --camera or --goto)");
-  if (a.positional.size() != 1 || !a.get("-o"))
-    throw Error("usage: terracast render STORE --flight F.csv -o DIR|PATTERN.png [--step S]");
+  if (a.positional.empty() || !a.get("-o"))
+    throw Error("usage: terracast render STORE... --flight F.csv -o DIR|PATTERN.png [--step S]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
   const double step = flightStep(a, 1.0 / 30.0);
   const int n = flightFrameCount(flight, step);  // before anything is written
@@ -80,9 +81,23 @@ int runRenderFlight(const Args& a) {
     if (ec) throw fileError(pattern, "cannot create the frames' directory: " + ec.message());
   }
   geo::checkCanWrite(frames.path(0), "-o");  // before anything is rendered
-  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const geo::Georef g = store.manifest().georef();
+  std::vector<clipmap::Store> stores;
+  for (const std::string& p : a.positional) stores.push_back(clipmap::Store::open(p));
   render::EglContext ctx;
+  if (stores.size() > 1) {
+    // Several stores on one globe (render::StoreStack): each frame as a still of the stack from
+    // the flight's pose, every store's wanted tiles resident first (a frame is complete, not a
+    // live frame that is still streaming).
+    std::vector<const clipmap::Store*> ptrs;
+    for (const clipmap::Store& st : stores) ptrs.push_back(&st);
+    render::StoreStack stack(ptrs, ro);
+    for (int i = 0; i < n; ++i) render::writePng(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
+    if (!a.has("--quiet"))
+      std::printf("%d frames written (%s), %zu stores, each frame settled\n", n, pattern.c_str(), stores.size());
+    return 0;
+  }
+  const clipmap::Store& store = stores[0];
+  const geo::Georef g = store.manifest().georef();
   render::RayCaster caster(store, ro);
   for (int i = 0; i < n; ++i) {
     const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/reference/GlobeWedge.h"
+#include "app/reference/Refine.h"
 
 // ECEF throughout: the ray is o + t d, o the camera, d unit, t in metres. Heights are geodetic
 // heights in scaled metres (store height * heightScale). Cells of level l cover level-0 columns
@@ -145,11 +146,25 @@ class GlobeCasterImpl {
       const glm::dvec2 grid = g_.geoToGrid({pe.latDeg, pe.lonDeg});
       const int lMin = std::max(lowLevel(grid), lodOptimalGlobe(cam_, pe, m_, opt_));
       if (l <= lMin) {
+        // §3.6 on the globe: linear refinement; no crossing of the refined surface here = no
+        // hit, the walk goes on with the next box.
+        Refine method = opt_.refine;
+        if (method == Refine::Auto) method = refineFor(opt_, cellPixelsGlobe(cam_, {pe.latDeg, pe.lonDeg, H}, m_, l)).first;
+        double tr = te;
+        glm::dvec2 gr = grid;
+        if (method == Refine::Linear && !refineLinear(l, H, te, pe, grid, tr, gr)) return false;
+        // Never a refined hit off the grid (the samples outside it are stand-ins): there the box
+        // hit, on the edge wall, stands.
+        if (tr != te && (gr.y < 0 || gr.y > double(m_.height) ||
+                         (g_.wrapColumns() == 0 && (gr.x < 0 || gr.x > double(m_.width))))) {
+          tr = te;
+          gr = grid;
+        }
         out.hit = true;
-        out.t = te;
-        out.col = std::clamp(grid.x, 0.0, double(m_.width));
-        out.row = std::clamp(grid.y, 0.0, double(m_.height));
-        out.heightM = he / opt_.heightScale;
+        out.t = tr;
+        out.col = std::clamp(gr.x, 0.0, double(m_.width));
+        out.row = std::clamp(gr.y, 0.0, double(m_.height));
+        out.heightM = (tr == te ? he : line_.heightAt(tr)) / opt_.heightScale;
         out.level = l;
         return true;
       }
@@ -175,6 +190,58 @@ class GlobeCasterImpl {
       if (aborted_) return false;
     }
     return false;
+  }
+
+  /// The level-0 grid point of the ray at t, its column taken in the turn of the globe nearest
+  /// `near` (a sample beside the antimeridian stays beside the hit).
+  glm::dvec2 gridAt(double t, glm::dvec2 near) const {
+    const geo::Geodetic p = line_.geodeticAt(t);
+    glm::dvec2 g = g_.geoToGrid({p.latDeg, p.lonDeg});
+    const double wrap = double(g_.wrapColumns());
+    if (wrap > 0) g.x -= wrap * std::round((g.x - near.x) / wrap);
+    return g;
+  }
+
+  /// Linear refinement (Refine.h's rule on the globe) of the box hit at te (geodetic pe, grid
+  /// point grid) on level-l cell (cx, cy) of scaled height H: the ray's geodetic height against
+  /// the bilinear interpolant of the level's cell-centre samples, half a level-l cell before and
+  /// after the hit along the ray (horizontally: the ray's east and north components over the
+  /// cell's size there, (N + h) cos(phi) dLon and (M + h) dLat; no further than the store's
+  /// height range takes vertically), crossed on the line between the two. Above at both: false.
+  /// Already under half a cell before: the box hit stands.
+  bool refineLinear(int l, double H, double te, const geo::Geodetic& pe, glm::dvec2 grid, double& tr,
+                    glm::dvec2& gr) const {
+    constexpr double kRad = 3.14159265358979323846 / 180.0;
+    const geo::EnuBasis enu = geo::enuBasis(pe.latDeg, pe.lonDeg);
+    const double N = geo::primeVerticalRadiusM(pe.latDeg), M = geo::meridionalRadiusM(pe.latDeg);
+    const glm::dvec3 d = line_.direction();
+    const double parallel = std::max((N + H) * std::cos(pe.latDeg * kRad), 1.0);
+    const double cols = std::abs(glm::dot(d, enu.east)) / (parallel * std::abs(m_.transform.dx) * kRad);
+    const double rows = std::abs(glm::dot(d, enu.north)) / ((M + H) * std::abs(m_.transform.dy) * kRad);
+    const double s = std::ldexp(1.0, l), speed = std::hypot(cols, rows), climb = std::abs(glm::dot(d, enu.up));
+    double dt = speed > 0 ? 0.5 * s / speed : std::numeric_limits<double>::infinity();
+    if (climb > 0) dt = std::min(dt, (hMax_ - hMin_ + 1.0) / climb);
+    tr = te;
+    gr = grid;
+    if (!std::isfinite(dt)) return true;
+    const CellHeights heights = [this, l](int64_t x, int64_t y) {
+      const float v = pyr_.at(l, x, y);
+      if (std::isnan(v)) return double(v);
+      if (lowLevel({std::ldexp(double(x), l), std::ldexp(double(y), l)}) > l) return std::numeric_limits<double>::quiet_NaN();
+      return double(v) * opt_.heightScale;
+    };
+    auto f = [&](double t, glm::dvec2& g) {
+      g = gridAt(t, grid);
+      return line_.heightAt(t) - bilinearAt(heights, g.x / s, g.y / s, H);
+    };
+    glm::dvec2 g0, g1;
+    const double t0 = te - dt, t1 = te + dt, f0 = f(t0, g0), f1 = f(t1, g1);
+    if (f0 > 0 && f1 <= 0) {
+      tr = t0 + f0 / (f0 - f1) * (t1 - t0);
+      gr = gridAt(tr, grid);
+      return true;
+    }
+    return f0 <= 0;
   }
 
   int lowLevel(glm::dvec2 grid) const {
@@ -206,6 +273,7 @@ CastHit castGlobeRay(const HeightPyramid& pyramid, const geo::GlobeCamera& cam, 
   if (!options.lLow.empty() && options.lLow.size() != size_t(m.levels[0].tilesX) * size_t(m.levels[0].tilesY))
     throw std::invalid_argument("CastOptions::lLow must have one entry per level-0 tile");
   if (!(options.heightScale > 0)) throw std::invalid_argument("heightScale must be positive");
+  if (options.refine == Refine::Bicubic) throw std::invalid_argument("the globe caster refines linear only, not bicubic");
   return GlobeCasterImpl(pyramid, cam, options, dirEcef).run();
 }
 
@@ -214,23 +282,42 @@ CastHit castGlobePixel(const HeightPyramid& pyramid, const geo::GlobeCamera& cam
   return castGlobeRay(pyramid, cam, cam.ray(double(px) + 0.5, double(py) + 0.5), options);
 }
 
+namespace {
+
+/// The level-0 wedge at p projected: its south-west corner at p's height (a), the corners one
+/// cell east (b) and one cell north (c), and one metre up (f); false behind the camera.
+bool projectWedge(const geo::GlobeCamera& cam, const geo::Geodetic& p, const clipmap::Manifest& m, glm::dvec2& a,
+                  glm::dvec2& b, glm::dvec2& c, glm::dvec2& f) {
+  const geo::Georef g = m.georef();
+  const glm::dvec2 grid = g.geoToGrid({p.latDeg, p.lonDeg});
+  const double col = std::floor(grid.x), row = std::floor(grid.y) + 1;  // row + 1: the south edge
+  const geo::GeoTransform& gt = m.transform;
+  auto corner = [&](double cc, double r, double dh) {
+    const double lat = std::clamp(gt.y0 + r * gt.dy, -90.0, 90.0);
+    return geo::ecefFromGeodetic(lat, gt.x0 + cc * gt.dx, p.heightM + dh);
+  };
+  return cam.project(corner(col, row, 0), a) && cam.project(corner(col + 1, row, 0), b) &&
+         cam.project(corner(col, row - 1, 0), c) && cam.project(corner(col, row, 1), f);
+}
+
+}  // namespace
+
+double cellPixelsGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const clipmap::Manifest& m, int level) {
+  glm::dvec2 a, b, c, f;
+  if (!projectWedge(cam, p, m, a, b, c, f)) return std::numeric_limits<double>::infinity();
+  auto cross = [](glm::dvec2 u, glm::dvec2 v) { return std::abs(u.x * v.y - u.y * v.x); };
+  const glm::dvec2 u = b - a, v = c - a, w = f - a;
+  const double area = std::max({cross(u, v), cross(u, w), cross(v, w)});
+  return std::ldexp(std::sqrt(area * double(cam.width) * double(cam.height)), level);
+}
+
 int lodOptimalGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const clipmap::Manifest& m,
                     const CastOptions& options) {
   // §3.4 l_opt, lodOptimal's rule on the level-0 wedge at the point: its south-west corner at the
   // point's height, the corners one cell east and one cell north, and one metre up.
   if (options.lod == LodRule::Exact) return 0;
-  const geo::Georef g = m.georef();
-  const glm::dvec2 grid = g.geoToGrid({p.latDeg, p.lonDeg});
-  const double col = std::floor(grid.x), row = std::floor(grid.y) + 1;  // row + 1: the south edge
-  const geo::GeoTransform& gt = m.transform;
-  auto corner = [&](double c, double r, double dh) {
-    const double lat = std::clamp(gt.y0 + r * gt.dy, -90.0, 90.0);
-    return geo::ecefFromGeodetic(lat, gt.x0 + c * gt.dx, p.heightM + dh);
-  };
   glm::dvec2 a, b, c, f;
-  if (!cam.project(corner(col, row, 0), a) || !cam.project(corner(col + 1, row, 0), b) ||
-      !cam.project(corner(col, row - 1, 0), c) || !cam.project(corner(col, row, 1), f))
-    return 0;
+  if (!projectWedge(cam, p, m, a, b, c, f)) return 0;
   return lodFromProjectedCorners(a, b, c, f, cam.width, cam.height, m, options);
 }
 

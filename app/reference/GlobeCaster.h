@@ -9,7 +9,10 @@
 // H_min * scale .. H_max(cell) * scale (store heights taken as heights above the ellipsoid: no
 // geoid yet). The max pyramid is traversed as castPixel's BVH (first hit wins, children in entry
 // order) with the same LOD rules; l_opt comes from the projected level-0 wedge at the point.
-// Box hits only: CastOptions::refine is ignored (refinement on the globe is a later step).
+// Refinement: linear (and auto, which picks linear or none by the hit cell's size on screen):
+// the ray's geodetic height against the bilinear interpolant of the hit level, as Refine.h's
+// rule, half a cell before and after along the ray. Bicubic is refused (std::invalid_argument):
+// the globe refines linear only.
 
 #include <glm/vec3.hpp>
 
@@ -37,6 +40,11 @@ CastHit castGlobeRay(const HeightPyramid& pyramid, const geo::GlobeCamera& cam, 
 /// point, its corner at the point's height, one cell east, one cell north and one metre up
 /// projected with GlobeCamera::project; the largest projected face turned into a level by
 /// lodOptimal's rules (Paper, Pixel, Exact; lodBias; clamped to [0, L-1]; 0 behind the camera).
+/// The size on screen (pixels, the square root of the largest projected face's area) of the
+/// level-l cell at geodetic point p: the level-0 wedge lodOptimalGlobe projects, times 2^l;
+/// infinite behind the camera (refineFor's measure on the globe).
+double cellPixelsGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const clipmap::Manifest& m, int level);
+
 int lodOptimalGlobe(const geo::GlobeCamera& cam, const geo::Geodetic& p, const clipmap::Manifest& m,
                     const CastOptions& options);
 

@@ -30,6 +30,7 @@ class GlobeLine {
   GlobeLine(glm::dvec3 o, glm::dvec3 d) : o_(o), d_(d) {}
 
   glm::dvec3 at(double t) const { return o_ + t * d_; }
+  glm::dvec3 direction() const { return d_; }
   geo::Geodetic geodeticAt(double t) const { return geo::geodeticFromEcef(at(t)); }
   double heightAt(double t) const { return geodeticAt(t).heightM; }
   /// dh/dt at t: the ray direction along the ellipsoid normal at the point's foot.

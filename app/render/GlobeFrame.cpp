@@ -14,7 +14,7 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 EarthModel earthFor(const RenderOptions& o, const geo::Georef& georef) {
   if (o.earth != EarthModel::Auto || georef.crs().kind != geo::CrsKind::Geographic) return o.earth;
-  return o.refine == RefineMode::None || o.refine == RefineMode::Auto ? EarthModel::Globe : EarthModel::Flat;
+  return o.refine == RefineMode::Bicubic ? EarthModel::Flat : EarthModel::Globe;  // the globe refines linear only
 }
 
 bool castOnGlobe(const RenderOptions& o, const geo::Georef& georef) {

@@ -60,6 +60,9 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   if (model == FrameModel::Globe && opt_.lodTest == LodTest::Depth)
     throw Error("--lod-test depth: the flat or curved frame only, not the globe (give --earth flat)");
   p.lodTest = int(opt_.lodTest);
+  if (model == FrameModel::Globe && opt_.refine == RefineMode::Bicubic)
+    throw Error("--refine bicubic: the flat or curved frame only; the globe refines linear (give --refine linear or "
+                "auto, or --earth flat)");
   if (model == FrameModel::Globe) {
     const GlobeFrame g = globeFrame(m.georef(), cam);
     p.globe = 1;

@@ -35,7 +35,7 @@ enum class ViewMode {
 };
 /// §3.6 surface refinement (shaders/refine.glsl; the CPU reference's Refine.h).
 /// Auto (the default): per hit, linear where the hit cell covers more than --max-error pixels on
-/// screen, none elsewhere (none on the globe, which does not refine yet).
+/// screen, none elsewhere (on the globe too; the globe refines linear only: bicubic casts a geographic store flat).
 enum class RefineMode {
   None = TC_REFINE_NONE,
   Linear = TC_REFINE_LINEAR,

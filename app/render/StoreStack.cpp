@@ -85,8 +85,8 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
     const geo::Georef g = stores_[i]->manifest().georef();
     if (g.crs().kind != geo::CrsKind::Geographic || earthFor(opt_, g) == EarthModel::Globe) continue;
     throw Error(stores_[i]->path() + ": several stores meet on the globe, and this geographic store would be cast flat (" +
-                (opt_.refine == RefineMode::Linear || opt_.refine == RefineMode::Bicubic
-                     ? std::string("--refine: the globe does not refine yet; give --refine auto or none")
+                (opt_.refine == RefineMode::Bicubic
+                     ? std::string("--refine bicubic: the globe refines linear; give --refine linear or auto")
                                                  : std::string("--earth flat; give --earth auto")) +
                 ")");
   }
