@@ -60,6 +60,7 @@ tc_test(test_dense_reference unit test_dense_reference.cpp)  # the dense referen
 target_link_libraries(test_dense_reference PRIVATE tc_bench)
 tc_test(test_accuracy gpu test_accuracy.cpp)
 target_link_libraries(test_accuracy PRIVATE tc_bench)
+add_dependencies(test_accuracy terracast)  # bench sweep --from-csv through the binary
 tc_test(test_refine gpu test_refine.cpp)
 target_link_libraries(test_refine PRIVATE tc_render tc_refcast tc_clipmap)
 tc_test(test_goto unit test_goto.cpp)

@@ -7,9 +7,15 @@
 // itself measures what it says.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -287,4 +293,49 @@ TEST_F(Accuracy, TheDepthTestIsNeverCoarserThanTheFacesTest) {
   render::RayCaster caster(store, globe);
   const geo::Camera cam = geo::makeCamera(store.manifest().georef(), {45, 10, 2e6, 0, -60, 0}, 50, 32, 18);
   EXPECT_THROW(caster.render(cam), tc::Error);
+}
+
+namespace {
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), {});
+}
+std::string tableLines(const std::string& text) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("| ", 0) == 0) out += line + "\n";
+  return out;
+}
+}  // namespace
+
+// `bench sweep --from-csv`: a device run's CSV (terracast-device writes no images) gives the same
+// tables again and the Pareto plots; a damaged CSV is one line naming the file and the line.
+TEST(SweepFromCsv, PrintsTheSweepsTablesAgainAndPlotsThem) {
+  test::TempDir d;
+  const std::string tc = std::string("'") + TC_TERRACAST + "' bench sweep ";
+  const std::string csv = d / "s.csv", out1 = d / "out1.txt", out2 = d / "out2.txt", err = d / "err.txt";
+  ASSERT_EQ(std::system((tc + "--size 48x27 --grid knob --max-errors 0,1,4 --repeats 1 --warmup 0 --csv '" + csv +
+                         "' olinda='" + test::storeDir() + "/olinda.tcs' > '" + out1 + "'")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((tc + "--from-csv '" + csv + "' --plot '" + d / "p" + "' > '" + out2 + "'").c_str()), 0);
+  const std::string t1 = tableLines(slurp(out1)), t2 = tableLines(slurp(out2));
+  EXPECT_GT(std::count(t1.begin(), t1.end(), '\n'), 5) << t1;
+  EXPECT_EQ(t1, t2);
+  for (const char* png : {"p_olinda_time.png", "p_olinda_fetches.png"}) {
+    const std::string bytes = slurp(d / png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+  // A row cut short: the file and the line, exit 1.
+  std::string text = slurp(csv);
+  const size_t second = text.find('\n') + 1;
+  text.insert(text.find('\n', second), "\n1,2,3");
+  std::ofstream(d / "bad.csv") << text;
+  const int st = std::system((tc + "--from-csv '" + d / "bad.csv" + "' > /dev/null 2> '" + err + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(st), 1);
+  const std::string e = slurp(err);
+  EXPECT_NE(e.find("bad.csv: line 3: 3 fields"), std::string::npos) << e;
+  EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
 }

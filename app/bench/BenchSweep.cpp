@@ -20,6 +20,7 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "app/bench/BenchCommands.h"
 #include "app/bench/BenchViewSet.h"
@@ -158,6 +159,7 @@ std::string csvHeader() {
 
 std::string csvRow(const Row& r, int w, int h, const std::string& renderer) {
   std::ostringstream o;
+  o.precision(10);  // --from-csv prints the same tables again
   o << r.store << "," << r.view << ",\"" << r.setting << "\"," << r.kind << "," << r.maxError << "," << w << "," << h
     << "," << r.ms << "," << r.stepsPerRay << "," << r.fetchesPerRay << "," << r.hitPct << "," << r.err.hitMaskPct
     << "," << r.err.silhouette.meanPx << "," << r.err.silhouette.p95Px << "," << r.err.silhouette.maxPx << ","
@@ -312,7 +314,96 @@ std::vector<double> parseList(const std::string& text, const char* option) {
   return v;
 }
 
+/// One CSV line's fields ("quoted" fields may hold commas; "" inside is a quote).
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+/// `bench sweep --from-csv FILE [--plot PREFIX]`: the tables and the plots again from a sweep's
+/// CSV (the device's terracast-device writes CSVs, no images): every store's mean rows (view
+/// "all"), in the file's order.
+int runSweepFromCsv(const cli::Args& a, const std::string& path) {
+  if (!a.positional.empty())
+    throw Error("--from-csv " + path + ": the stores come from the CSV; give no NAME=STORE with it");
+  for (const char* o : {"--size", "--max-errors", "--grid", "--flight", "--csv", "--json"})
+    if (a.has(o)) throw Error(std::string(o) + ": not with --from-csv (the CSV holds the sweep; give --plot PREFIX)");
+  const auto plot = a.get("--plot");
+  if (plot && !gPlotWriter) throw Error("--plot: this binary writes no images (terracast-device): run terracast");
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the sweep CSV (give the file bench sweep --csv wrote)");
+  std::string line;
+  if (!std::getline(in, line) || line != csvHeader())
+    throw Error(path + ": line 1: not a bench sweep CSV header (give the file bench sweep --csv wrote)");
+  struct Store {
+    std::string name, renderer;
+    int w = 0, h = 0;
+    std::vector<Row> mean;
+  };
+  std::vector<Store> stores;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = csvFields(line);
+    auto bad = [&](const std::string& why) { return Error(path + ": line " + std::to_string(n) + ": " + why); };
+    if (f.size() != 21) throw bad(std::to_string(f.size()) + " fields where the header has 21");
+    auto num = [&](size_t i) {
+      char* end = nullptr;
+      const double x = std::strtod(f[i].c_str(), &end);
+      if (f[i].empty() || *end != 0 || !std::isfinite(x)) throw bad("field " + std::to_string(i + 1) + " '" + f[i] + "' is not a number");
+      return x;
+    };
+    if (f[1] != "all") continue;  // per-view rows: the tables and plots are the means
+    Row r;
+    r.store = f[0];
+    r.view = f[1];
+    r.setting = f[2];
+    r.kind = f[3];
+    r.maxError = num(4);
+    r.ms = num(7);
+    r.stepsPerRay = num(8);
+    r.fetchesPerRay = num(9);
+    r.hitPct = num(10);
+    r.err.hitMaskPct = num(11);
+    r.err.silhouette.meanPx = num(12);
+    r.err.silhouette.p95Px = num(13);
+    r.err.silhouette.maxPx = num(14);
+    r.err.depthP50 = num(15);
+    r.err.depthP95 = num(16);
+    r.err.imageMeanAbs = num(17);
+    r.err.psnrDb = num(18);
+    r.isDefault = f[19] == "1";
+    if (stores.empty() || stores.back().name != r.store) {
+      stores.push_back({r.store, f[20], int(num(5)), int(num(6)), {}});
+    }
+    stores.back().mean.push_back(r);
+  }
+  if (stores.empty()) throw Error(path + ": no mean rows (view 'all'): was the sweep cut short?");
+  for (const Store& s : stores) {
+    std::printf("%s: %dx%d on %s (from %s)\n", s.name.c_str(), s.w, s.h, s.renderer.c_str(), path.c_str());
+    printStoreTable(s.name, s.mean);
+    std::printf("\n");
+    if (plot) plotStore(*plot, s.name, s.mean, s.w, s.h, s.renderer);
+  }
+  return 0;
+}
+
 int runBenchSweep(const cli::Args& a) {
+  if (const auto csv = a.get("--from-csv")) return runSweepFromCsv(a, *csv);
+  if (a.positional.empty()) throw Error("bench sweep: give NAME=STORE ... (or --from-csv FILE for a sweep's CSV again)");
   const auto [w, h] = cli::parseSize(a.get("--size").value_or("320x180"));
   const std::vector<double> maxErrors = parseList(a.get("--max-errors").value_or("0,0.25,0.5,1,2,4,8"), "--max-errors");
   const std::string grid = a.get("--grid").value_or("full");
@@ -401,7 +492,7 @@ cli::CommandDecl benchSweepCommand() {
       "reference; a table per store, a CSV, Pareto plots",
       "NAME=STORE",
       "stores by name (the name picks the camera set: etopo5, marble, srtm3, olinda, city); each must fit in memory",
-      1,
+      0,
       1 << 20,
       benchViewOptions(
           {{"--size", "WxH", "px", "320x180", "image size of the timing and of the error (the dense reference: keep small)"},
@@ -411,11 +502,13 @@ cli::CommandDecl benchSweepCommand() {
            {"--frames", "N", "", "4", "with --flight: poses evenly spread over it"},
            {"--height-scale", "X", "x", "1", "with --flight: vertical exaggeration"},
            {"--plot", "PREFIX", "", "",
-            "Pareto plots PREFIX_NAME_time.png and PREFIX_NAME_fetches.png (terracast only)"}},
+            "Pareto plots PREFIX_NAME_time.png and PREFIX_NAME_fetches.png (terracast only)"},
+           {"--from-csv", "FILE", "", "", "no sweep: the tables (and with --plot the plots) of a sweep's --csv FILE again"}},
           "20"),
       0,
       runBenchSweep,
-      "Example: terracast bench sweep --size 320x180 --plot docs/img/sweep olinda=build/test-stores/olinda.tcs"};
+      "Example: terracast bench sweep --size 320x180 --plot docs/img/sweep olinda=build/test-stores/olinda.tcs\n"
+      "         terracast bench sweep --from-csv sweep_city.csv --plot docs/img/sweep   (a device run's CSV)"};
 }
 
 }  // namespace tc::bench
