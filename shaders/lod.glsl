@@ -48,11 +48,16 @@ float faceArea(vec3 ca, vec3 cb, vec3 cc, vec3 cf) {
 }
 
 
-// faceArea of the level-0 box corner under p (grid point relative to u_camBase).
+// The level-0 box corner under p (grid point relative to u_camBase) relative to the camera, in
+// metres of the frame (east, north, up).
+vec3 cornerRel(vec3 p) {
+  vec2 k = floor(p.xy);
+  return vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y, p.z - u_camFrac.z);
+}
+
+// faceArea of the level-0 box corner under p.
 float faceAreaAt(vec3 p) {
-  vec3 k = vec3(floor(p.xy), p.z);
-  vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
-                  k.z - u_camFrac.z);
+  vec3 rel = cornerRel(p);
   vec3 ca = vec3(dot(rel, u_right), dot(rel, u_up), dot(rel, u_fwd));
   return faceArea(ca, ca + u_camStepX, ca + u_camStepY, ca + u_camStepZ);
 }
@@ -61,12 +66,7 @@ float faceAreaAt(vec3 p) {
 // stays -1), for refineChoice at the same stop.
 bool lodAllowsDescent(vec3 p, int l, inout float area) {
   if (u_lodMode == TC_LOD_EXACT) return true;
-  if (u_lodTest == TC_LOD_TEST_DEPTH) {
-    vec2 k = floor(p.xy);
-    vec3 rel = vec3((k.x - u_camFrac.x) * u_metresPerCell.x, -(k.y - u_camFrac.y) * u_metresPerCell.y,
-                    p.z - u_camFrac.z);
-    return dot(rel, u_fwd) < u_lodDepth4[l >> 2][l & 3];
-  }
+  if (u_lodTest == TC_LOD_TEST_DEPTH) return dot(cornerRel(p), u_fwd) < u_lodDepth4[l >> 2][l & 3];
   area = faceAreaAt(p);
   return area > lodThreshold(l);
 }

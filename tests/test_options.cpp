@@ -321,3 +321,20 @@ TEST_F(Options, HelpListsEveryCommandAndEveryOptionWithItsDefault) {
 }
 
 }  // namespace
+
+// The line render and the HUD print says what the frame was cast with: the knob, and every
+// expert switch that overrides it.
+TEST(AccuracyText, NamesTheKnobAndEveryOverride) {
+  namespace render = tc::render;
+  render::RenderOptions o;
+  EXPECT_EQ(render::accuracyText(o), "lod auto, refine auto, max-error 1 px");
+  o.lodTest = render::LodTest::Depth;
+  EXPECT_EQ(render::accuracyText(o), "lod auto (test depth), refine auto, max-error 1 px");
+  o.lod = render::LodMode::Paper;
+  o.lodBias = -1;
+  o.refine = render::RefineMode::Bicubic;
+  o.refineSteps = 8;
+  EXPECT_EQ(render::accuracyText(o), "lod paper bias -1 (test depth), refine bicubic 8 steps");
+  o.lod = render::LodMode::Exact;
+  EXPECT_EQ(render::accuracyText(o), "lod exact bias -1, refine bicubic 8 steps");
+}

@@ -318,6 +318,7 @@ double effectiveLodBias(const RenderOptions& o) {
 std::string accuracyText(const RenderOptions& o) {
   std::string s = std::string("lod ") + toString(o.lod);
   if (o.lodBias != 0) s += " bias " + detail::fmt(o.lodBias);
+  if (o.lodTest != LodTest::Faces && o.lod != LodMode::Exact) s += std::string(" (test ") + toString(o.lodTest) + ")";
   s += std::string(", refine ") + toString(o.refine);
   if (o.refine == RefineMode::Bicubic) s += " " + (o.refineSteps > 0 ? std::to_string(o.refineSteps) : "auto") + " steps";
   if (o.lod == LodMode::Auto || o.refine == RefineMode::Auto || (o.refine == RefineMode::Bicubic && o.refineSteps == 0))
