@@ -247,8 +247,11 @@ TEST_F(StoreStackGpu, AProjectedStoreFarAwayIsNotCast) {
   EXPECT_TRUE(v[0].cam.has_value());
   EXPECT_FALSE(v[1].cam.has_value());
   EXPECT_NE(v[1].skipped.find("misplace"), std::string::npos) << v[1].skipped;
-  // Close by it is cast.
+  // Close by it is cast; the HUD's line says which frame each store has.
   EXPECT_TRUE(stack.views({-8.0, -34.9, 5000, 0, -45, 0})[1].cam.has_value());
+  EXPECT_EQ(stack.earthText({-20.0, -20.0, 3.0e6, 0, -90, 0}), "etopo5 globe, olinda not cast");
+  const std::string near = stack.earthText({-8.0, -34.9, 5000, 0, -45, 0});
+  EXPECT_TRUE(near == "etopo5 globe, olinda flat" || near == "etopo5 globe, olinda curved") << near;
 }
 
 TEST(CurvedFrameError, GrowsAsTheCubeOfTheDistance) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 
@@ -253,6 +254,17 @@ geo::CameraPose StoreStack::storePose(size_t i, const geo::CameraPose& pose) con
   geo::CameraPose p = pose;
   p.altM -= shifts_[i].metres;
   return p;
+}
+
+std::string StoreStack::earthText(const geo::CameraPose& pose) const {
+  const std::vector<View> v = views(pose);
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) {
+    std::string name = std::filesystem::path(stores_[i]->path()).filename().string();
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tcs") == 0) name.resize(name.size() - 4);
+    s += (i ? ", " : "") + name + " " + (v[i].cam ? toString(casters_[i]->frameModel(*v[i].cam)) : "not cast");
+  }
+  return s;
 }
 
 std::string StoreStack::describeShift(size_t i) const {

@@ -72,6 +72,9 @@ class StoreStack {
     double spreadM = 0;  ///< how far the geoid's height across the store strays from `metres`
   };
   const VerticalShift& verticalShift(size_t i) const { return shifts_[i]; }
+  /// Each store's earth model from this pose, for the HUD: "etopo5 globe, olinda curved" (the
+  /// store's file name without .tcs; "olinda not cast" where views() leaves it out).
+  std::string earthText(const geo::CameraPose& pose) const;
   /// "PATH: heights above the ellipsoid, placed on the geoid of BASE: -35.21 m (...)"; "" when none.
   std::string describeShift(size_t i) const;
 

@@ -95,9 +95,12 @@ void Hud::stats(ViewerModel& model, const render::FrameTiming& last) {
   ImGui::PlotLines("##ms", frameMs_.data(), int(frameMs_.size()), int(frameIdx_), "frame ms", 0.f, 40.f,
                    ImVec2(230, 30));
   // The earth model this frame used (--earth auto resolves per store: docs/GLOBE.md).
-  if (const render::RayCaster* rc = model.caster())
-    ImGui::Text("earth %s%s", render::toString(rc->frameModel(model.camera())),
-                model.options().earth == render::EarthModel::Auto ? " (auto)" : "");
+  // Several stores: each one's (a projected store may be curved or left out while the globe is cast).
+  const char* autoNote = model.options().earth == render::EarthModel::Auto ? " (auto)" : "";
+  if (const render::StoreStack* st = model.stack())
+    ImGui::Text("earth %s%s", st->earthText(model.pose()).c_str(), autoNote);
+  else if (const render::RayCaster* rc = model.caster())
+    ImGui::Text("earth %s%s", render::toString(rc->frameModel(model.camera())), autoNote);
   ImGui::Text("%s", render::accuracyText(model.options()).c_str());
   if (const clipmap::ClipmapCache* c = model.caster() ? model.caster()->cache() : nullptr) {
     ImGui::Text("tiles %zu GPU, %zu RAM, %zu loading", c->tilesResident(), c->tilesInRam(), last.residency.pending);
