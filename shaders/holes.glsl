@@ -9,12 +9,35 @@
 //   w = +-1 a cone of constant geodetic latitude (x sin, y cos, z its apex on the axis):
 //           w * ((p.z - z0) cos - sin * rho), i.e. north (+1) or south (-1) of that parallel;
 //   w = 2   a half-plane of this store's level-0 grid: x col + y row + z (absolute cells).
-// The globe walk uses the first two kinds, the flat and curved frames the third.
+// The globe walk uses the first two kinds, the flat and curved frames the third. The four are
+// the finer grid's north, east, south and west edges.
+//
+// A hole is only where the finer store has data (its Coverage, app/render/Footprint.h): after
+// the 4 h_count.x terms come 2 dvec4s a hole, h_c[4 n + 2k] = (first word of its bits in
+// m_bits or -1 for none, coverage width, height, cells per coverage cell) and h_c[4 n + 2k + 1]
+// = (its first level-0 column, its columns, rows). The point's place in the finer grid is the
+// ratios of its edge terms, west / (west + east) and north / (north + south): exact for the
+// flat frame's half-planes of the same CRS, nearly so for planes and cones over a city.
 
 layout(std430, binding = 2) readonly buffer Holes {
   ivec4 h_count;  // x: holes
   dvec4 h_c[];
 };
+layout(std430, binding = 3) readonly buffer HoleMasks {
+  uint m_bits[];
+};
+
+// Whether the finer store of hole k has data where its edge terms are e (north, east, south,
+// west; all >= 0 inside).
+bool holeCovered(int k, dvec4 e) {
+  dvec4 m = h_c[4 * h_count.x + 2 * k], r = h_c[4 * h_count.x + 2 * k + 1];
+  if (m.x < 0.0) return true;
+  double u = e.w + e.y > 0.0 ? e.w / (e.w + e.y) : 0.5, v = e.x + e.z > 0.0 ? e.x / (e.x + e.z) : 0.5;
+  int col = clamp(int(floor((r.x + u * r.y) / m.w)), 0, int(m.y) - 1);
+  int row = clamp(int(floor(v * r.z / m.w)), 0, int(m.z) - 1);
+  uint i = uint(row) * uint(m.y) + uint(col);
+  return ((m_bits[uint(m.x) + (i >> 5)] >> (i & 31u)) & 1u) != 0u;
+}
 
 const int MAX_HOLE_PASSES = 4;
 
@@ -23,12 +46,12 @@ double holeTermGlobe(dvec4 c, dvec3 p) {
   return c.w * ((p.z - c.z) * c.y - c.x * sqrt(p.x * p.x + p.y * p.y));
 }
 
-// The hole holding ECEF point p, or -1.
+// The hole holding ECEF point p (where its finer store has data), or -1.
 int holeAtGlobe(dvec3 p) {
   for (int k = 0; k < h_count.x; ++k) {
-    bool inside = true;
-    for (int i = 0; i < 4; ++i) inside = inside && holeTermGlobe(h_c[4 * k + i], p) >= 0.0;
-    if (inside) return k;
+    dvec4 e;
+    for (int i = 0; i < 4; ++i) e[i] = holeTermGlobe(h_c[4 * k + i], p);
+    if (all(greaterThanEqual(e, dvec4(0.0))) && holeCovered(k, e)) return k;
   }
   return -1;
 }
@@ -48,15 +71,15 @@ double holeExitGlobe(int k, dvec3 d, double t0) {
   return tOut;
 }
 
-// The hole holding absolute grid point q, or -1.
+// The hole holding absolute grid point q (where its finer store has data), or -1.
 int holeAtGrid(dvec2 q) {
   for (int k = 0; k < h_count.x; ++k) {
-    bool inside = true;
+    dvec4 e;
     for (int i = 0; i < 4; ++i) {
       dvec4 c = h_c[4 * k + i];
-      inside = inside && c.x * q.x + c.y * q.y + c.z >= 0.0;
+      e[i] = c.x * q.x + c.y * q.y + c.z;
     }
-    if (inside) return k;
+    if (all(greaterThanEqual(e, dvec4(0.0))) && holeCovered(k, e)) return k;
   }
   return -1;
 }

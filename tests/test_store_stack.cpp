@@ -44,25 +44,33 @@ double insideByM(const clipmap::Store& fine, geo::LatLon ll) {
   return std::min({q.x * rx, (double(g.width()) - q.x) * rx, q.y * ry, (double(g.height()) - q.y) * ry});
 }
 
+/// The paper's rule, unrefined (the traversal the CPU reference casts, not the --max-error
+/// defaults), w x h at 50 degrees.
+render::RenderOptions stackOptions(int w, int h, render::EarthModel earth = render::EarthModel::Auto) {
+  render::RenderOptions o;
+  o.lod = render::LodMode::Paper;
+  o.refine = render::RefineMode::None;
+  o.earth = earth;
+  o.width = w;
+  o.height = h;
+  o.fovDeg = 50;
+  return o;
+}
+
+/// Store s alone, with the stack's colour map and box depth (its boxes reach down to the
+/// lowest store's ground, so that a ray from the lower coarse ground meets its edge cells).
+render::Frame castAlone(const clipmap::Store& s, const clipmap::Store& coarse, const clipmap::Store& fine,
+                        const render::RenderOptions& o, const geo::CameraPose& pose) {
+  render::RayCaster c(s, o);
+  c.setSceneHeights(std::min(coarse.manifest().hMinM, fine.manifest().hMinM),
+                    std::max(coarse.manifest().hMaxM, fine.manifest().hMaxM));
+  return c.render(geo::makeCamera(s.manifest().georef(), pose, o.fovDeg, o.width, o.height));
+}
+
 void checkStack(const clipmap::Store& coarse, const clipmap::Store& fine, const geo::CameraPose& pose,
                 render::EarthModel earth, const std::string& what, Counts& n) {
-  render::RenderOptions o;
-  o.lod = render::LodMode::Paper;  // the traversal the CPU reference casts: the paper's rule,
-  o.refine = render::RefineMode::None;  // unrefined (not the --max-error defaults)
-  o.earth = earth;
-  o.width = 240;
-  o.height = 135;
-  o.fovDeg = 50;
-  // Each store alone, with the stack's colour map and box depth (its boxes reach down to the
-  // lowest store's ground, so that a ray from the lower coarse ground meets its edge cells).
-  const double lo = std::min(coarse.manifest().hMinM, fine.manifest().hMinM),
-               hi = std::max(coarse.manifest().hMaxM, fine.manifest().hMaxM);
-  auto alone = [&](const clipmap::Store& s) {
-    render::RayCaster c(s, o);
-    c.setSceneHeights(lo, hi);
-    return c.render(geo::makeCamera(s.manifest().georef(), pose, o.fovDeg, o.width, o.height));
-  };
-  const render::Frame A = alone(fine), B = alone(coarse);
+  const render::RenderOptions o = stackOptions(240, 135, earth);
+  const render::Frame A = castAlone(fine, coarse, fine, o, pose), B = castAlone(coarse, coarse, fine, o, pose);
   render::StoreStack stack({&coarse, &fine}, o);
   EXPECT_EQ(stack.base(), 0u) << what;
   EXPECT_EQ(stack.finestFirst().front(), 1u) << what;
@@ -122,6 +130,25 @@ void checkStack(const clipmap::Store& coarse, const clipmap::Store& fine, const 
               what.c_str(), n.fine, n.coarse, n.walls, n.throughHole, n.beyond, n.checkedExact);
 }
 
+/// SYNTHETIC: 30 m cells on UTM 25S over the middle of the Olinda store (150 x 120), its heights
+/// Olinda's level-0 ones less 20 m; westNodata: its western half nodata.
+void buildOlindaInset(const clipmap::Store& c, const std::string& path, bool westNodata) {
+  const geo::Georef cg = c.manifest().georef();
+  const geo::GeoTransform& ct = cg.transform();
+  const int64_t w = 150, h = 120;
+  const geo::GeoTransform gt{ct.x0 + 30 * ct.dx, 30.0, ct.y0 + 35 * ct.dy, -30.0};
+  std::vector<float> v(size_t(w * h));
+  for (int64_t r = 0; r < h; ++r)
+    for (int64_t k = 0; k < w; ++k) {
+      const glm::dvec2 q = cg.nativeToGrid({gt.x0 + (double(k) + 0.5) * gt.dx, gt.y0 + (double(r) + 0.5) * gt.dy});
+      v[size_t(r * w + k)] = westNodata && k < w / 2 ? std::nanf("") : float(c.groundHeight(cg.gridToGeo(q))) - 20.0f;
+    }
+  test::GridSource src(w, h, cg.crs(), gt, std::move(v));
+  clipmap::BuildOptions bo;
+  bo.tileSize = 64;
+  clipmap::buildStore(src, path, bo);
+}
+
 const clipmap::Store& etopo() { return test::testStore("etopo5"); }
 const clipmap::Store& srtm() { return test::testStore("srtm3"); }
 const clipmap::Store& olinda() { return test::testStore("olinda"); }
@@ -175,21 +202,8 @@ TEST_F(StoreStackGpu, AFinerUtmStoreInAUtmStore) {
   // one CRS: the holes are half-planes of the Olinda grid (holes.glsl castFlat).
   const clipmap::Store& c = olinda();
   const geo::Georef cg = c.manifest().georef();
-  const geo::GeoTransform& ct = cg.transform();
-  const int64_t w = 150, h = 120;
-  const geo::GeoTransform gt{ct.x0 + 30 * ct.dx, 30.0, ct.y0 + 35 * ct.dy, -30.0};
-  std::vector<float> v(size_t(w * h));
-  for (int64_t r = 0; r < h; ++r)
-    for (int64_t k = 0; k < w; ++k) {
-      const glm::dvec2 xy{gt.x0 + (double(k) + 0.5) * gt.dx, gt.y0 + (double(r) + 0.5) * gt.dy};
-      const glm::dvec2 q = cg.nativeToGrid(xy);
-      v[size_t(r * w + k)] = float(c.groundHeight(cg.gridToGeo(q))) - 20.0f;
-    }
   test::TempDir dir;
-  test::GridSource src(w, h, cg.crs(), gt, std::move(v));
-  clipmap::BuildOptions bo;
-  bo.tileSize = 64;
-  clipmap::buildStore(src, dir / "fine", bo);
+  buildOlindaInset(c, dir / "fine", false);
   const clipmap::Store fine = clipmap::Store::open(dir / "fine");
   const geo::LatLon mid = cg.gridToGeo({55, 55});
   struct Case {
@@ -207,6 +221,69 @@ TEST_F(StoreStackGpu, AFinerUtmStoreInAUtmStore) {
     EXPECT_GE(n.coarse, k.coarse);
     EXPECT_GE(n.beyond, k.seenPast);
   }
+}
+
+/// A finer store whose western half (columns < half) is nodata, over `coarse`: from `pose`,
+/// where the coarse store alone hits a point of that half (a cell or more inside the finer grid
+/// and from its data), the stack shows the coarse store's own hit, as it shows it outside the
+/// footprint (the finer store's nodata is no hole); where the finer store hits, its hit stands
+/// as before. Returns how many pixels showed the coarse ground through the nodata.
+size_t checkNodataHalf(const clipmap::Store& coarse, const clipmap::Store& fine, const geo::CameraPose& pose,
+                       const std::string& what) {
+  const render::RenderOptions o = stackOptions(160, 90);
+  const render::Frame A = castAlone(fine, coarse, fine, o, pose), B = castAlone(coarse, coarse, fine, o, pose);
+  render::StoreStack stack({&coarse, &fine}, o);
+  const render::Frame S = stack.render(pose);
+  const geo::Georef cg = coarse.manifest().georef(), fg = fine.manifest().georef();
+  const double half = double(fg.width()) / 2;
+  size_t through = 0, fineKept = 0;
+  for (size_t p = 0; p < size_t(S.width) * size_t(S.height); ++p) {
+    SCOPED_TRACE(testing::Message() << what << " pixel " << p % size_t(S.width) << "," << p / size_t(S.width));
+    const bool a = A.info[4 * p + 2] > 0.5f, b = B.info[4 * p + 2] > 0.5f, s = S.store[p] != 255;
+    const float ta = A.hit[4 * p + 3], tb = B.hit[4 * p + 3], ts = S.hit[4 * p + 3];
+    if (b) {
+      const glm::dvec2 q = fg.geoToGrid(cg.gridToGeo({double(B.hit[4 * p]), double(B.hit[4 * p + 1])}));
+      const bool inNodata = q.x > 1 && q.x < half - 1 && q.y > 1 && q.y < double(fg.height()) - 1;
+      if (inNodata && !(a && ta <= tb)) {
+        EXPECT_TRUE(s && S.store[p] == 0 && ts == tb) << "the coarse ground through the finer store's nodata";
+        ++through;
+      }
+    }
+    if (a && s && S.store[p] == 1) {
+      EXPECT_EQ(ts, ta);
+      ++fineKept;
+    }
+  }
+  std::printf("%s: coarse ground through the nodata %zu pixels, fine hits %zu\n", what.c_str(), through, fineKept);
+  EXPECT_GT(fineKept, 500u) << what;
+  return through;
+}
+
+TEST_F(StoreStackGpu, AFinerStoresNodataShowsTheCoarserStore) {
+  // SYNTHETIC fine stores, their western halves nodata: 30 m UTM 25S inside Olinda (the flat or
+  // curved frame's half-planes), and 0.01-degree WGS 84 inside ETOPO5 over the Alps (the globe's
+  // meridian planes and latitude cones).
+  const clipmap::Store& c = olinda();
+  const geo::Georef cg = c.manifest().georef();
+  test::TempDir dir;
+  buildOlindaInset(c, dir / "utm", true);
+  const clipmap::Store utm = clipmap::Store::open(dir / "utm");
+  const geo::LatLon mid = cg.gridToGeo({55, 55});
+  EXPECT_GT(checkNodataHalf(c, utm, {mid.latDeg, mid.lonDeg, 3000, 30, -60, 0}, "utm in utm"), 1000u);
+  {
+    const int64_t w = 120, h = 100;
+    const geo::GeoTransform gt{7.5, 0.01, 46.8, -0.01};
+    std::vector<float> v(size_t(w * h));  // hills around 2,000 m: above and below ETOPO5's Alps
+    for (int64_t r = 0; r < h; ++r)
+      for (int64_t k = 0; k < w; ++k)
+        v[size_t(r * w + k)] = k < w / 2 ? std::nanf("") : float(2000 + 300 * std::sin(double(k) / 7) * std::cos(double(r) / 9));
+    test::GridSource src(w, h, geo::Crs{}, gt, std::move(v));
+    clipmap::BuildOptions bo;
+    bo.tileSize = 32;
+    clipmap::buildStore(src, dir / "geo", bo);
+  }
+  const clipmap::Store alps = clipmap::Store::open(dir / "geo");
+  EXPECT_GT(checkNodataHalf(etopo(), alps, {46.3, 8.1, 60000, 0, -75, 0}, "geographic in etopo5 (globe)"), 1000u);
 }
 
 TEST_F(StoreStackGpu, UtmStoreInEtopo) {

@@ -272,6 +272,10 @@ StackReference::Ground StackReference::groundAt(geo::LatLon p, bool coarsestWins
   for (size_t i = 0; i < n; ++i) {
     pr[i].ok = layers_[i]->grid(p, pr[i].q);
     pr[i].inside = pr[i].ok && Layer::holds(*layers_[i], pr[i].q);
+    if (pr[i].inside) {  // a store owns only the ground it has: its nodata is the next store's
+      const auto c = layers_[i]->cell(pr[i].q);
+      pr[i].inside = !std::isnan(layers_[i]->height(c[0], c[1]));
+    }
   }
   Ground g;
   g.store = ownerOf(layers_, pr.data(), coarsestWins);

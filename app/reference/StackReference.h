@@ -3,10 +3,10 @@
 // the definition of the composite surface rather than from the shader (shaders/holes.glsl):
 //
 //   The composite ground at a geodetic position is the level-0 cell height (the cell holding the
-//   point: flat-topped boxes; nodata = no ground there) of the finest store whose grid holds the
-//   point: the smallest level-0 cell (sqrt of the metres per column and per row at the grid's
-//   reference latitude), at equal cells the later store. Store heights are heights above the
-//   WGS84 ellipsoid.
+//   point: flat-topped boxes) of the finest store whose grid holds the point and has data there
+//   (its nodata is the next store's ground; no store's: no ground): the smallest level-0 cell
+//   (sqrt of the metres per column and per row at the grid's reference latitude), at equal cells
+//   the later store. Store heights are heights above the WGS84 ellipsoid.
 //
 // A ray (ECEF, double) is marched from the camera in steps, each point turned into geodetic
 // coordinates (geo::geodeticFromEcef); the first point under the composite ground is the hit,

@@ -9,6 +9,44 @@
 
 namespace tc::render {
 
+namespace {
+
+/// Coverage of the store's data: null where every cell of the chosen level has data.
+std::shared_ptr<const Coverage> coverageOf(const clipmap::Store& store) {
+  const clipmap::Manifest& m = store.manifest();
+  int level = 0;
+  while (level + 1 < m.levelCount() && (m.levels[size_t(level)].width > 1024 || m.levels[size_t(level)].height > 1024))
+    ++level;
+  const clipmap::LevelInfo& li = m.levels[size_t(level)];
+  auto c = std::make_shared<Coverage>();
+  c->level = level;
+  c->width = int(li.width);
+  c->height = int(li.height);
+  c->bits.assign((size_t(li.width) * size_t(li.height) + 31) / 32, 0u);
+  std::vector<float> texels(size_t(m.tileW) * size_t(m.tileH));
+  bool holes = false;
+  for (int ty = 0; ty < li.tilesY; ++ty)
+    for (int tx = 0; tx < li.tilesX; ++tx) {
+      const bool ok = store.readTile(level, tx, ty, texels.data()) == clipmap::TileStatus::Ok;
+      for (int y = 0; y < m.tileH; ++y)
+        for (int x = 0; x < m.tileW; ++x) {
+          const int64_t col = int64_t(tx) * m.tileW + x, row = int64_t(ty) * m.tileH + y;
+          if (col >= li.width || row >= li.height) continue;
+          // An unreadable tile counts as data: the coarser store stays out of it, as before.
+          const bool data = !ok || !std::isnan(texels[size_t(y) * size_t(m.tileW) + size_t(x)]);
+          holes = holes || !data;
+          if (data) {
+            const size_t i = size_t(row) * size_t(li.width) + size_t(col);
+            c->bits[i >> 5] |= 1u << (i & 31);
+          }
+        }
+    }
+  if (!holes) return nullptr;
+  return c;
+}
+
+}  // namespace
+
 Footprint footprintOf(const clipmap::Store& store) {
   const geo::Georef g = store.manifest().georef();
   Footprint f;
@@ -34,6 +72,9 @@ Footprint footprintOf(const clipmap::Store& store) {
     }
   }
   f.cellMetres = std::sqrt(g.metresPerColumn() * g.metresPerRow());
+  f.width = g.width();
+  f.height = g.height();
+  f.coverage = coverageOf(store);
   return f;
 }
 
@@ -101,7 +142,7 @@ std::vector<glm::dvec4> globeHoleTerms(const Footprint& f) {
     const int parts = span > 179.0 ? 2 : 1;
     for (int k = 0; k < parts; ++k) {
       const double w = f.west + span * k / parts, e = f.west + span * (k + 1) / parts;
-      for (const glm::dvec4& c : {meridian(w, +1.0), meridian(e, -1.0), n, s}) out.push_back(c);
+      for (const glm::dvec4& c : {n, meridian(e, -1.0), s, meridian(w, +1.0)}) out.push_back(c);
     }
     return out;
   }
@@ -116,6 +157,22 @@ std::vector<glm::dvec4> globeHoleTerms(const Footprint& f) {
     glm::dvec3 n = glm::normalize(glm::cross(p[i], p[(i + 1) % 4]));
     if (glm::dot(n, centre) < 0.0) n = -n;
     out.emplace_back(n, 0.0);
+  }
+  return out;
+}
+
+std::vector<glm::dvec4> holeCoverageTerms(const Footprint& f, bool globe, size_t holes, int64_t wordOffset) {
+  std::vector<glm::dvec4> out;
+  const Coverage* c = f.coverage.get();
+  // Through the ratios of the edge terms (north/south, west/east): nearly linear over a hole of
+  // up to 20 degrees; a wider geographic one (and one of every longitude) has no lookup: it is a
+  // hole wherever its grid is.
+  const bool usable = c && (!globe || !f.geographic || f.east - f.west <= 20.0);
+  for (size_t k = 0; k < holes; ++k) {
+    const double span = double(f.width) / double(holes);
+    out.emplace_back(usable ? double(wordOffset) : -1.0, c ? c->width : 0, c ? c->height : 0,
+                     c ? std::ldexp(1.0, c->level) : 1.0);
+    out.emplace_back(span * double(k), span, double(f.height), 0.0);
   }
   return out;
 }

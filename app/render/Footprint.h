@@ -4,6 +4,8 @@
 // a finer one's footprint does not count there.
 
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,12 +16,30 @@
 
 namespace tc::render {
 
+/// Where a store has data within its grid: one bit per cell of level `level` (set where any
+/// level-0 sample under the cell is valid: the max pyramid's cell is not nodata), row-major,
+/// 32 cells a word; the coarsest level no wider or taller than 1024 cells. Null in a
+/// Footprint: data everywhere.
+struct Coverage {
+  int level = 0, width = 0, height = 0;
+  std::vector<uint32_t> bits;
+  bool at(int64_t col, int64_t row) const {  ///< level-`level` cell
+    if (col < 0 || row < 0 || col >= width || row >= height) return false;
+    const size_t i = size_t(row) * size_t(width) + size_t(col);
+    return (bits[i >> 5] >> (i & 31)) & 1u;
+  }
+};
+
 struct Footprint {
   std::string name;       ///< the store's path, for messages
   bool geographic = false;  ///< edges on meridians and parallels (else on the grid's own lines)
   double west = 0, east = 0, north = 0, south = 0;  ///< degrees (geographic: exact; else the corners' bounds)
   std::array<geo::LatLon, 4> corner{};  ///< the grid's corners: north-west, north-east, south-east, south-west
   double cellMetres = 0;  ///< level-0 cell size at the store's reference latitude (sqrt of Rx Ry)
+  int64_t width = 0, height = 0;  ///< the level-0 grid
+  /// Where it has data (null: everywhere): a hole in a coarser store is only where this store
+  /// has ground, so that its nodata shows the coarser store.
+  std::shared_ptr<const Coverage> coverage;
 };
 
 Footprint footprintOf(const clipmap::Store& store);
@@ -33,12 +53,19 @@ size_t largestFootprint(const std::vector<Footprint>& fs);
 int finestFootprintAt(const std::vector<Footprint>& fs, geo::LatLon p);
 
 /// The hole's constraints on the globe (shaders/holes.glsl: w = 0 planes through the earth's
-/// centre, w = +-1 latitude cones), 4 per hole: a geographic footprint wider than 180 degrees
-/// makes two holes. Empty for a footprint that covers every longitude and both poles.
+/// centre, w = +-1 latitude cones), 4 per hole, in the order north, east, south, west edge of
+/// the grid: a geographic footprint wider than 180 degrees makes two holes. Empty for a
+/// footprint that covers every longitude and both poles.
 std::vector<glm::dvec4> globeHoleTerms(const Footprint& f);
 
+/// holes.glsl's coverage lookup of each hole that globeHoleTerms (globe) or gridHoleTerms makes
+/// of f, two dvec4 a hole: (first word of its bits in the masks buffer, or -1 for none; width,
+/// height, 2^level) and (first level-0 column the hole covers, its columns, the rows, 0).
+/// `wordOffset`: where f's Coverage bits start in the masks buffer.
+std::vector<glm::dvec4> holeCoverageTerms(const Footprint& f, bool globe, size_t holes, int64_t wordOffset);
+
 /// The hole's constraints in the level-0 grid of `georef` (w = 2 half-planes through the
-/// footprint's corners mapped into that grid), 4; empty where a corner lies beyond the grid's
+/// footprint's corners mapped into that grid; north, east, south, west), 4; empty where a corner lies beyond the grid's
 /// CRS (a UTM zone seen from the other side of the earth: the hole cannot touch that store).
 std::vector<glm::dvec4> gridHoleTerms(const Footprint& f, const geo::Georef& georef);
 

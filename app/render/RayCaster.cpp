@@ -29,9 +29,10 @@ void accumulate(clipmap::FrameStats& into, const clipmap::FrameStats& fs) {
   into.bytesUploaded += fs.bytesUploaded;
   into.pending += fs.pending;
 }
-/// holes.glsl's buffer: an ivec4 count padded to a dvec4's 32-byte alignment, then 4 dvec4s a hole.
+/// holes.glsl's buffer: an ivec4 count padded to a dvec4's 32-byte alignment, then 4 dvec4s a
+/// hole (its edges), then 2 dvec4s a hole (its coverage lookup).
 constexpr size_t kMaxHoles = 16;
-constexpr size_t kHolesBufferBytes = 32 + kMaxHoles * 4 * sizeof(glm::dvec4);
+constexpr size_t kHolesBufferBytes = 32 + kMaxHoles * 6 * sizeof(glm::dvec4);
 }  // namespace
 
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
@@ -63,11 +64,23 @@ RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) 
 void RayCaster::setHoles(const std::vector<Footprint>& finer) {
   globeHoles_.clear();
   gridHoles_.clear();
+  globeCover_.clear();
+  gridCover_.clear();
+  std::vector<uint32_t> masks;
   const geo::Georef georef = store_.manifest().georef();
   for (const Footprint& f : finer) {
-    for (const glm::dvec4& c : globeHoleTerms(f)) globeHoles_.push_back(c);
-    for (const glm::dvec4& c : gridHoleTerms(f, georef)) gridHoles_.push_back(c);
+    const int64_t offset = int64_t(masks.size());
+    if (f.coverage) masks.insert(masks.end(), f.coverage->bits.begin(), f.coverage->bits.end());
+    const std::vector<glm::dvec4> globe = globeHoleTerms(f), grid = gridHoleTerms(f, georef);
+    globeHoles_.insert(globeHoles_.end(), globe.begin(), globe.end());
+    gridHoles_.insert(gridHoles_.end(), grid.begin(), grid.end());
+    for (const glm::dvec4& c : holeCoverageTerms(f, true, globe.size() / 4, offset)) globeCover_.push_back(c);
+    for (const glm::dvec4& c : holeCoverageTerms(f, false, grid.size() / 4, offset)) gridCover_.push_back(c);
   }
+  if (masks.empty()) masks.push_back(0);
+  if (masksBuffer_) glDeleteBuffers(1, &masksBuffer_);
+  glCreateBuffers(1, &masksBuffer_);
+  glNamedBufferStorage(masksBuffer_, GLsizeiptr(masks.size() * sizeof(uint32_t)), masks.data(), 0);
   if (std::max(globeHoles_.size(), gridHoles_.size()) / 4 > kMaxHoles)
     throw Error(store_.path() + ": " + std::to_string(finer.size()) + " finer stores over it make more than " +
                 std::to_string(kMaxHoles) + " holes in it; cast fewer stores together");
@@ -151,6 +164,7 @@ RayCaster::~RayCaster() {
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   if (globeBuffer_) glDeleteBuffers(1, &globeBuffer_);
   if (holesBuffer_) glDeleteBuffers(1, &holesBuffer_);
+  if (masksBuffer_) glDeleteBuffers(1, &masksBuffer_);
   if (centreFence_) glDeleteSync(centreFence_);
   if (centrePbo_) glDeleteBuffers(1, &centrePbo_);
 }
@@ -286,13 +300,24 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);
   }
   {
-    // holes.glsl: the count, then the constraints of the frame model's kind.
+    // holes.glsl: the count, then the constraints of the frame model's kind, then their coverage
+    // lookups; the coverage bits.
     const std::vector<glm::dvec4>& terms = globe ? globeHoles_ : gridHoles_;
+    const std::vector<glm::dvec4>& cover = globe ? globeCover_ : gridCover_;
     const GLint count[4] = {GLint(terms.size() / 4), 0, 0, 0};
     glNamedBufferSubData(holesBuffer_, 0, sizeof count, count);
-    if (!terms.empty())
+    if (!terms.empty()) {
       glNamedBufferSubData(holesBuffer_, 32, GLsizeiptr(terms.size() * sizeof(glm::dvec4)), terms.data());
+      glNamedBufferSubData(holesBuffer_, GLintptr(32 + terms.size() * sizeof(glm::dvec4)),
+                           GLsizeiptr(cover.size() * sizeof(glm::dvec4)), cover.data());
+    }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, holesBuffer_);
+    if (!masksBuffer_) {
+      const uint32_t none = 0;
+      glCreateBuffers(1, &masksBuffer_);
+      glNamedBufferStorage(masksBuffer_, sizeof none, &none, 0);
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, masksBuffer_);
   }
   glBindImageTexture(0, hitImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, infoImg_.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);

@@ -167,7 +167,8 @@ class RayCaster {
   GLuint cmapBuffer_ = 0;
   GLuint globeBuffer_ = 0;  ///< globe.glsl's Globe buffer (--earth globe)
   GLuint holesBuffer_ = 0;  ///< holes.glsl's Holes buffer (rewritten by each dispatch)
-  std::vector<glm::dvec4> globeHoles_, gridHoles_;
+  GLuint masksBuffer_ = 0;  ///< holes.glsl's HoleMasks: the finer stores' Coverage bits
+  std::vector<glm::dvec4> globeHoles_, gridHoles_, globeCover_, gridCover_;
   std::optional<std::pair<double, double>> sceneHeights_;  ///< setSceneHeights  ///< holes.glsl's constraints, 4 a hole
   int cmapCount_ = 0, cmapModel_ = 0;
   std::array<float, 3> cmapBelow_{}, cmapAbove_{};
