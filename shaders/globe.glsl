@@ -185,64 +185,65 @@ double shellHeight(dvec3 p, double h) {
   return h;
 }
 
-// How fast the ray d crosses the grid at ECEF point p (height hM, level-0 row j): level-0
-// columns and rows per metre (from its east and north components over the cell's size there:
-// the parallel's radius times the column's span, the meridian's radius of curvature M + h times
-// the row's) and metres of height per metre (its vertical component). The CPU reference's
-// globeGridRates is the same formula.
-vec3 globeGridRates(dvec3 p, dvec3 d, double hM, int j) {
+// The ray near a box hit at ECEF point p (height guess h, the hit's level-0 cell columns
+// [west, east) and rows [north, south), level-0 row j): its grid point g0 (relative to
+// u_camBase) and shell height h0 there, its speed over the grid (level-0 columns and rows per
+// metre, signed: from its east and north components over the cell's size there, the parallel's
+// radius times the column's span and the meridian's M + h times the row's), its climb (metres
+// of height per metre: its component along the normal) and its bend ((1 - climb^2) / 2R, R the
+// normal section's radius in its azimuth, Euler's). Along the ray from the hit, s metres on:
+// the grid point g0 + s rate (first order), the height h0 + s climb + s^2 bend (second order).
+// The CPU reference (GlobeCaster) refines with the exact geodetic height and grid instead.
+struct GlobeLocal {
+  vec2 g0, rate;
+  float h0, climb, bend;
+};
+GlobeLocal globeLocal(dvec3 p, dvec3 d, float h, int west, int east, int north, int south, int j) {
+  GlobeLocal L;
+  double hM = shellHeight(p, double(h));
+  L.h0 = float(hM);
+  L.g0 = globeGridPoint(p, west, east, north, south, 0.0).xy;
   double A = g_axes.x + hM, B = g_axes.y + hM;
   dvec3 n = normalize(dvec3(p.x / (A * A), p.y / (A * A), p.z / (B * B)));
   double rho = sqrt(p.x * p.x + p.y * p.y);
-  dvec3 east = rho > 0.0 ? dvec3(-p.y / rho, p.x / rho, 0.0) : dvec3(0.0, 1.0, 0.0);
-  dvec3 north = cross(n, east);
+  dvec3 east3 = rho > 0.0 ? dvec3(-p.y / rho, p.x / rho, 0.0) : dvec3(0.0, 1.0, 0.0);
+  dvec3 north3 = cross(n, east3);
   dvec2 a = colEdge(0), b = colEdge(1);
   float dLon = asin(float(b.x * a.y - b.y * a.x));  // sin(lon1 - lon0)
   dvec3 rn = rowEdge(j), rs = rowEdge(j + 1);
   float dLat = asin(float(rn.x * rs.y - rn.y * rs.x));  // sin(lat_north - lat_south); 0 at a clamped pole row
   if (!(dLat > 0.0)) dLat = dLon;
   double w = 1.0 - g_axes.z * n.z * n.z;  // n.z: the sine of the geodetic latitude
-  double M = g_axes.x * (1.0 - g_axes.z) / (w * sqrt(w));
-  float cols = float(abs(dot(d, east)) / max(rho, 1.0)) / dLon;
-  float rows = float(abs(dot(d, north)) / (M + hM)) / dLat;
-  return vec3(cols, rows, float(abs(dot(d, n))));
+  double M = g_axes.x * (1.0 - g_axes.z) / (w * sqrt(w)) + hM, N = g_axes.x / sqrt(w) + hM;
+  float de = float(dot(d, east3)), dn = float(dot(d, north3));
+  L.rate = vec2(de / float(max(rho, 1.0)) / dLon, -dn / float(M) / dLat);  // rows grow southward
+  L.climb = float(dot(d, n));
+  float hz2 = de * de + dn * dn;
+  float invR = hz2 > 0.0 ? (dn * dn / float(M) + de * de / float(N)) / hz2 : 1.0 / float(N);
+  L.bend = 0.5 * (1.0 - L.climb * L.climb) * invR;
+  return L;
 }
 
-// The ray's point at t in grid units relative to u_camBase (z its shell height, from the guess h),
-// found among level-0 columns [c0, c1) and rows [r0, r1).
-vec3 globeRayPoint(dvec3 d, double t, int c0, int c1, int r0, int r1, double h) {
-  dvec3 q = g_cam.xyz + t * d;
-  ivec2 W = u_heightLayer.grid;
-  vec3 g = globeGridPoint(q, clamp(c0, 0, W.x - 1), clamp(c1, 1, W.x), clamp(r0, 0, W.y - 1), clamp(r1, 1, W.y), 0.0);
-  g.z = float(shellHeight(q, h));
-  return g;
-}
-
-// Linear refinement of the box hit at te on level-l cell c (height h, level-0 cell a0 under the
-// hit, the cell's level-0 columns [west, east) and rows [north, south)): the bilinear interpolant
-// of the level's cell-centre samples half a cell before and after along the ray (horizontally, at
-// the ray's speed over the grid; no further than the store's height range takes vertically), and
-// the ray's shell height there; the crossing on the line between the two. Above at both: no
-// crossing (false), the walk goes on. Already under half a cell before: the box hit stands.
-bool refineLinearGlobe(dvec3 d, int l, ivec2 c, float h, double te, ivec2 a0, int west, int east, int north,
-                       int south, out double tr, out vec3 q) {
+// Linear refinement of the box hit at te on level-l cell c (height h; L the ray there): the
+// bilinear interpolant of the level's cell-centre samples half a cell before and after along the
+// ray (horizontally, at the ray's speed over the grid; no further than the store's height range
+// takes vertically), and the ray's height there; the crossing on the line between the two. Above
+// at both: no crossing (false), the walk goes on. Already under half a cell before: the box hit
+// stands. tr and q: the refined t and grid point (z its height).
+bool refineLinearGlobe(GlobeLocal L, int l, ivec2 c, float h, double te, out double tr, out vec3 q) {
   tr = te;
-  q = vec3(0.0);
-  vec3 rate = globeGridRates(g_cam.xyz + te * d, d, double(h), a0.y);
-  float s = float(1 << l), speed = length(rate.xy);
+  q = vec3(L.g0, L.h0);
+  float s = float(1 << l), speed = length(L.rate);
   float dt = speed > 0.0 ? 0.5 * s / speed : BIG;
-  if (rate.z > 0.0) dt = min(dt, (u_boxZ.y - u_boxZ.x + 1.0) / rate.z);
+  if (L.climb != 0.0) dt = min(dt, (u_boxZ.y - u_boxZ.x + 1.0) / abs(L.climb));
   if (dt >= BIG) return true;
-  int span = 1 << l;
-  double t0 = te - double(dt), t1 = te + double(dt);
-  vec3 g0 = globeRayPoint(d, t0, west - span, east + span, north - span, south + span, double(h));
-  vec3 g1 = globeRayPoint(d, t1, west - span, east + span, north - span, south + span, double(h));
   vec2 grad;
-  float f0 = g0.z - bilinearRel(l, c, g0.xy, h, grad);
-  float f1 = g1.z - bilinearRel(l, c, g1.xy, h, grad);
+  float f0 = L.h0 - dt * L.climb + dt * dt * L.bend - bilinearRel(l, c, L.g0 - dt * L.rate, h, grad);
+  float f1 = L.h0 + dt * L.climb + dt * dt * L.bend - bilinearRel(l, c, L.g0 + dt * L.rate, h, grad);
   if (f0 > 0.0 && f1 <= 0.0) {
-    tr = t0 + double(f0 / (f0 - f1)) * (t1 - t0);
-    q = globeRayPoint(d, tr, west - span, east + span, north - span, south + span, double(h));
+    float sr = -dt + f0 / (f0 - f1) * 2.0 * dt;
+    tr = te + double(sr);
+    q = vec3(L.g0 + sr * L.rate, L.h0 + sr * L.climb + sr * sr * L.bend);
     return true;
   }
   return f0 <= 0.0;
@@ -331,18 +332,24 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       bool refined = true;
       if (method != TC_REFINE_NONE) {
         r.lowFetches += 8;
-        refined = refineLinearGlobe(d, l, c, h, th, a0, west, east, north, south, tr, q);
+        GlobeLocal L = globeLocal(ph, d, h, west, east, north, south, a0.y);
+        refined = refineLinearGlobe(L, l, c, h, th, tr, q);
         // Never a refined hit off the store's footprint (the samples outside it are stand-ins):
         // there the box hit, on the edge wall, stands.
-        if (refined && tr != th && !insideFootprint(g_cam.xyz + tr * d)) tr = th;
+        if (refined && tr != th && !insideFootprint(g_cam.xyz + tr * d)) {
+          tr = th;
+          q = vec3(L.g0, L.h0);
+        }
+      } else {
+        // A box hit: its place within the cell, at the ray's height there (under the top on a
+        // side wall).
+        q = globeGridPoint(ph, west, east, north, south, float(shellHeight(ph, double(h))));
       }
       if (refined) {
         r.hit = true;
         r.t = float(tr);
         r.tD = tr;
-        // A box hit: its place within the cell, at the ray's height there (under the top on a
-        // side wall).
-        r.p = tr == th ? globeGridPoint(ph, west, east, north, south, float(shellHeight(ph, double(h)))) : q;
+        r.p = q;
         r.level = l;
         r.cell = c;
         r.boxHit = tr == th;
