@@ -15,6 +15,19 @@ namespace tc::clipmap {
 
 namespace {
 
+/// Free text as serialize writes it: printable() (one line, nothing that drives a terminal),
+/// cut to what parse reads back (kMaxManifestTextBytes) at a character's start, never inside a
+/// UTF-8 sequence (a cut one would read back as \xNN escapes: not the text written).
+std::string manifestText(std::string_view s) {
+  std::string t = printable(s);
+  if (t.size() <= kMaxManifestTextBytes) return t;
+  size_t cut = kMaxManifestTextBytes;
+  while (cut > 0 && (static_cast<unsigned char>(t[cut]) & 0xC0) == 0x80) --cut;
+  t.resize(cut);
+  return t;
+}
+
+
 /// ceil(v / 2^shift) for v >= 0, without the overflow of (v + 2^shift - 1) >> shift.
 int64_t ceilShift(int64_t v, int shift) {
   if (shift >= 63) return v > 0 ? 1 : 0;
@@ -78,10 +91,10 @@ std::string Manifest::serialize() const {
   if (texel != Texel::F32) o << "texel " << toString(texel) << "\n";
   // Free text is written printable() and cut to what parse reads back: a source path with a
   // newline in it cannot break the record structure.
-  o << "source " << printable(source).substr(0, kMaxManifestTextBytes) << "\n";
+  o << "source " << manifestText(source) << "\n";
   o << "crs " << crsToken(crs) << "\n";
   o << "epsg " << crs.epsg << "\n";
-  o << "crs-name " << printable(crs.name).substr(0, kMaxManifestTextBytes) << "\n";
+  o << "crs-name " << manifestText(crs.name) << "\n";
   if (crs.kind == geo::CrsKind::Projected) o << "crs-definition " << crs.definition << "\n";  // checked at build: one printable line
   o << "geotransform " << fmt(transform.x0) << " " << fmt(transform.dx) << " " << fmt(transform.y0) << " "
     << fmt(transform.dy) << "\n";
