@@ -403,7 +403,7 @@ int runSweepFromCsv(const cli::Args& a, const std::string& path) {
 
 int runBenchSweep(const cli::Args& a) {
   if (const auto csv = a.get("--from-csv")) return runSweepFromCsv(a, *csv);
-  if (a.positional.empty()) throw Error("bench sweep: give NAME=STORE ... (or --from-csv FILE for a sweep's CSV again)");
+  if (a.positional.empty()) throw Error("give NAME=STORE ... (or --from-csv FILE for a sweep's CSV again)");
   const auto [w, h] = cli::parseSize(a.get("--size").value_or("320x180"));
   const std::vector<double> maxErrors = parseList(a.get("--max-errors").value_or("0,0.25,0.5,1,2,4,8"), "--max-errors");
   const std::string grid = a.get("--grid").value_or("full");

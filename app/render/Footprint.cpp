@@ -9,9 +9,6 @@
 
 namespace tc::render {
 
-namespace {
-
-/// Coverage of the store's data: null where every cell of the chosen level has data.
 std::shared_ptr<const Coverage> coverageOf(const clipmap::Store& store) {
   const clipmap::Manifest& m = store.manifest();
   int level = 0;
@@ -45,8 +42,6 @@ std::shared_ptr<const Coverage> coverageOf(const clipmap::Store& store) {
   return c;
 }
 
-}  // namespace
-
 Footprint footprintOf(const clipmap::Store& store) {
   const geo::Georef g = store.manifest().georef();
   Footprint f;
@@ -74,7 +69,6 @@ Footprint footprintOf(const clipmap::Store& store) {
   f.cellMetres = std::sqrt(g.metresPerColumn() * g.metresPerRow());
   f.width = g.width();
   f.height = g.height();
-  f.coverage = coverageOf(store);
   return f;
 }
 

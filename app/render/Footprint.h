@@ -42,7 +42,12 @@ struct Footprint {
   std::shared_ptr<const Coverage> coverage;
 };
 
+/// Its geometry (coverage stays null: coverageOf reads tiles, and only a store that makes holes
+/// needs it).
 Footprint footprintOf(const clipmap::Store& store);
+/// Where the store has data (Coverage; null where it has data everywhere): reads the tiles of
+/// its coarsest level no wider or taller than 1024 cells.
+std::shared_ptr<const Coverage> coverageOf(const clipmap::Store& store);
 
 /// Whether geodetic point p lies in the footprint (its bounds for a projected store).
 bool contains(const Footprint& f, geo::LatLon p);

@@ -100,6 +100,8 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
     validateForStores(opt_, paths);
   }
   casters_.resize(stores_.size());
+  // Where each store that can make a hole (all but the coarsest) has data.
+  for (size_t k = 0; k + 1 < order_.size(); ++k) footprints_[order_[k]].coverage = coverageOf(*stores_[order_[k]]);
   for (size_t k = 0; k < order_.size(); ++k) {
     const size_t i = order_[k];
     casters_[i] = std::make_unique<RayCaster>(*stores_[i], optionsForStore(opt_, layerNames_[i]));
