@@ -82,7 +82,7 @@ ClipmapCache::ClipmapCache(const Store& store, const ClipmapConfig& config, Uplo
   slotOwner_[size_t(slot)] = topKey;
   entries_[pack(topKey)] = {TileState::Resident, 0, texels};
   top_ = texels;
-  loader_ = std::make_unique<TileLoader>(store, cfg_.workers);
+  loader_ = std::make_unique<TileLoader>(store, cfg_.workers, cfg_.load);
   rebuildTileMap();
   sink_.updateTileMap(plan_.lLow);
 }

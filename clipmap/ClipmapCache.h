@@ -48,6 +48,9 @@ struct ClipmapConfig {
   uint64_t vramBudgetBytes = 0;             ///< 0 = unchecked (tiles and tile map only)
   uint64_t uploadBytesPerFrame = 8u << 20;  ///< at least one tile per frame is always allowed
   int workers = 2;
+  /// When reads complete: as the workers finish them (real I/O), or the deterministic frame
+  /// model (TileLoader.h) that `bench` flights use so that runs load the same tiles per frame.
+  LoadModel load;
   /// How far (in tiles) the clip centre may leave its level's centre tile before the areas
   /// move: hysteresis, so a centre that wavers on a tile border does not evict and reload a
   /// row of tiles each frame. 0 = the areas always follow the centre tile.

@@ -322,6 +322,83 @@ TEST(ClipmapCache, NoSlotLeakedAtTeardownUnderRandomFlights) {
   EXPECT_EQ(sink.uploads, sink.releases);
 }
 
+namespace {
+
+/// One frame's record of a run: what the cache did, and the tiles it uploaded.
+struct FrameRecord {
+  int loaded = 0, uploaded = 0, stale = 0, cancelled = 0;
+  size_t pending = 0;
+  std::vector<TileKey> uploads;
+  bool operator==(const FrameRecord&) const = default;
+};
+
+/// A flight of glides and jumps over the fixture's grid (the same path every call).
+std::vector<FrameRecord> flyRecorded(const Fixture& f, const clipmap::ClipmapConfig& cfg, int frames, bool jitter) {
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  std::mt19937 path(5), noise(unsigned(std::chrono::steady_clock::now().time_since_epoch().count()));
+  std::uniform_real_distribution<double> ux(0, 1024), uy(0, 640);
+  std::uniform_int_distribution<int> us(0, 400);
+  double col = 500, row = 300;
+  std::vector<FrameRecord> out;
+  for (int i = 0; i < frames; ++i) {
+    if (i % 60 == 0) {
+      col = ux(path);
+      row = uy(path);
+    } else {
+      col = std::clamp(col + 9, 0.0, 1023.0);
+      row = std::clamp(row + 4, 0.0, 639.0);
+    }
+    const size_t before = sink.order.size();
+    const clipmap::FrameStats fs = c.update(col, row);
+    out.push_back({fs.tilesLoaded, fs.tilesUploaded, fs.staleDropped, fs.cancelled, fs.pending,
+                   std::vector<TileKey>(sink.order.begin() + long(before), sink.order.end())});
+    // The workers' timing varies from run to run (and here on purpose).
+    if (jitter) std::this_thread::sleep_for(std::chrono::microseconds(us(noise)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(ClipmapCache, FrameLoadModelLoadsTheSameTilesInTheSameFramesEveryRun) {
+  Fixture f;
+  clipmap::ClipmapConfig cfg;
+  cfg.activeTiles = 3;
+  cfg.clipTiles = 5;
+  cfg.workers = 3;
+  cfg.uploadBytesPerFrame = 4 * f.store->manifest().tileBytes();
+  cfg.load.frameLocked = true;
+  cfg.load.latencyFrames = 3;
+  cfg.load.tilesPerFrame = 5;
+  const std::vector<FrameRecord> a = flyRecorded(f, cfg, 240, false), b = flyRecorded(f, cfg, 240, true);
+  ASSERT_EQ(a.size(), b.size());
+  int loaded = 0, stale = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i], b[i]) << "frame " << i << ": loaded " << a[i].loaded << " vs " << b[i].loaded << ", uploaded "
+                          << a[i].uploaded << " vs " << b[i].uploaded;
+    // The model's bandwidth: at most tilesPerFrame results a frame, none before the latency.
+    EXPECT_LE(a[i].loaded + a[i].stale, cfg.load.tilesPerFrame);
+    if (i < size_t(cfg.load.latencyFrames)) {
+      EXPECT_EQ(a[i].loaded + a[i].stale, 0) << "frame " << i;
+    }
+    loaded += a[i].loaded;
+    stale += a[i].stale;
+  }
+  EXPECT_GT(loaded, 100);  // the flight moved a lot of tiles (and some came back for a centre gone by)
+  EXPECT_GT(stale, 0);
+  // It still settles: everything wanted arrives, at the model's pace.
+  FakeSink sink(f.store.get());
+  clipmap::ClipmapCache c(*f.store, cfg, sink);
+  int frames = 0;
+  for (int quiet = 0; frames < 400 && quiet < 5; ++frames) {
+    const clipmap::FrameStats fs = c.update(500, 300);
+    quiet = fs.pending == 0 && fs.tilesUploaded == 0 && fs.tilesLoaded == 0 ? quiet + 1 : 0;
+  }
+  EXPECT_LT(frames, 400);
+  EXPECT_EQ(c.lowLevelAt(500, 300), 0);
+}
+
 TEST(ClipmapCache, CoarseCastFindsTheTopLevelBoxUnderTheRay) {
   Fixture f;
   FakeSink sink(f.store.get());
