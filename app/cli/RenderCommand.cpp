@@ -7,6 +7,7 @@
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
 #include "app/render/CameraGround.h"
+#include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -27,7 +28,8 @@ namespace {
 geo::CameraPose gotoPose(const Args& a, const clipmap::Store& store, const std::string& text,
                          const render::RenderOptions& ro) {
   const geo::LatLon place = geo::parseGoto(text);
-  const double range = a.number("--range", 2000, geo::kGotoRange), heading = a.number("--heading", 0, geo::kHeadingRange),
+  const double range = a.number("--range", 2000, geo::kGotoRange),
+               heading = a.number("--heading", 0, geo::kHeadingRange),
                pitch = a.number("--pitch", -45, geo::kPitchRange);
   const std::string what = "--goto";
   store.placeOnGround(place, ro.heightScale, what);  // outside the store: its own error, not the one below
@@ -53,11 +55,21 @@ std::string gpuTime(double gpuMs, double wallMs) {
   return b;
 }
 
+enum class Backend { Gl, Cpu };
+
+/// The options the CPU backend casts with: a geographic store's --earth auto is the flat frame
+/// (the globe is the GL backend's), so that its overview is the flat one too.
+render::RenderOptions cpuOptions(render::RenderOptions ro, const clipmap::Store& store) {
+  if (ro.earth == render::EarthModel::Auto && store.manifest().georef().crs().kind == geo::CrsKind::Geographic)
+    ro.earth = render::EarthModel::Flat;
+  return ro;
+}
+
 /// One still: settled (when streaming), cast, written; the summary line unless --quiet. `source`
 /// names where the pose came from (--camera, --goto, the sidecar) in messages. A camera below the
 /// ground is lifted above it (CameraGround.h) with a warning; the sidecar holds the pose used.
 int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose, const render::RenderOptions& ro,
-                const std::string& source) {
+                const std::string& source, Backend backend) {
   const geo::Georef georef = store.manifest().georef();
   geo::Camera cam;
   try {
@@ -70,14 +82,28 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
     throw Error(source + ": " + e.what());
   }
   render::validateFor(ro, store.path());
-  render::EglContext ctx;
-  render::RayCaster caster(store, ro);
-  if (ro.streaming) {
-    // A still over a store too large to keep resident: stream until the clipmap has settled
-    // around this view (the frames in between are not written).
-    caster.settle(cam);
+  render::Frame f;
+  render::FrameModel model{};
+  std::string renderer, timing;
+  if (backend == Backend::Cpu) {
+    render::CpuCaster caster(store, ro, a.integer("--threads", 0, 1, 4096, "threads"));
+    f = caster.render(cam);
+    model = caster.frameModel(cam);
+    renderer = caster.describe();
+    timing = "cpu";
+  } else {
+    render::EglContext ctx;
+    render::RayCaster caster(store, ro);
+    if (ro.streaming) {
+      // A still over a store too large to keep resident: stream until the clipmap has settled
+      // around this view (the frames in between are not written).
+      caster.settle(cam);
+    }
+    f = caster.render(cam);
+    model = caster.frameModel(cam);
+    renderer = ctx.renderer();
+    timing = gpuTime(f.gpuMs, f.wallMs);
   }
-  const render::Frame f = caster.render(cam);
   if (auto o = a.get("-o")) render::writePng(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
   if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
@@ -90,10 +116,9 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
       steps += double(f.info[4 * i + 1]);
     }
     std::printf("%s: %dx%d, earth %s, %s, %.1f%% hit, %.1f steps/ray, %s, %.2f ms wall [%s]\n",
-                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height,
-                render::toString(caster.frameModel(cam)), render::accuracyText(ro).c_str(),
-                100.0 * double(hits) / double(n), steps / double(n), gpuTime(f.gpuMs, f.wallMs).c_str(), f.wallMs,
-                ctx.renderer().c_str());
+                a.get("-o").value_or(a.get("--exr").value_or("")).c_str(), f.width, f.height, render::toString(model),
+                render::accuracyText(ro).c_str(), 100.0 * double(hits) / double(n), steps / double(n), timing.c_str(),
+                f.wallMs, renderer.c_str());
   }
   return 0;
 }
@@ -154,7 +179,7 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
 
 /// `terracast render [STORE] --from-json SHOT.json -o out.png`: a screenshot again, headless,
 /// from its sidecar (camera and every option; the store from the sidecar unless given).
-int renderFromSidecar(const Args& a, const std::string& json) {
+int renderFromSidecar(const Args& a, const std::string& json, Backend backend) {
   for (const render::OptionSpec& s : render::optionTable())
     if (a.has(std::string("--") + s.name))
       throw Error(std::string("--") + s.name + ": the sidecar " + json + " sets every option; edit it instead");
@@ -166,7 +191,11 @@ int renderFromSidecar(const Args& a, const std::string& json) {
   }
   std::vector<clipmap::Store> stores;
   for (const std::string& p : paths) stores.push_back(clipmap::Store::open(p));
-  if (stores.size() == 1) return renderStill(a, stores[0], sc.pose, sc.options, json);
+  if (backend == Backend::Cpu) {
+    if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
+    return renderStill(a, stores[0], sc.pose, cpuOptions(sc.options, stores[0]), json, backend);
+  }
+  if (stores.size() == 1) return renderStill(a, stores[0], sc.pose, sc.options, json, backend);
   std::vector<const clipmap::Store*> ptrs;
   for (const clipmap::Store& st : stores) ptrs.push_back(&st);
   return renderStack(a, ptrs, sc.pose, sc.options, json);
@@ -175,8 +204,16 @@ int renderFromSidecar(const Args& a, const std::string& json) {
 }  // namespace
 
 int runRender(const Args& a) {
-  const render::RenderOptions ro = renderOptionsFrom(a);  // bad options first, before anything is opened
-  if (a.get("--flight")) return runRenderFlight(a);
+  render::RenderOptions ro = renderOptionsFrom(a);  // bad options first, before anything is opened
+  const std::string backendName = a.get("--backend").value_or("auto");
+  if (backendName != "auto" && backendName != "gl" && backendName != "cpu")
+    throw Error("--backend: '" + backendName + "' is not a backend (valid: auto, gl, cpu)");
+  if (a.get("--threads") && backendName == "gl") throw Error("--threads: the CPU backend's; give --backend cpu");
+  a.integer("--threads", 0, 1, 4096, "threads");  // checked before anything is opened
+  if (a.get("--flight")) {
+    if (backendName == "cpu") throw Error("--backend cpu: stills only for now; --flight is cast by the GL backend");
+    return runRenderFlight(a);
+  }
   auto endsWith = [](const std::string& s, const std::string& e) {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
   };
@@ -188,7 +225,13 @@ int runRender(const Args& a) {
   if (auto o = a.get("-o")) geo::checkCanWrite(*o, "-o");
   if (auto e = a.get("--exr")) geo::checkCanWrite(*e, "--exr");
   if (a.has("--sidecar")) geo::checkCanWrite(*a.get("-o") + ".json", "--sidecar");
-  if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j);
+  // auto: gl where a GL 4.5 context can be made (a GPU, or llvmpipe), else the CPU backend.
+  const Backend backend = backendName == "cpu"                           ? Backend::Cpu
+                          : backendName == "gl" || render::glAvailable() ? Backend::Gl
+                                                                         : Backend::Cpu;
+  if (backendName == "auto" && backend == Backend::Cpu)
+    std::fprintf(stderr, "terracast render: no GL 4.5 device here (EGL): casting with the CPU backend\n");
+  if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j, backend);
   if (a.positional.empty()) throw Error("give a STORE (see terracast render --help)");
   if (a.get("--camera") && a.get("--goto")) throw Error("give --camera or --goto, not both");
   geo::CameraPose pose;
@@ -198,7 +241,10 @@ int runRender(const Args& a) {
       if (std::filesystem::equivalent(s.path(), p)) throw Error(p + ": given twice");
     stores.push_back(clipmap::Store::open(p));
   }
+  if (backend == Backend::Cpu && stores.size() > 1)
+    throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
   const clipmap::Store& store = stores[0];
+  if (backend == Backend::Cpu) ro = cpuOptions(ro, store);
   std::vector<const clipmap::Store*> ptrs;
   for (const clipmap::Store& st : stores) ptrs.push_back(&st);
   // Several stores: a goto's ground from the finest there, the overview from the largest.
@@ -224,7 +270,7 @@ int runRender(const Args& a) {
   } else {
     pose = render::overviewPose(stores[render::largestFootprint(fps)], ro);  // the globe when one is global
   }
-  if (stores.size() == 1) return renderStill(a, store, pose, ro, source);
+  if (stores.size() == 1) return renderStill(a, store, pose, ro, source, backend);
   return renderStack(a, ptrs, pose, ro, source);
 }
 

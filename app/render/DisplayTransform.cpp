@@ -45,7 +45,7 @@ OCIO::ConstConfigRcPtr builtinConfig() {
 
 }  // namespace
 
-DisplayTransform::DisplayTransform(const DisplayOptions& opt) : impl_(std::make_unique<Impl>()) {
+DisplayTransform::DisplayTransform(const DisplayOptions& opt, Use use) : impl_(std::make_unique<Impl>()) {
   std::string path = opt.config;
   if (path.empty())
     if (const char* env = std::getenv("OCIO"); env && *env) path = env;
@@ -84,6 +84,7 @@ DisplayTransform::DisplayTransform(const DisplayOptions& opt) : impl_(std::make_
   } catch (const OCIO::Exception& e) {
     throw Error(where + ": " + e.what());
   }
+  if (use == Use::Cpu) return;
   // The LUTs the shader reads, as textures (OCIO's 1D LUTs may come as 2D textures).
   const OCIO::GpuShaderDesc& d = *impl_->shader;
   for (unsigned i = 0; i < d.getNum3DTextures(); ++i) {
@@ -163,6 +164,11 @@ std::array<float, 3> DisplayTransform::applyCpu(const std::array<float, 3>& line
   float px[3] = {linear[0], linear[1], linear[2]};
   impl_->cpu->applyRGB(px);
   return {px[0], px[1], px[2]};
+}
+
+void DisplayTransform::applyCpu(float* rgb, long n) const {
+  OCIO::PackedImageDesc img(rgb, n, 1, 3);
+  impl_->cpu->apply(img);
 }
 
 }  // namespace tc::render

@@ -22,8 +22,10 @@ struct DisplayOptions {
 
 class DisplayTransform {
  public:
+  /// Gpu: the shader and its LUT textures too (needs a current GL context); Cpu: applyCpu only.
+  enum class Use { Gpu, Cpu };
   /// Throws tc::Error naming the config and the problem (unreadable, no such display or view).
-  explicit DisplayTransform(const DisplayOptions& options);
+  explicit DisplayTransform(const DisplayOptions& options, Use use = Use::Gpu);
   ~DisplayTransform();
   DisplayTransform(const DisplayTransform&) = delete;
   DisplayTransform& operator=(const DisplayTransform&) = delete;
@@ -34,6 +36,8 @@ class DisplayTransform {
   void bind(GLuint program, int firstUnit) const;
   /// The same transform on the CPU (tests, and the CPU reference's colours).
   std::array<float, 3> applyCpu(const std::array<float, 3>& linear) const;
+  /// In place over n packed RGB pixels (the CPU backend's rows).
+  void applyCpu(float* rgb, long n) const;
   /// "built-in sRGB / Standard" or "CONFIG: DISPLAY / VIEW (from INPUT)".
   const std::string& describe() const { return description_; }
 

@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/render/FrameParams.h"
 #include "app/render/RayCaster.h"
 #include "app/render/GlobeFrame.h"
 #include "geo/Error.h"
@@ -19,9 +20,7 @@ glm::vec3 toFloat(const glm::dvec3& v) { return {float(v.x), float(v.y), float(v
 }  // namespace
 
 void RayCaster::uploadColormap() {
-  const clipmap::Manifest& m = store_.manifest();
-  const double lo = sceneHeights_ ? sceneHeights_->first : m.hMinM, hi = sceneHeights_ ? sceneHeights_->second : m.hMaxM;
-  const layers::Colormap cm = layers::resolveColormap(opt_.colormap, hi).fitted(opt_.colormapRange, lo, hi);
+  const layers::Colormap cm = frameColormap(store_.manifest(), opt_, sceneHeights_);
   std::vector<float> data;  // std430: vec4 z, vec4 c0, vec4 c1 per slice
   for (const layers::ColorSlice& sl : cm.slices)
     data.insert(data.end(),
@@ -39,30 +38,29 @@ void RayCaster::uploadColormap() {
 FrameModel RayCaster::frameModel(const geo::Camera& cam) const {
   const clipmap::Manifest& m = store_.manifest();
   return render::frameModel(opt_.earth, m.georef(), m.hMinM * opt_.heightScale, m.hMaxM * opt_.heightScale, cam,
-                             opt_.maxErrorPx);
+                            opt_.maxErrorPx);
 }
 
-ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
-  const clipmap::Manifest& m = store_.manifest();
+ShaderParams frameParams(const clipmap::Manifest& m, const RenderOptions& opt, const geo::Camera& cam, FrameModel model,
+                         const std::optional<std::pair<double, double>>& sceneHeights, int stepCap) {
   ShaderParams p;
-  heights_->fillParams(p.heightLayer);
-  p.heightScale = float(opt_.heightScale);
+  p.heightScale = float(opt.heightScale);
   // Several stores: the box reaches down to the lowest of them, so that a ray coming from a
   // coarser store's lower ground into this one's footprint under its lowest cell meets the
   // side of its edge cells (else it passes under this store to wherever the hole ends).
-  const double bottomM = sceneHeights_ ? std::min(m.hMinM, sceneHeights_->first) : m.hMinM;
-  p.boxZ = {float(bottomM * opt_.heightScale), float(m.hMaxM * opt_.heightScale)};
+  const double bottomM = sceneHeights ? std::min(m.hMinM, sceneHeights->first) : m.hMinM;
+  p.boxZ = {float(bottomM * opt.heightScale), float(m.hMaxM * opt.heightScale)};
   p.wrapCols = int(m.georef().wrapColumns());
-  const FrameModel model = frameModel(cam);
-  if (model == FrameModel::Globe && opt_.traversal == Traversal::March)
+  if (model == FrameModel::Globe && opt.traversal == Traversal::March)
     throw Error("--traversal march: the flat or curved frame only, not the globe (give --earth flat)");
-  p.traversal = int(opt_.traversal);
-  if (model == FrameModel::Globe && opt_.lodTest == LodTest::Depth)
+  p.traversal = int(opt.traversal);
+  if (model == FrameModel::Globe && opt.lodTest == LodTest::Depth)
     throw Error("--lod-test depth: the flat or curved frame only, not the globe (give --earth flat)");
-  p.lodTest = int(opt_.lodTest);
-  if (model == FrameModel::Globe && opt_.refine == RefineMode::Bicubic)
-    throw Error("--refine bicubic: the flat or curved frame only; the globe refines linear (give --refine linear or "
-                "auto, or --earth flat)");
+  p.lodTest = int(opt.lodTest);
+  if (model == FrameModel::Globe && opt.refine == RefineMode::Bicubic)
+    throw Error(
+        "--refine bicubic: the flat or curved frame only; the globe refines linear (give --refine linear or "
+        "auto, or --earth flat)");
   if (model == FrameModel::Globe) {
     const GlobeFrame g = globeFrame(m.georef(), cam);
     p.globe = 1;
@@ -84,22 +82,19 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.tanHalf = {float(cam.tanHalfFovY() * cam.aspect()), float(cam.tanHalfFovY())};
   p.metresPerCell = {float(cam.metresPerColumn), float(cam.metresPerRow)};
   p.imageSize = {cam.width, cam.height};
-  const LodMode rule = effectiveLod(opt_);
-  const double bias = effectiveLodBias(opt_);
+  const LodMode rule = effectiveLod(opt);
+  const double bias = effectiveLodBias(opt);
   p.lodMode = int(rule);
   p.lodBias = float(bias);
   // March: a ray may take 2 samples a cell across the whole grid.
-  p.stepCap = opt_.traversal == Traversal::March && opt_.stepCap <= 0
-                  ? int(4 * std::max(m.width, m.height))
-                  : stepCap();
+  p.stepCap = opt.traversal == Traversal::March && opt.stepCap <= 0 ? int(4 * std::max(m.width, m.height)) : stepCap;
   // §3.4 descent thresholds on the projected face area A (normalised screen units): descend
   // from level l iff l > l_opt, i.e. A > 2^(bias - l) / (n m) for the paper's rule and
   // A > 4^(bias - l) / (W H) for the pixel rule.
   for (int l = 0; l < m.levelCount(); ++l) {
     const double e = bias - double(l);
-    p.lodThreshold[l] = rule == LodMode::Pixel
-                            ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
-                            : float(std::exp2(e) / (double(m.tileW) * double(m.tileH)));
+    p.lodThreshold[l] = rule == LodMode::Pixel ? float(std::exp2(2.0 * e) / (double(cam.width) * double(cam.height)))
+                                               : float(std::exp2(e) / (double(m.tileW) * double(m.tileH)));
   }
   // --lod-test depth: a face of area F (metres^2) at depth z inside the view projects to at most
   // F |n.c| / (z^3 tx ty) <= F s / (z^2 tx ty) normalised-device units (|c| <= z s, s = the
@@ -119,22 +114,34 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
   p.camStepX = camStep({cam.metresPerColumn, 0, 0});
   p.camStepY = camStep({0, -cam.metresPerRow, 0});
   p.camStepZ = camStep({0, 0, 1});
+  p.shade = opt.shade ? 1 : 0;
+  p.mode = int(opt.mode);
+  p.refine = int(opt.refine);
+  p.refineSteps = std::max(0, opt.refineSteps);  // 0: from the cell's size on screen per hit (lod.glsl's refineChoice)
+  // --refine auto: refine a hit cell covering more than max-error pixels, i.e. whose level-0
+  // cell's projected face area (normalised screen units, as the LOD rule measures it) times
+  // 4^l exceeds max-error^2 / (W H).
+  p.maxErrorPx = float(opt.maxErrorPx);
+  p.refineArea = float(opt.maxErrorPx * opt.maxErrorPx / (double(cam.width) * double(cam.height)));
+  const double az = opt.sunAzimuthDeg * kDegToRad, el = opt.sunElevationDeg * kDegToRad;
+  p.sunDir = {float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)), float(std::sin(el))};
+  p.ambient = float(opt.ambient);
+  return p;
+}
+
+layers::Colormap frameColormap(const clipmap::Manifest& m, const RenderOptions& opt,
+                               const std::optional<std::pair<double, double>>& sceneHeights) {
+  const double lo = sceneHeights ? sceneHeights->first : m.hMinM, hi = sceneHeights ? sceneHeights->second : m.hMaxM;
+  return layers::resolveColormap(opt.colormap, hi).fitted(opt.colormapRange, lo, hi);
+}
+
+ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
+  ShaderParams p = frameParams(store_.manifest(), opt_, cam, frameModel(cam), sceneHeights_, stepCap());
+  heights_->fillParams(p.heightLayer);
   p.cmapCount = cmapCount_;
   p.cmapModel = cmapModel_;
   p.cmapBelow = {cmapBelow_[0], cmapBelow_[1], cmapBelow_[2]};
   p.cmapAbove = {cmapAbove_[0], cmapAbove_[1], cmapAbove_[2]};
-  p.shade = opt_.shade ? 1 : 0;
-  p.mode = int(opt_.mode);
-  p.refine = int(opt_.refine);
-  p.refineSteps = std::max(0, opt_.refineSteps);  // 0: from the cell's size on screen per hit (lod.glsl's refineChoice)
-  // --refine auto: refine a hit cell covering more than max-error pixels, i.e. whose level-0
-  // cell's projected face area (normalised screen units, as the LOD rule measures it) times
-  // 4^l exceeds max-error^2 / (W H).
-  p.maxErrorPx = float(opt_.maxErrorPx);
-  p.refineArea = float(opt_.maxErrorPx * opt_.maxErrorPx / (double(cam.width) * double(cam.height)));
-  const double az = opt_.sunAzimuthDeg * kDegToRad, el = opt_.sunElevationDeg * kDegToRad;
-  p.sunDir = {float(std::sin(az) * std::cos(el)), float(std::cos(az) * std::cos(el)), float(std::sin(el))};
-  p.ambient = float(opt_.ambient);
   colorParams(cam, p);
   return p;
 }

@@ -1,0 +1,622 @@
+// The CPU backend: shaders/traversal.glsl, lod.glsl, refine.glsl (linear), shade.glsl and
+// colormap.glsl, line for line in C++ with GLM's GLSL types, reading the same ShaderParams. Keep
+// the two in step: a change to one of those shaders' flat walk is a change here (test_cpu_backend
+// compares the images pixel by pixel).
+#include "app/render/CpuCaster.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <limits>
+#include <cmath>
+#include <thread>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+
+#include "app/render/EglContext.h"
+#include "app/render/FrameParams.h"
+#include "geo/Error.h"
+#include "shaders/ShaderEnums.h"
+
+namespace tc::render {
+
+namespace {
+
+using glm::ivec2;
+using glm::vec2;
+using glm::vec3;
+
+constexpr float BIG = 3.0e38f;
+constexpr int MAX_WRAPS = 2;
+
+struct Hit {
+  bool hit = false;
+  float t = 0;
+  vec3 p{0};
+  float wrapCols = 0;
+  int level = -1;
+  ivec2 cell{0};
+  int steps = 0;
+  int lowFetches = 0;
+  bool boxHit = true;
+};
+
+struct Slice {
+  float z0, z1;
+  vec3 c0, c1;
+};
+
+/// One frame's kernel: the parameters, the levels, the colour map. Names as in the shaders.
+struct Kernel {
+  const ShaderParams& u;
+  const std::vector<std::vector<float>>& levels;
+  std::vector<ivec2> size;  ///< per level
+  std::vector<Slice> slices;
+
+  bool outsideGrid(ivec2 c, ivec2 s) const { return c.x < 0 || c.y < 0 || c.x >= s.x || c.y >= s.y; }
+
+  float cellHeight(int l, ivec2 c) const {
+    const float h = levels[size_t(l)][size_t(c.y) * size_t(size[size_t(l)].x) + size_t(c.x)];
+    return std::isnan(h) ? -BIG : h * u.heightScale;
+  }
+
+  // --- traversal.glsl ---------------------------------------------------------------------
+
+  static bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, float& tIn, float& tOut, bool& zOut) {
+    tIn = 0.0f;
+    tOut = BIG;
+    float tzFar = BIG;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] == 0.0f) {
+        if (o[i] < lo[i] || o[i] > hi[i]) return false;
+      } else {
+        float inv = 1.0f / d[i];
+        float t0 = (lo[i] - o[i]) * inv, t1 = (hi[i] - o[i]) * inv;
+        tIn = std::max(tIn, std::min(t0, t1));
+        tOut = std::min(tOut, std::max(t0, t1));
+        if (i == 2) tzFar = std::max(t0, t1);
+      }
+    }
+    zOut = d.z != 0.0f && tOut == tzFar;
+    return tIn <= tOut;
+  }
+
+  static float exitYZ(vec3 o, vec3 d, vec3 lo, vec3 hi) {
+    float tOut = BIG;
+    for (int i = 1; i < 3; ++i) {
+      if (d[i] == 0.0f) {
+        if (o[i] < lo[i] || o[i] > hi[i]) return -BIG;
+      } else {
+        float inv = 1.0f / d[i];
+        tOut = std::min(tOut, std::max((lo[i] - o[i]) * inv, (hi[i] - o[i]) * inv));
+      }
+    }
+    return tOut;
+  }
+
+  static float zAt(vec3 o, vec3 d, float kappa, float t) { return o.z + t * (d.z + kappa * t); }
+
+  static bool parabolaRoots(float kappa, float b, float c, float& r0, float& r1) {
+    float disc = b * b - 4.0f * kappa * c;
+    if (disc < 0.0f) return false;
+    float q = -0.5f * (b + (b >= 0.0f ? std::sqrt(disc) : -std::sqrt(disc)));
+    float a0 = q / kappa, a1 = q != 0.0f ? c / q : 0.0f;
+    r0 = std::min(a0, a1);
+    r1 = std::max(a0, a1);
+    return true;
+  }
+
+  static bool curvedZSlab(vec3 o, vec3 d, float kappa, float lo, float hi, float& tIn, float& tOut, bool& bottom) {
+    float a0, a1, b0, b1;
+    bottom = false;
+    if (!parabolaRoots(kappa, d.z, o.z - hi, a0, a1) || a1 < 0.0f) return false;
+    tIn = std::max(a0, 0.0f);
+    tOut = a1;
+    if (parabolaRoots(kappa, d.z, o.z - lo, b0, b1)) {
+      if (b0 < tIn && tIn < b1) tIn = b1;
+      if (b0 >= tIn && b0 < tOut) {
+        tOut = b0;
+        bottom = true;
+      }
+    }
+    return tIn <= tOut;
+  }
+
+  ivec2 cellAt(vec3 p, int l, int signs, ivec2 base) const {
+    vec2 f = glm::floor(vec2(p));
+    ivec2 a = base + ivec2(f);
+    if ((signs & 1) != 0 && p.x == f.x) a.x -= 1;
+    if ((signs & 2) != 0 && p.y == f.y) a.y -= 1;
+    return glm::clamp(a, ivec2(0), u.heightLayer.grid - 1) >> l;
+  }
+
+  void climb(int& l, ivec2& c, ivec2 prev) const {
+    while (l < u.heightLayer.levels - 1 && (c >> 1) != (prev >> 1)) {
+      l += 1;
+      c >>= 1;
+      prev >>= 1;
+    }
+    // Every level resident: no l_low.
+  }
+
+  bool traverseCopy(vec3 o, vec3 d, float kappa, ivec2 base, float& tStart, Hit& r, int& step) const {
+    vec3 lo = vec3(-vec2(base), u.boxZ.x), hi = vec3(vec2(u.heightLayer.grid - base), u.boxZ.y);
+    float txOut = d.x != 0.0f ? ((d.x > 0.0f ? hi.x : lo.x) - o.x) * (1.0f / d.x) : BIG;
+    float tIn, tOut;
+    bool zOut;
+    bool inBox;
+    if (kappa > 0.0f) {
+      float zIn, zOutT;
+      bool zBottom;
+      inBox = intersectBox(vec3(o.x, o.y, lo.z), vec3(d.x, d.y, 0.0f), lo, hi, tIn, tOut, zOut) &&
+              curvedZSlab(o, d, kappa, lo.z, hi.z, zIn, zOutT, zBottom);
+      if (inBox) {
+        tIn = std::max(tIn, zIn);
+        zOut = zOutT <= tOut;
+        tOut = std::min(tOut, zOutT);
+        zOut = zOut && zBottom;
+      }
+    } else {
+      inBox = intersectBox(o, d, lo, hi, tIn, tOut, zOut);
+    }
+    tIn = std::max(tIn, tStart);
+    if (!inBox || tIn > tOut) {
+      tStart = txOut;
+      return txOut <= exitYZ(o, d, lo, hi);
+    }
+    bool bottomOut = zOut && (d.z < 0.0f || kappa > 0.0f);
+
+    int signs = (d.x < 0.0f ? 1 : 0) | (d.y < 0.0f ? 2 : 0);
+    ivec2 dir = ivec2((signs & 1) != 0 ? -1 : 1, (signs & 2) != 0 ? -1 : 1);
+    ivec2 far = ivec2((signs & 1) != 0 ? 0 : 1, (signs & 2) != 0 ? 0 : 1);
+    vec2 inv = vec2(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f);
+
+    int l = u.heightLayer.levels - 1;
+    float t = tIn;
+    ivec2 c = cellAt(o + t * d, l, signs, base);
+    for (; step < u.stepCap; ++step) {
+      r.steps = step + 1;
+      ivec2 border = ((c + far) << l) - base;
+      float tx = d.x != 0.0f ? (float(border.x) - o.x) * inv.x : BIG;
+      float ty = d.y != 0.0f ? (float(border.y) - o.y) * inv.y : BIG;
+      float tExit = std::max(std::min(std::min(tx, ty), tOut), t);
+      float h = cellHeight(l, c);
+      float zEn = glm::clamp(zAt(o, d, kappa, t), lo.z, hi.z), zEx = glm::clamp(zAt(o, d, kappa, tExit), lo.z, hi.z);
+      zEx = bottomOut && tExit >= tOut ? lo.z : zEx;
+      float zMin = std::min(zEn, zEx);
+      float tv = kappa > 0.0f ? -d.z / (2.0f * kappa) : -1.0f;
+      if (tv > t && tv < tExit) zMin = std::min(zMin, zAt(o, d, kappa, tv));
+      if (zMin <= h) {
+        if (zEn > h) {
+          float r0, r1;
+          if (kappa > 0.0f && parabolaRoots(kappa, d.z, o.z - h, r0, r1))
+            t = glm::clamp(r0, t, tExit);
+          else
+            t += (h - zEn) / d.z;
+        }
+        vec3 p = o + t * d;
+        if (kappa > 0.0f) p.z = glm::clamp(zAt(o, d, kappa, t), lo.z, hi.z);
+        bool descend = false;
+        float area = -1.0f;
+        if (l > 0) descend = lodAllowsDescent(p, l, area);
+        if (descend) {
+          ivec2 parent = c;
+          l -= 1;
+          c = glm::clamp(cellAt(p, l, signs, base), parent * 2, parent * 2 + 1);
+          continue;
+        }
+        vec3 shift = vec3(vec2(base - u.camBase), 0.0f);
+        float tr = t;
+        vec3 oR = vec3(o.x, o.y, o.z - kappa * t * t), dR = vec3(d.x, d.y, d.z + 2.0f * kappa * t);
+        int method, steps;
+        refineChoice(p, l, area, method, steps);
+        r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
+        bool refined = method == TC_REFINE_NONE || refineLinear(oR + shift, dR, l, c, h, t, tr);
+        vec2 q = vec2(o) + tr * vec2(d);
+        if (q.x < lo.x || q.y < lo.y || q.x > hi.x || q.y > hi.y) tr = t;
+        if (refined) {
+          r.hit = true;
+          r.t = tr;
+          r.p = (tr == t ? p : oR + tr * dR) + shift;
+          r.wrapCols = -shift.x;
+          r.level = l;
+          r.cell = c;
+          r.boxHit = tr == t;
+          return false;
+        }
+      }
+      t = tExit;
+      if (t >= tOut) {
+        ++step;
+        tStart = tOut;
+        return txOut <= tOut;
+      }
+      ivec2 prev = c;
+      if (tx <= ty) c.x += dir.x;
+      if (ty <= tx) c.y += dir.y;
+      if (outsideGrid(c, size[size_t(l)])) {
+        ++step;
+        tStart = t;
+        return c.y >= 0 && c.y < size[size_t(l)].y;
+      }
+      climb(l, c, prev);
+    }
+    return false;
+  }
+
+  Hit traverse(vec3 o, vec3 d, float kappa) const {
+    Hit r;
+    int step = 0;
+    float tStart = 0.0f;
+    ivec2 base = u.camBase;
+    for (int wrap = 0; traverseCopy(o, d, kappa, base, tStart, r, step) && u.wrapCols > 0 && wrap < MAX_WRAPS; ++wrap)
+      base.x += d.x > 0.0f ? -u.wrapCols : u.wrapCols;
+    return r;
+  }
+
+  // --- lod.glsl ---------------------------------------------------------------------------
+
+  bool projectToScreen(vec3 g, vec2& s) const {
+    vec3 rel =
+        vec3((g.x - u.camFrac.x) * u.metresPerCell.x, -(g.y - u.camFrac.y) * u.metresPerCell.y, g.z - u.camFrac.z);
+    float zc = glm::dot(rel, u.fwd);
+    if (zc <= 1e-6f) return false;
+    s = 0.5f + 0.5f * vec2(glm::dot(rel, u.right), glm::dot(rel, u.up)) / (zc * u.tanHalf);
+    return true;
+  }
+
+  static float cross2(vec2 a, vec2 b) { return std::abs(a.x * b.y - a.y * b.x); }
+
+  int lodOptimal(vec3 p) const {
+    if (u.lodMode == TC_LOD_EXACT) return 0;
+    vec3 k = vec3(std::floor(p.x), std::floor(p.y), p.z);
+    vec2 a, b, c, f;
+    if (!projectToScreen(k, a) || !projectToScreen(k + vec3(1, 0, 0), b) || !projectToScreen(k + vec3(0, 1, 0), c) ||
+        !projectToScreen(k + vec3(0, 0, 1), f))
+      return 0;
+    vec2 pp = b - a, q = c - a, r = f - a;
+    float A = std::max(cross2(pp, q), std::max(cross2(pp, r), cross2(q, r)));
+    if (A <= 0.0f) return u.heightLayer.levels - 1;
+    float raw = u.lodMode == TC_LOD_PAPER ? -std::log2(A * float(u.heightLayer.tile.x) * float(u.heightLayer.tile.y))
+                                          : 0.5f * std::log2(1.0f / (A * float(u.imageSize.x) * float(u.imageSize.y)));
+    return glm::clamp(int(std::floor(raw + u.lodBias)), 0, u.heightLayer.levels - 1);
+  }
+
+  float faceArea(vec3 ca, vec3 cb, vec3 cc, vec3 cf) const {
+    if (std::min(std::min(ca.z, cb.z), std::min(cc.z, cf.z)) <= 1e-6f) return BIG;
+    vec2 a = vec2(ca) / (ca.z * u.tanHalf), b = vec2(cb) / (cb.z * u.tanHalf);
+    vec2 c = vec2(cc) / (cc.z * u.tanHalf), f = vec2(cf) / (cf.z * u.tanHalf);
+    vec2 pp = b - a, q = c - a, r = f - a;
+    return 0.25f * std::max(cross2(pp, q), std::max(cross2(pp, r), cross2(q, r)));
+  }
+
+  vec3 cornerRel(vec3 p) const {
+    vec2 k = glm::floor(vec2(p));
+    return vec3((k.x - u.camFrac.x) * u.metresPerCell.x, -(k.y - u.camFrac.y) * u.metresPerCell.y, p.z - u.camFrac.z);
+  }
+
+  float faceAreaAt(vec3 p) const {
+    vec3 rel = cornerRel(p);
+    vec3 ca = vec3(glm::dot(rel, u.right), glm::dot(rel, u.up), glm::dot(rel, u.fwd));
+    return faceArea(ca, ca + u.camStepX, ca + u.camStepY, ca + u.camStepZ);
+  }
+
+  bool lodAllowsDescent(vec3 p, int l, float& area) const {
+    if (u.lodMode == TC_LOD_EXACT) return true;
+    if (u.lodTest == TC_LOD_TEST_DEPTH) return glm::dot(cornerRel(p), u.fwd) < u.lodDepth[l];
+    area = faceAreaAt(p);
+    return area > u.lodThreshold[l];
+  }
+
+  void refineChoice(vec3 p, int l, float area, int& method, int& steps) const {
+    method = u.refine;
+    steps = u.refineSteps;
+    if (method != TC_REFINE_AUTO && (method != TC_REFINE_BICUBIC || steps > 0)) return;
+    float a = area >= 0.0f ? area : faceAreaAt(p);
+    float cellArea = a >= BIG ? BIG : a * float(1 << (2 * l));
+    if (method == TC_REFINE_AUTO) method = cellArea > u.refineArea ? TC_REFINE_LINEAR : TC_REFINE_NONE;
+    if (steps <= 0) {
+      float px = a >= BIG ? 1e6f : std::sqrt(cellArea * float(u.imageSize.x) * float(u.imageSize.y));
+      float n = std::ceil(px / std::max(u.maxErrorPx, 0.25f));
+      steps = n >= 64.0f ? 64 : std::max(int(n), 2);
+    }
+  }
+
+  // --- refine.glsl (linear) ---------------------------------------------------------------
+
+  bool refineHeight(int l, ivec2 c, float& h) const {
+    h = 0.0f;
+    if (outsideGrid(c, size[size_t(l)])) return false;
+    h = cellHeight(l, c);
+    return h > -1e37f;
+  }
+
+  float refineHeightOr(int l, ivec2 c, float fallback) const {
+    float h;
+    return refineHeight(l, c, h) ? h : fallback;
+  }
+
+  vec2 inCell(int l, ivec2 c, vec2 pRel) const { return (pRel - vec2((c << l) - u.camBase)) / float(1 << l); }
+
+  float bilinearRel(int l, ivec2 c, vec2 pRel, float fallback, vec2& grad) const {
+    vec2 q = inCell(l, c, pRel) - 0.5f;
+    vec2 f0 = glm::floor(q);
+    ivec2 i = c + ivec2(f0);
+    vec2 a = q - f0;
+    float h00 = refineHeightOr(l, i, fallback), h10 = refineHeightOr(l, i + ivec2(1, 0), fallback);
+    float h01 = refineHeightOr(l, i + ivec2(0, 1), fallback), h11 = refineHeightOr(l, i + ivec2(1, 1), fallback);
+    grad = vec2(glm::mix(h10 - h00, h11 - h01, a.y), glm::mix(h01 - h00, h11 - h10, a.x)) / float(1 << l);
+    return glm::mix(glm::mix(h00, h10, a.x), glm::mix(h01, h11, a.x), a.y);
+  }
+
+  bool refineLinear(vec3 o, vec3 d, int l, ivec2 c, float h, float te, float& tr) const {
+    float s = float(1 << l), hxy = glm::length(vec2(d));
+    float dt = hxy > 0.0f ? 0.5f * s / hxy : BIG;
+    if (d.z != 0.0f) dt = std::min(dt, (u.boxZ.y - u.boxZ.x + 1.0f) / std::abs(d.z));
+    if (dt >= BIG) dt = 0.5f * s;
+    float t0 = te - dt, t1 = te + dt;
+    vec2 g;
+    float f0 = o.z + t0 * d.z - bilinearRel(l, c, vec2(o) + t0 * vec2(d), h, g);
+    float f1 = o.z + t1 * d.z - bilinearRel(l, c, vec2(o) + t1 * vec2(d), h, g);
+    tr = te;
+    if (f0 > 0.0f && f1 <= 0.0f) {
+      tr = t0 + f0 / (f0 - f1) * (t1 - t0);
+      return true;
+    }
+    return f0 <= 0.0f;
+  }
+
+  // --- colormap.glsl, shade.glsl ----------------------------------------------------------
+
+  static vec3 srgbToLinear(vec3 c) {
+    vec3 r;
+    for (int i = 0; i < 3; ++i) r[i] = c[i] > 0.04045f ? std::pow((c[i] + 0.055f) / 1.055f, 2.4f) : c[i] / 12.92f;
+    return r;
+  }
+
+  static vec3 hsvToRgb(vec3 c) {
+    const glm::vec4 K = glm::vec4(1.0f, 2.0f / 3.0f, 1.0f / 3.0f, 3.0f);
+    vec3 p = glm::abs(glm::fract(vec3(c.x / 360.0f) + vec3(K)) * 6.0f - vec3(K.w));
+    return c.z * glm::mix(vec3(K.x), glm::clamp(p - vec3(K.x), 0.0f, 1.0f), c.y);
+  }
+
+  vec3 colormap(float hM) const {
+    if (u.cmapCount == 0) return vec3(0.5f);
+    if (hM < slices[0].z0) return u.cmapBelow;
+    if (hM > slices[size_t(u.cmapCount - 1)].z1) return u.cmapAbove;
+    int lo = 0, hi = u.cmapCount - 1;
+    while (lo < hi) {
+      int mid = (lo + hi + 1) >> 1;
+      if (slices[size_t(mid)].z0 <= hM)
+        lo = mid;
+      else
+        hi = mid - 1;
+    }
+    const Slice& s = slices[size_t(lo)];
+    float f = s.z1 > s.z0 ? glm::clamp((hM - s.z0) / (s.z1 - s.z0), 0.0f, 1.0f) : 0.0f;
+    vec3 c = glm::mix(s.c0, s.c1, f);
+    if (u.cmapModel == TC_CMAP_SRGB_RGB) return srgbToLinear(glm::clamp(c, 0.0f, 1.0f));
+    if (u.cmapModel == TC_CMAP_HSV) return srgbToLinear(glm::clamp(hsvToRgb(c), 0.0f, 1.0f));
+    return c;
+  }
+
+  static vec3 levelColour(int l) {
+    static const vec3 pal[12] = {vec3(0.90f, 0.10f, 0.10f), vec3(1.00f, 0.50f, 0.00f), vec3(1.00f, 0.90f, 0.10f),
+                                 vec3(0.30f, 0.80f, 0.20f), vec3(0.10f, 0.80f, 0.80f), vec3(0.15f, 0.35f, 0.95f),
+                                 vec3(0.55f, 0.20f, 0.85f), vec3(0.95f, 0.30f, 0.75f), vec3(0.55f, 0.35f, 0.15f),
+                                 vec3(0.50f, 0.55f, 0.10f), vec3(0.05f, 0.45f, 0.45f), vec3(0.60f, 0.60f, 0.60f)};
+    return srgbToLinear(pal[glm::clamp(l, 0, 11)]);
+  }
+
+  vec3 stepsColour(int steps) const {
+    float t = glm::clamp(std::log2(1.0f + float(steps)) / std::log2(1.0f + float(u.stepCap)), 0.0f, 1.0f) * 4.0f;
+    static const vec3 ramp[5] = {vec3(0.0f), vec3(0.1f, 0.2f, 0.9f), vec3(0.9f, 0.1f, 0.1f), vec3(1.0f, 0.9f, 0.1f),
+                                 vec3(1.0f)};
+    int i = std::min(int(t), 3);
+    return srgbToLinear(glm::mix(ramp[i], ramp[i + 1], t - float(i)));
+  }
+
+  float neighbourHeight(int l, ivec2 c, float fallback) const {
+    if (outsideGrid(c, size[size_t(l)])) return fallback;
+    float h = cellHeight(l, c);
+    return h < -1e37f ? fallback : h;
+  }
+
+  vec3 shadeHit(const Hit& h) const {
+    float hc = cellHeight(h.level, h.cell);
+    float hw = neighbourHeight(h.level, h.cell - ivec2(1, 0), hc);
+    float he = neighbourHeight(h.level, h.cell + ivec2(1, 0), hc);
+    float hn = neighbourHeight(h.level, h.cell - ivec2(0, 1), hc);
+    float hs = neighbourHeight(h.level, h.cell + ivec2(0, 1), hc);
+    float s = float(1 << h.level);
+    vec2 mpc = u.metresPerCell;
+    vec2 grad = vec2((he - hw) / (2.0f * s * mpc.x), (hn - hs) / (2.0f * s * mpc.y));
+    if (u.refine != TC_REFINE_NONE && !h.boxHit) {
+      vec2 g;
+      bilinearRel(h.level, h.cell, vec2(h.p), hc, g);
+      grad = vec2(g.x / mpc.x, -g.y / mpc.y);
+      hc = h.p.z;
+    }
+    vec3 n = glm::normalize(vec3(-grad, 1.0f));
+    float lambert = std::max(glm::dot(n, u.sunDir), 0.0f);
+    vec3 albedo = u.mode == TC_MODE_L_LOW   ? levelColour(0)  // every level resident: l_low = 0
+                  : u.mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p + vec3(h.wrapCols, 0.0f, 0.0f)))
+                                            : colormap(hc / u.heightScale);
+    return u.shade != 0 ? albedo * (u.ambient + (1.0f - u.ambient) * lambert) : albedo;
+  }
+
+  static vec3 sky(vec3 dLocal) {
+    float e = glm::clamp(dLocal.z, -1.0f, 1.0f);
+    vec3 horizon = vec3(0.60f, 0.72f, 0.85f), zenith = vec3(0.10f, 0.25f, 0.55f), ground = vec3(0.05f, 0.06f, 0.08f);
+    return e >= 0.0f ? glm::mix(horizon, zenith, std::pow(e, 0.6f)) : glm::mix(horizon, ground, std::pow(-e, 0.4f));
+  }
+
+  // --- raycast.comp -----------------------------------------------------------------------
+
+  /// Pixel px: the hit, the info and the linear colour (before the display transform).
+  void castPixel(ivec2 px, float* hitOut, float* infoOut, vec3& linear) const {
+    vec2 s = (2.0f * (vec2(px) + 0.5f) / vec2(u.imageSize) - 1.0f) * vec2(1.0f, -1.0f) * u.tanHalf;
+    vec3 dLocal = glm::normalize(u.fwd + s.x * u.right + s.y * u.up);
+    vec3 d = vec3(dLocal.x / u.metresPerCell.x, -dLocal.y / u.metresPerCell.y, dLocal.z);
+    float kappa = u.curveE * dLocal.x * dLocal.x + u.curveN * dLocal.y * dLocal.y;
+    const Hit h = traverse(u.camFrac, d, kappa);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    if (h.hit) {
+      hitOut[0] = h.p.x;
+      hitOut[1] = h.p.y;
+      hitOut[2] = h.p.z / u.heightScale;
+      hitOut[3] = h.t;
+      infoOut[0] = float(h.level);
+      infoOut[1] = float(h.steps);
+      infoOut[2] = 1.0f;
+      infoOut[3] = float(h.lowFetches);
+      linear = u.mode == TC_MODE_STEPS ? stepsColour(h.steps) : shadeHit(h);
+    } else {
+      hitOut[0] = hitOut[1] = hitOut[2] = hitOut[3] = nan;
+      infoOut[0] = nan;
+      infoOut[1] = float(h.steps);
+      infoOut[2] = 0.0f;
+      infoOut[3] = float(h.lowFetches);
+      linear = u.mode == TC_MODE_STEPS ? stepsColour(h.steps) : sky(dLocal);
+    }
+  }
+};
+
+}  // namespace
+
+CpuCaster::CpuCaster(const clipmap::Store& store, const RenderOptions& options, int threads, uint64_t maxBytes)
+    : store_(store), opt_(options) {
+  const clipmap::Manifest& m = store.manifest();
+  const auto refuse = [&](const std::string& what) {
+    throw Error("--backend cpu: " + what + " (give --backend gl where a GL 4.5 device is)");
+  };
+  if (opt_.refine == RefineMode::Bicubic) refuse("no bicubic refinement yet; give --refine linear or auto");
+  if (opt_.traversal == Traversal::March) refuse("no --traversal march (bench sweep's baseline)");
+  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex)
+    refuse("colour layers are not draped yet; give --mode colormap, l_opt, l_low or steps");
+  if (opt_.earth == EarthModel::Globe && m.georef().crs().kind == geo::CrsKind::Geographic)
+    refuse("the globe is cast by the GL backend; give --earth flat or auto");
+  uint64_t bytes = 0;
+  for (const clipmap::LevelInfo& li : m.levels) bytes += uint64_t(li.width) * uint64_t(li.height) * sizeof(float);
+  if (bytes > maxBytes) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%s: every level in memory takes %.1f GiB, more than the CPU backend's %.1f GiB",
+                  store.path().c_str(), double(bytes) / double(1u << 30), double(maxBytes) / double(1u << 30));
+    throw Error(std::string(b) + " (give --backend gl, which streams)");
+  }
+  threads_ = threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+  levels_.resize(m.levels.size());
+  std::vector<float> tile(size_t(m.tileW) * size_t(m.tileH));
+  for (size_t l = 0; l < m.levels.size(); ++l) {
+    const clipmap::LevelInfo& li = m.levels[l];
+    levels_[l].assign(size_t(li.width) * size_t(li.height), std::numeric_limits<float>::quiet_NaN());
+    for (int ty = 0; ty < li.tilesY; ++ty)
+      for (int tx = 0; tx < li.tilesX; ++tx) {
+        const clipmap::TileStatus st = store.readTile(int(l), tx, ty, tile.data());
+        if (st != clipmap::TileStatus::Ok)
+          throw Error(store.path() + ": tile " + std::to_string(l) + "/" + std::to_string(tx) + "/" +
+                      std::to_string(ty) + " " + clipmap::toString(st) + " (rebuild the store with terracast build)");
+        for (int y = 0; y < m.tileH; ++y) {
+          const int64_t row = int64_t(ty) * m.tileH + y;
+          if (row >= li.height) break;
+          for (int x = 0; x < m.tileW; ++x) {
+            const int64_t col = int64_t(tx) * m.tileW + x;
+            if (col >= li.width) break;
+            levels_[l][size_t(row) * size_t(li.width) + size_t(col)] = tile[size_t(y) * size_t(m.tileW) + size_t(x)];
+          }
+        }
+      }
+  }
+  display_ = std::make_unique<DisplayTransform>(opt_.display, DisplayTransform::Use::Cpu);
+}
+
+CpuCaster::~CpuCaster() = default;
+
+FrameModel CpuCaster::frameModel(const geo::Camera& cam) const {
+  const clipmap::Manifest& m = store_.manifest();
+  const FrameModel f = render::frameModel(opt_.earth, m.georef(), m.hMinM * opt_.heightScale,
+                                          m.hMaxM * opt_.heightScale, cam, opt_.maxErrorPx);
+  return f == FrameModel::Globe ? FrameModel::Flat : f;
+}
+
+std::string CpuCaster::describe() const {
+  return "CPU backend, " + std::to_string(threads_) + (threads_ == 1 ? " thread" : " threads");
+}
+
+Frame CpuCaster::render(const geo::Camera& cam) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const clipmap::Manifest& m = store_.manifest();
+  const int stepCap = opt_.stepCap > 0 ? opt_.stepCap : 2 * std::max(m.tileW, m.tileH);
+  ShaderParams p = frameParams(m, opt_, cam, frameModel(cam), std::nullopt, stepCap);
+  p.heightLayer.grid = {int(m.width), int(m.height)};
+  p.heightLayer.tile = {m.tileW, m.tileH};
+  p.heightLayer.levels = m.levelCount();
+  p.heightLayer.allResident = 1;
+  const layers::Colormap cm = frameColormap(m, opt_, std::nullopt);
+  p.cmapCount = int(cm.slices.size());
+  p.cmapModel = int(cm.model);
+  p.cmapBelow = {cm.below[0], cm.below[1], cm.below[2]};
+  p.cmapAbove = {cm.above[0], cm.above[1], cm.above[2]};
+  Kernel k{p, levels_, {}, {}};
+  for (const clipmap::LevelInfo& li : m.levels) k.size.push_back({int(li.width), int(li.height)});
+  for (const layers::ColorSlice& s : cm.slices)
+    k.slices.push_back({float(s.z0), float(s.z1), {s.c0[0], s.c0[1], s.c0[2]}, {s.c1[0], s.c1[1], s.c1[2]}});
+
+  Frame f;
+  f.width = cam.width;
+  f.height = cam.height;
+  const size_t n = size_t(cam.width) * size_t(cam.height);
+  f.hit.resize(n * 4);
+  f.info.resize(n * 4);
+  f.rgba.resize(n * 4);
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  // Rows handed out one at a time (a row's cost varies from sky to grazing terrain).
+  std::atomic<int> nextRow{0};
+  auto work = [&] {
+    std::vector<float> rgb(size_t(cam.width) * 3);
+    for (int y; (y = nextRow.fetch_add(1)) < cam.height;) {
+      for (int x = 0; x < cam.width; ++x) {
+        const size_t i = size_t(y) * size_t(cam.width) + size_t(x);
+        vec3 c;
+        k.castPixel({x, y}, &f.hit[4 * i], &f.info[4 * i], c);
+        if (p.mode == TC_MODE_SPLIT && std::abs(x - cam.width / 2) < 1) c = vec3(1.0f);
+        rgb[3 * size_t(x)] = c.x;
+        rgb[3 * size_t(x) + 1] = c.y;
+        rgb[3 * size_t(x) + 2] = c.z;
+      }
+      display_->applyCpu(rgb.data(), cam.width);
+      for (int x = 0; x < cam.width; ++x) {
+        const size_t i = size_t(y) * size_t(cam.width) + size_t(x);
+        for (int ch = 0; ch < 3; ++ch)
+          f.rgba[4 * i + size_t(ch)] =
+              uint8_t(std::lround(std::clamp(rgb[3 * size_t(x) + size_t(ch)], 0.0f, 1.0f) * 255.0f));
+        f.rgba[4 * i + 3] = 255;
+        // Positions relative to the camera's integer cell, as the shader writes them: add it back in double.
+        if (!std::isnan(f.hit[4 * i])) {
+          f.hit[4 * i + 0] = float(double(f.hit[4 * i + 0]) + bx);
+          f.hit[4 * i + 1] = float(double(f.hit[4 * i + 1]) + by);
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  f.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return f;
+}
+
+bool glAvailable() {
+  try {
+    EglContext ctx;
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace tc::render

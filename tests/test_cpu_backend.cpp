@@ -1,0 +1,196 @@
+// The CPU backend (render::CpuCaster, `render --backend cpu`) against the GL backend (the compute
+// shader, llvmpipe in CI), pixel by pixel, on the real stores: ETOPO5 (global, wrapping, cast
+// flat), SRTM3 (geographic, flat) and Olinda (UTM: flat or curved from --max-error). Both cast
+// from the same parameters (FrameParams.h); the tolerances are those of the GPU-vs-CPU tests:
+// hit masks >= 99.5 %, hit positions within a cell of the hit's level >= 99.5 %, levels and steps
+// equal >= 99 %, colours within 2/255 a channel >= 99 %. Also: what the CPU backend refuses, and
+// `render --backend cpu` on the command line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "app/render/CpuCaster.h"
+#include "app/render/EglContext.h"
+#include "app/render/RayCaster.h"
+#include "geo/Error.h"
+#include "tests/GpuSupport.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+
+namespace {
+
+struct Shot {
+  const char* what;
+  double col, row;     ///< fractions of the grid
+  double altAboveTop;  ///< fraction of the store's span above its highest point
+  double headingDeg, pitchDeg;
+  double fovDeg = 50;
+};
+
+// Straight down, oblique, grazing, low inside the box, long range: the kinds of view the
+// GPU-vs-reference tests use.
+const Shot kShots[] = {
+    {"straight down", 0.5, 0.5, 0.8, 0, -90},
+    {"oblique from the south", 0.5, 0.95, 0.15, 0, -30},
+    {"grazing near the horizon", 0.3, 0.7, 0.002, 60, -1.5},
+    {"low, looking across", 0.45, 0.45, 0.0005, 135, -6},
+    {"narrow field of view, long range", 0.1, 0.9, 0.05, 45, -8, 8},
+    {"tile corner, diagonal", 0.25, 0.25, 0.05, 45, -45},
+};
+
+struct Agreement {
+  long rays = 0, maskAgree = 0, bothHit = 0, posWithinCell = 0, levelEqual = 0, stepsEqual = 0, pixels = 0,
+       colourClose = 0;
+};
+
+void compare(const render::Frame& gl, const render::Frame& cpu, Agreement& a) {
+  ASSERT_EQ(gl.width, cpu.width);
+  ASSERT_EQ(gl.height, cpu.height);
+  const size_t n = size_t(gl.width) * size_t(gl.height);
+  for (size_t i = 0; i < n; ++i) {
+    ++a.rays;
+    ++a.pixels;
+    const bool hg = gl.info[4 * i + 2] > 0.5f, hc = cpu.info[4 * i + 2] > 0.5f;
+    a.maskAgree += hg == hc ? 1 : 0;
+    a.stepsEqual += gl.info[4 * i + 1] == cpu.info[4 * i + 1] ? 1 : 0;
+    int worst = 0;
+    for (int ch = 0; ch < 3; ++ch)
+      worst = std::max(worst, std::abs(int(gl.rgba[4 * i + ch]) - int(cpu.rgba[4 * i + ch])));
+    a.colourClose += worst <= 2 ? 1 : 0;
+    if (!hg || !hc) continue;
+    ++a.bothHit;
+    const float level = gl.info[4 * i];
+    a.levelEqual += level == cpu.info[4 * i] ? 1 : 0;
+    const double cell = std::ldexp(1.0, int(level));
+    a.posWithinCell +=
+        std::abs(gl.hit[4 * i] - cpu.hit[4 * i]) <= cell && std::abs(gl.hit[4 * i + 1] - cpu.hit[4 * i + 1]) <= cell
+            ? 1
+            : 0;
+  }
+}
+
+class CpuBackend : public test::GlSuite<::testing::TestWithParam<std::string>> {};
+
+}  // namespace
+
+TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
+  const std::string name = GetParam();
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/" + name + ".tcs");
+  const clipmap::Manifest& m = store.manifest();
+  const geo::Georef g = m.georef();
+  const double spanM = std::max(double(m.width) * g.metresPerColumn(), double(m.height) * g.metresPerRow());
+  // The defaults (the knob at 1 px: lod auto, refine auto; earth auto, which is flat for a
+  // geographic store here and flat or curved for Olinda), then the expert switches.
+  std::vector<std::pair<std::string, render::RenderOptions>> settings;
+  render::RenderOptions base;
+  base.earth = g.crs().kind == geo::CrsKind::Geographic ? render::EarthModel::Flat : render::EarthModel::Auto;
+  settings.push_back({"defaults", base});
+  render::RenderOptions o = base;
+  o.lod = render::LodMode::Paper;
+  o.refine = render::RefineMode::None;
+  settings.push_back({"paper, no refinement", o});
+  o = base;
+  o.lod = render::LodMode::Pixel;
+  o.refine = render::RefineMode::Linear;
+  o.mode = render::ViewMode::Steps;
+  settings.push_back({"pixel, linear, steps view", o});
+  o = base;
+  o.lodTest = render::LodTest::Depth;
+  o.maxErrorPx = 0.5;
+  o.mode = render::ViewMode::LOpt;
+  o.heightScale = 3;
+  settings.push_back({"depth test, 0.5 px, l_opt view, height x3", o});
+  o = base;
+  o.earth = render::EarthModel::Globe;  // a projected store: the curved frame always
+  o.lod = render::LodMode::Exact;
+  if (g.crs().kind != geo::CrsKind::Geographic) settings.push_back({"curved, exact", o});
+  const int w = 96, h = 64;
+  for (const auto& [what, ro] : settings) {
+    render::RayCaster gl(store, ro);
+    render::CpuCaster cpu(store, ro, 2);
+    Agreement a;
+    for (const Shot& s : kShots) {
+      const geo::LatLon ll = g.gridToGeo({s.col * double(m.width), s.row * double(m.height)});
+      const geo::CameraPose pose{ll.latDeg,
+                                 ll.lonDeg,
+                                 m.hMaxM * ro.heightScale + s.altAboveTop * spanM,
+                                 s.headingDeg + g.gridConvergenceDeg(ll),
+                                 s.pitchDeg,
+                                 0};
+      const geo::Camera cam = geo::makeCamera(g, pose, s.fovDeg, w, h);
+      ASSERT_EQ(gl.frameModel(cam) == render::FrameModel::Globe ? render::FrameModel::Flat : gl.frameModel(cam),
+                cpu.frameModel(cam));
+      compare(gl.render(cam), cpu.render(cam), a);
+    }
+    SCOPED_TRACE(name + ", " + what);
+    std::printf("%s, %s: masks %.3f %%, positions %.3f %%, levels %.3f %%, steps %.3f %%, colours %.3f %%\n",
+                name.c_str(), what.c_str(), 100.0 * double(a.maskAgree) / double(a.rays),
+                100.0 * double(a.posWithinCell) / double(std::max(1L, a.bothHit)),
+                100.0 * double(a.levelEqual) / double(std::max(1L, a.bothHit)),
+                100.0 * double(a.stepsEqual) / double(a.rays), 100.0 * double(a.colourClose) / double(a.pixels));
+    ASSERT_GT(a.bothHit, a.rays / 4);  // the shots see terrain
+    EXPECT_GE(double(a.maskAgree) / double(a.rays), 0.995);
+    EXPECT_GE(double(a.posWithinCell) / double(a.bothHit), 0.995);
+    EXPECT_GE(double(a.levelEqual) / double(a.bothHit), 0.99);
+    EXPECT_GE(double(a.stepsEqual) / double(a.rays), 0.99);
+    EXPECT_GE(double(a.colourClose) / double(a.pixels), 0.99);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RealStores, CpuBackend, ::testing::Values("etopo5", "srtm3", "olinda"));
+
+TEST(CpuBackendRefuses, WhatItCannotCastWithOneLine) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  auto refusal = [&](render::RenderOptions ro) {
+    try {
+      render::CpuCaster c(store, ro, 1);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  render::RenderOptions ro;
+  ro.earth = render::EarthModel::Globe;
+  EXPECT_NE(refusal(ro).find("--backend cpu: the globe is cast by the GL backend"), std::string::npos) << refusal(ro);
+  ro = {};
+  ro.refine = render::RefineMode::Bicubic;
+  EXPECT_NE(refusal(ro).find("bicubic"), std::string::npos);
+  ro = {};
+  ro.mode = render::ViewMode::Textured;
+  EXPECT_NE(refusal(ro).find("colour layers"), std::string::npos);
+  ro = {};
+  ro.traversal = render::Traversal::March;
+  EXPECT_NE(refusal(ro).find("march"), std::string::npos);
+  EXPECT_EQ(refusal({}), "");  // earth auto: cast flat
+  try {
+    render::CpuCaster c(store, {}, 1, 1024);
+    ADD_FAILURE() << "a 1 KiB memory limit was not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("every level in memory takes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CpuBackendCli, RenderWritesTheCpuBackendsImage) {
+  test::TempDir d;
+  const std::string store = "'" + test::storeDir() + "/srtm3.tcs'";
+  test::CmdResult r =
+      test::runTerracast("render " + store + " --backend cpu --threads 2 --size 64x36 -o a.png", d.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("earth flat"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[CPU backend, 2 threads]"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(d / "a.png"));
+  r = test::runTerracast("render " + store + " --backend cpu --earth globe --size 64x36 -o b.png", d.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("--backend cpu: the globe is cast by the GL backend; give --earth flat or auto"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "b.png"));
+  r = test::runTerracast("render " + store + " --backend vulkan -o c.png", d.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("--backend: 'vulkan' is not a backend (valid: auto, gl, cpu)"), std::string::npos) << r.err;
+  r = test::runTerracast("render " + store + " --backend gl --threads 2 -o c.png", d.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("--threads: the CPU backend's"), std::string::npos) << r.err;
+}
