@@ -39,7 +39,7 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
 # and the synthetic builder, with their camera sets read from assets/bench/ at run time.
 add_library(tc_bench STATIC cli/Args.cpp cli/BenchCommand.cpp cli/BuildSynthetic.cpp bench/BenchViewSet.cpp
                             bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchLayers.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp bench/BenchSweep.cpp
-                            bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp)
+                            bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp bench/BenchCpu.cpp)
 tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
@@ -67,3 +67,4 @@ tc_target_defaults(terracast-device)
 add_dependencies(terracast-device tc_version)
 target_include_directories(terracast-device PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(terracast-device PRIVATE tc_bench)
+set_source_files_properties(render/CpuCaster.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -27,6 +27,8 @@ using PlotWriter = void (*)(const std::string& path, const cli::PlotSpec& spec);
 void setPlotWriter(PlotWriter writer);
 /// Extreme cameras against the CPU reference (issue 11): NaN pixels, refused cameras, hit masks.
 cli::CommandDecl benchExtremesCommand();
+/// The CPU backend against the GL backend on one view, and that view as a POV-Ray scene (issue 15).
+cli::CommandDecl benchCpuCommand();
 /// A looped streamed flight with memory sampled (issue 11's soak): RSS, VRAM, RAM cache, a verdict.
 cli::CommandDecl benchSoakCommand();
 

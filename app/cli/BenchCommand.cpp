@@ -109,11 +109,12 @@ CommandDecl benchCommand() {
            {"--quiet", nullptr, "", "", "no table"}},
           render::kCli,
           runBench,
-          "Per view, every tile resident: terracast bench views|shading|layers|refine|sweep NAME=STORE ... (see their "
+          "Per view, every tile resident: terracast bench views|shading|layers|refine|sweep NAME=STORE ..., bench cpu "
+          "STORE (see their "
           "--help).",
           {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchLayersCommand(),
            bench::benchRefineCommand(), bench::benchSweepCommand(), bench::benchExtremesCommand(),
-           bench::benchSoakCommand()}};
+           bench::benchSoakCommand(), bench::benchCpuCommand()}};
 }
 
 double flightStep(const Args& a, double fallback) {

@@ -287,8 +287,10 @@ struct Kernel {
 
   float faceArea(vec3 ca, vec3 cb, vec3 cc, vec3 cf) const {
     if (std::min(std::min(ca.z, cb.z), std::min(cc.z, cf.z)) <= 1e-6f) return BIG;
-    vec2 a = vec2(ca) / (ca.z * u.tanHalf), b = vec2(cb) / (cb.z * u.tanHalf);
-    vec2 c = vec2(cc) / (cc.z * u.tanHalf), f = vec2(cf) / (cf.z * u.tanHalf);
+    // As the shader's divisions, by reciprocals (GPUs divide so too): 4 divisions, not 8.
+    const vec2 it = 1.0f / u.tanHalf;
+    vec2 a = vec2(ca) * (it / ca.z), b = vec2(cb) * (it / cb.z);
+    vec2 c = vec2(cc) * (it / cc.z), f = vec2(cf) * (it / cf.z);
     vec2 pp = b - a, q = c - a, r = f - a;
     return 0.25f * std::max(cross2(pp, q), std::max(cross2(pp, r), cross2(q, r)));
   }
