@@ -64,7 +64,8 @@ EglContext::EglContext() {
     return;
   }
   throw Error("EGL: no platform gives an OpenGL 4.5 core context (tried " + std::to_string(candidates.size()) +
-              " displays)");
+              " displays; install Mesa's EGL and GL drivers (scripts/setup.sh), or cast stills with render --backend "
+              "cpu)");
 }
 
 EglContext::~EglContext() {
