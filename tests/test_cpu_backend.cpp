@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
@@ -187,6 +188,21 @@ TEST(CpuBackendCli, RenderWritesTheCpuBackendsImage) {
             std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(d / "b.png"));
+  // A flight: each frame the CPU backend's still of that pose, byte for byte.
+  std::ofstream(d / "f.csv") << "0,57.45,11.75,400,120,-12,0\n1,57.5,11.8,600,140,-20,0\n";
+  r = test::runTerracast("render " + store + " --backend cpu --size 64x36 --flight f.csv --step 1 -o 'f_%d.png'",
+                         d.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("2 frames written (f_%d.png), CPU backend"), std::string::npos) << r.out;
+  r = test::runTerracast("render " + store + " --backend cpu --size 64x36 --camera 57.5,11.8,600,140,-20 -o s1.png",
+                         d.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  auto bytes = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_GT(bytes(d / "f_1.png").size(), 300u);
+  EXPECT_EQ(bytes(d / "f_1.png"), bytes(d / "s1.png"));
   r = test::runTerracast("render " + store + " --backend vulkan -o c.png", d.path());
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("--backend: 'vulkan' is not a backend (valid: auto, gl, cpu)"), std::string::npos) << r.err;

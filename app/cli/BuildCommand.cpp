@@ -42,7 +42,8 @@ double overlapFraction(const std::array<double, 4>& c, const std::array<double, 
   double best = 0;
   for (int k = geographic ? -1 : 0; k <= (geographic ? 1 : 0); ++k) {
     const double sx = 360.0 * k;
-    const double ox = std::min(c[2] + sx, h[2]) - std::max(c[0] + sx, h[0]), oy = std::min(c[3], h[3]) - std::max(c[1], h[1]);
+    const double ox = std::min(c[2] + sx, h[2]) - std::max(c[0] + sx, h[0]),
+                 oy = std::min(c[3], h[3]) - std::max(c[1], h[1]);
     if (ox > 0 && oy > 0) best = std::max(best, ox * oy / ((h[2] - h[0]) * (h[3] - h[1])));
   }
   return best;
@@ -83,8 +84,7 @@ std::unique_ptr<layers::ColorSource> readColorOption(const Args& a, const geo::G
       if (n >= 4 || !x) n = 5;
     }
     if (n != 4 || e->back() == ',') throw Error("--color-extent: '" + *e + "' is not WEST,SOUTH,EAST,NORTH");
-    if (!(v[0] < v[2] && v[1] < v[3]))
-      throw Error("--color-extent: '" + *e + "' needs WEST < EAST and SOUTH < NORTH");
+    if (!(v[0] < v[2] && v[1] < v[3])) throw Error("--color-extent: '" + *e + "' needs WEST < EAST and SOUTH < NORTH");
     co.extent = v;
     co.extentCrs = heightCrs;
   }

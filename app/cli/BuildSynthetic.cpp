@@ -103,14 +103,15 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
       std::printf("  (%s tiles: %.1f MiB raw, %.2fx smaller)\n", clipmap::toString(bo.codec),
                   double(st.rawBytes) / 1048576.0, double(st.rawBytes) / double(std::max<uint64_t>(st.bytes, 1)));
     if (bo.codec == clipmap::Codec::Lerc)
-      std::printf("  (lerc: level 0 within %.6g m of the source, %.6g m at most measured; coarser levels lifted to bound "
-                  "it)\n",
-                  bo.maxError, st.maxErrorM);
+      std::printf(
+          "  (lerc: level 0 within %.6g m of the source, %.6g m at most measured; coarser levels lifted to bound "
+          "it)\n",
+          bo.maxError, st.maxErrorM);
     if (const std::string note = source.heightNote(); !note.empty()) std::printf("  (%s)\n", note.c_str());
-    std::printf("  (heights above the %s%s)\n",
-                bo.heightDatum.value_or(source.heightDatum()) == geo::HeightDatum::Ellipsoid ? "WGS 84 ellipsoid"
-                                                                                             : "geoid",
-                bo.heightDatum ? ", --vertical" : "");
+    std::printf(
+        "  (heights above the %s%s)\n",
+        bo.heightDatum.value_or(source.heightDatum()) == geo::HeightDatum::Ellipsoid ? "WGS 84 ellipsoid" : "geoid",
+        bo.heightDatum ? ", --vertical" : "");
   }
   return st;
 }

@@ -25,7 +25,7 @@ int runInfo(const Args& a);
 int runRender(const Args& a);
 int runBench(const Args& a);
 int runView(const Args& a);
-int runRenderFlight(const Args& a);
+int runRenderFlight(const Args& a, bool cpuBackend = false);
 /// The options every build takes: -o, --tile-size, --force, --quiet (app/cli/BuildSynthetic.cpp).
 const std::vector<OptionDecl>& buildHeightOptions();
 /// A synthetic: spec's source (SYNTHETIC test terrain); null when `spec` is no synthetic: spec.

@@ -12,6 +12,7 @@
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/cli/CommandLine.h"
+#include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
@@ -63,7 +64,7 @@ FramePattern parseFramePattern(const std::string& o) {
 
 }  // namespace
 
-int runRenderFlight(const Args& a) {
+int runRenderFlight(const Args& a, bool cpuBackend) {
   if (a.positional.empty() || !a.get("-o"))
     throw Error("usage: terracast render STORE... --flight F.csv -o DIR|PATTERN.png [--step S]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
@@ -83,6 +84,18 @@ int runRenderFlight(const Args& a) {
   geo::checkCanWrite(frames.path(0), "-o");  // before anything is rendered
   std::vector<clipmap::Store> stores;
   for (const std::string& p : a.positional) stores.push_back(clipmap::Store::open(p));
+  if (cpuBackend) {
+    // Every frame cast by the CPU backend, every level in memory (nothing streams).
+    if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
+    const geo::Georef g = stores[0].manifest().georef();
+    const render::RenderOptions co = render::cpuBackendOptions(ro, g);
+    render::CpuCaster caster(stores[0], co, a.integer("--threads", 0, 1, 4096, "threads"));
+    for (int i = 0; i < n; ++i)
+      render::writePng(frames.path(i),
+                       caster.render(geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h)));
+    if (!a.has("--quiet")) std::printf("%d frames written (%s), %s\n", n, pattern.c_str(), caster.describe().c_str());
+    return 0;
+  }
   render::EglContext ctx;
   if (stores.size() > 1) {
     // Several stores on one globe (render::StoreStack): each frame as a still of the stack from
@@ -91,7 +104,8 @@ int runRenderFlight(const Args& a) {
     std::vector<const clipmap::Store*> ptrs;
     for (const clipmap::Store& st : stores) ptrs.push_back(&st);
     render::StoreStack stack(ptrs, ro);
-    for (int i = 0; i < n; ++i) render::writePng(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
+    for (int i = 0; i < n; ++i)
+      render::writePng(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
     if (!a.has("--quiet"))
       std::printf("%d frames written (%s), %zu stores, each frame settled\n", n, pattern.c_str(), stores.size());
     return 0;

@@ -24,8 +24,8 @@ int runInfo(const Args& a) {
               m.crs.epsg ? (", EPSG:" + std::to_string(m.crs.epsg)).c_str() : "");
   if (m.texel == clipmap::Texel::F32)
     std::printf("heights       above the %s\n", m.datum == geo::HeightDatum::Ellipsoid
-                                                     ? "WGS 84 ellipsoid"
-                                                     : "geoid (mean sea level; EGM96 where the source names no model)");
+                                                    ? "WGS 84 ellipsoid"
+                                                    : "geoid (mean sea level; EGM96 where the source names no model)");
   std::printf("grid          %lld x %lld samples, tiles %d x %d, %d levels\n", (long long)m.width, (long long)m.height,
               m.tileW, m.tileH, m.levelCount());
   const glm::dvec2 nw = g.gridToNative({0, 0}), se = g.gridToNative({double(m.width), double(m.height)});
@@ -69,11 +69,13 @@ int runInfo(const Args& a) {
                 double(raw) / double(std::max<uint64_t>(store.bytesOnDisk(), 1)), double(raw) / 1048576.0);
     if (m.codec == clipmap::Codec::Lerc && m.codecMaxError == 0) std::printf("              lossless\n");
     if (m.codec == clipmap::Codec::Lerc && m.codecMaxError > 0)
-      std::printf("              level 0 within %g m of the source; coarser levels lifted by up to twice that a level\n",
-                  m.codecMaxError);
+      std::printf(
+          "              level 0 within %g m of the source; coarser levels lifted by up to twice that a level\n",
+          m.codecMaxError);
   }
   for (const std::string& name : clipmap::listColorLayers(store.path())) {
-    const clipmap::Store c = clipmap::Store::open(clipmap::colorLayerDir(store.path(), name), clipmap::Texel::Rgba8Srgb);
+    const clipmap::Store c =
+        clipmap::Store::open(clipmap::colorLayerDir(store.path(), name), clipmap::Texel::Rgba8Srgb);
     const clipmap::Manifest& cm = c.manifest();
     std::printf(
         "colour layer  %s: %lld x %lld texels (%.6g x %.6g per texel, %.3g x %.3g texels per sample), %d levels of %d "
@@ -85,11 +87,13 @@ int runInfo(const Args& a) {
     // cells; finer, most of it is never seen until close up (and it costs its bytes).
     const double perSample = std::sqrt(std::abs(m.transform.dx / cm.transform.dx * m.transform.dy / cm.transform.dy));
     if (perSample < 0.25)
-      std::printf("              note: %s is %.3g times coarser than the heights (one texel over %.3g x %.3g samples)\n",
-                  printable(name).c_str(), 1 / perSample, cm.transform.dx / m.transform.dx, cm.transform.dy / m.transform.dy);
+      std::printf(
+          "              note: %s is %.3g times coarser than the heights (one texel over %.3g x %.3g samples)\n",
+          printable(name).c_str(), 1 / perSample, cm.transform.dx / m.transform.dx, cm.transform.dy / m.transform.dy);
     else if (perSample > 16)
       std::printf("              note: %s is %.3g times finer than the heights (%.3g x %.3g texels a sample)\n",
-                  printable(name).c_str(), perSample, m.transform.dx / cm.transform.dx, m.transform.dy / cm.transform.dy);
+                  printable(name).c_str(), perSample, m.transform.dx / cm.transform.dx,
+                  m.transform.dy / cm.transform.dy);
   }
   return 0;
 }

@@ -57,14 +57,6 @@ std::string gpuTime(double gpuMs, double wallMs) {
 
 enum class Backend { Gl, Cpu };
 
-/// The options the CPU backend casts with: a geographic store's --earth auto is the flat frame
-/// (the globe is the GL backend's), so that its overview is the flat one too.
-render::RenderOptions cpuOptions(render::RenderOptions ro, const clipmap::Store& store) {
-  if (ro.earth == render::EarthModel::Auto && store.manifest().georef().crs().kind == geo::CrsKind::Geographic)
-    ro.earth = render::EarthModel::Flat;
-  return ro;
-}
-
 /// One still: settled (when streaming), cast, written; the summary line unless --quiet. `source`
 /// names where the pose came from (--camera, --goto, the sidecar) in messages. A camera below the
 /// ground is lifted above it (CameraGround.h) with a warning; the sidecar holds the pose used.
@@ -193,7 +185,8 @@ int renderFromSidecar(const Args& a, const std::string& json, Backend backend) {
   for (const std::string& p : paths) stores.push_back(clipmap::Store::open(p));
   if (backend == Backend::Cpu) {
     if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
-    return renderStill(a, stores[0], sc.pose, cpuOptions(sc.options, stores[0]), json, backend);
+    return renderStill(a, stores[0], sc.pose, render::cpuBackendOptions(sc.options, stores[0].manifest().georef()),
+                       json, backend);
   }
   if (stores.size() == 1) return renderStill(a, stores[0], sc.pose, sc.options, json, backend);
   std::vector<const clipmap::Store*> ptrs;
@@ -210,10 +203,14 @@ int runRender(const Args& a) {
     throw Error("--backend: '" + backendName + "' is not a backend (valid: auto, gl, cpu)");
   if (a.get("--threads") && backendName == "gl") throw Error("--threads: the CPU backend's; give --backend cpu");
   a.integer("--threads", 0, 1, 4096, "threads");  // checked before anything is opened
-  if (a.get("--flight")) {
-    if (backendName == "cpu") throw Error("--backend cpu: stills only for now; --flight is cast by the GL backend");
-    return runRenderFlight(a);
-  }
+  // auto: gl where a GL 4.5 context can be made (a GPU, or llvmpipe), else the CPU backend.
+  const Backend backend = backendName == "cpu"                           ? Backend::Cpu
+                          : backendName == "gl" || render::glAvailable() ? Backend::Gl
+                                                                         : Backend::Cpu;
+  if (backendName == "auto" && backend == Backend::Cpu)
+    std::fprintf(stderr, "terracast render: no GL 4.5 device here (EGL): casting with the CPU backend\n");
+  if (a.get("--flight")) return runRenderFlight(a, backend == Backend::Cpu);
+
   auto endsWith = [](const std::string& s, const std::string& e) {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
   };
@@ -225,12 +222,6 @@ int runRender(const Args& a) {
   if (auto o = a.get("-o")) geo::checkCanWrite(*o, "-o");
   if (auto e = a.get("--exr")) geo::checkCanWrite(*e, "--exr");
   if (a.has("--sidecar")) geo::checkCanWrite(*a.get("-o") + ".json", "--sidecar");
-  // auto: gl where a GL 4.5 context can be made (a GPU, or llvmpipe), else the CPU backend.
-  const Backend backend = backendName == "cpu"                           ? Backend::Cpu
-                          : backendName == "gl" || render::glAvailable() ? Backend::Gl
-                                                                         : Backend::Cpu;
-  if (backendName == "auto" && backend == Backend::Cpu)
-    std::fprintf(stderr, "terracast render: no GL 4.5 device here (EGL): casting with the CPU backend\n");
   if (auto j = a.get("--from-json")) return renderFromSidecar(a, *j, backend);
   if (a.positional.empty()) throw Error("give a STORE (see terracast render --help)");
   if (a.get("--camera") && a.get("--goto")) throw Error("give --camera or --goto, not both");
@@ -244,7 +235,7 @@ int runRender(const Args& a) {
   if (backend == Backend::Cpu && stores.size() > 1)
     throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
   const clipmap::Store& store = stores[0];
-  if (backend == Backend::Cpu) ro = cpuOptions(ro, store);
+  if (backend == Backend::Cpu) ro = render::cpuBackendOptions(ro, store.manifest().georef());
   std::vector<const clipmap::Store*> ptrs;
   for (const clipmap::Store& st : stores) ptrs.push_back(&st);
   // Several stores: a goto's ground from the finest there, the overview from the largest.

@@ -612,6 +612,12 @@ Frame CpuCaster::render(const geo::Camera& cam) {
   return f;
 }
 
+RenderOptions cpuBackendOptions(RenderOptions ro, const geo::Georef& georef) {
+  if (ro.earth == EarthModel::Auto && georef.crs().kind == geo::CrsKind::Geographic) ro.earth = EarthModel::Flat;
+  ro.streaming = false;
+  return ro;
+}
+
 bool glAvailable() {
   try {
     EglContext ctx;

@@ -51,6 +51,11 @@ class CpuCaster {
   std::unique_ptr<DisplayTransform> display_;
 };
 
+/// The options the CPU backend casts with: a geographic store's --earth auto is the flat frame
+/// (the globe is the GL backend's), so that its overview pose is the flat one too; no streaming
+/// (every level is in memory).
+RenderOptions cpuBackendOptions(RenderOptions ro, const geo::Georef& georef);
+
 /// --backend auto: whether a GL 4.5 context can be made here (EGL, any device, llvmpipe too).
 bool glAvailable();
 
