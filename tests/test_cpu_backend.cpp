@@ -104,6 +104,12 @@ TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
   o.heightScale = 3;
   settings.push_back({"depth test, 0.5 px, l_opt view, height x3", o});
   o = base;
+  o.refine = render::RefineMode::Bicubic;  // steps from the cell's size on screen
+  settings.push_back({"bicubic, automatic steps", o});
+  o.refineSteps = 8;
+  o.lod = render::LodMode::Exact;
+  settings.push_back({"bicubic, 8 steps, exact", o});
+  o = base;
   o.earth = render::EarthModel::Globe;  // a projected store: the curved frame always
   o.lod = render::LodMode::Exact;
   if (g.crs().kind != geo::CrsKind::Geographic) settings.push_back({"curved, exact", o});
@@ -155,9 +161,6 @@ TEST(CpuBackendRefuses, WhatItCannotCastWithOneLine) {
   render::RenderOptions ro;
   ro.earth = render::EarthModel::Globe;
   EXPECT_NE(refusal(ro).find("--backend cpu: the globe is cast by the GL backend"), std::string::npos) << refusal(ro);
-  ro = {};
-  ro.refine = render::RefineMode::Bicubic;
-  EXPECT_NE(refusal(ro).find("bicubic"), std::string::npos);
   ro = {};
   ro.mode = render::ViewMode::Textured;
   EXPECT_NE(refusal(ro).find("colour layers"), std::string::npos);

@@ -99,7 +99,7 @@ const std::vector<CommandDecl>& commands() {
                {"--backend", "auto|gl|cpu", "", "auto",
                 "who casts a still: gl (the compute shader through EGL: a GPU, or Mesa's llvmpipe), cpu (the same "
                 "traversal in C++ on every core; one store, the flat or curved frame: a geographic store is cast "
-                "flat; no colour layers or bicubic yet), auto (gl where a GL 4.5 device is, else cpu)"},
+                "flat; no colour layers yet), auto (gl where a GL 4.5 device is, else cpu)"},
                {"--threads", "N", "threads", "all cores", "--backend cpu: threads casting"},
                {"--quiet", nullptr, "", "", "no summary line"}}),
        render::kCli, runRender, kRenderFooter},

@@ -1,4 +1,4 @@
-// The CPU backend: shaders/traversal.glsl, lod.glsl, refine.glsl (linear), shade.glsl and
+// The CPU backend: shaders/traversal.glsl, lod.glsl, refine.glsl, shade.glsl and
 // colormap.glsl, line for line in C++ with GLM's GLSL types, reading the same ShaderParams. Keep
 // the two in step: a change to one of those shaders' flat walk is a change here (test_cpu_backend
 // compares the images pixel by pixel).
@@ -214,7 +214,10 @@ struct Kernel {
         int method, steps;
         refineChoice(p, l, area, method, steps);
         r.lowFetches += method == TC_REFINE_LINEAR ? 8 : method == TC_REFINE_BICUBIC ? 16 : 0;
-        bool refined = method == TC_REFINE_NONE || refineLinear(oR + shift, dR, l, c, h, t, tr);
+        bool refined = method == TC_REFINE_NONE ||
+                       (method == TC_REFINE_LINEAR
+                            ? refineLinear(oR + shift, dR, l, c, h, t, tr)
+                            : refineBicubic(oR + shift, dR, l, c, h, t, tExit, vec2(lo.z, hi.z), steps, tr));
         vec2 q = vec2(o) + tr * vec2(d);
         if (q.x < lo.x || q.y < lo.y || q.x > hi.x || q.y > hi.y) tr = t;
         if (refined) {
@@ -371,6 +374,86 @@ struct Kernel {
     return f0 <= 0.0f;
   }
 
+  struct Patch {
+    float p[4], ts[4], tt[4];
+  };
+
+  Patch makePatch(int l, ivec2 c, float h) const {
+    Patch P;
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        ivec2 jn = c + ivec2(i, j);
+        float nw, ne, sw, se;
+        bool bnw = refineHeight(l, jn - ivec2(1, 1), nw), bne = refineHeight(l, jn - ivec2(0, 1), ne);
+        bool bsw = refineHeight(l, jn - ivec2(1, 0), sw), bse = refineHeight(l, jn, se);
+        float m = h;
+        if (bnw) m = std::min(m, nw);
+        if (bne) m = std::min(m, ne);
+        if (bsw) m = std::min(m, sw);
+        if (bse) m = std::min(m, se);
+        float sumS = 0.0f, sumT = 0.0f;
+        int nS = 0, nT = 0;
+        if (bnw && bne) {
+          sumS += ne - nw;
+          nS++;
+        }
+        if (bsw && bse) {
+          sumS += se - sw;
+          nS++;
+        }
+        if (bnw && bsw) {
+          sumT += sw - nw;
+          nT++;
+        }
+        if (bne && bse) {
+          sumT += se - ne;
+          nT++;
+        }
+        P.p[i + 2 * j] = m;
+        P.ts[i + 2 * j] = nS > 0 ? sumS / float(nS) : 0.0f;
+        P.tt[i + 2 * j] = nT > 0 ? sumT / float(nT) : 0.0f;
+      }
+    return P;
+  }
+
+  static glm::vec4 hermite(float s) {
+    float s2 = s * s, s3 = s2 * s;
+    return glm::vec4(2.0f * s3 - 3.0f * s2 + 1.0f, -2.0f * s3 + 3.0f * s2, s3 - 2.0f * s2 + s, s3 - s2);
+  }
+
+  static float patchAt(const Patch& P, vec2 st) {
+    glm::vec4 bs = hermite(st.x), bt = hermite(st.y);
+    float z = 0.0f;
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        int k = i + 2 * j;
+        z += bs[i] * bt[j] * P.p[k] + bs[i] * bt[2 + j] * P.tt[k] + bs[2 + i] * bt[j] * P.ts[k];
+      }
+    return z;
+  }
+
+  bool refineBicubic(vec3 o, vec3 d, int l, ivec2 c, float h, float te, float tb, vec2 boxZ, int nSteps,
+                     float& tr) const {
+    Patch P = makePatch(l, c, h);
+    tr = te;
+    vec2 st = glm::clamp(inCell(l, c, vec2(o) + te * vec2(d)), 0.0f, 1.0f);
+    float fp = glm::clamp(o.z + te * d.z, boxZ.x, boxZ.y) - glm::clamp(patchAt(P, st), boxZ.x, h);
+    if (fp <= 0.0f) return true;
+    float tp = te;
+    for (int k = 1; k <= nSteps; ++k) {
+      float tk = te + (tb - te) * float(k) / float(nSteps);
+      st = glm::clamp(inCell(l, c, vec2(o) + tk * vec2(d)), 0.0f, 1.0f);
+      float fk = glm::clamp(o.z + tk * d.z, boxZ.x, boxZ.y) - glm::clamp(patchAt(P, st), boxZ.x, h);
+      if (fk <= 0.0f) {
+        tr = tp + fp / (fp - fk) * (tk - tp);
+        return true;
+      }
+      tp = tk;
+      fp = fk;
+    }
+    return false;
+  }
+
   // --- colormap.glsl, shade.glsl ----------------------------------------------------------
 
   static vec3 srgbToLinear(vec3 c) {
@@ -495,7 +578,6 @@ CpuCaster::CpuCaster(const clipmap::Store& store, const RenderOptions& options, 
   const auto refuse = [&](const std::string& what) {
     throw Error("--backend cpu: " + what + " (give --backend gl where a GL 4.5 device is)");
   };
-  if (opt_.refine == RefineMode::Bicubic) refuse("no bicubic refinement yet; give --refine linear or auto");
   if (opt_.traversal == Traversal::March) refuse("no --traversal march (bench sweep's baseline)");
   if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex)
     refuse("colour layers are not draped yet; give --mode colormap, l_opt, l_low or steps");

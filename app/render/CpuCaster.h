@@ -8,8 +8,8 @@
 //
 // What it casts: one store, the flat or curved frame (a geographic store is cast flat: the
 // globe is the GL backend's), the max-pyramid walk with every LOD rule and test, refinement
-// none, linear or auto, the colour map and the level/steps views. What it refuses with one line:
-// the globe, bicubic refinement, --traversal march, colour layers (textured, split, l_tex).
+// none, linear, bicubic or auto, the colour map and the level/steps views. What it refuses with
+// one line: the globe, --traversal march, colour layers (textured, split, l_tex).
 // The independent check of both backends stays app/reference (double, written separately).
 
 #include <memory>
