@@ -35,6 +35,9 @@ class Store {
 
   /// Reads tile (tx, ty) of level into dst (tileW * tileH floats, row-major, NaN = nodata).
   TileStatus readTile(int level, int tx, int ty, float* dst) const;
+  /// Every cell of a level (float32 heights; f32 stores only), row-major, width x height, NaN =
+  /// nodata. Throws tc::Error "DIR: tile L/X/Y STATUS (rebuild ...)" for a damaged tile.
+  std::vector<float> readLevel(int level) const;
   /// The height of level-`level` cell (col, row) in metres (reads its tile); NaN for nodata, a
   /// damaged tile or a cell outside the level.
   float cellHeight(int level, int64_t col, int64_t row) const;

@@ -1,6 +1,8 @@
 // The CPU backend (render::CpuCaster, `render --backend cpu`) against the GL backend (the compute
-// shader, llvmpipe in CI), pixel by pixel, on the real stores: ETOPO5 (global, wrapping, cast
-// flat), SRTM3 (geographic, flat) and Olinda (UTM: flat or curved from --max-error). Both cast
+// shader, llvmpipe in CI), pixel by pixel, on the real stores: ETOPO5 (global, wrapping) and
+// SRTM3 (geographic), each flat and on the globe (with views from orbit, over both poles, across
+// the antimeridian and along a grazing horizon on ETOPO5), and Olinda (UTM: flat or curved from
+// --max-error). Both cast
 // from the same parameters (FrameParams.h); the tolerances are those of the GPU-vs-CPU tests:
 // hit masks >= 99.5 %, hit positions within a cell of the hit's level >= 99.5 %, levels and steps
 // equal >= 99 %, colours within 2/255 a channel >= 99 %. Also: what the CPU backend refuses, and
@@ -72,6 +74,22 @@ void compare(const render::Frame& gl, const render::Frame& cpu, Agreement& a) {
   }
 }
 
+// The globe's own views (docs/GLOBE.md's kinds), for a global store: latitude, longitude, altitude
+// above the ellipsoid (m), heading, pitch.
+struct GlobeShot {
+  const char* what;
+  geo::CameraPose pose;
+  double fovDeg = 50;
+};
+const GlobeShot kGlobeShots[] = {
+    {"the whole globe from 2.5 earth radii", {20, 10, 1.6e7, 0, -90, 0}},
+    {"over the north pole", {88.5, 30, 4.0e5, 180, -50, 0}},
+    {"over the south pole", {-87, -60, 6.0e5, 0, -60, 0}},
+    {"across the antimeridian, eastward, inside the box", {-17, 179.95, 3000, 90, -8, 0}},
+    {"across the antimeridian, westward, inside the box", {-17, -179.95, 3000, 270, -8, 0}},
+    {"a grazing horizon over the Himalaya", {28, 84, 9000, 80, -1, 0}, 30},
+};
+
 class CpuBackend : public test::GlSuite<::testing::TestWithParam<std::string>> {};
 
 }  // namespace
@@ -113,8 +131,27 @@ TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
   o.earth = render::EarthModel::Globe;  // a projected store: the curved frame always
   o.lod = render::LodMode::Exact;
   if (g.crs().kind != geo::CrsKind::Geographic) settings.push_back({"curved, exact", o});
+  // The same on the globe (a geographic store's default; it refines linear, not bicubic).
+  const bool geographic = g.crs().kind == geo::CrsKind::Geographic;
+  const size_t flatSettings = settings.size();
+  if (geographic) {
+    for (size_t k = 0; k < 3; ++k) {  // defaults; paper, none; pixel, linear, steps
+      auto [what, ro] = settings[k];
+      ro.earth = render::EarthModel::Globe;
+      settings.push_back({"globe, " + what, ro});
+    }
+    o = settings[0].second;
+    o.earth = render::EarthModel::Globe;
+    o.lod = render::LodMode::Exact;
+    o.maxErrorPx = 0.5;
+    o.mode = render::ViewMode::LOpt;
+    o.heightScale = 3;
+    settings.push_back({"globe, exact, 0.5 px, l_opt view, height x3", o});
+  }
   const int w = 96, h = 64;
-  for (const auto& [what, ro] : settings) {
+  for (size_t si = 0; si < settings.size(); ++si) {
+    const auto& [what, ro] = settings[si];
+    const bool onGlobe = si >= flatSettings;
     render::RayCaster gl(store, ro);
     render::CpuCaster cpu(store, ro, 2);
     Agreement a;
@@ -127,10 +164,17 @@ TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
                                  s.pitchDeg,
                                  0};
       const geo::Camera cam = geo::makeCamera(g, pose, s.fovDeg, w, h);
-      ASSERT_EQ(gl.frameModel(cam) == render::FrameModel::Globe ? render::FrameModel::Flat : gl.frameModel(cam),
-                cpu.frameModel(cam));
+      ASSERT_EQ(gl.frameModel(cam), cpu.frameModel(cam));
+      ASSERT_EQ(cpu.frameModel(cam) == render::FrameModel::Globe, onGlobe);
       compare(gl.render(cam), cpu.render(cam), a);
     }
+    if (onGlobe && g.wrapColumns() > 0)
+      for (const GlobeShot& s : kGlobeShots) {
+        SCOPED_TRACE(s.what);
+        const geo::Camera cam = geo::makeCamera(g, s.pose, s.fovDeg, w, h);
+        ASSERT_EQ(cpu.frameModel(cam), render::FrameModel::Globe);
+        compare(gl.render(cam), cpu.render(cam), a);
+      }
     SCOPED_TRACE(name + ", " + what);
     std::printf("%s, %s: masks %.3f %%, positions %.3f %%, levels %.3f %%, steps %.3f %%, colours %.3f %%\n",
                 name.c_str(), what.c_str(), 100.0 * double(a.maskAgree) / double(a.rays),
@@ -160,14 +204,14 @@ TEST(CpuBackendRefuses, WhatItCannotCastWithOneLine) {
   };
   render::RenderOptions ro;
   ro.earth = render::EarthModel::Globe;
-  EXPECT_NE(refusal(ro).find("--backend cpu: the globe is cast by the GL backend"), std::string::npos) << refusal(ro);
+  EXPECT_EQ(refusal(ro), "");  // the globe is cast
   ro = {};
   ro.mode = render::ViewMode::Textured;
   EXPECT_NE(refusal(ro).find("colour layers"), std::string::npos);
   ro = {};
   ro.traversal = render::Traversal::March;
   EXPECT_NE(refusal(ro).find("march"), std::string::npos);
-  EXPECT_EQ(refusal({}), "");  // earth auto: cast flat
+  EXPECT_EQ(refusal({}), "");  // earth auto: the globe
   try {
     render::CpuCaster c(store, {}, 1, 1024);
     ADD_FAILURE() << "a 1 KiB memory limit was not refused";
@@ -182,15 +226,17 @@ TEST(CpuBackendCli, RenderWritesTheCpuBackendsImage) {
   test::CmdResult r =
       test::runTerracast("render " + store + " --backend cpu --threads 2 --size 64x36 -o a.png", d.path());
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("earth flat"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("earth globe"), std::string::npos) << r.out;  // a geographic store's default
   EXPECT_NE(r.out.find("[CPU backend, 2 threads]"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::is_regular_file(d / "a.png"));
-  r = test::runTerracast("render " + store + " --backend cpu --earth globe --size 64x36 -o b.png", d.path());
+  r = test::runTerracast("render " + store + " --backend cpu --earth flat --size 64x36 -o b.png", d.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("earth flat"), std::string::npos) << r.out;
+  r = test::runTerracast("render " + store + " --backend cpu --earth globe --refine bicubic --size 64x36 -o c.png",
+                         d.path());
   EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.err.find("--backend cpu: the globe is cast by the GL backend; give --earth flat or auto"),
-            std::string::npos)
-      << r.err;
-  EXPECT_FALSE(std::filesystem::exists(d / "b.png"));
+  EXPECT_NE(r.err.find("--refine bicubic: the flat or curved frame only"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "c.png"));
   // A flight: each frame the CPU backend's still of that pose, byte for byte.
   std::ofstream(d / "f.csv") << "0,57.45,11.75,400,120,-12,0\n1,57.5,11.8,600,140,-20,0\n";
   r = test::runTerracast("render " + store + " --backend cpu --size 64x36 --flight f.csv --step 1 -o 'f_%d.png'",

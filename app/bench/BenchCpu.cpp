@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include "app/bench/BenchCommands.h"
@@ -34,17 +35,7 @@ double median(std::vector<double> v) {
 void writeHeights(const clipmap::Store& store, const std::string& path) {
   const clipmap::Manifest& m = store.manifest();
   const clipmap::LevelInfo& li = m.levels[0];
-  std::vector<float> level(size_t(li.width) * size_t(li.height), std::nanf(""));
-  std::vector<float> tile(size_t(m.tileW) * size_t(m.tileH));
-  for (int ty = 0; ty < li.tilesY; ++ty)
-    for (int tx = 0; tx < li.tilesX; ++tx) {
-      if (store.readTile(0, tx, ty, tile.data()) != clipmap::TileStatus::Ok)
-        throw Error(store.path() + ": tile 0/" + std::to_string(tx) + "/" + std::to_string(ty) + " unreadable");
-      for (int y = 0; y < m.tileH && int64_t(ty) * m.tileH + y < li.height; ++y)
-        for (int x = 0; x < m.tileW && int64_t(tx) * m.tileW + x < li.width; ++x)
-          level[size_t(int64_t(ty) * m.tileH + y) * size_t(li.width) + size_t(int64_t(tx) * m.tileW + x)] =
-              tile[size_t(y) * size_t(m.tileW) + size_t(x)];
-    }
+  const std::vector<float> level = store.readLevel(0);
   std::ofstream out(path, std::ios::binary);
   out << "P5\n" << li.width << " " << li.height << "\n65535\n";
   const double range = m.hMaxM > m.hMinM ? m.hMaxM - m.hMinM : 1;
@@ -144,15 +135,18 @@ int runBenchCpu(const cli::Args& a) {
               pose.pitchDeg, pose.rollDeg, render::accuracyText(ro).c_str(), 100 * hits / double(n), steps / double(n));
   std::printf("| backend | median cast ms (%d casts) |\n|---|---:|\n", repeats);
   std::printf("| cpu (%s) | %.2f |\n", cpu.describe().c_str(), median(cpuMs));
-  if (render::glAvailable()) {
-    render::EglContext ctx;
+  std::optional<render::EglContext> ctx;
+  try {
+    ctx.emplace();
+  } catch (const std::exception&) {
+    std::printf("| gl | no GL 4.5 device here |\n");
+  }
+  if (ctx) {
     render::RayCaster gl(store, ro);
     gl.render(cam);  // resident, and the first-use costs out of the timing
     std::vector<double> glMs;
     for (const auto& [gpuMs, wallMs] : gl.timeDispatches(cam, repeats)) glMs.push_back(wallMs);
-    std::printf("| gl (%s) | %.2f |\n", ctx.renderer().c_str(), median(glMs));
-  } else {
-    std::printf("| gl | no GL 4.5 device here |\n");
+    std::printf("| gl (%s) | %.2f |\n", ctx->renderer().c_str(), median(glMs));
   }
   std::fflush(stdout);
   return 0;

@@ -336,27 +336,8 @@ class Caster {
 }  // namespace
 
 HeightPyramid::HeightPyramid(const clipmap::Store& store) : m_(store.manifest()) {
-  const clipmap::Manifest& m = m_;
-  std::vector<float> tile(size_t(m.tileW) * size_t(m.tileH));
-  levels_.resize(size_t(m.levelCount()));
-  for (int l = 0; l < m.levelCount(); ++l) {
-    const clipmap::LevelInfo& li = m.levels[size_t(l)];
-    std::vector<float>& dst = levels_[size_t(l)];
-    dst.assign(size_t(li.width) * size_t(li.height), kNaNf);
-    for (int ty = 0; ty < li.tilesY; ++ty)
-      for (int tx = 0; tx < li.tilesX; ++tx) {
-        const clipmap::TileStatus st = store.readTile(l, tx, ty, tile.data());
-        if (st != clipmap::TileStatus::Ok)
-          throw fileError(store.path(), "tile " + std::to_string(l) + "/" + std::to_string(tx) + "/" +
-                                            std::to_string(ty) + ": " + toString(st));
-        // Copy the part inside the level grid; the rest of the tile is NaN padding.
-        const int64_t c0 = int64_t(tx) * m.tileW, r0 = int64_t(ty) * m.tileH;
-        const int64_t cols = std::min<int64_t>(m.tileW, li.width - c0);
-        const int64_t rows = std::min<int64_t>(m.tileH, li.height - r0);
-        for (int64_t r = 0; r < rows; ++r)
-          std::copy_n(tile.data() + r * m.tileW, cols, dst.data() + (r0 + r) * li.width + c0);
-      }
-  }
+  levels_.resize(size_t(m_.levelCount()));
+  for (int l = 0; l < m_.levelCount(); ++l) levels_[size_t(l)] = store.readLevel(l);
 }
 
 float HeightPyramid::at(int level, int64_t cx, int64_t cy) const {

@@ -6,10 +6,10 @@
 // streaming). For machines without a GL 4.5 device (servers, CI without Mesa) and as a fast path
 // where llvmpipe would be the GPU.
 //
-// What it casts: one store, the flat or curved frame (a geographic store is cast flat: the
-// globe is the GL backend's), the max-pyramid walk with every LOD rule and test, refinement
-// none, linear, bicubic or auto, the colour map and the level/steps views. What it refuses with
-// one line: the globe, --traversal march, colour layers (textured, split, l_tex).
+// What it casts: one store, the flat or curved frame and the globe (shaders/globe.glsl's wedge
+// walk, in double as there), the max-pyramid walk with every LOD rule and test, refinement
+// none, linear, bicubic (not on the globe, as on GL) or auto, the colour map and the level/steps
+// views. What it refuses with one line: --traversal march, colour layers (textured, split, l_tex).
 // The independent check of both backends stays app/reference (double, written separately).
 
 #include <memory>
@@ -37,7 +37,7 @@ class CpuCaster {
 
   /// Casts every pixel of cam: the same Frame as RayCaster::render (gpuMs 0, wallMs the cast).
   Frame render(const geo::Camera& cam);
-  /// The model a frame of cam is cast with: frameModel's, but Flat where that says Globe.
+  /// The model a frame of cam is cast with (render::frameModel's, as RayCaster's).
   FrameModel frameModel(const geo::Camera& cam) const;
   int threads() const { return threads_; }
   /// "CPU backend, N threads", where a GL backend names its renderer.
@@ -48,12 +48,11 @@ class CpuCaster {
   RenderOptions opt_;
   int threads_ = 1;
   std::vector<std::vector<float>> levels_;  ///< [level][row * width + col], metres, NaN = nodata
+  std::vector<double> globe_;  ///< globeBuffer (the globe: a geographic store, earth globe)
   std::unique_ptr<DisplayTransform> display_;
 };
 
-/// The options the CPU backend casts with: a geographic store's --earth auto is the flat frame
-/// (the globe is the GL backend's), so that its overview pose is the flat one too; no streaming
-/// (every level is in memory).
+/// The options the CPU backend casts with: no streaming (every level is in memory).
 RenderOptions cpuBackendOptions(RenderOptions ro, const geo::Georef& georef);
 
 /// --backend auto: whether a GL 4.5 context can be made here (EGL, any device, llvmpipe too).
