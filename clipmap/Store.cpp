@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <fcntl.h>
@@ -136,25 +137,33 @@ TileStatus Store::readTile(int level, int tx, int ty, float* dst) const {
   return TileStatus::Ok;
 }
 
-std::vector<float> Store::readLevel(int level) const {
+template <class T>
+std::vector<T> Store::readLevelAs(int level, T fill) const {
+  static_assert(sizeof(T) == 4, "a texel is 4 bytes (f32 or rgba8)");
   const LevelInfo& li = manifest_.levels.at(size_t(level));
   const int tw = manifest_.tileW, th = manifest_.tileH;
-  std::vector<float> out(size_t(li.width) * size_t(li.height), std::numeric_limits<float>::quiet_NaN());
+  std::vector<T> out(size_t(li.width) * size_t(li.height), fill);
   std::vector<float> tile(size_t(tw) * size_t(th));
   for (int ty = 0; ty < li.tilesY; ++ty)
     for (int tx = 0; tx < li.tilesX; ++tx) {
       const TileStatus st = readTile(level, tx, ty, tile.data());
       if (st != TileStatus::Ok)
         throw fileError(dir_, "tile " + std::to_string(level) + "/" + std::to_string(tx) + "/" + std::to_string(ty) +
-                                  " " + toString(st) + " (rebuild the store with terracast build)");
+                                  ": " + toString(st) + " (rebuild the store with terracast build)");
       // The part inside the level's grid; the rest of an edge tile is padding.
       const int64_t c0 = int64_t(tx) * tw, r0 = int64_t(ty) * th;
       const int64_t cols = std::min<int64_t>(tw, li.width - c0), rows = std::min<int64_t>(th, li.height - r0);
       for (int64_t r = 0; r < rows; ++r)
-        std::copy_n(tile.data() + r * tw, cols, out.data() + (r0 + r) * li.width + c0);
+        std::memcpy(out.data() + (r0 + r) * li.width + c0, tile.data() + r * tw, size_t(cols) * sizeof(T));
     }
   return out;
 }
+
+std::vector<float> Store::readLevel(int level) const {
+  return readLevelAs<float>(level, std::numeric_limits<float>::quiet_NaN());
+}
+
+std::vector<uint32_t> Store::readLevelRgba8(int level) const { return readLevelAs<uint32_t>(level, 0u); }
 
 float Store::cellHeight(int level, int64_t col, int64_t row) const {
   const Manifest& m = manifest_;

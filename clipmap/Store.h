@@ -36,8 +36,11 @@ class Store {
   /// Reads tile (tx, ty) of level into dst (tileW * tileH floats, row-major, NaN = nodata).
   TileStatus readTile(int level, int tx, int ty, float* dst) const;
   /// Every cell of a level (float32 heights; f32 stores only), row-major, width x height, NaN =
-  /// nodata. Throws tc::Error "DIR: tile L/X/Y STATUS (rebuild ...)" for a damaged tile.
+  /// nodata. Throws tc::Error "DIR: tile L/X/Y: STATUS (rebuild ...)" for a damaged tile.
   std::vector<float> readLevel(int level) const;
+  /// The same for a colour layer (rgba8-srgb texels): one uint32 a texel (its bytes R, G, B, A
+  /// in memory order), 0 (transparent) beyond the grid's last tile.
+  std::vector<uint32_t> readLevelRgba8(int level) const;
   /// The height of level-`level` cell (col, row) in metres (reads its tile); NaN for nodata, a
   /// damaged tile or a cell outside the level.
   float cellHeight(int level, int64_t col, int64_t row) const;
@@ -49,6 +52,8 @@ class Store {
 
  private:
   Store() = default;
+  template <class T>
+  std::vector<T> readLevelAs(int level, T fill) const;
   std::string dir_;
   Manifest manifest_;
   std::vector<int> fds_;

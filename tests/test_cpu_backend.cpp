@@ -2,7 +2,7 @@
 // shader, llvmpipe in CI), pixel by pixel, on the real stores: ETOPO5 (global, wrapping) and
 // SRTM3 (geographic), each flat and on the globe (with views from orbit, over both poles, across
 // the antimeridian and along a grazing horizon on ETOPO5), and Olinda (UTM: flat or curved from
-// --max-error). Both cast
+// --max-error); the colour layers draped (ETOPO5's Blue Marble, Olinda's Landsat). Both cast
 // from the same parameters (FrameParams.h); the tolerances are those of the GPU-vs-CPU tests:
 // hit masks >= 99.5 %, hit positions within a cell of the hit's level >= 99.5 %, levels and steps
 // equal >= 99 %, colours within 2/255 a channel >= 99 %. Also: what the CPU backend refuses, and
@@ -16,6 +16,7 @@
 #include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
+#include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
 #include "tests/GpuSupport.h"
 #include "tests/TestSupport.h"
@@ -131,6 +132,21 @@ TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
   o.earth = render::EarthModel::Globe;  // a projected store: the curved frame always
   o.lod = render::LodMode::Exact;
   if (g.crs().kind != geo::CrsKind::Geographic) settings.push_back({"curved, exact", o});
+  // The colour layers draped (ETOPO5's Blue Marble, wrapping; Olinda's Landsat), at half opacity
+  // over the colour map, and the l_tex view.
+  const std::vector<std::string> layers = clipmap::listColorLayers(store.path());
+  if (!layers.empty()) {
+    o = base;
+    o.mode = render::ViewMode::Textured;
+    settings.push_back({"textured", o});
+    o.mode = render::ViewMode::Split;
+    o.refine = render::RefineMode::Linear;
+    o.layers = render::parseLayers(layers[0] + ":0.5");
+    settings.push_back({"split, half opacity, linear", o});
+    o = base;
+    o.mode = render::ViewMode::LTex;
+    settings.push_back({"l_tex view", o});
+  }
   // The same on the globe (a geographic store's default; it refines linear, not bicubic).
   const bool geographic = g.crs().kind == geo::CrsKind::Geographic;
   const size_t flatSettings = settings.size();
@@ -147,6 +163,12 @@ TEST_P(CpuBackend, ImagesEqualTheGlBackendsWithinTheGpuVsCpuTolerances) {
     o.mode = render::ViewMode::LOpt;
     o.heightScale = 3;
     settings.push_back({"globe, exact, 0.5 px, l_opt view, height x3", o});
+    if (!layers.empty()) {
+      o = settings[0].second;
+      o.earth = render::EarthModel::Globe;
+      o.mode = render::ViewMode::Textured;
+      settings.push_back({"globe, textured", o});
+    }
   }
   const int w = 96, h = 64;
   for (size_t si = 0; si < settings.size(); ++si) {
@@ -206,8 +228,10 @@ TEST(CpuBackendRefuses, WhatItCannotCastWithOneLine) {
   ro.earth = render::EarthModel::Globe;
   EXPECT_EQ(refusal(ro), "");  // the globe is cast
   ro = {};
-  ro.mode = render::ViewMode::Textured;
-  EXPECT_NE(refusal(ro).find("colour layers"), std::string::npos);
+  ro.mode = render::ViewMode::Textured;  // SRTM3 has no colour layer: as the GL backend says
+  EXPECT_NE(refusal(ro).find("needs a colour layer, and this store has none"), std::string::npos) << refusal(ro);
+  ro.layers = render::parseLayers("nosuch");
+  EXPECT_NE(refusal(ro).find("--layers: 'nosuch' is not a colour layer of"), std::string::npos) << refusal(ro);
   ro = {};
   ro.traversal = render::Traversal::March;
   EXPECT_NE(refusal(ro).find("march"), std::string::npos);

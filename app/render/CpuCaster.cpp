@@ -5,6 +5,7 @@
 #include "app/render/CpuCaster.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -762,6 +763,65 @@ struct Kernel {
     return r;
   }
 
+  // --- colorlayer.glsl (every level in memory: no tile map, l_low 0) ------------------------
+
+  struct ColorLevels {
+    const std::vector<std::vector<uint32_t>>* texels = nullptr;  ///< [level][row * width + col], RGBA8 sRGB
+    std::vector<ivec2> size;                                     ///< per level
+  };
+  std::vector<ColorLevels> colors{};
+  const float* srgbLut = nullptr;  ///< sRGB byte -> linear (what an SRGB8_ALPHA8 texelFetch returns)
+
+  ivec2 colorWrapX(int k, int l, ivec2 c) const {
+    ivec2 n = colors[size_t(k)].size[size_t(l)];
+    if (u.color[k].wrap != 0) c.x = c.x - n.x * int(std::floor(float(c.x) / float(n.x)));
+    return c;
+  }
+
+  glm::vec4 colorTexel(int k, int l, ivec2 c) const {
+    c = colorWrapX(k, l, c);
+    const ivec2 n = colors[size_t(k)].size[size_t(l)];
+    if (outsideGrid(c, n)) return glm::vec4(0.0f);
+    const uint32_t t = (*colors[size_t(k)].texels)[size_t(l)][size_t(c.y) * size_t(n.x) + size_t(c.x)];
+    const auto* b = reinterpret_cast<const uint8_t*>(&t);
+    return glm::vec4(srgbLut[b[0]], srgbLut[b[1]], srgbLut[b[2]], float(b[3]) / 255.0f);
+  }
+
+  glm::vec4 colorBilinear(int k, int l, vec2 uv) const {
+    vec2 q = uv / float(1 << l) - 0.5f;
+    ivec2 i0 = ivec2(glm::floor(q));
+    vec2 f = q - vec2(i0);
+    glm::vec4 a = glm::mix(colorTexel(k, l, i0), colorTexel(k, l, i0 + ivec2(1, 0)), f.x);
+    glm::vec4 b = glm::mix(colorTexel(k, l, i0 + ivec2(0, 1)), colorTexel(k, l, i0 + ivec2(1, 1)), f.x);
+    return glm::mix(a, b, f.y);
+  }
+
+  glm::vec4 colorAt(int k, vec3 p, float t, float& lTex) const {
+    glm::vec4 m = u.color[k].affine;
+    vec2 uv = vec2(m.x * p.x + m.y, m.z * p.y + m.w);
+    float footprint = std::max(t * u.pixelAngle, 1e-6f);
+    int nLevels = u.color[k].pyramid.levels;
+    lTex = glm::clamp(std::log2(footprint / u.color[k].texelMetres), 0.0f, float(nLevels - 1));
+    int l0 = int(std::floor(lTex));
+    float f = lTex - float(l0);
+    int l1 = std::min(l0 + 1, nLevels - 1);
+    glm::vec4 c0 = colorBilinear(k, l0, uv);
+    return f > 0.0f && l1 != l0 ? glm::mix(c0, colorBilinear(k, l1, uv), f) : c0;
+  }
+
+  vec3 colorStack(vec3 base, vec3 p, float t, float& lTex) const {
+    lTex = -1.0f;
+    for (int k = 0; k < u.colorCount; ++k) {
+      float w = u.color[k].opacity;
+      if (w <= 0.0f) continue;
+      float lk;
+      glm::vec4 c = colorAt(k, p, t, lk);
+      base = glm::mix(base, vec3(c), glm::clamp(w * c.a, 0.0f, 1.0f));
+      lTex = lk;
+    }
+    return base;
+  }
+
   // --- colormap.glsl, shade.glsl ----------------------------------------------------------
 
   static vec3 srgbToLinear(vec3 c) {
@@ -818,7 +878,7 @@ struct Kernel {
     return h < -1e37f ? fallback : h;
   }
 
-  vec3 shadeHit(const Hit& h) const {
+  vec3 shadeHit(const Hit& h, ivec2 px) const {
     float hc = cellHeight(h.level, h.cell);
     float hw = neighbourHeight(h.level, h.cell - ivec2(1, 0), hc);
     float he = neighbourHeight(h.level, h.cell + ivec2(1, 0), hc);
@@ -836,9 +896,18 @@ struct Kernel {
     }
     vec3 n = glm::normalize(vec3(-grad, 1.0f));
     float lambert = std::max(glm::dot(n, u.sunDir), 0.0f);
-    vec3 albedo = u.mode == TC_MODE_L_LOW   ? levelColour(0)  // every level resident: l_low = 0
-                  : u.mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p + vec3(h.wrapCols, 0.0f, 0.0f)))
-                                            : colormap(hc / u.heightScale);
+    bool textured = u.colorCount > 0 && (u.mode == TC_MODE_TEXTURED || u.mode == TC_MODE_L_TEX ||
+                                         (u.mode == TC_MODE_SPLIT && px.x < u.imageSize.x / 2));
+    vec3 albedo;
+    if (textured) {
+      float lTex;
+      albedo = colorStack(colormap(hc / u.heightScale), h.p, h.t, lTex);
+      if (u.mode == TC_MODE_L_TEX) albedo = lTex < 0.0f ? vec3(0.5f) : levelColour(int(std::floor(lTex + 0.5f)));
+    } else {
+      albedo = u.mode == TC_MODE_L_LOW   ? levelColour(0)  // every level resident: l_low = 0
+               : u.mode == TC_MODE_L_OPT ? levelColour(lodOptimal(h.p + vec3(h.wrapCols, 0.0f, 0.0f)))
+                                         : colormap(hc / u.heightScale);
+    }
     return u.shade != 0 ? albedo * (u.ambient + (1.0f - u.ambient) * lambert) : albedo;
   }
 
@@ -872,7 +941,7 @@ struct Kernel {
       infoOut[1] = float(h.steps);
       infoOut[2] = 1.0f;
       infoOut[3] = float(h.lowFetches);
-      linear = u.mode == TC_MODE_STEPS ? stepsColour(h.steps) : shadeHit(h);
+      linear = u.mode == TC_MODE_STEPS ? stepsColour(h.steps) : shadeHit(h, px);
     } else {
       hitOut[0] = hitOut[1] = hitOut[2] = hitOut[3] = nan;
       infoOut[0] = nan;
@@ -894,10 +963,20 @@ CpuCaster::CpuCaster(const clipmap::Store& store, const RenderOptions& options, 
     throw Error("--backend cpu: " + what + " (give --backend gl where a GL 4.5 device is)");
   };
   if (opt_.traversal == Traversal::March) refuse("no --traversal march (bench sweep's baseline)");
-  if (opt_.mode == ViewMode::Textured || opt_.mode == ViewMode::Split || opt_.mode == ViewMode::LTex)
-    refuse("colour layers are not draped yet; give --mode colormap, l_opt, l_low or steps");
+  // The colour layers a draping mode reads, opened before anything is read (the memory check counts them).
+  if (needsColorLayer(opt_.mode)) {
+    layerChoices_ = drawnColorLayers(opt_, store.path());
+    for (const LayerChoice& c : layerChoices_) {
+      ColorLayer layer{std::make_unique<clipmap::Store>(openColorLayerStore(store.path(), c.name)), {}, {}};
+      layer.align = colorAlignment(m, layer.store->manifest());
+      colors_.push_back(std::move(layer));
+    }
+  }
   uint64_t bytes = 0;
   for (const clipmap::LevelInfo& li : m.levels) bytes += uint64_t(li.width) * uint64_t(li.height) * sizeof(float);
+  for (const ColorLayer& c : colors_)
+    for (const clipmap::LevelInfo& li : c.store->manifest().levels)
+      bytes += uint64_t(li.width) * uint64_t(li.height) * sizeof(uint32_t);
   if (bytes > maxBytes) {
     char b[160];
     std::snprintf(b, sizeof b, "%s: every level in memory takes %.1f GiB, more than the CPU backend's %.1f GiB",
@@ -907,6 +986,8 @@ CpuCaster::CpuCaster(const clipmap::Store& store, const RenderOptions& options, 
   threads_ = threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
   levels_.resize(m.levels.size());
   for (size_t l = 0; l < m.levels.size(); ++l) levels_[l] = store.readLevel(int(l));
+  for (ColorLayer& c : colors_)
+    for (int l = 0; l < c.store->manifest().levelCount(); ++l) c.levels.push_back(c.store->readLevelRgba8(l));
   if (opt_.earth == EarthModel::Globe && m.georef().crs().kind == geo::CrsKind::Geographic)
     globe_ = globeBuffer(m.georef());
   display_ = std::make_unique<DisplayTransform>(opt_.display, DisplayTransform::Use::Cpu);
@@ -939,7 +1020,35 @@ Frame CpuCaster::render(const geo::Camera& cam) {
   p.cmapModel = int(cm.model);
   p.cmapBelow = {cm.below[0], cm.below[1], cm.below[2]};
   p.cmapAbove = {cm.above[0], cm.above[1], cm.above[2]};
+  p.colorCount = int(colors_.size());
+  p.pixelAngle = pixelAngle(cam);
+  for (size_t i = 0; i < colors_.size(); ++i) {
+    p.color[i] = colorLayerParams(colors_[i].align, layerChoices_[i], cam);
+    const clipmap::Manifest& lm = colors_[i].store->manifest();
+    LayerParams& lp = p.color[i].pyramid;
+    lp.grid = {int(lm.width), int(lm.height)};
+    lp.tile = {lm.tileW, lm.tileH};
+    lp.levels = lm.levelCount();
+    lp.allResident = 1;
+    for (int l = 0; l < lm.levelCount(); ++l)
+      lp.level[l].size = {int(lm.levels[size_t(l)].width), int(lm.levels[size_t(l)].height)};
+  }
   Kernel k{p, levels_, {}, {}};
+  static const std::array<float, 256> kSrgb = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = double(i) / 255.0;
+      t[size_t(i)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  k.srgbLut = kSrgb.data();
+  for (const ColorLayer& c : colors_) {
+    Kernel::ColorLevels cl;
+    cl.texels = &c.levels;
+    for (const clipmap::LevelInfo& li : c.store->manifest().levels) cl.size.push_back({int(li.width), int(li.height)});
+    k.colors.push_back(std::move(cl));
+  }
   for (const clipmap::LevelInfo& li : m.levels) k.size.push_back({int(li.width), int(li.height)});
   if (p.globe != 0) {
     // globe.glsl's buffer: a, b, e^2 in its second header dvec4, the edges after; the camera per frame.

@@ -9,7 +9,8 @@
 // What it casts: one store, the flat or curved frame and the globe (shaders/globe.glsl's wedge
 // walk, in double as there), the max-pyramid walk with every LOD rule and test, refinement
 // none, linear, bicubic (not on the globe, as on GL) or auto, the colour map and the level/steps
-// views. What it refuses with one line: --traversal march, colour layers (textured, split, l_tex).
+// views, the colour layers (textured, split, l_tex: colorlayer.glsl's stack, every level in
+// memory). What it refuses with one line: --traversal march.
 // The independent check of both backends stays app/reference (double, written separately).
 
 #include <memory>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "app/render/DisplayTransform.h"
+#include "app/render/FrameParams.h"
 #include "app/render/GlobeFrame.h"
 #include "app/render/RayCaster.h"
 #include "app/render/RenderOptions.h"
@@ -49,6 +51,13 @@ class CpuCaster {
   int threads_ = 1;
   std::vector<std::vector<float>> levels_;  ///< [level][row * width + col], metres, NaN = nodata
   std::vector<double> globe_;  ///< globeBuffer (the globe: a geographic store, earth globe)
+  struct ColorLayer {
+    std::unique_ptr<clipmap::Store> store;
+    ColorAlignment align;
+    std::vector<std::vector<uint32_t>> levels;  ///< [level][row * width + col], RGBA8 sRGB
+  };
+  std::vector<LayerChoice> layerChoices_;  ///< the stack drawn (a draping mode), bottom first
+  std::vector<ColorLayer> colors_;
   std::unique_ptr<DisplayTransform> display_;
 };
 

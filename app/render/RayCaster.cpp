@@ -94,29 +94,16 @@ void RayCaster::ensureGlobe(EarthModel earth) {
 }
 
 void RayCaster::openColorLayers() {
-  layerChoices_ = resolveLayers(opt_, store_.path());
-  if (layerChoices_.empty())
-    throw Error(store_.path() + ": --mode " + toString(opt_.mode) +
-                " needs a colour layer, and this store has none (add one: terracast build --color IMG -o STORE)");
+  layerChoices_ = drawnColorLayers(opt_, store_.path());
   for (const LayerChoice& c : layerChoices_) openColorLayer(c.name);
 }
 
 void RayCaster::openColorLayer(const std::string& name) {
   const clipmap::Manifest& hm = store_.manifest();
-  const std::string dir = clipmap::colorLayerDir(store_.path(), name);
-  std::error_code ec;
-  if (std::filesystem::symlink_status(dir, ec).type() == std::filesystem::file_type::not_found)
-    throw Error(store_.path() + ": no colour layer '" + name + "'");
   ColorLayerGpu layer;
-  layer.store = std::make_unique<clipmap::Store>(clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb));
+  layer.store = std::make_unique<clipmap::Store>(openColorLayerStore(store_.path(), name));
   const clipmap::Manifest& cm = layer.store->manifest();
-  ColorAlignment& a = layer.align;
-  a.ax = hm.transform.dx / cm.transform.dx;
-  a.bx = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
-  a.ay = hm.transform.dy / cm.transform.dy;
-  a.by = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
-  a.wrapX = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
-  a.texelMetres = hm.georef().metresPerColumn() / a.ax;
+  layer.align = colorAlignment(hm, cm);
   layer.gpu = std::make_unique<GpuLayer>(*layer.store, texelFormatFor(cm.texel), opt_.uploadThreads);
   // Streaming renders give the layer active and clip areas; static ones keep all of it resident.
   if (opt_.streaming)

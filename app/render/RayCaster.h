@@ -14,6 +14,7 @@
 
 #include "app/render/DisplayTransform.h"
 #include "app/render/Footprint.h"
+#include "app/render/FrameParams.h"
 #include "app/render/GlObjects.h"
 #include "app/render/GlobeFrame.h"
 #include "app/render/GpuLayer.h"
@@ -126,11 +127,6 @@ class RayCaster {
  private:
   /// Where a colour layer lies on the heights (same CRS, aligned by world coordinates):
   /// colour texel = a * height cell + b, per axis.
-  struct ColorAlignment {
-    double ax = 1, bx = 0, ay = 1, by = 0;
-    bool wrapX = false;      ///< the layer spans 360 degrees of longitude
-    double texelMetres = 1;  ///< its level-0 texel, metres
-  };
   /// One colour layer of the stack: its own store, drawn through a GpuLayer like the heights.
   struct ColorLayerGpu {
     std::unique_ptr<clipmap::Store> store;

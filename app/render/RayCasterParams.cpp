@@ -3,12 +3,14 @@
 // camera, the options and the layers for every cast and uploaded only when its bytes changed.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <glm/geometric.hpp>
 
 #include "app/render/FrameParams.h"
 #include "app/render/RayCaster.h"
 #include "app/render/GlobeFrame.h"
+#include "clipmap/ColorLayer.h"
 #include "geo/Error.h"
 #include "layers/Colormap.h"
 
@@ -148,19 +150,51 @@ ShaderParams RayCaster::shaderParams(const geo::Camera& cam) const {
 
 void RayCaster::colorParams(const geo::Camera& cam, ShaderParams& p) const {
   p.colorCount = int32_t(colors_.size());
-  p.pixelAngle = float(2.0 * cam.tanHalfFovY() / double(cam.height));
-  // Relative to the camera's integer cell, in double on the host (as the heights).
-  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  p.pixelAngle = pixelAngle(cam);
   for (size_t k = 0; k < colors_.size(); ++k) {
-    const ColorAlignment& a = colors_[k].align;
-    ColorLayerParams& c = p.color[k];
-    colors_[k].gpu->fillParams(c.pyramid);
-    c.affine = {float(a.ax), float(a.ax * bx + a.bx), float(a.ay), float(a.ay * by + a.by)};
-    c.wrap = a.wrapX ? 1 : 0;
-    c.texelMetres = float(a.texelMetres);
-    const LayerChoice& choice = layerChoices_[k];
-    c.opacity = choice.visible ? float(std::clamp(choice.opacity, 0.0, 1.0)) : 0.0f;
+    p.color[k] = colorLayerParams(colors_[k].align, layerChoices_[k], cam);
+    colors_[k].gpu->fillParams(p.color[k].pyramid);
   }
 }
+
+ColorAlignment colorAlignment(const clipmap::Manifest& hm, const clipmap::Manifest& cm) {
+  ColorAlignment a;
+  a.ax = hm.transform.dx / cm.transform.dx;
+  a.bx = (hm.transform.x0 - cm.transform.x0) / cm.transform.dx;
+  a.ay = hm.transform.dy / cm.transform.dy;
+  a.by = (hm.transform.y0 - cm.transform.y0) / cm.transform.dy;
+  a.wrapX = cm.crs.kind == geo::CrsKind::Geographic && std::abs(double(cm.width) * cm.transform.dx - 360.0) < 1e-6;
+  a.texelMetres = hm.georef().metresPerColumn() / a.ax;
+  return a;
+}
+
+ColorLayerParams colorLayerParams(const ColorAlignment& a, const LayerChoice& choice, const geo::Camera& cam) {
+  ColorLayerParams c;
+  // Relative to the camera's integer cell, in double on the host (as the heights).
+  const double bx = std::floor(cam.posGrid.x), by = std::floor(cam.posGrid.y);
+  c.affine = {float(a.ax), float(a.ax * bx + a.bx), float(a.ay), float(a.ay * by + a.by)};
+  c.wrap = a.wrapX ? 1 : 0;
+  c.texelMetres = float(a.texelMetres);
+  c.opacity = choice.visible ? float(std::clamp(choice.opacity, 0.0, 1.0)) : 0.0f;
+  return c;
+}
+
+std::vector<LayerChoice> drawnColorLayers(const RenderOptions& opt, const std::string& storePath) {
+  std::vector<LayerChoice> layers = resolveLayers(opt, storePath);
+  if (layers.empty())
+    throw Error(storePath + ": --mode " + toString(opt.mode) +
+                " needs a colour layer, and this store has none (add one: terracast build --color IMG -o STORE)");
+  return layers;
+}
+
+clipmap::Store openColorLayerStore(const std::string& storePath, const std::string& name) {
+  const std::string dir = clipmap::colorLayerDir(storePath, name);
+  std::error_code ec;
+  if (std::filesystem::symlink_status(dir, ec).type() == std::filesystem::file_type::not_found)
+    throw Error(storePath + ": no colour layer '" + name + "'");
+  return clipmap::Store::open(dir, clipmap::Texel::Rgba8Srgb);
+}
+
+float pixelAngle(const geo::Camera& cam) { return float(2.0 * cam.tanHalfFovY() / double(cam.height)); }
 
 }  // namespace tc::render
