@@ -4,6 +4,7 @@
 #include <zstd.h>
 
 #include <cmath>
+#include <memory>
 #include <cstring>
 #include <limits>
 #include <algorithm>
@@ -13,8 +14,6 @@
 namespace tc::clipmap {
 
 namespace {
-// Level 9: a store is written once and read many times; decoding speed is the same at any level.
-constexpr int kZstdLevel = 9;
 /// The planes taken as differences: the two high ones (sign, exponent, high mantissa), which
 /// follow the terrain; the low mantissa bytes of real float heights are noise that differencing
 /// only spreads.
@@ -37,10 +36,18 @@ namespace {
 /// differences (smooth real-valued terrain).
 enum class Layout : char { Texels = 0, Planes = 1 };
 
-std::vector<char> zstdFrame(Layout layout, const char* data, size_t n) {
+/// The thread's compression context, kept: a fresh one a tile (ZSTD_compress) allocates and
+/// clears its tables every time.
+ZSTD_CCtx* cctx() {
+  thread_local std::unique_ptr<ZSTD_CCtx, size_t (*)(ZSTD_CCtx*)> c(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (!c) throw Error("zstd: cannot make a compression context (out of memory)");
+  return c.get();
+}
+
+std::vector<char> zstdFrame(Layout layout, const char* data, size_t n, int level) {
   std::vector<char> out(1 + ZSTD_compressBound(n));
   out[0] = char(layout);
-  const size_t r = ZSTD_compress(out.data() + 1, out.size() - 1, data, n, kZstdLevel);
+  const size_t r = ZSTD_compressCCtx(cctx(), out.data() + 1, out.size() - 1, data, n, level);
   if (ZSTD_isError(r)) throw Error(std::string("zstd cannot compress a tile: ") + ZSTD_getErrorName(r));
   out.resize(1 + r);
   return out;
@@ -50,8 +57,10 @@ constexpr unsigned kLercFloat = 6;  // Lerc_types.h DataType::dt_float
 
 std::vector<char> lercEncode(const float* texels, size_t n, int cols, int rows, double maxError) {
   if (cols <= 0 || rows <= 0 || size_t(cols) * size_t(rows) != n) throw Error("lerc: a tile's size is not cols x rows");
-  std::vector<float> data(texels, texels + n);
-  std::vector<unsigned char> valid(n);
+  thread_local std::vector<float> data;
+  thread_local std::vector<unsigned char> valid;
+  data.assign(texels, texels + n);
+  valid.resize(n);
   size_t nValid = 0;
   for (size_t i = 0; i < n; ++i) {
     valid[i] = std::isnan(data[i]) ? 0 : 1;
@@ -59,16 +68,22 @@ std::vector<char> lercEncode(const float* texels, size_t n, int cols, int rows, 
     nValid += valid[i];
   }
   const unsigned char* mask = nValid == n ? nullptr : valid.data();
-  unsigned int size = 0;
-  if (lerc_computeCompressedSize(data.data(), kLercFloat, 1, cols, rows, 1, mask ? 1 : 0, mask, maxError, &size) != 0)
-    throw Error("lerc cannot size a tile");
-  std::vector<char> out(size);
-  unsigned int written = 0;
-  if (lerc_encode(data.data(), kLercFloat, 1, cols, rows, 1, mask ? 1 : 0, mask, maxError,
-                  reinterpret_cast<unsigned char*>(out.data()), size, &written) != 0)
-    throw Error("lerc cannot compress a tile");
-  out.resize(written);
-  return out;
+  // Encoded once into room for the raw texels, the mask and LERC's headers (sizing first would
+  // encode twice); sized only in the rare case that this is too little.
+  unsigned int size = unsigned(std::min<size_t>(0xffffffffu, 4 * n + n / 8 + 4096)), written = 0;
+  thread_local std::vector<char> buf;
+  if (buf.size() < size) buf.resize(size);
+  auto encode = [&] {
+    return lerc_encode(data.data(), kLercFloat, 1, cols, rows, 1, mask ? 1 : 0, mask, maxError,
+                       reinterpret_cast<unsigned char*>(buf.data()), size, &written) == 0;
+  };
+  if (!encode()) {
+    if (lerc_computeCompressedSize(data.data(), kLercFloat, 1, cols, rows, 1, mask ? 1 : 0, mask, maxError, &size) != 0)
+      throw Error("lerc cannot size a tile");
+    if (buf.size() < size) buf.resize(size);
+    if (!encode()) throw Error("lerc cannot compress a tile");
+  }
+  return std::vector<char>(buf.begin(), buf.begin() + written);
 }
 
 bool lercDecode(const char* in, size_t n, float* out, size_t texels) {
@@ -90,25 +105,37 @@ bool lercDecode(const char* in, size_t n, float* out, size_t texels) {
   return true;
 }
 
+/// n texels as byte planes, most significant first, the high two as differences along the rows
+/// (as TIFF's floating point predictor, PREDICTOR=3, does for all): smooth terrain gives long
+/// runs of small differences.
+void toPlanes(const unsigned char* in, size_t n, std::vector<char>& planes) {
+  planes.resize(4 * n);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < 4; ++b) planes[b * n + i] = char(in[4 * i + 3 - b]);
+  for (size_t i = kDeltaBytes(n) - 1; i > 0; --i) planes[i] = char(planes[i] - planes[i - 1]);
+}
+
 }  // namespace
 
-std::vector<char> encodeTile(Codec c, const void* texels, size_t rawBytes, int cols, int rows, double maxError) {
+std::vector<char> encodeTile(Codec c, const void* texels, size_t rawBytes, int cols, int rows, double maxError,
+                             int zstdLevel) {
   const auto* in = static_cast<const unsigned char*>(texels);
   if (c == Codec::Raw) return std::vector<char>(in, in + rawBytes);
   if (c == Codec::Lerc) return lercEncode(static_cast<const float*>(texels), rawBytes / 4, cols, rows, maxError);
   const size_t n = rawBytes / 4;
-  // Byte planes, most significant first, the high two as differences along the rows (as TIFF's
-  // floating point predictor, PREDICTOR=3, does for all): smooth terrain gives long runs of
-  // small differences.
-  std::vector<char> planes(rawBytes);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t b = 0; b < 4; ++b) planes[b * n + i] = char(in[4 * i + 3 - b]);
-  for (size_t i = kDeltaBytes(n) - 1; i > 0; --i) planes[i] = char(planes[i] - planes[i - 1]);
-  // Both layouts, the smaller kept: each wins on some real data (ETOPO5: planes; the resampled
-  // Marble SRTM3 mosaic, whose floats repeat: the texels).
-  std::vector<char> a = zstdFrame(Layout::Planes, planes.data(), rawBytes);
-  std::vector<char> b = zstdFrame(Layout::Texels, reinterpret_cast<const char*>(in), rawBytes);
-  return b.size() < a.size() ? b : a;
+  // Which layout: each wins on some real data (ETOPO5: planes; the resampled Marble SRTM3
+  // mosaic, whose floats repeat: the texels). Both tried on the tile's first rows (an eighth) at
+  // zstd's fastest level, then the whole tile encoded once, in the smaller one's layout.
+  const size_t ns = std::min(n, std::max<size_t>(n / 8, 1024));
+  thread_local std::vector<char> planes, frame;
+  toPlanes(in, ns, planes);
+  frame.resize(ZSTD_compressBound(4 * ns));
+  const size_t sp = ZSTD_compressCCtx(cctx(), frame.data(), frame.size(), planes.data(), 4 * ns, 1);
+  const size_t st = ZSTD_compressCCtx(cctx(), frame.data(), frame.size(), in, 4 * ns, 1);
+  if (ZSTD_isError(sp) || ZSTD_isError(st)) throw Error("zstd cannot compress a tile");
+  if (st <= sp) return zstdFrame(Layout::Texels, reinterpret_cast<const char*>(in), rawBytes, zstdLevel);
+  toPlanes(in, n, planes);
+  return zstdFrame(Layout::Planes, planes.data(), rawBytes, zstdLevel);
 }
 
 bool decodeTile(Codec c, const char* in, size_t n, void* out, size_t rawBytes, std::vector<char>& scratch) {

@@ -22,10 +22,15 @@ std::optional<Codec> codecFromString(const std::string& s);
 
 /// The most bytes one encoded tile of `rawBytes` may take (what a manifest may claim).
 size_t maxEncodedBytes(size_t rawBytes);
+/// zstd's compression level when none is given (`--codec zstd[:LEVEL]`): the knee of size
+/// against build time on the real DEMs (docs/BENCHMARKS.md "Pyramid build against GDAL");
+/// decoding is as fast at any level.
+inline constexpr int kDefaultZstdLevel = 5;
 /// Encodes `rawBytes` (a multiple of 4) of texels. Throws tc::Error if the codec fails.
 /// lerc: `texels` are cols x rows floats (NaN = nodata), each decoded within maxError.
+/// zstd: at zstdLevel (1..19).
 std::vector<char> encodeTile(Codec c, const void* texels, size_t rawBytes, int cols = 0, int rows = 0,
-                             double maxError = 0);
+                             double maxError = 0, int zstdLevel = kDefaultZstdLevel);
 /// Decodes `n` bytes into exactly `rawBytes` at `out`; false for anything that does not decode
 /// to exactly that (a corrupt or truncated tile). Any thread; scratch is the caller's.
 bool decodeTile(Codec c, const char* in, size_t n, void* out, size_t rawBytes, std::vector<char>& scratch);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -86,7 +87,8 @@ void writeAll(int fd, const void* data, size_t bytes, off_t off, const std::stri
 /// rethrown to the builder's thread at the next submit() or at finish().
 class TileWriter {
  public:
-  TileWriter(int threads, size_t maxQueued, Codec codec = Codec::Raw) : max_(maxQueued), codec_(codec) {
+  TileWriter(int threads, size_t maxQueued, Codec codec, int zstdLevel)
+      : max_(maxQueued), codec_(codec), level_(zstdLevel) {
     for (int i = 0; i < threads; ++i) pool_.emplace_back([this] { work(); });
   }
   ~TileWriter() {
@@ -109,6 +111,19 @@ class TileWriter {
     jobs_.push_back({fd, off, std::move(texels), info, path, fileEnd, std::move(encoded)});
     lock.unlock();
     cv_.notify_one();
+  }
+  /// A tile buffer of n texels, recycled from a written tile where one is free (its contents
+  /// are stale: the caller writes every texel). Fresh 1 MiB buffers cost a page fault a page.
+  std::vector<float> buffer(size_t n) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!free_.empty()) {
+        std::vector<float> b = std::move(free_.back());
+        free_.pop_back();
+        if (b.size() == n) return b;
+      }
+    }
+    return std::vector<float>(n);
   }
   void finish() {
     std::unique_lock<std::mutex> lock(mu_);
@@ -145,7 +160,8 @@ class TileWriter {
         if (codec_ == Codec::Raw) {
           writeAll(j.fd, j.texels.data(), bytes, j.off, *j.path);
         } else {
-          const std::vector<char> enc = j.encoded.empty() ? encodeTile(codec_, j.texels.data(), bytes) : std::move(j.encoded);
+          const std::vector<char> enc = j.encoded.empty() ? encodeTile(codec_, j.texels.data(), bytes, 0, 0, 0, level_)
+                                                        : std::move(j.encoded);
           uint64_t at = 0;
           {
             std::lock_guard<std::mutex> lock(mu_);
@@ -163,15 +179,18 @@ class TileWriter {
         std::lock_guard<std::mutex> lock(mu_);
         --busy_;
         if (!err.empty() && error_.empty()) error_ = err;
+        if (free_.size() < max_ / 2) free_.push_back(std::move(j.texels));
       }
       space_.notify_all();
     }
   }
   size_t max_;
   Codec codec_;
+  int level_;
   std::mutex mu_;
   std::condition_variable cv_, space_;
   std::deque<Job> jobs_;
+  std::vector<std::vector<float>> free_;  ///< written tiles' buffers, for buffer()
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;
@@ -217,7 +236,9 @@ class Builder {
     }
     m_.codec = opt.codec;
     m_.codecMaxError = opt.codec == Codec::Lerc ? opt.maxError : 0;
-    writer_ = std::make_unique<TileWriter>(2, 32, opt.codec);
+    // Every core: with a codec the writers encode (zstd) as well as checksum and write.
+    const int cores = std::clamp(int(std::thread::hardware_concurrency()), 2, 64);
+    writer_ = std::make_unique<TileWriter>(cores, size_t(8 * cores), opt.codec, opt.zstdLevel);
   }
 
   BuildStats run() {
@@ -261,11 +282,14 @@ class Builder {
   /// the source (the largest error seen kept); a coarser level lifted by e before encoding, so
   /// that each decoded sample is at least the max of its decoded children (retried lifted a
   /// little more where float rounding left one below).
-  std::vector<char> lercTile(int l, std::vector<float>& tile) {
+  /// Thread-safe (each tile on its own): the level-0 error seen goes to `maxErr`.
+  std::vector<char> lercTile(int l, std::vector<float>& tile, double& maxErr) const {
     const size_t bytes = tile.size() * sizeof(float);
     const double e = opt_.maxError;
-    std::vector<float> in(tile.size()), out(tile.size());
-    std::vector<char> scratch;
+    thread_local std::vector<float> in, out;
+    thread_local std::vector<char> scratch;
+    in.resize(tile.size());
+    out.resize(tile.size());
     for (int attempt = 0; attempt < 4; ++attempt) {
       const double lift = l == 0 ? 0.0 : e * (1.0 + 0.25 * attempt) + 1e-4 * attempt;
       for (size_t i = 0; i < tile.size(); ++i) in[i] = std::isnan(tile[i]) ? tile[i] : float(double(tile[i]) + lift);
@@ -281,8 +305,8 @@ class Builder {
         bounds = bounds && out[i] >= tile[i];
       }
       if (l == 0 || bounds) {
-        if (l == 0) maxErrorM_ = std::max(maxErrorM_, err);
-        tile = out;
+        if (l == 0) maxErr = std::max(maxErr, err);
+        std::copy(out.begin(), out.end(), tile.begin());
         return enc;
       }
     }
@@ -294,48 +318,67 @@ class Builder {
     const int ty = lv.nextTileRow;
     const int64_t rows = lv.rowsInBand;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (int tx = 0; tx < lv.info.tilesX; ++tx) {
-      std::vector<float> tile(size_t(m_.tileW) * size_t(m_.tileH));
+    const int nx = lv.info.tilesX;
+    std::vector<std::vector<float>> tiles(static_cast<size_t>(nx));
+    for (int tx = 0; tx < nx; ++tx) {
+      std::vector<float>& tile = tiles[size_t(tx)] = writer_->buffer(size_t(m_.tileW) * size_t(m_.tileH));
       const int64_t col0 = int64_t(tx) * m_.tileW;
       const int64_t cols = std::min<int64_t>(m_.tileW, lv.info.width - col0);
-      float mn = std::numeric_limits<float>::infinity(), mx = -mn;
       for (int64_t r = 0; r < m_.tileH; ++r) {
         float* dst = tile.data() + r * m_.tileW;
         if (r < rows) {
-          const float* srcRow = lv.band.data() + r * lv.info.width + col0;
-          std::copy_n(srcRow, cols, dst);
-          for (int64_t c = 0; c < cols; ++c)
-            if (!std::isnan(dst[c])) {
-              mn = std::min(mn, dst[c]);
-              mx = std::max(mx, dst[c]);
-            }
+          std::copy_n(lv.band.data() + r * lv.info.width + col0, cols, dst);
           std::fill(dst + cols, dst + m_.tileW, nan);  // padding beyond the grid
         } else {
           std::fill(dst, dst + m_.tileW, nan);
         }
       }
-      std::vector<char> encoded;
-      if (m_.codec == Codec::Lerc) {
-        // Lossy: what readers will decode replaces the tile here and in the band, so the tile's
-        // range and the parent level come from it.
-        encoded = lercTile(l, tile);
-        mn = std::numeric_limits<float>::infinity();
-        mx = -mn;
-        for (int64_t r = 0; r < rows; ++r) {
-          const float* t = tile.data() + r * m_.tileW;
-          std::copy_n(t, cols, lv.band.data() + r * lv.info.width + col0);
-          for (int64_t c = 0; c < cols; ++c)
-            if (!std::isnan(t[c])) {
-              mn = std::min(mn, t[c]);
-              mx = std::max(mx, t[c]);
-            }
+    }
+    // Lossy: what readers will decode replaces each tile here and in the band, so the tiles'
+    // ranges and the parent level come from it. The band's tiles are encoded on every core.
+    std::vector<std::vector<char>> encoded(static_cast<size_t>(nx));
+    if (m_.codec == Codec::Lerc) {
+      std::atomic<int> next{0};
+      std::vector<double> errs(static_cast<size_t>(nx), 0.0);
+      std::mutex mu;
+      std::string failure;
+      auto work = [&] {
+        for (int tx; (tx = next.fetch_add(1)) < nx;) {
+          try {
+            encoded[size_t(tx)] = lercTile(l, tiles[size_t(tx)], errs[size_t(tx)]);
+          } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> lock(mu);
+            if (failure.empty()) failure = e.what();
+          }
         }
+      };
+      const int threads = std::min(nx, std::clamp(int(std::thread::hardware_concurrency()), 1, 64));
+      std::vector<std::thread> pool;
+      for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
+      if (!failure.empty()) throw Error(failure);
+      for (double e : errs) maxErrorM_ = std::max(maxErrorM_, e);
+    }
+    for (int tx = 0; tx < nx; ++tx) {
+      std::vector<float>& tile = tiles[size_t(tx)];
+      const int64_t col0 = int64_t(tx) * m_.tileW;
+      const int64_t cols = std::min<int64_t>(m_.tileW, lv.info.width - col0);
+      float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+      for (int64_t r = 0; r < rows; ++r) {
+        const float* t = tile.data() + r * m_.tileW;
+        if (m_.codec == Codec::Lerc) std::copy_n(t, cols, lv.band.data() + r * lv.info.width + col0);
+        for (int64_t c = 0; c < cols; ++c)
+          if (!std::isnan(t[c])) {
+            mn = std::min(mn, t[c]);
+            mx = std::max(mx, t[c]);
+          }
       }
       TileInfo& ti = m_.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
       ti.minM = mn <= mx ? mn : nan;
       ti.maxM = mn <= mx ? mx : nan;
       const off_t off = off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * m_.tileBytes());
-      writer_->submit(lv.fd.get(), off, std::move(tile), &ti, &lv.path, &lv.fileEnd, std::move(encoded));
+      writer_->submit(lv.fd.get(), off, std::move(tile), &ti, &lv.path, &lv.fileEnd, std::move(encoded[size_t(tx)]));
     }
     if (size_t(l) + 1 < levels_.size()) {
       Level& up = levels_[size_t(l) + 1];

@@ -26,6 +26,7 @@ struct BuildOptions {
   /// levels are the max of their decoded children lifted by up to 2x this, so every level still
   /// bounds the levels below it (the max-pyramid walk stays conservative).
   double maxError = 0;
+  int zstdLevel = kDefaultZstdLevel;  ///< zstd: its compression level, 1..19
   bool force = false;  ///< replace an existing store at the destination
   /// What the heights are measured from (`--vertical`); unset: what the source says.
   std::optional<geo::HeightDatum> heightDatum;

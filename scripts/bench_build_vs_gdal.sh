@@ -27,8 +27,8 @@ measure() {
 # The GDAL way as one program (so that time measures both steps): gdal.sh OVR_CO OVR_ERR CO...
 cat > "$T/gdal.sh" <<'SH'
 set -e
-src=$1 dst=$2 ovr=$3 err=$4
-shift 4
+src=$1 dst=$2 ovr=$3 err=$4 lvl=$5
+shift 5
 rm -f "$dst"
 gdal_translate -q -of GTiff -ot Float32 -co TILED=YES -co BLOCKXSIZE=512 -co BLOCKYSIZE=512 -co BIGTIFF=IF_SAFER \
   -co NUM_THREADS=ALL_CPUS "$@" "$src" "$dst"
@@ -36,21 +36,25 @@ cfg=(--config GDAL_NUM_THREADS ALL_CPUS --config GDAL_TIFF_OVR_BLOCKSIZE 512)
 [ -n "$ovr" ] && cfg+=(--config COMPRESS_OVERVIEW "$ovr")
 [ -n "$err" ] && cfg+=(--config MAX_Z_ERROR_OVERVIEW "$err")
 [ "$ovr" = ZSTD ] && cfg+=(--config PREDICTOR_OVERVIEW 3)
+[ -n "$lvl" ] && cfg+=(--config ZSTD_LEVEL_OVERVIEW "$lvl")
 gdaladdo -q -r average "${cfg[@]}" "$dst"
 SH
-codecs="raw zstd lerc"
+codecs="raw zstd:5 zstd:9 lerc:0.01"
 for r in $(seq "$ROUNDS"); do
   for c in $codecs; do
+    # The same codec and setting on both sides (GDAL's ZSTD_LEVEL default is 9, terracast's 5).
     case $c in
-      raw) tcc=raw gco=(-co COMPRESS=NONE) ovr="" err="" ;;
-      zstd) tcc=zstd gco=(-co COMPRESS=ZSTD -co PREDICTOR=3) ovr=ZSTD err="" ;;
-      lerc) tcc=lerc:0.01 gco=(-co COMPRESS=LERC -co MAX_Z_ERROR=0.01) ovr=LERC err=0.01 ;;
+      raw) gco=(-co COMPRESS=NONE) ovr="" err="" lvl="" ;;
+      zstd:*) gco=(-co COMPRESS=ZSTD -co PREDICTOR=3 -co ZSTD_LEVEL="${c#zstd:}") ovr=ZSTD err="" lvl="${c#zstd:}" ;;
+      lerc:*) gco=(-co COMPRESS=LERC -co MAX_Z_ERROR="${c#lerc:}") ovr=LERC err="${c#lerc:}" lvl="" ;;
     esac
+    tcc=$c
+    n=${c//[:.]/_}
     rm -rf "$T/s.tcs"
-    measure "tc_$c" "$TC" build "$SRC" --codec "$tcc" -o "$T/s.tcs" --quiet
-    du -sb "$T/s.tcs" | cut -f1 > "$T/tc_${c}_bytes.txt"
-    measure "gdal_$c" bash "$T/gdal.sh" "$SRC" "$T/g.tif" "$ovr" "$err" "${gco[@]}"
-    stat -c %s "$T/g.tif" > "$T/gdal_${c}_bytes.txt"
+    measure "tc_$n" "$TC" build "$SRC" --codec "$tcc" -o "$T/s.tcs" --quiet
+    du -sb "$T/s.tcs" | cut -f1 > "$T/tc_${n}_bytes.txt"
+    measure "gdal_$n" bash "$T/gdal.sh" "$SRC" "$T/g.tif" "$ovr" "$err" "$lvl" "${gco[@]}"
+    stat -c %s "$T/g.tif" > "$T/gdal_${n}_bytes.txt"
   done
 done
 levels=$(awk '/^levels/ {print $2}' "$T/s.tcs/manifest.txt" 2>/dev/null || echo '?')
@@ -60,11 +64,12 @@ echo "| codec | terracast s | GDAL s | GDAL / terracast | terracast peak RSS MiB
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 med() { sort -n | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 for c in $codecs; do
-  tw=$(awk '{print $1}' "$T/tc_$c.txt" | med) gw=$(awk '{print $1}' "$T/gdal_$c.txt" | med)
+  n=${c//[:.]/_}
+  tw=$(awk '{print $1}' "$T/tc_$n.txt" | med) gw=$(awk '{print $1}' "$T/gdal_$n.txt" | med)
   # Peaks: the largest of the rounds (GDAL's: the larger of its two programs).
-  tr=$(awk '{print $2}' "$T/tc_$c.txt" | sort -n | tail -1) gr=$(awk '{print $2}' "$T/gdal_$c.txt" | sort -n | tail -1)
-  tp=$(awk '{print $3}' "$T/tc_$c.txt" | med) gp=$(awk '{print $3}' "$T/gdal_$c.txt" | med)
-  tb=$(cat "$T/tc_${c}_bytes.txt") gb=$(cat "$T/gdal_${c}_bytes.txt")
+  tr=$(awk '{print $2}' "$T/tc_$n.txt" | sort -n | tail -1) gr=$(awk '{print $2}' "$T/gdal_$n.txt" | sort -n | tail -1)
+  tp=$(awk '{print $3}' "$T/tc_$n.txt" | med) gp=$(awk '{print $3}' "$T/gdal_$n.txt" | med)
+  tb=$(cat "$T/tc_${n}_bytes.txt") gb=$(cat "$T/gdal_${n}_bytes.txt")
   awk -v c="$c" -v tw="$tw" -v gw="$gw" -v tr="$tr" -v gr="$gr" -v tp="$tp" -v gp="$gp" -v tb="$tb" -v gb="$gb" 'BEGIN {
     printf "| %s | %.2f | %.2f | %.2fx | %d | %d | %d | %d | %.0f | %.0f |\n", c, tw, gw, gw / tw, tr / 1024, gr / 1024, tp, gp, tb / 1048576, gb / 1048576 }'
 done

@@ -9,7 +9,7 @@ PKGS=(
   libgeographiclib-dev libglfw3-dev libglm-dev
   libopenimageio-dev libopencolorio-dev libepoxy-dev
   libegl-dev libegl1-mesa-dev libgl1-mesa-dri libgles-dev
-  libgdal-dev gdal-bin libproj-dev proj-data libzstd-dev liblerc-dev
+  libgdal-dev gdal-bin libproj-dev proj-data libzstd-dev liblerc-dev zlib1g-dev
   libgtest-dev googletest
   libimgui-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth time file

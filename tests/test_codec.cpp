@@ -24,12 +24,14 @@ namespace fs = std::filesystem;
 namespace tc {
 namespace {
 
-clipmap::Store build(const std::string& src, const std::string& dir, clipmap::Codec codec, clipmap::BuildStats* st = nullptr,
-                     double maxError = 0) {
+clipmap::Store build(const std::string& src, const std::string& dir, clipmap::Codec codec,
+                     clipmap::BuildStats* st = nullptr, double maxError = 0,
+                     int zstdLevel = clipmap::kDefaultZstdLevel) {
   clipmap::BuildOptions bo;
   bo.tileSize = 256;
   bo.codec = codec;
   bo.maxError = maxError;
+  bo.zstdLevel = zstdLevel;
   const clipmap::BuildStats s = clipmap::buildStore(*layers::openGdalSource(src), dir, bo);
   if (st) *st = s;
   return clipmap::Store::open(dir);
@@ -37,35 +39,58 @@ clipmap::Store build(const std::string& src, const std::string& dir, clipmap::Co
 
 TEST(Codec, ZstdTilesDecodeBitIdenticalToRawAndAreSmaller) {
   test::TempDir tmp;
-  for (const char* name : {"etopo5.tif", "N57E011.hgt"}) {
-    SCOPED_TRACE(name);
-    const std::string src = test::dataDir() + "/" + name;
-    clipmap::BuildStats sr, sz;
-    const clipmap::Store raw = build(src, tmp / "raw.tcs", clipmap::Codec::Raw, &sr);
-    const clipmap::Store z = build(src, tmp / "zstd.tcs", clipmap::Codec::Zstd, &sz);
-    ASSERT_EQ(z.manifest().codec, clipmap::Codec::Zstd);
-    const clipmap::Manifest& m = raw.manifest();
-    std::vector<float> a(m.tileBytes() / 4), b(m.tileBytes() / 4);
-    int tiles = 0;
-    for (int l = 0; l < m.levelCount(); ++l)
-      for (int ty = 0; ty < m.levels[size_t(l)].tilesY; ++ty)
-        for (int tx = 0; tx < m.levels[size_t(l)].tilesX; ++tx) {
-          ASSERT_EQ(raw.readTile(l, tx, ty, a.data()), clipmap::TileStatus::Ok);
-          ASSERT_EQ(z.readTile(l, tx, ty, b.data()), clipmap::TileStatus::Ok);
-          ASSERT_EQ(0, std::memcmp(a.data(), b.data(), m.tileBytes())) << l << " " << tx << " " << ty;  // NaNs too
-          EXPECT_EQ(m.tile(l, tx, ty).crc, z.manifest().tile(l, tx, ty).crc);
-          ++tiles;
-        }
-    EXPECT_GT(tiles, 4);
-    std::printf("%s: %d tiles, raw %.2f MiB, zstd %.2f MiB (%.2fx), source %.2f MiB\n", name, tiles,
-                double(sr.bytes) / 1048576, double(sz.bytes) / 1048576, double(sr.bytes) / double(sz.bytes),
-                double(fs::file_size(src)) / 1048576);
-    EXPECT_EQ(sz.bytes, z.bytesOnDisk());
-    EXPECT_LT(double(sz.bytes), 0.5 * double(sr.bytes));
-    EXPECT_LT(double(sz.bytes), 1.5 * double(fs::file_size(src))) << "the issue's target: at most 1.5x the source";
-    fs::remove_all(tmp / "raw.tcs");
-    fs::remove_all(tmp / "zstd.tcs");
+  for (const char* name : {"etopo5.tif", "N57E011.hgt"})
+    for (int level : {1, clipmap::kDefaultZstdLevel, 19}) {  // zstd's fastest, the default, its smallest
+      static uint64_t bytesAtLevel1 = 0;
+      SCOPED_TRACE(std::string(name) + " at zstd level " + std::to_string(level));
+      const std::string src = test::dataDir() + "/" + name;
+      clipmap::BuildStats sr, sz;
+      const clipmap::Store raw = build(src, tmp / "raw.tcs", clipmap::Codec::Raw, &sr);
+      const clipmap::Store z = build(src, tmp / "zstd.tcs", clipmap::Codec::Zstd, &sz, 0, level);
+      ASSERT_EQ(z.manifest().codec, clipmap::Codec::Zstd);
+      const clipmap::Manifest& m = raw.manifest();
+      std::vector<float> a(m.tileBytes() / 4), b(m.tileBytes() / 4);
+      int tiles = 0;
+      for (int l = 0; l < m.levelCount(); ++l)
+        for (int ty = 0; ty < m.levels[size_t(l)].tilesY; ++ty)
+          for (int tx = 0; tx < m.levels[size_t(l)].tilesX; ++tx) {
+            ASSERT_EQ(raw.readTile(l, tx, ty, a.data()), clipmap::TileStatus::Ok);
+            ASSERT_EQ(z.readTile(l, tx, ty, b.data()), clipmap::TileStatus::Ok);
+            ASSERT_EQ(0, std::memcmp(a.data(), b.data(), m.tileBytes())) << l << " " << tx << " " << ty;  // NaNs too
+            EXPECT_EQ(m.tile(l, tx, ty).crc, z.manifest().tile(l, tx, ty).crc);
+            ++tiles;
+          }
+      EXPECT_GT(tiles, 4);
+      std::printf("%s: %d tiles, raw %.2f MiB, zstd level %d %.2f MiB (%.2fx), source %.2f MiB\n", name, tiles,
+                  double(sr.bytes) / 1048576, level, double(sz.bytes) / 1048576, double(sr.bytes) / double(sz.bytes),
+                  double(fs::file_size(src)) / 1048576);
+      EXPECT_EQ(sz.bytes, z.bytesOnDisk());
+      EXPECT_LT(double(sz.bytes), 0.5 * double(sr.bytes));
+      EXPECT_LT(double(sz.bytes), 1.5 * double(fs::file_size(src))) << "the issue's target: at most 1.5x the source";
+      if (level == 1) bytesAtLevel1 = sz.bytes;
+      if (level == 19) {
+        EXPECT_LT(sz.bytes, bytesAtLevel1) << "a higher level is smaller";
+      }
+      fs::remove_all(tmp / "raw.tcs");
+      fs::remove_all(tmp / "zstd.tcs");
+    }
+}
+
+TEST(Codec, TheZstdLevelOnTheCommandLine) {
+  test::TempDir tmp;
+  const std::string src = "'" + test::dataDir() + "/N57E011.hgt'";
+  test::CmdResult r = test::runTerracast("build " + src + " --codec zstd:19 -o a.tcs --quiet", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(clipmap::Store::open(tmp / "a.tcs").manifest().codec, clipmap::Codec::Zstd);
+  for (const char* bad : {"zstd:0", "zstd:20", "zstd:2.5", "zstd:", "zstd:x"}) {
+    r = test::runTerracast("build " + src + " --codec " + bad + " -o b.tcs --quiet", tmp.path());
+    EXPECT_EQ(r.rc, 1) << bad;
+    EXPECT_NE(r.err.find("LEVEL is zstd's compression level, 1..19 (default 5)"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "b.tcs")) << bad;
   }
+  r = test::runTerracast("build " + src + " --codec raw:3 -o b.tcs --quiet", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("raw takes no parameter"), std::string::npos) << r.err;
 }
 
 TEST(Codec, ACorruptOrTruncatedEncodedTileIsCaught) {
@@ -119,7 +144,8 @@ TEST(Codec, ACorruptOrTruncatedEncodedTileIsCaught) {
     const std::vector<char> e = clipmap::encodeTile(clipmap::Codec::Zstd, texels->data(), texels->size() * 4);
     layouts.push_back(e[0]);
     std::vector<float> back(texels->size());
-    ASSERT_TRUE(clipmap::decodeTile(clipmap::Codec::Zstd, e.data(), e.size(), back.data(), texels->size() * 4, scratch));
+    ASSERT_TRUE(
+        clipmap::decodeTile(clipmap::Codec::Zstd, e.data(), e.size(), back.data(), texels->size() * 4, scratch));
     EXPECT_EQ(back, *texels);
   }
   EXPECT_NE(layouts[0], layouts[1]) << "the two tiles take the two layouts";
@@ -147,7 +173,8 @@ TEST(Codec, TheManifestRecordsAreChecked) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error("codec zstd", "codec lzma").find("unknown codec 'lzma' (raw, zstd or lerc MAXERR)"), std::string::npos);
+  EXPECT_NE(error("codec zstd", "codec lzma").find("unknown codec 'lzma' (raw, zstd or lerc MAXERR)"),
+            std::string::npos);
   EXPECT_NE(error("codec zstd", "codec lerc").find("m.txt: line"), std::string::npos) << "lerc without its max error";
   EXPECT_NE(error("codec zstd", "codec lerc -1").find("lerc max error '-1'"), std::string::npos);
   // A length beyond what any tile can encode to.
@@ -201,8 +228,9 @@ TEST(Codec, LercLossyStaysWithinItsErrorAndEveryLevelBoundsTheOnesBelow) {
   // 2 x 0.1 m above it, each tile's recorded range its decoded range.
   test::TempDir tmp;
   const std::string in = tmp / "marble_crop.tif";
-  ASSERT_EQ(std::system(("gdal_translate -q -srcwin 4000 1500 700 500 '" + test::dataDir() + "/marble_srtm3.tif' '" +
-                         in + "'").c_str()),
+  ASSERT_EQ(std::system(
+                ("gdal_translate -q -srcwin 4000 1500 700 500 '" + test::dataDir() + "/marble_srtm3.tif' '" + in + "'")
+                    .c_str()),
             0);
   const double e = 0.1;
   clipmap::BuildStats sr, sl;

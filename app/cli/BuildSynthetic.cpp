@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -27,9 +28,10 @@ const std::vector<OptionDecl>& buildHeightOptions() {
   static const std::vector<OptionDecl> options = {
       {"-o", "STORE", "", "", "the store to write (a directory, built atomically)"},
       {"--tile-size", "N", "samples", "512", "tile side"},
-      {"--codec", "raw|zstd|lerc[:MAXERR]", "", "raw",
-       "each tile as raw float32, zstd-compressed (lossless), or LERC within MAXERR metres of the source (default "
-       "0.01; 0: lossless) (docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
+      {"--codec", "raw|zstd[:LEVEL]|lerc[:MAXERR]", "", "raw",
+       "each tile as raw float32, zstd-compressed (lossless; LEVEL 1..19, default 5: higher is smaller and slower "
+       "to build, as fast to read), or LERC within MAXERR metres of the source (default 0.01; 0: lossless) "
+       "(docs/STORE.md \"Codecs\"; decoded by the loader's workers)"},
       {"--vertical", "geoid|ellipsoid", "", "",
        "what the heights are measured from (default: what the file's CRS says: a 3D CRS such as EPSG:4979 the "
        "ellipsoid, else the geoid)"},
@@ -58,7 +60,7 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
   if (const auto c = a.get("--codec")) {
     const size_t colon = c->find(':');
     const std::optional<clipmap::Codec> codec = clipmap::codecFromString(c->substr(0, colon));
-    if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw, zstd or lerc[:MAXERR])");
+    if (!codec) throw Error("--codec: '" + printable(*c) + "' is not a codec (raw, zstd[:LEVEL] or lerc[:MAXERR])");
     bo.codec = *codec;
     if (*codec == clipmap::Codec::Lerc) {
       bo.maxError = 0.01;
@@ -69,8 +71,17 @@ clipmap::BuildStats buildHeights(layers::RasterSource& source, const Args& a,
           throw Error("--codec: '" + printable(*c) + "': MAXERR is metres, 0..1000 (0: lossless)");
         bo.maxError = e;
       }
+    } else if (*codec == clipmap::Codec::Zstd) {
+      if (colon != std::string::npos) {
+        const std::optional<double> v = geo::parseFinite(c->substr(colon + 1));
+        const double level = v.value_or(0);
+        if (!(level >= 1 && level <= 19) || level != std::floor(level))
+          throw Error("--codec: '" + printable(*c) + "': LEVEL is zstd's compression level, 1..19 (default " +
+                      std::to_string(clipmap::kDefaultZstdLevel) + ")");
+        bo.zstdLevel = int(level);
+      }
     } else if (colon != std::string::npos) {
-      throw Error("--codec: '" + printable(*c) + "': only lerc takes a MAXERR");
+      throw Error("--codec: '" + printable(*c) + "': raw takes no parameter (zstd:LEVEL, lerc:MAXERR)");
     }
   }
   if (const auto v = a.get("--vertical")) {
