@@ -6,6 +6,8 @@
 # two interleaved ROUNDS times. Prints wall seconds (median), peak RSS, CPU use and bytes on disk,
 # and GDAL / terracast as a ratio.
 #   scripts/bench_build_vs_gdal.sh [SRC] [ROUNDS]   (defaults: data/marble_srtm3.tif, 3)
+#   BASE=/path/to/older/terracast scripts/bench_build_vs_gdal.sh   also times an older build in the
+#   same rounds (an A/B: its --codec zstd is level 9, lerc:0.01 as given).
 # Needs scripts/fetch_data.sh and a build (build/app/terracast). Works in a temporary directory.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -54,14 +56,21 @@ for r in $(seq "$ROUNDS"); do
     measure "tc_$n" "$TC" build "$SRC" --codec "$tcc" -o "$T/s.tcs" --quiet
     du -sb "$T/s.tcs" | cut -f1 > "$T/tc_${n}_bytes.txt"
     measure "gdal_$n" bash "$T/gdal.sh" "$SRC" "$T/g.tif" "$ovr" "$err" "$lvl" "${gco[@]}"
+    if [ -n "${BASE:-}" ]; then
+      bc=$c
+      [[ $c == zstd:* ]] && bc=zstd
+      rm -rf "$T/b.tcs"
+      measure "base_$n" "$BASE" build "$SRC" --codec "$bc" -o "$T/b.tcs" --quiet
+      rm -rf "$T/b.tcs"
+    fi
     stat -c %s "$T/g.tif" > "$T/gdal_${n}_bytes.txt"
   done
 done
 levels=$(awk '/^levels/ {print $2}' "$T/s.tcs/manifest.txt" 2>/dev/null || echo '?')
 echo "terracast: $levels levels of 512^2 tiles (max pyramid); GDAL: gdal_translate + gdaladdo -r average (overviews to one block)"
 echo
-echo "| codec | terracast s | GDAL s | GDAL / terracast | terracast peak RSS MiB | GDAL peak RSS MiB | terracast CPU % | GDAL CPU % | terracast MiB | GDAL MiB |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| codec | terracast s | GDAL s | GDAL / terracast | terracast peak RSS MiB | GDAL peak RSS MiB | terracast CPU % | GDAL CPU % | terracast MiB | GDAL MiB |${BASE:+ base s | base / terracast |}"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|${BASE:+---:|---:|}"
 med() { sort -n | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 for c in $codecs; do
   n=${c//[:.]/_}
@@ -70,6 +79,10 @@ for c in $codecs; do
   tr=$(awk '{print $2}' "$T/tc_$n.txt" | sort -n | tail -1) gr=$(awk '{print $2}' "$T/gdal_$n.txt" | sort -n | tail -1)
   tp=$(awk '{print $3}' "$T/tc_$n.txt" | med) gp=$(awk '{print $3}' "$T/gdal_$n.txt" | med)
   tb=$(cat "$T/tc_${n}_bytes.txt") gb=$(cat "$T/gdal_${n}_bytes.txt")
-  awk -v c="$c" -v tw="$tw" -v gw="$gw" -v tr="$tr" -v gr="$gr" -v tp="$tp" -v gp="$gp" -v tb="$tb" -v gb="$gb" 'BEGIN {
-    printf "| %s | %.2f | %.2f | %.2fx | %d | %d | %d | %d | %.0f | %.0f |\n", c, tw, gw, gw / tw, tr / 1024, gr / 1024, tp, gp, tb / 1048576, gb / 1048576 }'
+  bw=""
+  [ -n "${BASE:-}" ] && bw=$(awk '{print $1}' "$T/base_$n.txt" | med)
+  awk -v c="$c" -v tw="$tw" -v gw="$gw" -v tr="$tr" -v gr="$gr" -v tp="$tp" -v gp="$gp" -v tb="$tb" -v gb="$gb" -v bw="$bw" 'BEGIN {
+    printf "| %s | %.2f | %.2f | %.2fx | %d | %d | %d | %d | %.0f | %.0f |", c, tw, gw, gw / tw, tr / 1024, gr / 1024, tp, gp, tb / 1048576, gb / 1048576
+    if (bw != "") printf " %.2f | %.2fx |", bw, bw / tw
+    printf "\n" }'
 done
