@@ -8,6 +8,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -238,19 +239,25 @@ class Builder {
     m_.codecMaxError = opt.codec == Codec::Lerc ? opt.maxError : 0;
     // Every core: with a codec the writers encode (zstd) as well as checksum and write.
     const int cores = std::clamp(int(std::thread::hardware_concurrency()), 2, 64);
-    writer_ = std::make_unique<TileWriter>(cores, size_t(8 * cores), opt.codec, opt.zstdLevel);
+    writer_ = std::make_unique<TileWriter>(cores, size_t(4 * cores), opt.codec, opt.zstdLevel);
   }
 
   BuildStats run() {
     Level& l0 = levels_[0];
+    // The source is read a band ahead on its own thread (decoding, converting), while this one
+    // cuts, reduces and hands out the band before it.
+    auto rowsOf = [&](int ty) { return std::min<int64_t>(m_.tileH, m_.height - int64_t(ty) * m_.tileH); };
+    std::vector<float> ahead(l0.band.size());
+    auto readBand = [&](int ty) { src_.readRows(int64_t(ty) * m_.tileH, rowsOf(ty), ahead.data()); };
+    std::future<void> reading = std::async(std::launch::async, readBand, 0);
     for (int ty = 0; ty < l0.info.tilesY; ++ty) {
+      reading.get();
+      std::swap(l0.band, ahead);
       if (opt_.cancel && opt_.cancel->load()) throw Error(dir_ + ": build interrupted");
-      const int64_t row0 = int64_t(ty) * m_.tileH;
-      const int64_t rows = std::min<int64_t>(m_.tileH, m_.height - row0);
-      src_.readRows(row0, rows, l0.band.data());
-      l0.rowsInBand = rows;
+      if (ty + 1 < l0.info.tilesY) reading = std::async(std::launch::async, readBand, ty + 1);
+      l0.rowsInBand = rowsOf(ty);
       emitBand(0);
-      if (opt_.progress) opt_.progress(row0 + rows, m_.height);
+      if (opt_.progress) opt_.progress(int64_t(ty) * m_.tileH + rowsOf(ty), m_.height);
     }
     writer_->finish();  // every tile written and its CRC known before the manifest
     // H_min from level 0 (mins of maxes above it are not mins), H_max from the top tile.

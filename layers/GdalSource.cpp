@@ -37,8 +37,9 @@ void initGdalOnce() {
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);  // messages are read back with CPLGetLastErrorMsg
     // Bound GDAL's block cache: the builder reads bands of rows once, caching buys nothing and
-    // the default (5% of RAM) would make peak RSS depend on the machine.
-    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) CPLSetConfigOption("GDAL_CACHEMAX", "64");
+    // the default (5% of RAM) would make peak RSS depend on the machine. 32 MiB holds a band of
+    // 512 rows of the usual blocks (256 or 512 square) up to ~16,000 columns of float32.
+    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) CPLSetConfigOption("GDAL_CACHEMAX", "32");
   });
 }
 
