@@ -32,8 +32,8 @@ for spec in "etopo5 $E etopo5_globe 20" "srtm3 $S srtm3_coast 3" "city /tmp/city
     --csv "$R/flight_$1_threads.csv"
 done
 # Refinement's cost at the default --max-error: none, linear, bicubic (flat frame: the globe
-# refines linear only), interleaved twice.
-for i in 1 2; do
+# refines linear only), interleaved REFINE_ROUNDS times (1).
+for i in $(seq "${REFINE_ROUNDS:-1}"); do
   for spec in "etopo5 $E etopo5_globe 20" "srtm3 $S srtm3_coast 3" "city /tmp/city.tcs city_low_fast 1"; do
     set -- $spec
     for r in none linear bicubic; do
