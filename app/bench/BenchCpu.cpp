@@ -169,7 +169,9 @@ cli::CommandDecl benchCpuCommand() {
           render::kCli,
           runBenchCpu,
           "Example: terracast bench cpu build/test-stores/srtm3.tcs --size 640x360 --camera 57.3,11.2,3000,45,-20 "
-          "--scene /tmp/pov"};
+          "--scene /tmp/pov",
+          {},
+          "streaming"};  // every level in memory, on both backends
 }
 
 }  // namespace tc::bench

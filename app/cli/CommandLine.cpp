@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <string_view>
 
 #include "app/cli/Commands.h"
 #include "app/cli/Version.h"
@@ -77,6 +78,7 @@ void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
   const render::RenderOptions defaults;
   for (const render::OptionSpec& s : render::optionTable()) {
     if (!(s.scope & c.renderScope)) continue;
+    if (c.skipGroup && std::string_view(s.group) == c.skipGroup) continue;
     const std::string name = std::string("--") + s.name;
     std::string group = s.group;
     group[0] = char(std::toupper(static_cast<unsigned char>(group[0])));

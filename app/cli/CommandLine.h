@@ -34,6 +34,9 @@ struct CommandDecl {
   /// `terracast bench views ...`: each with its own positionals, options and --help. A word
   /// that names a subcommand is taken as one, never as this command's positional.
   std::vector<CommandDecl> subcommands = {};
+  /// A group of the render options it does not take (neither listed nor accepted): "streaming"
+  /// for a command that casts with every level in memory.
+  const char* skipGroup = nullptr;
 };
 
 /// `terracast bench` with its subcommands views, shading and refine (also in the device build).
