@@ -98,8 +98,8 @@ const std::vector<CommandDecl>& commands() {
                {"--sidecar", nullptr, "", "", "also write PNG.json: the store, camera and every option (--from-json)"},
                {"--backend", "auto|gl|cpu", "", "auto",
                 "who casts a still: gl (the compute shader through EGL: a GPU, or Mesa's llvmpipe), cpu (the same "
-                "traversal in C++ on every core; one store, the flat or curved frame: a geographic store is cast "
-                "flat; no colour layers yet), auto (gl where a GL 4.5 device is, else cpu)"},
+                "traversals in C++ on every core, every level in memory: one store, on the globe or flat, with its "
+                "colour layers), auto (gl where a GL 4.5 device is, else cpu)"},
                {"--threads", "N", "threads", "all cores", "--backend cpu: threads casting"},
                {"--quiet", nullptr, "", "", "no summary line"}}),
        render::kCli, runRender, kRenderFooter},
