@@ -49,8 +49,9 @@ double holeTermGlobe(dvec4 c, dvec3 p) {
 // The hole holding ECEF point p (where its finer store has data), or -1.
 int holeAtGlobe(dvec3 p) {
   for (int k = 0; k < h_count.x; ++k) {
-    dvec4 e;
-    for (int i = 0; i < 4; ++i) e[i] = holeTermGlobe(h_c[4 * k + i], p);
+    // Built whole: NVIDIA's compiler cannot write a dvec4 component by a variable index.
+    dvec4 e = dvec4(holeTermGlobe(h_c[4 * k], p), holeTermGlobe(h_c[4 * k + 1], p), holeTermGlobe(h_c[4 * k + 2], p),
+                    holeTermGlobe(h_c[4 * k + 3], p));
     if (all(greaterThanEqual(e, dvec4(0.0))) && holeCovered(k, e)) return k;
   }
   return -1;
@@ -71,14 +72,13 @@ double holeExitGlobe(int k, dvec3 d, double t0) {
   return tOut;
 }
 
+double holeTermGrid(dvec4 c, dvec2 q) { return c.x * q.x + c.y * q.y + c.z; }
+
 // The hole holding absolute grid point q (where its finer store has data), or -1.
 int holeAtGrid(dvec2 q) {
   for (int k = 0; k < h_count.x; ++k) {
-    dvec4 e;
-    for (int i = 0; i < 4; ++i) {
-      dvec4 c = h_c[4 * k + i];
-      e[i] = c.x * q.x + c.y * q.y + c.z;
-    }
+    dvec4 e = dvec4(holeTermGrid(h_c[4 * k], q), holeTermGrid(h_c[4 * k + 1], q), holeTermGrid(h_c[4 * k + 2], q),
+                    holeTermGrid(h_c[4 * k + 3], q));
     if (all(greaterThanEqual(e, dvec4(0.0))) && holeCovered(k, e)) return k;
   }
   return -1;

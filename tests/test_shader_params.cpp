@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,4 +145,37 @@ TEST(ShaderParams, StreamedViewSettles) {
   EXPECT_EQ(ft.residency.pending, 0u);
   EXPECT_EQ(ft.residency.tilesUploaded, 0);
   EXPECT_GT(caster.colorCache()->tilesResident(), 0u);
+}
+
+// NVIDIA's GLSL compiler rejects a write to one component of a vector by an index that is not a
+// constant ("can't find __setVectorIndex function in stdlib"): the program does not link there,
+// while Mesa takes it. Every shader source is scanned for such a write to a declared vector.
+TEST(ShaderLint, NoVectorComponentWrittenByAVariableIndex) {
+  // A declared vector, not an array of them (h_c[i] = ... writes a whole dvec4).
+  const std::regex decl(R"(\b[dibu]?vec[234]\s+(\w+)\b(?!\s*\[)([^;{)]*))");
+  const std::regex comment(R"(//[^\n]*)");
+  const std::regex more(R"(,\s*(\w+)\s*=)");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(TC_SOURCE_DIR) / "shaders")) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".glsl" && ext != ".comp") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    const std::string src = std::regex_replace(
+        std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), comment, "");
+    std::set<std::string> vectors;
+    for (std::sregex_iterator m(src.begin(), src.end(), decl), end; m != end; ++m) {
+      vectors.insert((*m)[1].str());
+      const std::string rest = (*m)[2].str();
+      for (std::sregex_iterator n(rest.begin(), rest.end(), more); n != end; ++n) vectors.insert((*n)[1].str());
+    }
+    for (const std::string& v : vectors) {
+      const std::regex write("\\b" + v + R"(\s*\[([^\]]*[A-Za-z_][^\]]*)\]\s*[-+*/]?=[^=])");
+      std::smatch w;
+      EXPECT_FALSE(std::regex_search(src, w, write))
+          << entry.path().filename().string() << ": vector " << v << " written at index [" << w[1].str()
+          << "]: build the vector whole or use a constant index (NVIDIA does not link it)";
+    }
+  }
+  EXPECT_GE(files, 10);
 }
