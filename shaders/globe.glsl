@@ -18,6 +18,23 @@ layout(std430, binding = 1) readonly buffer Globe {
 
 const double DBIG = 1.0e30;
 
+// Double division and square root, seeded in float and refined by a Newton step in double
+// (relative error about 1e-14; the plain operation outside [1e-30, 1e30] and at 0). NVIDIA's
+// compiler makes `/` and sqrt of a double an IEEE sequence with a slow path: they were half the
+// globe walk's time on an H100 (docs/BENCHMARKS.md, "The globe's double arithmetic").
+double rcpD(double x) {
+  double ax = abs(x);
+  if (!(ax > 1e-30 && ax < 1e30)) return 1.0 / x;
+  double r = double(1.0 / float(x));
+  return r + r * (1.0 - x * r);
+}
+double sqrtD(double x) {
+  if (!(x > 1e-30 && x < 1e30)) return sqrt(x);
+  double y = double(inversesqrt(float(x)));
+  double s = x * y;
+  return s + 0.5 * y * (x - s * s);
+}
+
 // Column edge i (level-0 units, clamped into the grid): the meridian's unit normal (east is +).
 dvec2 colEdge(int i) { return g_edge[clamp(i, 0, u_heightLayer.grid.x)].xy; }
 dvec3 rowEdge(int j) { return g_edge[u_heightLayer.grid.x + 1 + clamp(j, 0, u_heightLayer.grid.y)].xyz; }
@@ -29,19 +46,21 @@ double eastOf(dvec3 p, int i) {
   return -sc.x * p.x + sc.y * p.y;
 }
 
-// > 0 north of the latitude cone of row edge j (sign of (z - z0) cos(phi) - sin(phi) rho).
-double northOf(dvec3 p, int j) {
+// > 0 north of the latitude cone of row edge j (sign of (z - z0) cos(phi) - sin(phi) rho), rho
+// the distance of p from the axis.
+double northOfRho(dvec3 p, double rho, int j) {
   dvec3 e = rowEdge(j);  // sin, cos, N
   double z0 = -g_axes.z * e.z * e.x;
-  return (p.z - z0) * e.y - e.x * sqrt(p.x * p.x + p.y * p.y);
+  return (p.z - z0) * e.y - e.x * rho;
 }
+double northOf(dvec3 p, int j) { return northOfRho(p, sqrtD(p.x * p.x + p.y * p.y), j); }
 
 // Where the ray cam + t d crosses meridian edge i, after tMin (DBIG: never).
 double crossMeridian(dvec3 d, int i, double tMin) {
   dvec2 sc = colEdge(i);
   double nd = -sc.x * d.x + sc.y * d.y;
   if (nd == 0.0) return DBIG;
-  double t = -(-sc.x * g_cam.x + sc.y * g_cam.y) / nd;
+  double t = -(-sc.x * g_cam.x + sc.y * g_cam.y) * rcpD(nd);
   return t > tMin ? t : DBIG;
 }
 
@@ -52,7 +71,7 @@ double crossLatitudeCone(dvec3 d, double s, double c, double z0, double tMin) {
   dvec3 o = dvec3(g_cam.x, g_cam.y, g_cam.z - z0);
   if (s == 0.0) {  // the equatorial plane
     if (d.z == 0.0) return DBIG;
-    double t = -o.z / d.z;
+    double t = -o.z * rcpD(d.z);
     return t > tMin ? t : DBIG;
   }
   // (oz + t dz)^2 c^2 = s^2 ((ox + t dx)^2 + (oy + t dy)^2), on the nappe where (z - z0) s > 0.
@@ -62,13 +81,14 @@ double crossLatitudeCone(dvec3 d, double s, double c, double z0, double tMin) {
   double C = o.z * o.z * c2 - s2 * (o.x * o.x + o.y * o.y);
   double r0 = DBIG, r1 = DBIG;
   if (A == 0.0) {
-    if (B != 0.0) r0 = -C / B;
+    if (B != 0.0) r0 = -C * rcpD(B);
   } else {
     double disc = B * B - 4.0 * A * C;
     if (disc < 0.0) return DBIG;
-    double q = -0.5 * (B + (B >= 0.0 ? sqrt(disc) : -sqrt(disc)));
-    r0 = q / A;
-    r1 = q != 0.0 ? C / q : DBIG;
+    double sq = sqrtD(disc);
+    double q = -0.5 * (B + (B >= 0.0 ? sq : -sq));
+    r0 = q * rcpD(A);
+    r1 = q != 0.0 ? C * rcpD(q) : DBIG;
     if (r0 > r1) { double x = r0; r0 = r1; r1 = x; }
   }
   if (r0 > tMin && r0 < DBIG && (o.z + r0 * d.z) * s > 0.0) return r0;
@@ -85,14 +105,16 @@ double crossCone(dvec3 d, int j, double tMin) {
 // The t interval where the ray is inside the shell of height hM: false if it never is.
 bool shellInterval(dvec3 d, double hM, out double t0, out double t1) {
   double A = g_axes.x + hM, Bz = g_axes.y + hM;
-  dvec3 inv = dvec3(1.0 / A, 1.0 / A, 1.0 / Bz);
+  double iA = rcpD(A);
+  dvec3 inv = dvec3(iA, iA, rcpD(Bz));
   dvec3 o = g_cam.xyz * inv, v = d * inv;
   double a = dot(v, v), b = dot(o, v), c = dot(o, o) - 1.0;
   double disc = b * b - a * c;
   if (disc < 0.0) return false;
-  double r = sqrt(disc);
+  double r = sqrtD(disc);
   double q = -(b + (b >= 0.0 ? r : -r));
-  double x0 = q / a, x1 = q != 0.0 ? c / q : -b / a;
+  double ia = rcpD(a);
+  double x0 = q * ia, x1 = q != 0.0 ? c * rcpD(q) : -b * ia;
   t0 = min(x0, x1);
   t1 = max(x0, x1);
   return true;
@@ -107,9 +129,10 @@ int findCol(dvec3 p, int lo, int hi) {  // largest i in [lo, hi) with p east of 
   return lo;
 }
 int findRow(dvec3 p, int lo, int hi) {  // largest j in [lo, hi) with p south of edge j
+  double rho = sqrtD(p.x * p.x + p.y * p.y);
   while (hi - lo > 1) {
     int m = (lo + hi) / 2;
-    if (northOf(p, m) <= 0.0) lo = m; else hi = m;
+    if (northOfRho(p, rho, m) <= 0.0) lo = m; else hi = m;
   }
   return lo;
 }
@@ -163,8 +186,8 @@ vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) 
   int i = findCol(p, west, east), j = findRow(p, north, south);
   double ew = eastOf(p, i), ee = eastOf(p, i + 1);
   double nn = northOf(p, j), ns = northOf(p, j + 1);
-  double fx = ew - ee != 0.0 ? clamp(ew / (ew - ee), 0.0, 1.0) : 0.5;
-  double fy = nn - ns != 0.0 ? clamp(nn / (nn - ns), 0.0, 1.0) : 0.5;
+  double fx = ew - ee != 0.0 ? clamp(ew * rcpD(ew - ee), 0.0, 1.0) : 0.5;
+  double fy = nn - ns != 0.0 ? clamp(nn * rcpD(nn - ns), 0.0, 1.0) : 0.5;
   double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
   return vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
 }
@@ -177,10 +200,9 @@ vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) 
 double shellHeight(dvec3 p, double h) {
   double r2 = p.x * p.x + p.y * p.y, z2 = p.z * p.z;
   for (int k = 0; k < 3; ++k) {
-    double A = g_axes.x + h, B = g_axes.y + h;
-    double F = r2 / (A * A) + z2 / (B * B) - 1.0;
-    double dF = -2.0 * (r2 / (A * A * A) + z2 / (B * B * B));
-    h -= F / dF;
+    double iA = rcpD(g_axes.x + h), iB = rcpD(g_axes.y + h);
+    double u = r2 * iA * iA, v = z2 * iB * iB;
+    h += (u + v - 1.0) * rcpD(2.0 * (u * iA + v * iB));
   }
   return h;
 }
@@ -204,9 +226,11 @@ GlobeLocal globeLocal(dvec3 p, dvec3 d, float h, int west, int east, int north, 
   L.h0 = float(hM);
   L.g0 = globeGridPoint(p, west, east, north, south, 0.0).xy;
   double A = g_axes.x + hM, B = g_axes.y + hM;
-  dvec3 n = normalize(dvec3(p.x / (A * A), p.y / (A * A), p.z / (B * B)));
-  double rho = sqrt(p.x * p.x + p.y * p.y);
-  dvec3 east3 = rho > 0.0 ? dvec3(-p.y / rho, p.x / rho, 0.0) : dvec3(0.0, 1.0, 0.0);
+  double iA = rcpD(A), iB = rcpD(B);
+  dvec3 n = dvec3(p.x * iA * iA, p.y * iA * iA, p.z * iB * iB);
+  n *= rcpD(sqrtD(dot(n, n)));
+  double rho = sqrtD(p.x * p.x + p.y * p.y), irho = rcpD(rho);
+  dvec3 east3 = rho > 0.0 ? dvec3(-p.y * irho, p.x * irho, 0.0) : dvec3(0.0, 1.0, 0.0);
   dvec3 north3 = cross(n, east3);
   dvec2 a = colEdge(0), b = colEdge(1);
   float dLon = asin(float(b.x * a.y - b.y * a.x));  // sin(lon1 - lon0)
@@ -214,7 +238,8 @@ GlobeLocal globeLocal(dvec3 p, dvec3 d, float h, int west, int east, int north, 
   float dLat = asin(float(rn.x * rs.y - rn.y * rs.x));  // sin(lat_north - lat_south); 0 at a clamped pole row
   if (!(dLat > 0.0)) dLat = dLon;
   double w = 1.0 - g_axes.z * n.z * n.z;  // n.z: the sine of the geodetic latitude
-  double M = g_axes.x * (1.0 - g_axes.z) / (w * sqrt(w)) + hM, N = g_axes.x / sqrt(w) + hM;
+  double iw = rcpD(sqrtD(w));
+  double M = g_axes.x * (1.0 - g_axes.z) * iw * iw * iw + hM, N = g_axes.x * iw + hM;
   float de = float(dot(d, east3)), dn = float(dot(d, north3));
   L.rate = vec2(de / float(max(rho, 1.0)) / dLon, -dn / float(M) / dLat);  // rows grow southward
   L.climb = float(dot(d, n));
@@ -284,13 +309,22 @@ Hit traverseGlobe(dvec3 d, double tMin) {
   int l = u_heightLayer.levels - 1;
   ivec2 c0 = ivec2(findCol(p, 0, W.x), findRow(p, 0, W.y));
   ivec2 c = c0 >> l;
+  // The exit crossings of the cell: a move east or west keeps its row's (the cones are the
+  // same and not crossed before the new t), a move north or south its column's; a change of
+  // level makes all three anew (keep: 0 none, 1 the row's, 2 the column's).
+  double tx = DBIG, tn = DBIG, ts = DBIG;
+  int keep = 0;
   for (int step = 0; step < u_stepCap; ++step) {
     r.steps = step + 1;
     ivec2 size = u_heightLayer.level[l].size;
     int west = c.x << l, east = min((c.x + 1) << l, W.x);
     int north = c.y << l, south = min((c.y + 1) << l, W.y);
-    double tx = crossMeridian(d, eastward ? east : west, t);
-    double tn = crossCone(d, north, t), ts = crossCone(d, south, t);
+    if (keep != 2) tx = crossMeridian(d, eastward ? east : west, t);
+    if (keep != 1) {
+      tn = crossCone(d, north, t);
+      ts = crossCone(d, south, t);
+    }
+    keep = 0;
     double tExit = min(tx, min(tn, ts));
     float h = cellHeight(l, c);
     double s0, s1;
@@ -362,14 +396,19 @@ Hit traverseGlobe(dvec3 d, double tMin) {
     if (tExit == tx) {
       c.x += eastward ? 1 : -1;
       if (u_wrapCols > 0) c.x = (c.x + size.x) % size.x;
+      keep = 1;
     } else if (tExit == tn) {
       c.y -= 1;
+      keep = 2;
     } else {
       c.y += 1;
+      keep = 2;
     }
     if (outsideGrid(c, size)) return r;
     if (t > tEnd) return r;  // past the top shell or under the bottom: nothing beyond is hit
+    int lPrev = l;
     climb(l, c, prev, r.lowFetches);
+    if (l != lPrev) keep = 0;
   }
   return r;  // step cap
 }

@@ -104,7 +104,8 @@ float groundAt(ivec2 a, out int level) {
 
 // A cast on the globe with the holes: the first hit outside them, or a wall hit.
 Hit castGlobe(vec3 dF) {
-  dvec3 d = normalize(dvec3(dF));
+  dvec3 d = dvec3(dF);
+  d *= rcpD(sqrtD(dot(d, d)));
   double tMin = 0.0;
   int steps = 0, fetches = 0;
   Hit h = noHit();

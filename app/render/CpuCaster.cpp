@@ -475,11 +475,12 @@ struct Kernel {
     return -sc.x * p.x + sc.y * p.y;
   }
 
-  double northOf(dvec3 p, int j) const {
+  double northOfRho(dvec3 p, double rho, int j) const {
     dvec3 e = rowEdge(j);
     double z0 = -gAxes.z * e.z * e.x;
-    return (p.z - z0) * e.y - e.x * std::sqrt(p.x * p.x + p.y * p.y);
+    return (p.z - z0) * e.y - e.x * rho;
   }
+  double northOf(dvec3 p, int j) const { return northOfRho(p, std::sqrt(p.x * p.x + p.y * p.y), j); }
 
   double crossMeridian(dvec3 d, int i, double tMin) const {
     glm::dvec2 sc = colEdge(i);
@@ -548,9 +549,10 @@ struct Kernel {
     return lo;
   }
   int findRow(dvec3 p, int lo, int hi) const {
+    const double rho = std::sqrt(p.x * p.x + p.y * p.y);
     while (hi - lo > 1) {
       int m = (lo + hi) / 2;
-      if (northOf(p, m) <= 0.0)
+      if (northOfRho(p, rho, m) <= 0.0)
         lo = m;
       else
         hi = m;
@@ -689,13 +691,19 @@ struct Kernel {
     int l = u.heightLayer.levels - 1;
     ivec2 c0 = ivec2(findCol(p, 0, W.x), findRow(p, 0, W.y));
     ivec2 c = c0 >> l;
+    double tx = DBIG, tn = DBIG, ts = DBIG;
+    int keep = 0;  // globe.glsl: 1 the row's crossings stand, 2 the column's
     for (int step = 0; step < u.stepCap; ++step) {
       r.steps = step + 1;
       ivec2 sz = size[size_t(l)];
       int west = c.x << l, east = std::min((c.x + 1) << l, W.x);
       int north = c.y << l, south = std::min((c.y + 1) << l, W.y);
-      double tx = crossMeridian(d, eastward ? east : west, t);
-      double tn = crossCone(d, north, t), ts = crossCone(d, south, t);
+      if (keep != 2) tx = crossMeridian(d, eastward ? east : west, t);
+      if (keep != 1) {
+        tn = crossCone(d, north, t);
+        ts = crossCone(d, south, t);
+      }
+      keep = 0;
       double tExit = std::min(tx, std::min(tn, ts));
       float h = cellHeight(l, c);
       double s0, s1;
@@ -751,14 +759,19 @@ struct Kernel {
       if (tExit == tx) {
         c.x += eastward ? 1 : -1;
         if (u.wrapCols > 0) c.x = (c.x + sz.x) % sz.x;
+        keep = 1;
       } else if (tExit == tn) {
         c.y -= 1;
+        keep = 2;
       } else {
         c.y += 1;
+        keep = 2;
       }
       if (outsideGrid(c, sz)) return r;
       if (t > tEnd) return r;
+      const int lPrev = l;
       climb(l, c, prev);
+      if (l != lPrev) keep = 0;
     }
     return r;
   }
