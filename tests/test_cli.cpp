@@ -302,3 +302,25 @@ TEST(Cli, TheDeviceBuildHasBenchAndTheSyntheticBuilderOnly) {
   EXPECT_NE(r.out.find("f.tcs: 300 x 200 samples"), std::string::npos) << r.out;
   EXPECT_EQ(tc::clipmap::Store::open(tmp / "f.tcs").manifest().width, 300);
 }
+
+// bench cpu casts the earth model asked for (the globe for a geographic store by default); only
+// its POV-Ray scene (--scene) is the flat frame, and --earth globe beside it is refused.
+TEST(Cli, BenchCpuHonoursTheEarthModel) {
+  tc::test::TempDir tmp;
+  const std::string store = tc::test::storeDir() + "/etopo5.tcs";
+  CmdResult r = run("bench cpu '" + store + "' --size 64x36 --repeats 1", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find(", earth globe,"), std::string::npos) << r.out;
+  r = run("bench cpu '" + store + "' --size 64x36 --repeats 1 --earth flat", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find(", earth flat,"), std::string::npos) << r.out;
+  r = run("bench cpu '" + store + "' --size 64x36 --repeats 1 --scene pov", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find(", earth flat,"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(tmp / "pov/scene.pov"));
+  r = run("bench cpu '" + store + "' --size 64x36 --repeats 1 --scene pov2 --earth globe", tmp.path());
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--scene"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "pov2"));
+}

@@ -97,10 +97,15 @@ void writeScene(const clipmap::Store& store, const geo::Camera& cam, const rende
 int runBenchCpu(const cli::Args& a) {
   if (a.positional.size() != 1) throw Error("usage: terracast bench cpu STORE [--camera POSE] [--scene DIR]");
   render::RenderOptions ro = cli::renderOptionsFrom(a);
-  ro.earth = render::EarthModel::Flat;  // what POV-Ray traces
   const int repeats = a.integer("--repeats", 5, 1, 1000, "casts");
   const int threads = a.integer("--threads", 0, 1, 4096, "threads");
   const auto scene = a.get("--scene");
+  if (scene) {
+    // POV-Ray traces the store's flat frame: both backends cast that frame then.
+    if (a.get("--earth") && ro.earth != render::EarthModel::Flat)
+      throw Error("--scene: the POV-Ray scene is the store's flat frame; pass --earth flat or leave --earth out");
+    ro.earth = render::EarthModel::Flat;
+  }
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const geo::Georef g = store.manifest().georef();
   geo::CameraPose pose = render::overviewPose(store, ro);
@@ -130,9 +135,10 @@ int runBenchCpu(const cli::Args& a) {
     hits += f.info[4 * i + 2];
     steps += f.info[4 * i + 1];
   }
-  std::printf("store %s, %dx%d, --camera %g,%g,%g,%g,%g,%g, earth flat, %s; %.1f %% hit, %.2f steps/ray\n",
+  std::printf("store %s, %dx%d, --camera %g,%g,%g,%g,%g,%g, earth %s, %s; %.1f %% hit, %.2f steps/ray\n",
               store.path().c_str(), ro.width, ro.height, pose.latDeg, pose.lonDeg, pose.altM, pose.headingDeg,
-              pose.pitchDeg, pose.rollDeg, render::accuracyText(ro).c_str(), 100 * hits / double(n), steps / double(n));
+              pose.pitchDeg, pose.rollDeg, render::toString(cpu.frameModel(cam)), render::accuracyText(ro).c_str(),
+              100 * hits / double(n), steps / double(n));
   std::printf("| backend | median cast ms (%d casts) |\n|---|---:|\n", repeats);
   std::printf("| cpu (%s) | %.2f |\n", cpu.describe().c_str(), median(cpuMs));
   std::optional<render::EglContext> ctx;
@@ -159,13 +165,15 @@ cli::CommandDecl benchCpuCommand() {
           "the CPU backend's cast of a view beside the GL backend's, and the view as a POV-Ray scene "
           "(scripts/bench_cpu_vs_povray.sh times POV-Ray on it)",
           "STORE",
-          "the tile store (cast flat)",
+          "the tile store (cast with --earth; flat with --scene)",
           1,
           1,
           {{"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "the overview", "the view"},
            {"--repeats", "N", "casts", "5", "casts per backend (the median is reported)"},
            {"--threads", "N", "threads", "all cores", "the CPU backend's threads"},
-           {"--scene", "DIR", "", "", "write DIR/scene.pov and DIR/heights.pgm (level 0) for POV-Ray"}},
+           {"--scene", "DIR", "", "",
+            "write DIR/scene.pov and DIR/heights.pgm (level 0) for POV-Ray: the store's flat frame, which both "
+            "backends then cast"}},
           render::kCli,
           runBenchCpu,
           "Example: terracast bench cpu build/test-stores/srtm3.tcs --size 640x360 --camera 57.3,11.2,3000,45,-20 "
