@@ -3,11 +3,12 @@
 // the block uploaded only when its bytes change, and a streamed view settling.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <set>
 #include <string>
 #include <utility>
@@ -150,31 +151,95 @@ TEST(ShaderParams, StreamedViewSettles) {
 // NVIDIA's GLSL compiler rejects a write to one component of a vector by an index that is not a
 // constant ("can't find __setVectorIndex function in stdlib"): the program does not link there,
 // while Mesa takes it. Every shader source is scanned for such a write to a declared vector.
+// (Plain string scanning: std::regex trips GCC 12's -Wmaybe-uninitialized in sanitizer builds.)
+namespace {
+
+bool identChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+std::string withoutComments(const std::string& src) {
+  std::string out;
+  for (size_t i = 0; i < src.size(); ++i) {
+    if (src.compare(i, 2, "//") == 0) {
+      while (i < src.size() && src[i] != '\n') ++i;
+      if (i < src.size()) out += '\n';
+    } else {
+      out += src[i];
+    }
+  }
+  return out;
+}
+
+size_t skipSpace(const std::string& s, size_t i) {
+  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  return i;
+}
+
+/// The names declared as vectors (vec2..4, dvec, ivec, uvec, bvec; not arrays of them).
+std::set<std::string> vectorNames(const std::string& src) {
+  std::set<std::string> names;
+  for (size_t i = 0; (i = src.find("vec", i)) != std::string::npos; i += 3) {
+    size_t start = i;
+    if (start > 0 && std::string("dibu").find(src[start - 1]) != std::string::npos) --start;
+    if ((start > 0 && identChar(src[start - 1])) || i + 4 > src.size() || src[i + 3] < '2' || src[i + 3] > '4' ||
+        (i + 4 < src.size() && identChar(src[i + 4])))
+      continue;
+    // The declarators: name [= ...] [, name [= ...]] up to ; { or ).
+    size_t j = i + 4;
+    for (;;) {
+      j = skipSpace(src, j);
+      size_t k = j;
+      while (k < src.size() && identChar(src[k])) ++k;
+      if (k == j) break;
+      const std::string name = src.substr(j, k - j);
+      k = skipSpace(src, k);
+      if (k < src.size() && src[k] != '[' && src[k] != '(') names.insert(name);
+      int depth = 0;  // on to the next top-level comma
+      while (k < src.size() && !(depth == 0 && (src[k] == ',' || src[k] == ';' || src[k] == '{' || src[k] == ')'))) {
+        if (src[k] == '(') ++depth;
+        if (src[k] == ')') --depth;
+        ++k;
+      }
+      if (k >= src.size() || src[k] != ',') break;
+      j = k + 1;
+    }
+  }
+  return names;
+}
+
+/// The first "name[index] =" (or +=, -=, *=, /=) with a non-constant index, or "".
+std::string variableIndexWrite(const std::string& src, const std::string& name) {
+  for (size_t i = 0; (i = src.find(name, i)) != std::string::npos; i += name.size()) {
+    if ((i > 0 && identChar(src[i - 1])) || (i + name.size() < src.size() && identChar(src[i + name.size()]))) continue;
+    size_t j = skipSpace(src, i + name.size());
+    if (j >= src.size() || src[j] != '[') continue;
+    const size_t close = src.find(']', j);
+    if (close == std::string::npos) continue;
+    const std::string index = src.substr(j + 1, close - j - 1);
+    size_t k = skipSpace(src, close + 1);
+    if (k < src.size() && std::string("+-*/").find(src[k]) != std::string::npos) ++k;
+    const bool assign = k + 1 < src.size() && src[k] == '=' && src[k + 1] != '=';
+    const bool variable = std::any_of(index.begin(), index.end(),
+                                      [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; });
+    if (assign && variable) return index;
+  }
+  return "";
+}
+
+}  // namespace
+
 TEST(ShaderLint, NoVectorComponentWrittenByAVariableIndex) {
-  // A declared vector, not an array of them (h_c[i] = ... writes a whole dvec4).
-  const std::regex decl(R"(\b[dibu]?vec[234]\s+(\w+)\b(?!\s*\[)([^;{)]*))");
-  const std::regex comment(R"(//[^\n]*)");
-  const std::regex more(R"(,\s*(\w+)\s*=)");
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(TC_SOURCE_DIR) / "shaders")) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".glsl" && ext != ".comp") continue;
     ++files;
     std::ifstream in(entry.path());
-    const std::string src = std::regex_replace(
-        std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), comment, "");
-    std::set<std::string> vectors;
-    for (std::sregex_iterator m(src.begin(), src.end(), decl), end; m != end; ++m) {
-      vectors.insert((*m)[1].str());
-      const std::string rest = (*m)[2].str();
-      for (std::sregex_iterator n(rest.begin(), rest.end(), more); n != end; ++n) vectors.insert((*n)[1].str());
-    }
-    for (const std::string& v : vectors) {
-      const std::regex write("\\b" + v + R"(\s*\[([^\]]*[A-Za-z_][^\]]*)\]\s*[-+*/]?=[^=])");
-      std::smatch w;
-      EXPECT_FALSE(std::regex_search(src, w, write))
-          << entry.path().filename().string() << ": vector " << v << " written at index [" << w[1].str()
-          << "]: build the vector whole or use a constant index (NVIDIA does not link it)";
+    const std::string src =
+        withoutComments(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+    for (const std::string& v : vectorNames(src)) {
+      const std::string index = variableIndexWrite(src, v);
+      EXPECT_EQ(index, "") << entry.path().filename().string() << ": vector " << v << " written at index [" << index
+                           << "]: build the vector whole or use a constant index (NVIDIA does not link it)";
     }
   }
   EXPECT_GE(files, 10);
