@@ -44,16 +44,21 @@ tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
 
+# Measurement on the terrain (issue 16): line of sight.
+add_library(tc_measure STATIC measure/LineOfSight.cpp)
+tc_target_defaults(tc_measure)
+target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB)
+
 # The commands (CLI11 command line, the options model's CLI/JSON faces) and the viewer (app/viewer:
 # model, script, HUD, window loop; app/viewer includes app/cli headers, never the reverse): linked by the binary
 # and the tests.
 add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
-                          cli/RenderCommand.cpp cli/FlightCommands.cpp viewer/ViewCommand.cpp
+                          cli/RenderCommand.cpp cli/FlightCommands.cpp cli/LosCommand.cpp viewer/ViewCommand.cpp
                           viewer/ViewerModel.cpp viewer/Script.cpp viewer/Hud.cpp)
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tc_cli PUBLIC tc_plot tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+target_link_libraries(tc_cli PUBLIC tc_measure tc_plot tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
 
 add_executable(terracast cli/main.cpp)
 tc_target_defaults(terracast)

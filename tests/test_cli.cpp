@@ -324,3 +324,25 @@ TEST(Cli, BenchCpuHonoursTheEarthModel) {
   EXPECT_NE(r.err.find("--scene"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "pov2"));
 }
+
+// terracast los: the answer on stdout (exit 0, visible or blocked), bad places as one line.
+TEST(Cli, LosAnswersOrSaysWhatIsWrong) {
+  tc::test::TempDir tmp;
+  const std::string store = tc::test::storeDir() + "/srtm3.tcs";
+  CmdResult r = run("los '" + store + "' --from '57.70, 11.97' --to '57.70, 11.96' --from-height 30", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\nvisible: the line clears the ground by"), std::string::npos) << r.out;
+  r = run("los '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60'", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\nblocked: the line meets the ground at"), std::string::npos) << r.out;
+  for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
+           {"--from '57.7, 11.9'", "--to PLACE is required"},
+           {"--from '60, 11.9' --to '57.7, 11.9'", "--from: 60.000000, 11.900000 is outside"},
+           {"--from nowhere --to '57.7, 11.9'", "--from: 'nowhere' is not a position"},
+           {"--from '57.7, 11.9' --to '57.6, 11.9' --from-height x", "--from-height"}}) {
+    r = run("los '" + store + "' " + args, tmp.path());
+    EXPECT_EQ(r.rc, 1) << args;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
+  }
+}

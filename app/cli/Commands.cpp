@@ -111,6 +111,20 @@ const std::vector<CommandDecl>& commands() {
                                {"--play", "F.csv", "", "", "play a flight"},
                                {"--no-vsync", nullptr, "", "", "do not wait for the display's refresh"}}),
        render::kCli, runView, kViewFooter},
+      {"los", "line of sight between two places over the terrain: visible, or where the ground blocks it",
+       "STORE", "the tile store", 1, 1,
+       {{"--from", "PLACE", "", "", "the observer: decimal degrees, DMS, UTM or MGRS (as --goto)"},
+        {"--to", "PLACE", "", "", "the target (as --from)"},
+        {"--from-height", "H", "m", "2", "the observer's height above the ground (gdal_viewshed's -oz)"},
+        {"--to-height", "H", "m", "0", "the target's height above the ground (gdal_viewshed's -tz)"},
+        {"--absolute", nullptr, "", "", "the two heights are above the WGS 84 ellipsoid, not the ground"}},
+       0, runLos,
+       "The line is straight (no refraction), so the earth's curvature is exact; the ground is level 0 of the "
+       "store, bilinear between cell centres as the renderer refines it, its heights made ellipsoidal with EGM96 "
+       "where the store's are above the geoid. Sampled every 1/16 of a cell and at every kink of that surface, "
+       "the clearance minimised where the line comes within 0.5 m, a crossing bisected to 1 mm.\n"
+       "Example: terracast los build/test-stores/srtm3.tcs --from \"57.70, 11.97\" --to \"57.60, 11.60\" "
+       "--from-height 30"},
       benchCommand(),
   };
   return cmds;

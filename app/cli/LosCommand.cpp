@@ -1,0 +1,83 @@
+// terracast los STORE --from PLACE --to PLACE: line of sight over the terrain (issue 16).
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "app/cli/Args.h"
+#include "app/cli/Commands.h"
+#include "app/measure/LineOfSight.h"
+#include "clipmap/Store.h"
+#include "geo/Error.h"
+#include "geo/Goto.h"
+
+namespace tc::cli {
+
+namespace {
+
+/// The place of option `opt` (any notation --goto takes), on the store's grid.
+geo::LatLon placeOption(const Args& a, const std::string& opt, const measure::GroundModel& ground,
+                        const std::string& store) {
+  const auto text = a.get(opt);
+  if (!text) throw Error("los: " + opt + " PLACE is required (e.g. " + opt + " \"57.70, 11.97\")");
+  geo::LatLon ll;
+  try {
+    ll = geo::parseGoto(*text);
+  } catch (const std::exception& e) {
+    std::string m = e.what();
+    if (m.rfind("--goto: ", 0) == 0) m = opt + ": " + m.substr(8);
+    throw Error(m);
+  }
+  if (!ground.holds(ll)) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
+    throw Error(opt + ": " + b + " is outside " + store + " (terracast info shows its extent)");
+  }
+  return ll;
+}
+
+std::string place(const geo::LatLon& ll) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
+  return b;
+}
+
+}  // namespace
+
+int runLos(const Args& a) {
+  if (a.positional.size() != 1) throw Error("usage: terracast los STORE --from PLACE --to PLACE");
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const measure::GroundModel ground(store);
+  const geo::NumberRange heights{-1e4, 1e8, "m"};
+  const double fromH = a.number("--from-height", 2.0, heights), toH = a.number("--to-height", 0.0, heights);
+  const bool absolute = a.has("--absolute");
+  measure::SightEnd from{placeOption(a, "--from", ground, store.path()), 0};
+  measure::SightEnd to{placeOption(a, "--to", ground, store.path()), 0};
+  auto endHeight = [&](const measure::SightEnd& e, double h, const char* opt) {
+    if (absolute) return h;
+    const double g = ground.heightAt(e.ll);
+    if (std::isnan(g))
+      throw Error(std::string(opt) + ": " + place(e.ll) + " is on nodata in " + store.path() +
+                  ": no ground to stand on (pass --absolute and heights above the ellipsoid)");
+    return g + h;
+  };
+  from.heightM = endHeight(from, fromH, "--from");
+  to.heightM = endHeight(to, toH, "--to");
+  const measure::SightResult r = measure::lineOfSight(ground, from, to);
+  std::printf("from %s at %.2f m, to %s at %.2f m (above the ellipsoid): %.1f m apart (geodesic %.1f m), %lld samples\n",
+              place(from.ll).c_str(), from.heightM, place(to.ll).c_str(), to.heightM, r.distanceM, r.geodesicM,
+              (long long)r.samples);
+  if (r.visible) {
+    if (std::isinf(r.minClearanceM))
+      std::printf("visible: no ground under the line\n");
+    else
+      std::printf("visible: the line clears the ground by %.2f m at least, at %s, %.1f m from the observer\n",
+                  r.minClearanceM, place(r.minClearanceLL).c_str(), r.minClearanceAlongM);
+  } else {
+    std::printf("blocked: the line meets the ground at %s (%.2f m), %.1f m from the observer, %.1f m before the "
+                "target\n",
+                place(r.blockLL).c_str(), r.blockHeightM, r.blockAlongM, r.distanceM - r.blockAlongM);
+  }
+  return 0;
+}
+
+}  // namespace tc::cli

@@ -1,0 +1,68 @@
+#pragma once
+// Line of sight over a store's terrain (issue 16): is the straight line between two points above
+// the ground all the way? The line is straight in ECEF (no refraction), so the earth's curvature
+// is exact; the ground is the level-0 surface the renderer refines to: heights bilinear between
+// the cell centres (nodata cells are no ground), taken as heights above the ellipsoid as the
+// globe caster takes them. Any CRS the store has.
+
+#include <cstdint>
+#include <vector>
+
+#include "clipmap/Store.h"
+#include "geo/Georef.h"
+
+namespace tc::measure {
+
+/// Level 0 of a store in memory, sampled as the renderer's refined surface.
+class GroundModel {
+ public:
+  explicit GroundModel(const clipmap::Store& store);
+  /// The ground height (metres above the ellipsoid) at a place: bilinear between the four cell centres around it
+  /// (clamped at the grid's edges, wrapped across a 360-degree grid's seam); where some of the
+  /// four are nodata, the nearest cell's height; NaN where that is nodata or off the grid.
+  double heightAt(const geo::LatLon& ll) const;
+  /// Whether the grid holds the place (its closed extent).
+  bool holds(const geo::LatLon& ll) const;
+  /// The smaller side (metres) of the level-0 cell at a place.
+  double cellMetresAt(const geo::LatLon& ll) const;
+  const geo::Georef& georef() const { return georef_; }
+
+ private:
+  double sample(int64_t col, int64_t row) const;
+  geo::Georef georef_;
+  bool geoid_ = false;  ///< the store's heights are above the geoid
+  int64_t width_ = 0, height_ = 0, wrap_ = 0;
+  std::vector<float> h_;
+};
+
+struct SightEnd {
+  geo::LatLon ll;
+  double heightM = 0;  ///< above the ellipsoid
+};
+
+struct SightResult {
+  bool visible = true;
+  double distanceM = 0;  ///< the straight line's length
+  double geodesicM = 0;  ///< the geodesic between the two places on the ellipsoid (GeographicLib)
+  /// Blocked: where the line first meets the ground, and how far from the observer (along the line).
+  geo::LatLon blockLL;
+  double blockAlongM = 0, blockHeightM = 0;
+  /// Visible: the line's lowest clearance over the ground, a level-0 cell or more from either end
+  /// (everywhere on a line shorter than two cells), and where (+inf: no ground under the line).
+  double minClearanceM = 0, minClearanceAlongM = 0;
+  geo::LatLon minClearanceLL;
+  int64_t samples = 0;
+};
+
+/// Samples per level-0 cell along the line (each crossing then bisected to a millimetre).
+inline constexpr int kSightSamplesPerCell = 16;
+
+/// The line of sight from `from` to `to`: sampled every 1/16 of the smaller level-0 cell side at
+/// either end and where it crosses a patch edge of the bilinear ground (a kink), the clearance
+/// minimised (golden section) on each stretch that comes within 0.5 m of the ground, the first
+/// crossing bisected to 1 mm: exact to about a millimetre. The target's own point (the
+/// last millimetre) does not block it: a target on the ground is visible unless the ground
+/// between rises over the line, or it sits on a slope facing away.
+SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const SightEnd& to);
+
+}  // namespace tc::measure

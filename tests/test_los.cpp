@@ -1,0 +1,192 @@
+// Line of sight (issue 16) against an independent brute force and against geometry: the real
+// SRTM3 tile read by GDAL (bilinear between its pixel centres, EGM96 added through PROJ as the
+// store's heights are above the geoid), the line sampled every 1/256 of a cell in ECEF through
+// GeographicLib; and the horizon over the Kattegat at the distance sqrt(2 N h + h^2).
+#include <gtest/gtest.h>
+
+#include <GeographicLib/Geocentric.hpp>
+#include <gdal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "app/measure/LineOfSight.h"
+#include "clipmap/Store.h"
+#include "geo/Proj.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+
+namespace {
+
+/// The SRTM3 tile as GDAL reads it, sampled bilinearly between pixel centres, plus EGM96.
+struct GdalGround {
+  std::vector<float> h;
+  int w = 0, hgt = 0;
+  double gt[6] = {};
+  GdalGround() {
+    GDALAllRegister();
+    GDALDatasetH ds = GDALOpen((test::dataDir() + "/N57E011.hgt").c_str(), GA_ReadOnly);
+    EXPECT_NE(ds, nullptr);
+    if (!ds) return;
+    w = GDALGetRasterXSize(ds);
+    hgt = GDALGetRasterYSize(ds);
+    GDALGetGeoTransform(ds, gt);
+    h.resize(size_t(w) * size_t(hgt));
+    EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Read, 0, 0, w, hgt, h.data(), w, hgt, GDT_Float32, 0, 0),
+              CE_None);
+    GDALClose(ds);
+  }
+  double raw(double lat, double lon) const {
+    const double x = (lon - gt[0]) / gt[1] - 0.5, y = (lat - gt[3]) / gt[5] - 0.5;
+    const int i = int(std::floor(x)), j = int(std::floor(y));
+    const double fx = x - i, fy = y - j;
+    auto at = [&](int c, int r) {
+      return double(h[size_t(std::clamp(r, 0, hgt - 1)) * size_t(w) + size_t(std::clamp(c, 0, w - 1))]);
+    };
+    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) + (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
+  }
+  double ellipsoidal(double lat, double lon) const { return raw(lat, lon) + geo::proj::egm96UndulationM(lat, lon); }
+};
+
+struct Brute {
+  bool visible = true;
+  double blockAlong = 0, closest = 1e30;  ///< the first crossing; the smallest |clearance| seen
+};
+
+/// Every 1/256 of the smaller cell side along the straight ECEF line (a crest between two samples
+/// is missed by at most a few centimetres), its last millimetre excluded.
+Brute bruteForce(const GdalGround& g, const measure::SightEnd& a, const measure::SightEnd& b, double cellM) {
+  const GeographicLib::Geocentric& ec = GeographicLib::Geocentric::WGS84();
+  double ax, ay, az, bx, by, bz;
+  ec.Forward(a.ll.latDeg, a.ll.lonDeg, a.heightM, ax, ay, az);
+  ec.Forward(b.ll.latDeg, b.ll.lonDeg, b.heightM, bx, by, bz);
+  const double len = std::hypot(bx - ax, by - ay, bz - az);
+  const int n = int(std::ceil(len / (cellM / 256)));
+  Brute r;
+  for (int k = 1; k <= n; ++k) {
+    const double s = std::min(double(k) / n, 1 - 1e-3 / len);
+    double lat, lon, hh;
+    ec.Reverse(ax + s * (bx - ax), ay + s * (by - ay), az + s * (bz - az), lat, lon, hh);
+    const double c = hh - g.ellipsoidal(lat, lon);
+    r.closest = std::min(r.closest, std::abs(c));
+    if (c < 0) {
+      r.visible = false;
+      r.blockAlong = s * len;
+      return r;
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+// 60 random sight lines over Gothenburg's hills (0.3-8 km, observers 2-40 m above the ground):
+// visible or blocked as the brute force says, the blocking point within 2 m of its first
+// sample under the ground (the brute force steps 0.2-0.4 m).
+TEST(LineOfSight, AgreesWithABruteForceOverRealTerrain) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const GdalGround gdal;
+  ASSERT_FALSE(gdal.h.empty());
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> lat(57.60, 57.80), lon(11.70, 11.99), dist(300, 8000), az(0, 2 * M_PI),
+      oh(2, 40);
+  int visible = 0, blocked = 0, agree = 0, n = 0;
+  for (int k = 0; n < 60; ++k) {
+    measure::SightEnd a{{lat(rng), lon(rng)}, 0}, b;
+    const double d = dist(rng), t = az(rng);
+    b.ll = {a.ll.latDeg + d * std::cos(t) / 111200.0,
+            a.ll.lonDeg + d * std::sin(t) / (111200.0 * std::cos(a.ll.latDeg * M_PI / 180))};
+    if (b.ll.lonDeg > 11.99) continue;  // the tile ends at 12.0004
+    a.heightM = gdal.ellipsoidal(a.ll.latDeg, a.ll.lonDeg) + oh(rng);
+    b.heightM = gdal.ellipsoidal(b.ll.latDeg, b.ll.lonDeg);  // a target on the ground
+    // The product's ground is the store's level 0, read by our own code: the same heights.
+    ASSERT_NEAR(ground.heightAt(a.ll), gdal.ellipsoidal(a.ll.latDeg, a.ll.lonDeg), 1e-3);
+    const measure::SightResult r = measure::lineOfSight(ground, a, b);
+    const Brute f = bruteForce(gdal, a, b, std::min(ground.cellMetresAt(a.ll), ground.cellMetresAt(b.ll)));
+    ++n;
+    (r.visible ? visible : blocked) += 1;
+    if (r.visible == f.visible) {
+      ++agree;
+      if (!r.visible) {
+        EXPECT_NEAR(r.blockAlongM, f.blockAlong, 2.0) << k;
+      }
+    } else {
+      // Only where the line grazes the ground within a few centimetres may a sampling differ.
+      EXPECT_LT(f.closest, 0.05) << k << ": los says " << (r.visible ? "visible" : "blocked");
+    }
+  }
+  std::printf("%d lines: %d visible, %d blocked, %d agree with the brute force\n", n, visible, blocked, agree);
+  EXPECT_GE(agree, n - 1);
+  EXPECT_GE(visible, 5);
+  EXPECT_GE(blocked, 5);
+}
+
+// Over the open Kattegat (SRTM3's sea is 0 m: checked along the line), an observer h = 20 m up
+// sees a target on the sea out to the geometric horizon sqrt(2 N h + h^2), N the prime vertical
+// radius (the line runs east-west), and not beyond: 10 % either side.
+TEST(LineOfSight, TheHorizonIsWhereTheEarthCurvesAway) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const GdalGround gdal;
+  const double lat = 57.2, lon0 = 11.05, h = 20;
+  for (double lon = lon0; lon <= 11.40; lon += 0.002) ASSERT_EQ(gdal.raw(lat, lon), 0.0) << lon;
+  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
+  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
+  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const measure::SightEnd obs{{lat, lon0}, ground.heightAt({lat, lon0}) + h};
+  for (double f : {0.9, 1.1}) {
+    const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};
+    const measure::SightResult r = measure::lineOfSight(ground, obs, {t, ground.heightAt(t)});
+    EXPECT_EQ(r.visible, f < 1) << f << " of the horizon, " << horizon << " m";
+    if (f < 1) {
+      EXPECT_LT(r.minClearanceM, h);  // the line sinks towards the sea, not a flat earth's
+    } else {
+      EXPECT_NEAR(r.blockAlongM, horizon, 0.12 * horizon);
+    }
+  }
+  // Higher up, the horizon moves out: 30 m up it is 19.6 km away, beyond the target at 1.1 x 16 km.
+  const geo::LatLon far{lat, lon0 + 1.1 * horizon / metresPerDegLon};
+  const measure::SightResult high = measure::lineOfSight(ground, {obs.ll, obs.heightM + 10}, {far, ground.heightAt(far)});
+  EXPECT_TRUE(high.visible);
+}
+
+// Lines that graze a crest: the observer raised until the brute force first sees the target
+// (bisection to 1 cm), then 10 cm under and over that height. A coarser sampling than the
+// product's misses such crests (with one sample a cell: visible under the threshold).
+TEST(LineOfSight, GrazingLinesAreDecidedAtTheCrest) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const GdalGround gdal;
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> lat(57.60, 57.80), lon(11.70, 11.90), dist(1000, 5000), az(0, 2 * M_PI);
+  int cases = 0;
+  for (int k = 0; cases < 12 && k < 200; ++k) {
+    measure::SightEnd a{{lat(rng), lon(rng)}, 0}, b;
+    const double d = dist(rng), t = az(rng);
+    b.ll = {a.ll.latDeg + d * std::cos(t) / 111200.0,
+            a.ll.lonDeg + d * std::sin(t) / (111200.0 * std::cos(a.ll.latDeg * M_PI / 180))};
+    if (b.ll.lonDeg > 11.99) continue;
+    const double ga = gdal.ellipsoidal(a.ll.latDeg, a.ll.lonDeg), cell = ground.cellMetresAt(a.ll);
+    b.heightM = gdal.ellipsoidal(b.ll.latDeg, b.ll.lonDeg) + 2;
+    a.heightM = ga + 2;
+    if (bruteForce(gdal, a, b, cell).visible) continue;  // wanted: blocked from 2 m up
+    double lo = ga + 2, hi = ga + 200;
+    a.heightM = hi;
+    if (!bruteForce(gdal, a, b, cell).visible) continue;
+    while (hi - lo > 0.01) {
+      a.heightM = 0.5 * (lo + hi);
+      (bruteForce(gdal, a, b, cell).visible ? hi : lo) = a.heightM;
+    }
+    ++cases;
+    a.heightM = hi + 0.10;
+    EXPECT_TRUE(measure::lineOfSight(ground, a, b).visible) << k << ": 10 cm over the crest";
+    a.heightM = lo - 0.10;
+    EXPECT_FALSE(measure::lineOfSight(ground, a, b).visible) << k << ": 10 cm under the crest";
+  }
+  EXPECT_EQ(cases, 12);
+}
