@@ -88,7 +88,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     // Every frame cast by the CPU backend, every level in memory (nothing streams).
     if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
     const geo::Georef g = stores[0].manifest().georef();
-    const render::RenderOptions co = render::cpuBackendOptions(ro, g);
+    const render::RenderOptions co = render::cpuBackendOptions(ro);
     render::CpuCaster caster(stores[0], co, a.integer("--threads", 0, 1, 4096, "threads"));
     for (int i = 0; i < n; ++i)
       render::writePng(frames.path(i),

@@ -185,8 +185,7 @@ int renderFromSidecar(const Args& a, const std::string& json, Backend backend) {
   for (const std::string& p : paths) stores.push_back(clipmap::Store::open(p));
   if (backend == Backend::Cpu) {
     if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
-    return renderStill(a, stores[0], sc.pose, render::cpuBackendOptions(sc.options, stores[0].manifest().georef()),
-                       json, backend);
+    return renderStill(a, stores[0], sc.pose, render::cpuBackendOptions(sc.options), json, backend);
   }
   if (stores.size() == 1) return renderStill(a, stores[0], sc.pose, sc.options, json, backend);
   std::vector<const clipmap::Store*> ptrs;
@@ -235,7 +234,7 @@ int runRender(const Args& a) {
   if (backend == Backend::Cpu && stores.size() > 1)
     throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
   const clipmap::Store& store = stores[0];
-  if (backend == Backend::Cpu) ro = render::cpuBackendOptions(ro, store.manifest().georef());
+  if (backend == Backend::Cpu) ro = render::cpuBackendOptions(ro);
   std::vector<const clipmap::Store*> ptrs;
   for (const clipmap::Store& st : stores) ptrs.push_back(&st);
   // Several stores: a goto's ground from the finest there, the overview from the largest.

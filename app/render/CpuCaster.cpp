@@ -1117,7 +1117,7 @@ Frame CpuCaster::render(const geo::Camera& cam) {
   return f;
 }
 
-RenderOptions cpuBackendOptions(RenderOptions ro, const geo::Georef&) {
+RenderOptions cpuBackendOptions(RenderOptions ro) {
   ro.streaming = false;
   return ro;
 }

@@ -62,7 +62,7 @@ class CpuCaster {
 };
 
 /// The options the CPU backend casts with: no streaming (every level is in memory).
-RenderOptions cpuBackendOptions(RenderOptions ro, const geo::Georef& georef);
+RenderOptions cpuBackendOptions(RenderOptions ro);
 
 /// --backend auto: whether a GL 4.5 context can be made here (EGL, any device, llvmpipe too).
 bool glAvailable();
