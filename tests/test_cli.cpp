@@ -8,6 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "clipmap/Store.h"
 #include "tests/TestSupport.h"
@@ -335,11 +339,18 @@ TEST(Cli, LosAnswersOrSaysWhatIsWrong) {
   r = run("los '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60'", tmp.path());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("\nblocked: the line meets the ground at"), std::string::npos) << r.out;
+  r = run("los '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60' --json los.json", tmp.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::ifstream js(tmp / "los.json");
+  const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"visible\": false"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"from_observer_m\""), std::string::npos) << text;
   for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
            {"--from '57.7, 11.9'", "--to PLACE is required"},
            {"--from '60, 11.9' --to '57.7, 11.9'", "--from: 60.000000, 11.900000 is outside"},
            {"--from nowhere --to '57.7, 11.9'", "--from: 'nowhere' is not a position"},
-           {"--from '57.7, 11.9' --to '57.6, 11.9' --from-height x", "--from-height"}}) {
+           {"--from '57.7, 11.9' --to '57.6, 11.9' --from-height x", "--from-height"},
+           {"--from '57.7, 11.9' --to '57.6, 11.9' --json /nonexistent/l.json", "--json: /nonexistent/l.json"}}) {
     r = run("los '" + store + "' " + args, tmp.path());
     EXPECT_EQ(r.rc, 1) << args;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;

@@ -190,3 +190,23 @@ TEST(LineOfSight, GrazingLinesAreDecidedAtTheCrest) {
   }
   EXPECT_EQ(cases, 12);
 }
+
+// Refraction: with the standard k = 1/7 the sight line bends with the earth and the horizon moves
+// out to sqrt(2h / (1/N - k/R)), 8 % beyond the geometric one: a target on the sea at 1.05
+// geometric horizons is hidden without refraction and seen with it; at 1.11 hidden with it too.
+TEST(LineOfSight, RefractionMovesTheHorizonOut) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const double lat = 57.2, lon0 = 11.05, h = 20;
+  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
+  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
+  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const measure::SightEnd obs{{lat, lon0}, ground.heightAt({lat, lon0}) + h};
+  auto target = [&](double f) {
+    const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};
+    return measure::SightEnd{t, ground.heightAt(t)};
+  };
+  EXPECT_FALSE(measure::lineOfSight(ground, obs, target(1.05), 0).visible);
+  EXPECT_TRUE(measure::lineOfSight(ground, obs, target(1.05), measure::kStandardRefraction).visible);
+  EXPECT_FALSE(measure::lineOfSight(ground, obs, target(1.11), measure::kStandardRefraction).visible);
+}

@@ -117,10 +117,14 @@ const std::vector<CommandDecl>& commands() {
         {"--to", "PLACE", "", "", "the target (as --from)"},
         {"--from-height", "H", "m", "2", "the observer's height above the ground (gdal_viewshed's -oz)"},
         {"--to-height", "H", "m", "0", "the target's height above the ground (gdal_viewshed's -tz)"},
-        {"--absolute", nullptr, "", "", "the two heights are above the WGS 84 ellipsoid, not the ground"}},
+        {"--absolute", nullptr, "", "", "the two heights are above the WGS 84 ellipsoid, not the ground"},
+        {"--refraction", "K", "", "0.142857",
+         "the atmosphere's refraction coefficient: the sight line bends towards the ground with K times the earth's "
+         "curvature (1/7: standard, gdal_viewshed's -cc 0.85714; 0: a straight line)"},
+        {"--json", "FILE", "", "", "also write the answer as JSON (places, heights, distances, the block or clearance)"}},
        0, runLos,
-       "The line is straight (no refraction), so the earth's curvature is exact; the ground is level 0 of the "
-       "store, bilinear between cell centres as the renderer refines it, its heights made ellipsoidal with EGM96 "
+       "The line is straight in ECEF, bent by --refraction, so the earth's curvature is exact; the ground is level "
+       "0 of the store, bilinear between cell centres as the renderer refines it, its heights made ellipsoidal with EGM96 "
        "where the store's are above the geoid. Sampled every 1/16 of a cell and at every kink of that surface, "
        "the clearance minimised where the line comes within 0.5 m, a crossing bisected to 1 mm.\n"
        "Example: terracast los build/test-stores/srtm3.tcs --from \"57.70, 11.97\" --to \"57.60, 11.60\" "

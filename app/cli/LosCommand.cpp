@@ -3,10 +3,13 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/measure/LineOfSight.h"
 #include "clipmap/Store.h"
+#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 #include "geo/Goto.h"
 
@@ -50,6 +53,9 @@ int runLos(const Args& a) {
   const geo::NumberRange heights{-1e4, 1e8, "m"};
   const double fromH = a.number("--from-height", 2.0, heights), toH = a.number("--to-height", 0.0, heights);
   const bool absolute = a.has("--absolute");
+  const double refraction = a.number("--refraction", measure::kStandardRefraction, geo::NumberRange{-1, 1, ""});
+  const auto jsonPath = a.get("--json");
+  if (jsonPath) geo::checkCanWrite(*jsonPath, "--json");
   measure::SightEnd from{placeOption(a, "--from", ground, store.path()), 0};
   measure::SightEnd to{placeOption(a, "--to", ground, store.path()), 0};
   auto endHeight = [&](const measure::SightEnd& e, double h, const char* opt) {
@@ -62,7 +68,7 @@ int runLos(const Args& a) {
   };
   from.heightM = endHeight(from, fromH, "--from");
   to.heightM = endHeight(to, toH, "--to");
-  const measure::SightResult r = measure::lineOfSight(ground, from, to);
+  const measure::SightResult r = measure::lineOfSight(ground, from, to, refraction);
   std::printf("from %s at %.2f m, to %s at %.2f m (above the ellipsoid): %.1f m apart (geodesic %.1f m), %lld samples\n",
               place(from.ll).c_str(), from.heightM, place(to.ll).c_str(), to.heightM, r.distanceM, r.geodesicM,
               (long long)r.samples);
@@ -76,6 +82,23 @@ int runLos(const Args& a) {
     std::printf("blocked: the line meets the ground at %s (%.2f m), %.1f m from the observer, %.1f m before the "
                 "target\n",
                 place(r.blockLL).c_str(), r.blockHeightM, r.blockAlongM, r.distanceM - r.blockAlongM);
+  }
+  if (jsonPath) {
+    auto ll = [](const geo::LatLon& p) { return nlohmann::json::array({p.latDeg, p.lonDeg}); };
+    nlohmann::json j = {{"store", store.path()},
+                        {"from", {{"latlon", ll(from.ll)}, {"height_m", from.heightM}}},
+                        {"to", {{"latlon", ll(to.ll)}, {"height_m", to.heightM}}},
+                        {"heights", "above the WGS 84 ellipsoid"},
+                        {"refraction", refraction},
+                        {"distance_m", r.distanceM},
+                        {"geodesic_m", r.geodesicM},
+                        {"visible", r.visible}};
+    if (!r.visible)
+      j["blocked"] = {{"latlon", ll(r.blockLL)}, {"ground_m", r.blockHeightM}, {"from_observer_m", r.blockAlongM}};
+    else if (!std::isinf(r.minClearanceM))
+      j["lowest_clearance"] = {
+          {"latlon", ll(r.minClearanceLL)}, {"clearance_m", r.minClearanceM}, {"from_observer_m", r.minClearanceAlongM}};
+    geo::writeFileAtomically(*jsonPath, j.dump(2) + "\n");
   }
   return 0;
 }

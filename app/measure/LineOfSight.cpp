@@ -13,6 +13,7 @@ namespace tc::measure {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMeanEarthRadiusM = 6371008.8;  // IUGG's mean radius R1
 }  // namespace
 
 GroundModel::GroundModel(const clipmap::Store& store)
@@ -66,7 +67,7 @@ double GroundModel::cellMetresAt(const geo::LatLon& ll) const {
   return m > 0 ? m : 1.0;  // a pole row's zero-width column: its height instead
 }
 
-SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const SightEnd& to) {
+SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const SightEnd& to, double refraction) {
   SightResult r;
   const glm::dvec3 a = geo::ecefFromGeodetic(from.ll.latDeg, from.ll.lonDeg, from.heightM);
   const glm::dvec3 b = geo::ecefFromGeodetic(to.ll.latDeg, to.ll.lonDeg, to.heightM);
@@ -88,7 +89,8 @@ SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const S
     const geo::Geodetic p = geo::geodeticFromEcef(a + s * (b - a));
     q.ll = {p.latDeg, p.lonDeg};
     const double h = ground.heightAt(q.ll);
-    q.c = std::isnan(h) ? std::numeric_limits<double>::infinity() : p.heightM - h;
+    const double x = s * r.distanceM, lift = refraction * x * (r.distanceM - x) / (2 * kMeanEarthRadiusM);
+    q.c = std::isnan(h) ? std::numeric_limits<double>::infinity() : p.heightM + lift - h;
     try {
       q.g = georef.geoToGrid(q.ll);
     } catch (const std::exception&) {
