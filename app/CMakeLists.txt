@@ -44,8 +44,8 @@ tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
 
-# Measurement on the terrain (issue 16): line of sight.
-add_library(tc_measure STATIC measure/LineOfSight.cpp)
+# Measurement on the terrain (issue 16): line of sight, elevation profiles.
+add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp)
 tc_target_defaults(tc_measure)
 target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB)
 
@@ -53,7 +53,7 @@ target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEO
 # model, script, HUD, window loop; app/viewer includes app/cli headers, never the reverse): linked by the binary
 # and the tests.
 add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.cpp cli/InfoCommand.cpp
-                          cli/RenderCommand.cpp cli/FlightCommands.cpp cli/LosCommand.cpp viewer/ViewCommand.cpp
+                          cli/RenderCommand.cpp cli/FlightCommands.cpp cli/MeasureCommands.cpp viewer/ViewCommand.cpp
                           viewer/ViewerModel.cpp viewer/Script.cpp viewer/Hud.cpp)
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)

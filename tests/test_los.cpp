@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/Geodesic.hpp>
 #include <gdal.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "app/measure/LineOfSight.h"
+#include "app/measure/Profile.h"
 #include "clipmap/Store.h"
 #include "geo/Proj.h"
 #include "tests/TestSupport.h"
@@ -47,7 +49,8 @@ struct GdalGround {
     auto at = [&](int c, int r) {
       return double(h[size_t(std::clamp(r, 0, hgt - 1)) * size_t(w) + size_t(std::clamp(c, 0, w - 1))]);
     };
-    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) + (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
+    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) +
+           (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
   }
   double ellipsoidal(double lat, double lon) const { return raw(lat, lon) + geo::proj::egm96UndulationM(lat, lon); }
 };
@@ -151,7 +154,8 @@ TEST(LineOfSight, TheHorizonIsWhereTheEarthCurvesAway) {
   }
   // Higher up, the horizon moves out: 30 m up it is 19.6 km away, beyond the target at 1.1 x 16 km.
   const geo::LatLon far{lat, lon0 + 1.1 * horizon / metresPerDegLon};
-  const measure::SightResult high = measure::lineOfSight(ground, {obs.ll, obs.heightM + 10}, {far, ground.heightAt(far)});
+  const measure::SightResult high =
+      measure::lineOfSight(ground, {obs.ll, obs.heightM + 10}, {far, ground.heightAt(far)});
   EXPECT_TRUE(high.visible);
 }
 
@@ -209,4 +213,33 @@ TEST(LineOfSight, RefractionMovesTheHorizonOut) {
   EXPECT_FALSE(measure::lineOfSight(ground, obs, target(1.05), 0).visible);
   EXPECT_TRUE(measure::lineOfSight(ground, obs, target(1.05), measure::kStandardRefraction).visible);
   EXPECT_FALSE(measure::lineOfSight(ground, obs, target(1.11), measure::kStandardRefraction).visible);
+}
+
+// The elevation profile: every point's height is GDAL's raster bilinear between pixel centres at
+// that point (no EGM96: the store's own heights), the ends on pixel centres exactly the pixels'
+// values; points equally spaced along the geodesic, whose length is GeographicLib's.
+TEST(Profile, HeightsAreTheLevel0HeightsGdalReads) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const GdalGround gdal;
+  // Pixel centres (col 900, row 300) and (col 700, row 500) of the tile.
+  auto centre = [&](int c, int r) {
+    return geo::LatLon{gdal.gt[3] + (r + 0.5) * gdal.gt[5], gdal.gt[0] + (c + 0.5) * gdal.gt[1]};
+  };
+  const geo::LatLon a = centre(900, 300), b = centre(700, 500);
+  const std::vector<measure::ProfilePoint> p = measure::profile(ground, a, b, 301);
+  ASSERT_EQ(p.size(), 301u);
+  EXPECT_NEAR(p.front().heightM, double(gdal.h[size_t(300) * size_t(gdal.w) + 900]), 1e-6);
+  EXPECT_NEAR(p.back().heightM, double(gdal.h[size_t(500) * size_t(gdal.w) + 700]), 1e-6);
+  double s12 = 0;
+  GeographicLib::Geodesic::WGS84().Inverse(a.latDeg, a.lonDeg, b.latDeg, b.lonDeg, s12);
+  EXPECT_NEAR(p.back().distanceM, s12, 1e-6);
+  for (size_t k = 0; k < p.size(); ++k) {
+    EXPECT_NEAR(p[k].distanceM, s12 * double(k) / 300.0, 1e-6);
+    EXPECT_NEAR(p[k].heightM, gdal.raw(p[k].ll.latDeg, p[k].ll.lonDeg), 1e-3) << k;
+  }
+  const measure::ProfileStats s = measure::profileStats(p);
+  EXPECT_EQ(s.nodata, 0);
+  EXPECT_LE(s.minM, s.maxM);
+  EXPECT_NEAR(s.ascentM - s.descentM, p.back().heightM - p.front().heightM, 1e-6);
 }

@@ -129,6 +129,16 @@ const std::vector<CommandDecl>& commands() {
        "the clearance minimised where the line comes within 0.5 m, a crossing bisected to 1 mm.\n"
        "Example: terracast los build/test-stores/srtm3.tcs --from \"57.70, 11.97\" --to \"57.60, 11.60\" "
        "--from-height 30"},
+      {"profile", "an elevation profile between two places along the geodesic -> CSV", "STORE", "the tile store", 1, 1,
+       {{"--from", "PLACE", "", "", "where the profile starts: decimal degrees, DMS, UTM or MGRS (as --goto)"},
+        {"--to", "PLACE", "", "", "where it ends (as --from)"},
+        {"--samples", "N", "samples", "one per level-0 cell", "points along the geodesic, both ends included"},
+        {"-o", "PROFILE.csv", "", "", "distance_m,lat,lon,height_m per point (height: the store's, NaN on nodata)"}},
+       0, runProfile,
+       "Heights from level 0, bilinear between cell centres (what the renderer draws), in the store's own vertical "
+       "datum (terracast info says which); the geodesic from GeographicLib.\n"
+       "Example: terracast profile build/test-stores/srtm3.tcs --from \"57.70, 11.97\" --to \"57.60, 11.60\" -o "
+       "profile.csv"},
       benchCommand(),
   };
   return cmds;

@@ -6,34 +6,10 @@
 // globe caster takes them. Any CRS the store has.
 
 #include <cstdint>
-#include <vector>
 
-#include "clipmap/Store.h"
-#include "geo/Georef.h"
+#include "app/measure/Ground.h"
 
 namespace tc::measure {
-
-/// Level 0 of a store in memory, sampled as the renderer's refined surface.
-class GroundModel {
- public:
-  explicit GroundModel(const clipmap::Store& store);
-  /// The ground height (metres above the ellipsoid) at a place: bilinear between the four cell centres around it
-  /// (clamped at the grid's edges, wrapped across a 360-degree grid's seam); where some of the
-  /// four are nodata, the nearest cell's height; NaN where that is nodata or off the grid.
-  double heightAt(const geo::LatLon& ll) const;
-  /// Whether the grid holds the place (its closed extent).
-  bool holds(const geo::LatLon& ll) const;
-  /// The smaller side (metres) of the level-0 cell at a place.
-  double cellMetresAt(const geo::LatLon& ll) const;
-  const geo::Georef& georef() const { return georef_; }
-
- private:
-  double sample(int64_t col, int64_t row) const;
-  geo::Georef georef_;
-  bool geoid_ = false;  ///< the store's heights are above the geoid
-  int64_t width_ = 0, height_ = 0, wrap_ = 0;
-  std::vector<float> h_;
-};
 
 struct SightEnd {
   geo::LatLon ll;

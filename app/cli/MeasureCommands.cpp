@@ -1,13 +1,19 @@
-// terracast los STORE --from PLACE --to PLACE: line of sight over the terrain (issue 16).
+// Measurements on the terrain (issue 16): terracast los (line of sight) and terracast profile
+// (an elevation profile as CSV).
+#include <GeographicLib/Geodesic.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
 #include "app/measure/LineOfSight.h"
+#include "app/measure/Profile.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Error.h"
@@ -21,7 +27,7 @@ namespace {
 geo::LatLon placeOption(const Args& a, const std::string& opt, const measure::GroundModel& ground,
                         const std::string& store) {
   const auto text = a.get(opt);
-  if (!text) throw Error("los: " + opt + " PLACE is required (e.g. " + opt + " \"57.70, 11.97\")");
+  if (!text) throw Error(opt + " PLACE is required (e.g. " + opt + " \"57.70, 11.97\")");
   geo::LatLon ll;
   try {
     ll = geo::parseGoto(*text);
@@ -69,9 +75,10 @@ int runLos(const Args& a) {
   from.heightM = endHeight(from, fromH, "--from");
   to.heightM = endHeight(to, toH, "--to");
   const measure::SightResult r = measure::lineOfSight(ground, from, to, refraction);
-  std::printf("from %s at %.2f m, to %s at %.2f m (above the ellipsoid): %.1f m apart (geodesic %.1f m), %lld samples\n",
-              place(from.ll).c_str(), from.heightM, place(to.ll).c_str(), to.heightM, r.distanceM, r.geodesicM,
-              (long long)r.samples);
+  std::printf(
+      "from %s at %.2f m, to %s at %.2f m (above the ellipsoid): %.1f m apart (geodesic %.1f m), %lld samples\n",
+      place(from.ll).c_str(), from.heightM, place(to.ll).c_str(), to.heightM, r.distanceM, r.geodesicM,
+      (long long)r.samples);
   if (r.visible) {
     if (std::isinf(r.minClearanceM))
       std::printf("visible: no ground under the line\n");
@@ -79,9 +86,10 @@ int runLos(const Args& a) {
       std::printf("visible: the line clears the ground by %.2f m at least, at %s, %.1f m from the observer\n",
                   r.minClearanceM, place(r.minClearanceLL).c_str(), r.minClearanceAlongM);
   } else {
-    std::printf("blocked: the line meets the ground at %s (%.2f m), %.1f m from the observer, %.1f m before the "
-                "target\n",
-                place(r.blockLL).c_str(), r.blockHeightM, r.blockAlongM, r.distanceM - r.blockAlongM);
+    std::printf(
+        "blocked: the line meets the ground at %s (%.2f m), %.1f m from the observer, %.1f m before the "
+        "target\n",
+        place(r.blockLL).c_str(), r.blockHeightM, r.blockAlongM, r.distanceM - r.blockAlongM);
   }
   if (jsonPath) {
     auto ll = [](const geo::LatLon& p) { return nlohmann::json::array({p.latDeg, p.lonDeg}); };
@@ -96,10 +104,42 @@ int runLos(const Args& a) {
     if (!r.visible)
       j["blocked"] = {{"latlon", ll(r.blockLL)}, {"ground_m", r.blockHeightM}, {"from_observer_m", r.blockAlongM}};
     else if (!std::isinf(r.minClearanceM))
-      j["lowest_clearance"] = {
-          {"latlon", ll(r.minClearanceLL)}, {"clearance_m", r.minClearanceM}, {"from_observer_m", r.minClearanceAlongM}};
+      j["lowest_clearance"] = {{"latlon", ll(r.minClearanceLL)},
+                               {"clearance_m", r.minClearanceM},
+                               {"from_observer_m", r.minClearanceAlongM}};
     geo::writeFileAtomically(*jsonPath, j.dump(2) + "\n");
   }
+  return 0;
+}
+
+int runProfile(const Args& a) {
+  if (a.positional.size() != 1) throw Error("usage: terracast profile STORE --from PLACE --to PLACE -o PROFILE.csv");
+  const auto out = a.get("-o");
+  if (!out) throw Error("-o PROFILE.csv is required (the profile's distance, place and height per sample)");
+  geo::checkCanWrite(*out, "-o");
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const measure::GroundModel ground(store);
+  const geo::LatLon from = placeOption(a, "--from", ground, store.path());
+  const geo::LatLon to = placeOption(a, "--to", ground, store.path());
+  double length = 0;
+  GeographicLib::Geodesic::WGS84().Inverse(from.latDeg, from.lonDeg, to.latDeg, to.lonDeg, length);
+  // By default a sample per level-0 cell along the way (the smaller cell side at either end).
+  const double cell = std::min(ground.cellMetresAt(from), ground.cellMetresAt(to));
+  const int perCell = int(std::min(1e6, std::ceil(length / cell) + 1));
+  const int samples = a.integer("--samples", std::max(perCell, 2), 2, 1000000, "samples");
+  const std::vector<measure::ProfilePoint> pts = measure::profile(ground, from, to, samples);
+  std::string csv = "distance_m,lat,lon,height_m\n";
+  for (const measure::ProfilePoint& p : pts) {
+    char b[128];
+    std::snprintf(b, sizeof b, "%.3f,%.8f,%.8f,%.3f\n", p.distanceM, p.ll.latDeg, p.ll.lonDeg, p.heightM);
+    csv += b;
+  }
+  geo::writeFileAtomically(*out, csv);
+  const measure::ProfileStats s = measure::profileStats(pts);
+  std::printf("%s: %d samples over %.1f m (geodesic), heights %.2f .. %.2f m (%s), ascent %.1f m, descent %.1f m%s\n",
+              out->c_str(), samples, s.lengthM, s.minM, s.maxM,
+              store.manifest().datum == geo::HeightDatum::Ellipsoid ? "above the ellipsoid" : "above the geoid",
+              s.ascentM, s.descentM, s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
   return 0;
 }
 

@@ -1,0 +1,72 @@
+#include "app/measure/Ground.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geo/Globe.h"
+#include "geo/Proj.h"
+
+namespace tc::measure {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+GroundModel::GroundModel(const clipmap::Store& store)
+    : georef_(store.manifest().georef()),
+      geoid_(store.manifest().datum == geo::HeightDatum::Geoid),
+      width_(store.manifest().width),
+      height_(store.manifest().height),
+      wrap_(georef_.wrapColumns()),
+      h_(store.readLevel(0)) {}
+
+double GroundModel::sample(int64_t col, int64_t row) const {
+  if (wrap_ > 0) col = ((col % wrap_) + wrap_) % wrap_;
+  col = std::clamp<int64_t>(col, 0, width_ - 1);
+  row = std::clamp<int64_t>(row, 0, height_ - 1);
+  return double(h_[size_t(row * width_ + col)]);
+}
+
+bool GroundModel::holds(const geo::LatLon& ll) const {
+  glm::dvec2 g{-1, -1};
+  try {
+    g = georef_.geoToGrid(ll);
+  } catch (const std::exception&) {  // far outside a projected zone
+    return false;
+  }
+  return g.x >= 0 && g.y >= 0 && g.x <= double(width_) && g.y <= double(height_);
+}
+
+double GroundModel::heightAt(const geo::LatLon& ll) const {
+  const double h = storeHeightAt(ll);
+  if (std::isnan(h) || !geoid_) return h;
+  return h + geo::proj::egm96UndulationM(ll.latDeg, ll.lonDeg);
+}
+
+double GroundModel::storeHeightAt(const geo::LatLon& ll) const {
+  if (!holds(ll)) return kNaN;
+  const glm::dvec2 g = georef_.geoToGrid(ll);
+  // Cell centres at (i + 0.5, j + 0.5): the four around g and the weights between them.
+  const double x = g.x - 0.5, y = g.y - 0.5;
+  const int64_t i = int64_t(std::floor(x)), j = int64_t(std::floor(y));
+  const double fx = x - double(i), fy = y - double(j);
+  const double h00 = sample(i, j), h10 = sample(i + 1, j), h01 = sample(i, j + 1), h11 = sample(i + 1, j + 1);
+  double h = (h00 * (1 - fx) + h10 * fx) * (1 - fy) + (h01 * (1 - fx) + h11 * fx) * fy;
+  if (std::isnan(h)) h = sample(int64_t(std::floor(g.x)), int64_t(std::floor(g.y)));  // the cell holding g
+  return h;
+}
+
+double GroundModel::cellMetresAt(const geo::LatLon& ll) const {
+  const glm::dvec2 g = georef_.geoToGrid(ll);
+  auto ecef = [&](glm::dvec2 p) {
+    const geo::LatLon q = georef_.gridToGeo(p);
+    return geo::ecefFromGeodetic(q.latDeg, q.lonDeg, 0);
+  };
+  const glm::dvec3 o = ecef(g);
+  const double east = glm::length(ecef(g + glm::dvec2(1, 0)) - o), south = glm::length(ecef(g + glm::dvec2(0, 1)) - o);
+  const double m = std::min(east > 0 ? east : south, south > 0 ? south : east);
+  return m > 0 ? m : 1.0;  // a pole row's zero-width column: its height instead
+}
+
+}  // namespace tc::measure

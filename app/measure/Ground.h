@@ -1,0 +1,39 @@
+#pragma once
+// The ground of a store for measurements (issue 16: line of sight, profiles): level 0 in memory,
+// sampled as the renderer's refined surface, bilinear between the cell centres (nodata cells are
+// no ground); heights above the geoid made ellipsoidal with EGM96 (PROJ, proj-data's grid) where
+// a measurement needs them so. Any CRS the store has.
+
+#include <cstdint>
+#include <vector>
+
+#include "clipmap/Store.h"
+#include "geo/Georef.h"
+
+namespace tc::measure {
+
+/// Level 0 of a store in memory, sampled as the renderer's refined surface.
+class GroundModel {
+ public:
+  explicit GroundModel(const clipmap::Store& store);
+  /// The ground height (metres above the ellipsoid) at a place: bilinear between the four cell centres around it
+  /// (clamped at the grid's edges, wrapped across a 360-degree grid's seam); where some of the
+  /// four are nodata, the nearest cell's height; NaN where that is nodata or off the grid.
+  double heightAt(const geo::LatLon& ll) const;
+  /// The same in the store's own heights (above the geoid where `info` says so): no EGM96.
+  double storeHeightAt(const geo::LatLon& ll) const;
+  /// Whether the grid holds the place (its closed extent).
+  bool holds(const geo::LatLon& ll) const;
+  /// The smaller side (metres) of the level-0 cell at a place.
+  double cellMetresAt(const geo::LatLon& ll) const;
+  const geo::Georef& georef() const { return georef_; }
+
+ private:
+  double sample(int64_t col, int64_t row) const;
+  geo::Georef georef_;
+  bool geoid_ = false;  ///< the store's heights are above the geoid
+  int64_t width_ = 0, height_ = 0, wrap_ = 0;
+  std::vector<float> h_;
+};
+
+}  // namespace tc::measure
