@@ -362,7 +362,8 @@ TEST(Cli, LosAnswersOrSaysWhatIsWrong) {
 TEST(Cli, ProfileWritesItsCsvOrSaysWhatIsWrong) {
   tc::test::TempDir tmp;
   const std::string store = tc::test::storeDir() + "/srtm3.tcs";
-  CmdResult r = run("profile '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60' --samples 50 -o p.csv", tmp.path());
+  CmdResult r = run(
+      "profile '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60' --samples 50 -o p.csv --plot p.png", tmp.path());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("p.csv: 50 samples over 24740."), std::string::npos) << r.out;
   std::ifstream in(tmp / "p.csv");
@@ -372,10 +373,12 @@ TEST(Cli, ProfileWritesItsCsvOrSaysWhatIsWrong) {
   int rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 50);
+  EXPECT_GT(fs::file_size(tmp / "p.png"), 1000u);
   for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
            {"--from '57.7, 11.9' --to '57.6, 11.9'", "-o PROFILE.csv is required"},
            {"--from '57.7, 11.9' --to '57.6, 11.9' --samples 1 -o q.csv", "--samples"},
-           {"--from '57.7, 11.9' --to '59.6, 11.9' -o q.csv", "--to: 59.600000, 11.900000 is outside"}}) {
+           {"--from '57.7, 11.9' --to '59.6, 11.9' -o q.csv", "--to: 59.600000, 11.900000 is outside"},
+           {"--from '57.7, 11.9' --to '57.6, 11.9' -o q.csv --plot /nonexistent/p.png", "--plot: /nonexistent/p.png"}}) {
     r = run("profile '" + store + "' " + args, tmp.path());
     EXPECT_EQ(r.rc, 1) << args;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;

@@ -260,3 +260,25 @@ TEST(WritePlotPng, ExampleWhenAsked) {
   if (!out) GTEST_SKIP() << "set TC_PLOT_EXAMPLE=PATH to write an example plot";
   writePlotPng(out, example());
 }
+
+// connect: each series as a line in point order, broken at a non-finite point, no markers.
+TEST(RenderPlot, ConnectDrawsLinesBrokenAtGaps) {
+  PlotSpec s;
+  s.series = {"ground"};
+  s.connect = true;
+  s.drawFront = false;
+  s.points = {pt(0, 0, 0), pt(1, 1, 0)};
+  const PlotMapping m = plotMapping(s);
+  auto img = renderPlot(s);
+  EXPECT_EQ(pixel(img, s, m.pixelX(0.5), m.pixelY(0.5)), seriesColour(0));  // on the line
+  EXPECT_GE(pixel(img, s, m.pixelX(0.5) + 4, m.pixelY(0.5) + 4)[0], 200);   // beside it: background
+  // A gap between the two points: nothing at the middle.
+  s.points = {pt(0, 0, 0), pt(0.5, std::nan(""), 0), pt(1, 1, 0)};
+  img = renderPlot(s);
+  EXPECT_GE(pixel(img, s, m.pixelX(0.5), m.pixelY(0.5))[0], 200);
+  // No marker at a point: beside the line's end, off the line, where a marker covers it.
+  const double bx = m.pixelX(1) + 1.5, by = m.pixelY(1) + 1.5;
+  EXPECT_GE(pixel(img, s, bx, by)[1], 150);
+  s.connect = false;
+  EXPECT_LT(pixel(renderPlot(s), s, bx, by)[1], 150);
+}

@@ -133,7 +133,8 @@ const std::vector<CommandDecl>& commands() {
        {{"--from", "PLACE", "", "", "where the profile starts: decimal degrees, DMS, UTM or MGRS (as --goto)"},
         {"--to", "PLACE", "", "", "where it ends (as --from)"},
         {"--samples", "N", "samples", "one per level-0 cell", "points along the geodesic, both ends included"},
-        {"-o", "PROFILE.csv", "", "", "distance_m,lat,lon,height_m per point (height: the store's, NaN on nodata)"}},
+        {"-o", "PROFILE.csv", "", "", "distance_m,lat,lon,height_m per point (height: the store's, NaN on nodata)"},
+        {"--plot", "PNG", "", "", "also draw the profile: height against distance"}},
        0, runProfile,
        "Heights from level 0, bilinear between cell centres (what the renderer draws), in the store's own vertical "
        "datum (terracast info says which); the geodesic from GeographicLib.\n"

@@ -12,6 +12,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/Commands.h"
+#include "app/cli/ParetoPlot.h"
 #include "app/measure/LineOfSight.h"
 #include "app/measure/Profile.h"
 #include "clipmap/Store.h"
@@ -117,6 +118,8 @@ int runProfile(const Args& a) {
   const auto out = a.get("-o");
   if (!out) throw Error("-o PROFILE.csv is required (the profile's distance, place and height per sample)");
   geo::checkCanWrite(*out, "-o");
+  const auto plot = a.get("--plot");
+  if (plot) geo::checkCanWrite(*plot, "--plot");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
   const measure::GroundModel ground(store);
   const geo::LatLon from = placeOption(a, "--from", ground, store.path());
@@ -136,10 +139,24 @@ int runProfile(const Args& a) {
   }
   geo::writeFileAtomically(*out, csv);
   const measure::ProfileStats s = measure::profileStats(pts);
+  const char* datum = store.manifest().datum == geo::HeightDatum::Ellipsoid ? "above the ellipsoid" : "above the geoid";
+  if (plot) {
+    PlotSpec spec;
+    char title[160];
+    std::snprintf(title, sizeof title, "Elevation profile, %.4f, %.4f to %.4f, %.4f", from.latDeg, from.lonDeg,
+                  to.latDeg, to.lonDeg);
+    spec.title = title;
+    spec.xLabel = "distance along the geodesic (km)";
+    spec.yLabel = std::string("height (m, ") + datum + ")";
+    spec.series = {"level 0"};
+    spec.connect = true;
+    spec.drawFront = false;
+    for (const measure::ProfilePoint& p : pts) spec.points.push_back({p.distanceM / 1000.0, p.heightM, 0, "", false});
+    writePlotPng(*plot, spec);
+  }
   std::printf("%s: %d samples over %.1f m (geodesic), heights %.2f .. %.2f m (%s), ascent %.1f m, descent %.1f m%s\n",
-              out->c_str(), samples, s.lengthM, s.minM, s.maxM,
-              store.manifest().datum == geo::HeightDatum::Ellipsoid ? "above the ellipsoid" : "above the geoid",
-              s.ascentM, s.descentM, s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
+              out->c_str(), samples, s.lengthM, s.minM, s.maxM, datum, s.ascentM, s.descentM,
+              s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
   return 0;
 }
 

@@ -442,6 +442,25 @@ std::vector<unsigned char> renderPlot(const PlotSpec& spec) {
   }
   cv.resetClip();
 
+  // A line plot: each series joined in point order, broken at non-finite points.
+  if (spec.connect) {
+    cv.clip(m.left, m.top, m.right, m.bottom);
+    for (size_t k = 0; k < spec.series.size() || (spec.series.empty() && k == 0); ++k) {
+      const PlotPoint* prev = nullptr;
+      for (const PlotPoint& p : spec.points) {
+        if (p.series != int(k)) continue;
+        if (!finitePoint(p)) {
+          prev = nullptr;
+          continue;
+        }
+        if (prev)
+          cv.line(m.pixelX(prev->x), m.pixelY(prev->y), m.pixelX(p.x), m.pixelY(p.y), 1.5 * s, seriesColour(p.series));
+        prev = &p;
+      }
+    }
+    cv.resetClip();
+  }
+
   // Markers (highlighted ones last, on top); points outside the axes are not drawn.
   const double r = 2.5 * s, rHigh = 4.5 * s;
   struct Marker {
@@ -451,7 +470,7 @@ std::vector<unsigned char> renderPlot(const PlotSpec& spec) {
   std::vector<Marker> markers;
   for (int pass = 0; pass < 2; ++pass)
     for (const PlotPoint& p : spec.points) {
-      if (!finitePoint(p) || p.highlight != (pass == 1)) continue;
+      if (!finitePoint(p) || p.highlight != (pass == 1) || (spec.connect && !p.highlight)) continue;
       const double x = m.pixelX(p.x), y = m.pixelY(p.y);
       if (!(x >= m.left - 1 && x <= m.right + 1 && y >= m.top - 1 && y <= m.bottom + 1)) continue;
       markers.push_back({x, y, p.highlight ? rHigh : r, &p});

@@ -26,6 +26,9 @@ struct PlotSpec {
   /// Log axes: points with x <= 0 / y <= 0 are clamped to the axis minimum, not dropped.
   bool logX = false, logY = false;
   bool drawFront = true;           ///< the Pareto front (minimise x and y) over all points, as a staircase
+  /// A line plot: each series' points joined in their order (a non-finite point breaks the line),
+  /// markers only for highlighted points (an elevation profile).
+  bool connect = false;
   int width = 1280, height = 800;  ///< pixels, 1..16384 each
   /// Fixed axis ends in data units; unset: from the data with ~5 % padding (log: whole or half
   /// decades). An unusable value (min >= max, or <= 0 on a log axis) falls back to the automatic one.
