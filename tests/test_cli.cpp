@@ -329,6 +329,17 @@ TEST(Cli, BenchCpuHonoursTheEarthModel) {
   EXPECT_FALSE(fs::exists(tmp / "pov2"));
 }
 
+/// Each `args` after `prefix` exits 1 with one stderr line containing its `what`.
+static void expectOneLineErrors(const tc::test::TempDir& tmp, const std::string& prefix,
+                         const std::vector<std::pair<std::string, std::string>>& cases) {
+  for (const auto& [args, what] : cases) {
+    const CmdResult r = run(prefix + args, tmp.path());
+    EXPECT_EQ(r.rc, 1) << args;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
+  }
+}
+
 // terracast los: the answer on stdout (exit 0, visible or blocked), bad places as one line.
 TEST(Cli, LosAnswersOrSaysWhatIsWrong) {
   tc::test::TempDir tmp;
@@ -345,17 +356,12 @@ TEST(Cli, LosAnswersOrSaysWhatIsWrong) {
   const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"visible\": false"), std::string::npos) << text;
   EXPECT_NE(text.find("\"from_observer_m\""), std::string::npos) << text;
-  for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
-           {"--from '57.7, 11.9'", "--to PLACE is required"},
-           {"--from '60, 11.9' --to '57.7, 11.9'", "--from: 60.000000, 11.900000 is outside"},
-           {"--from nowhere --to '57.7, 11.9'", "--from: 'nowhere' is not a position"},
-           {"--from '57.7, 11.9' --to '57.6, 11.9' --from-height x", "--from-height"},
-           {"--from '57.7, 11.9' --to '57.6, 11.9' --json /nonexistent/l.json", "--json: /nonexistent/l.json"}}) {
-    r = run("los '" + store + "' " + args, tmp.path());
-    EXPECT_EQ(r.rc, 1) << args;
-    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
-  }
+  expectOneLineErrors(tmp, "los '" + store + "' ",
+                      {{"--from '57.7, 11.9'", "--to PLACE is required"},
+                       {"--from '60, 11.9' --to '57.7, 11.9'", "--from: 60.000000, 11.900000 is outside"},
+                       {"--from nowhere --to '57.7, 11.9'", "--from: 'nowhere' is not a position"},
+                       {"--from '57.7, 11.9' --to '57.6, 11.9' --from-height x", "--from-height"},
+                       {"--from '57.7, 11.9' --to '57.6, 11.9' --json /nonexistent/l.json", "--json: /nonexistent/l.json"}});
 }
 
 // terracast profile: the CSV (a header and a row per sample) and one-line errors.
@@ -374,15 +380,11 @@ TEST(Cli, ProfileWritesItsCsvOrSaysWhatIsWrong) {
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 50);
   EXPECT_GT(fs::file_size(tmp / "p.png"), 1000u);
-  for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
-           {"--from '57.7, 11.9' --to '57.6, 11.9'", "-o PROFILE.csv is required"},
-           {"--from '57.7, 11.9' --to '57.6, 11.9' --samples 1 -o q.csv", "--samples"},
-           {"--from '57.7, 11.9' --to '59.6, 11.9' -o q.csv", "--to: 59.600000, 11.900000 is outside"},
-           {"--from '57.7, 11.9' --to '57.6, 11.9' -o q.csv --plot /nonexistent/p.png", "--plot: /nonexistent/p.png"}}) {
-    r = run("profile '" + store + "' " + args, tmp.path());
-    EXPECT_EQ(r.rc, 1) << args;
-    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
-    EXPECT_FALSE(fs::exists(tmp / "q.csv")) << args;
-  }
+  expectOneLineErrors(tmp, "profile '" + store + "' ",
+                      {{"--from '57.7, 11.9' --to '57.6, 11.9'", "-o PROFILE.csv is required"},
+                       {"--from '57.7, 11.9' --to '57.6, 11.9' --samples 1 -o q.csv", "--samples"},
+                       {"--from '57.7, 11.9' --to '59.6, 11.9' -o q.csv", "--to: 59.600000, 11.900000 is outside"},
+                       {"--from '57.7, 11.9' --to '57.6, 11.9' -o q.csv --plot /nonexistent/p.png",
+                        "--plot: /nonexistent/p.png"}});
+  EXPECT_FALSE(fs::exists(tmp / "q.csv"));
 }

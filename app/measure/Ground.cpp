@@ -28,25 +28,32 @@ double GroundModel::sample(int64_t col, int64_t row) const {
   return double(h_[size_t(row * width_ + col)]);
 }
 
-bool GroundModel::holds(const geo::LatLon& ll) const {
-  glm::dvec2 g{-1, -1};
+glm::dvec2 GroundModel::gridOf(const geo::LatLon& ll) const {
   try {
-    g = georef_.geoToGrid(ll);
+    return georef_.geoToGrid(ll);
   } catch (const std::exception&) {  // far outside a projected zone
-    return false;
+    return glm::dvec2(-1e9);
   }
+}
+
+bool GroundModel::onGrid(glm::dvec2 g) const {
   return g.x >= 0 && g.y >= 0 && g.x <= double(width_) && g.y <= double(height_);
 }
 
-double GroundModel::heightAt(const geo::LatLon& ll) const {
-  const double h = storeHeightAt(ll);
+bool GroundModel::holds(const geo::LatLon& ll) const { return onGrid(gridOf(ll)); }
+
+double GroundModel::heightAt(const geo::LatLon& ll) const { return heightAtGrid(gridOf(ll), ll); }
+
+double GroundModel::heightAtGrid(glm::dvec2 g, const geo::LatLon& ll) const {
+  const double h = storeHeightAtGrid(g);
   if (std::isnan(h) || !geoid_) return h;
   return h + geo::proj::egm96UndulationM(ll.latDeg, ll.lonDeg);
 }
 
-double GroundModel::storeHeightAt(const geo::LatLon& ll) const {
-  if (!holds(ll)) return kNaN;
-  const glm::dvec2 g = georef_.geoToGrid(ll);
+double GroundModel::storeHeightAt(const geo::LatLon& ll) const { return storeHeightAtGrid(gridOf(ll)); }
+
+double GroundModel::storeHeightAtGrid(glm::dvec2 g) const {
+  if (!onGrid(g)) return kNaN;
   // Cell centres at (i + 0.5, j + 0.5): the four around g and the weights between them.
   const double x = g.x - 0.5, y = g.y - 0.5;
   const int64_t i = int64_t(std::floor(x)), j = int64_t(std::floor(y));

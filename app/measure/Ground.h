@@ -22,6 +22,11 @@ class GroundModel {
   double heightAt(const geo::LatLon& ll) const;
   /// The same in the store's own heights (above the geoid where `info` says so): no EGM96.
   double storeHeightAt(const geo::LatLon& ll) const;
+  /// The same at the place's grid point g (gridOf(ll)): one CRS transform for both uses.
+  double heightAtGrid(glm::dvec2 g, const geo::LatLon& ll) const;
+  double storeHeightAtGrid(glm::dvec2 g) const;
+  /// The place's level-0 grid point (far off the grid where the CRS has no answer).
+  glm::dvec2 gridOf(const geo::LatLon& ll) const;
   /// Whether the grid holds the place (its closed extent).
   bool holds(const geo::LatLon& ll) const;
   /// The smaller side (metres) of the level-0 cell at a place.
@@ -30,6 +35,7 @@ class GroundModel {
 
  private:
   double sample(int64_t col, int64_t row) const;
+  bool onGrid(glm::dvec2 g) const;
   geo::Georef georef_;
   bool geoid_ = false;  ///< the store's heights are above the geoid
   int64_t width_ = 0, height_ = 0, wrap_ = 0;

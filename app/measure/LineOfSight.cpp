@@ -22,7 +22,6 @@ SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const S
   GeographicLib::Geodesic::WGS84().Inverse(from.ll.latDeg, from.ll.lonDeg, to.ll.latDeg, to.ll.lonDeg, r.geodesicM);
   r.minClearanceM = std::numeric_limits<double>::infinity();
   if (!(r.distanceM > 0)) return r;
-  const geo::Georef& georef = ground.georef();
   // The line at fraction s: its clearance over the ground (+inf where there is none) and the
   // grid point under it.
   struct Point {
@@ -35,14 +34,10 @@ SightResult lineOfSight(const GroundModel& ground, const SightEnd& from, const S
     q.s = s;
     const geo::Geodetic p = geo::geodeticFromEcef(a + s * (b - a));
     q.ll = {p.latDeg, p.lonDeg};
-    const double h = ground.heightAt(q.ll);
+    q.g = ground.gridOf(q.ll);
+    const double h = ground.heightAtGrid(q.g, q.ll);
     const double x = s * r.distanceM, lift = refraction * x * (r.distanceM - x) / (2 * kMeanEarthRadiusM);
     q.c = std::isnan(h) ? std::numeric_limits<double>::infinity() : p.heightM + lift - h;
-    try {
-      q.g = georef.geoToGrid(q.ll);
-    } catch (const std::exception&) {
-      q.g = glm::dvec2(-1e9);
-    }
     return q;
   };
   const double step = std::min(ground.cellMetresAt(from.ll), ground.cellMetresAt(to.ll)) / kSightSamplesPerCell;
