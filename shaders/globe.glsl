@@ -182,14 +182,18 @@ bool insideFootprint(dvec3 p) {
 // The grid point (relative to u_camBase) of ECEF point p inside columns [west, east) and rows
 // [north, south): its level-0 cell from the edges around it, the fraction between them from the
 // plane and cone distances (a cell is small: nearly linear); z = h.
-vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) {
-  int i = findCol(p, west, east), j = findRow(p, north, south);
+vec3 globeGridPointIn(dvec3 p, ivec2 a, float h) {
+  int i = a.x, j = a.y;
   double ew = eastOf(p, i), ee = eastOf(p, i + 1);
   double nn = northOf(p, j), ns = northOf(p, j + 1);
   double fx = ew - ee != 0.0 ? clamp(ew * rcpD(ew - ee), 0.0, 1.0) : 0.5;
   double fy = nn - ns != 0.0 ? clamp(nn * rcpD(nn - ns), 0.0, 1.0) : 0.5;
   double rn = rowEdgeGridRow(j), rs = rowEdgeGridRow(j + 1);  // j, j + 1 but at a clamped pole edge
   return vec3(float(i - u_camBase.x) + float(fx), float(rn - double(u_camBase.y) + fy * (rs - rn)), h);
+}
+// The same where p's level-0 cell is not known: searched within [west, east) x [north, south).
+vec3 globeGridPoint(dvec3 p, int west, int east, int north, int south, float h) {
+  return globeGridPointIn(p, ivec2(findCol(p, west, east), findRow(p, north, south)), h);
 }
 
 // --- §3.6 refinement on the globe: linear (refine.glsl's rule in wedge geometry) -------------------
@@ -207,8 +211,7 @@ double shellHeight(dvec3 p, double h) {
   return h;
 }
 
-// The ray near a box hit at ECEF point p (height guess h, the hit's level-0 cell columns
-// [west, east) and rows [north, south), level-0 row j): its grid point g0 (relative to
+// The ray near a box hit at ECEF point p (height guess h, the hit's level-0 cell a0): its grid point g0 (relative to
 // u_camBase) and shell height h0 there, its speed over the grid (level-0 columns and rows per
 // metre, signed: from its east and north components over the cell's size there, the parallel's
 // radius times the column's span and the meridian's M + h times the row's), its climb (metres
@@ -220,11 +223,12 @@ struct GlobeLocal {
   vec2 g0, rate;
   float h0, climb, bend;
 };
-GlobeLocal globeLocal(dvec3 p, dvec3 d, float h, int west, int east, int north, int south, int j) {
+GlobeLocal globeLocal(dvec3 p, dvec3 d, float h, ivec2 a0) {
+  int j = a0.y;
   GlobeLocal L;
   double hM = shellHeight(p, double(h));
   L.h0 = float(hM);
-  L.g0 = globeGridPoint(p, west, east, north, south, 0.0).xy;
+  L.g0 = globeGridPointIn(p, a0, 0.0).xy;
   double A = g_axes.x + hM, B = g_axes.y + hM;
   double iA = rcpD(A), iB = rcpD(B);
   dvec3 n = dvec3(p.x * iA * iA, p.y * iA * iA, p.z * iB * iB);
@@ -366,7 +370,7 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       bool refined = true;
       if (method != TC_REFINE_NONE) {
         r.lowFetches += 8;
-        GlobeLocal L = globeLocal(ph, d, h, west, east, north, south, a0.y);
+        GlobeLocal L = globeLocal(ph, d, h, a0);
         refined = refineLinearGlobe(L, l, c, h, th, tr, q);
         // Never a refined hit off the store's footprint (the samples outside it are stand-ins):
         // there the box hit, on the edge wall, stands.
@@ -377,7 +381,7 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       } else {
         // A box hit: its place within the cell, at the ray's height there (under the top on a
         // side wall).
-        q = globeGridPoint(ph, west, east, north, south, float(shellHeight(ph, double(h))));
+        q = globeGridPointIn(ph, a0, float(shellHeight(ph, double(h))));
       }
       if (refined) {
         r.hit = true;
