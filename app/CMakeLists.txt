@@ -45,9 +45,9 @@ target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}
 target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
 
 # Measurement on the terrain (issue 16): line of sight, elevation profiles.
-add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp)
+add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp measure/Viewshed.cpp)
 tc_target_defaults(tc_measure)
-target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB)
+target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB PkgConfig::GDAL)
 
 # The commands (CLI11 command line, the options model's CLI/JSON faces) and the viewer (app/viewer:
 # model, script, HUD, window loop; app/viewer includes app/cli headers, never the reverse): linked by the binary

@@ -129,6 +129,28 @@ const std::vector<CommandDecl>& commands() {
        "the clearance minimised where the line comes within 0.5 m, a crossing bisected to 1 mm.\n"
        "Example: terracast los build/test-stores/srtm3.tcs --from \"57.70, 11.97\" --to \"57.60, 11.60\" "
        "--from-height 30"},
+      {"viewshed", "what an observer sees: every level-0 cell within a radius, visible or not -> GeoTIFF", "STORE",
+       "the tile store", 1, 1,
+       {{"--observer", "PLACE", "", "", "where the observer stands: decimal degrees, DMS, UTM or MGRS (as --goto)"},
+        {"--observer-height", "H", "m", "2", "the observer's height above the ground (gdal_viewshed's -oz)"},
+        {"--target-height", "H", "m", "0", "each target's height above the ground (gdal_viewshed's -tz)"},
+        {"--absolute", nullptr, "", "", "--observer-height is above the WGS 84 ellipsoid, not the ground"},
+        {"--radius", "M", "m", "10000", "the farthest target, along the geodesic (gdal_viewshed's -md)"},
+        {"--refraction", "K", "", "0.142857",
+         "the atmosphere's refraction coefficient (as los; 1/7 is gdal_viewshed's -cc 0.85714; 0: straight lines)"},
+        {"--threads", "N", "threads", "all cores", "threads casting the sight lines"},
+        {"-o", "VIEWSHED.tif", "", "", "the GeoTIFF: one byte per level-0 cell of the window, the store's grid and CRS"},
+        {"--visible-value", "V", "", "255", "the value of a visible cell (gdal_viewshed's -vv)"},
+        {"--invisible-value", "V", "", "0", "the value of a hidden cell (-iv)"},
+        {"--out-of-range-value", "V", "", "0", "beyond the radius or on nodata (-ov)"},
+        {"--nodata", "V", "", "none", "tag this value as the GeoTIFF's nodata"}},
+       0, runViewshed,
+       "Each cell centre within the radius is a target on the ground (plus --target-height); its sight line is tested "
+       "exactly against the ground los uses (level 0 bilinear between cell centres, the line straight in ECEF and "
+       "bent by --refraction, the earth's curvature exact): cut at every edge of that surface's patches, the "
+       "clearance on each is a quadratic, its minimum taken in closed form. On the CPU, on every core.\n"
+       "Example: terracast viewshed build/test-stores/srtm3.tcs --observer \"57.70, 11.97\" --observer-height 30 "
+       "--radius 8000 -o viewshed.tif"},
       {"profile", "an elevation profile between two places along the geodesic -> CSV", "STORE", "the tile store", 1, 1,
        {{"--from", "PLACE", "", "", "where the profile starts: decimal degrees, DMS, UTM or MGRS (as --goto)"},
         {"--to", "PLACE", "", "", "where it ends (as --from)"},

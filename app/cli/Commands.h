@@ -26,6 +26,7 @@ int runRender(const Args& a);
 int runBench(const Args& a);
 int runView(const Args& a);
 int runLos(const Args& a);
+int runViewshed(const Args& a);
 int runProfile(const Args& a);
 int runRenderFlight(const Args& a, bool cpuBackend = false);
 /// The options every build takes: -o, --tile-size, --force, --quiet (app/cli/BuildSynthetic.cpp).

@@ -1,5 +1,5 @@
-// Measurements on the terrain (issue 16): terracast los (line of sight) and terracast profile
-// (an elevation profile as CSV).
+// Measurements on the terrain (issue 16): terracast los (line of sight), terracast profile
+// (an elevation profile as CSV) and terracast viewshed (a GeoTIFF).
 #include <GeographicLib/Geodesic.hpp>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include "app/cli/ParetoPlot.h"
 #include "app/measure/LineOfSight.h"
 #include "app/measure/Profile.h"
+#include "app/measure/Viewshed.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Error.h"
@@ -157,6 +158,39 @@ int runProfile(const Args& a) {
   std::printf("%s: %d samples over %.1f m (geodesic), heights %.2f .. %.2f m (%s), ascent %.1f m, descent %.1f m%s\n",
               out->c_str(), samples, s.lengthM, s.minM, s.maxM, datum, s.ascentM, s.descentM,
               s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
+  return 0;
+}
+
+int runViewshed(const Args& a) {
+  if (a.positional.size() != 1)
+    throw Error("usage: terracast viewshed STORE --observer PLACE [--radius M] -o VIEWSHED.tif");
+  const auto out = a.get("-o");
+  if (!out) throw Error("-o VIEWSHED.tif is required (a GeoTIFF on the store's grid: visible, invisible, out of range)");
+  geo::checkCanWrite(*out, "-o");
+  const clipmap::Store store = clipmap::Store::open(a.positional[0]);
+  const measure::GroundModel ground(store);
+  measure::ViewshedSpec spec;
+  spec.observer = placeOption(a, "--observer", ground, store.path());
+  const geo::NumberRange heights{-1e4, 1e8, "m"};
+  spec.observerHeightM = a.number("--observer-height", 2.0, heights);
+  spec.targetHeightM = a.number("--target-height", 0.0, heights);
+  spec.absolute = a.has("--absolute");
+  spec.radiusM = a.number("--radius", 10000.0, geo::NumberRange{1, 2e6, "m"});
+  spec.refraction = a.number("--refraction", measure::kStandardRefraction, geo::NumberRange{-1, 1, ""});
+  spec.threads = a.integer("--threads", 0, 0, 1024, "threads");
+  int values[3] = {a.integer("--visible-value", 255, 0, 255, "value"), a.integer("--invisible-value", 0, 0, 255, "value"),
+                   a.integer("--out-of-range-value", 0, 0, 255, "value")};
+  const int nodata = a.has("--nodata") ? a.integer("--nodata", 0, 0, 255, "value") : -1;
+  const measure::Viewshed v = measure::viewshed(ground, spec);
+  measure::writeViewshedTiff(*out, ground, v, values, nodata);
+  const int64_t seen = v.visible + v.invisible;
+  std::printf(
+      "%s: %lldx%lld cells, %lld within %.0f m: %lld visible (%.1f %%), %lld not; observer %s at %.2f m (above the "
+      "ellipsoid); %.2f s, %.1f nodes and %.1f patches per target\n",
+      out->c_str(), (long long)v.width, (long long)v.height, (long long)seen, spec.radiusM, (long long)v.visible,
+      seen ? 100.0 * double(v.visible) / double(seen) : 0.0, (long long)v.invisible, place(spec.observer).c_str(),
+      v.observerHeightM, v.seconds, seen ? double(v.nodes) / double(seen) : 0.0,
+      seen ? double(v.patches) / double(seen) : 0.0);
   return 0;
 }
 

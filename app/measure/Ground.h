@@ -32,6 +32,15 @@ class GroundModel {
   /// The smaller side (metres) of the level-0 cell at a place.
   double cellMetresAt(const geo::LatLon& ll) const;
   const geo::Georef& georef() const { return georef_; }
+  int64_t width() const { return width_; }
+  int64_t height() const { return height_; }
+  /// Columns in 360 degrees where the grid wraps the globe (0: it does not).
+  int64_t wrapColumns() const { return wrap_; }
+  /// The store's heights are above the geoid (EGM96 makes them ellipsoidal).
+  bool geoid() const { return geoid_; }
+  /// The store's height of level-0 cell (col, row): wrapped across a 360-degree grid's seam,
+  /// clamped at its edges; NaN on nodata.
+  double cell(int64_t col, int64_t row) const { return sample(col, row); }
 
  private:
   double sample(int64_t col, int64_t row) const;
