@@ -133,8 +133,12 @@ void pwriteAll(int fd, const uint8_t* p, size_t n, off_t off, const std::string&
 
 }  // namespace
 
-BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, int tileSize, bool force,
-                           const std::atomic<bool>* cancel) {
+namespace {
+
+/// The pyramid of `src` (draw null: level 0 read, each parent reduced from its children) or of
+/// `draw` (every level drawn afresh).
+BuildStats buildLayer(layers::ColorSource& src, const DrawLevelRows* draw, const std::string& outDir, int tileSize,
+                      bool force, const std::atomic<bool>* cancel) {
   if (tileSize < 16 || tileSize > 8192 || tileSize % 2) throw Error("--tile-size must be even and in 16..8192");
   std::error_code ec;
   fs::create_directories(fs::path(outDir).parent_path(), ec);
@@ -148,6 +152,7 @@ BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, 
     m.height = src.height;
     m.tileW = m.tileH = tileSize;
     m.hMinM = m.hMaxM = 0;  // not heights
+    m.overlay = draw != nullptr;
     const int L = levelCountFor(src.width, src.height, tileSize, tileSize);
     const size_t tileBytes = m.tileBytes();
     // Out of core (issue 13): each level holds one band of tile rows; a full band becomes its
@@ -182,11 +187,14 @@ BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, 
         TileInfo& t = m.tiles[size_t(l)][size_t(ty) * size_t(lv.info.tilesX) + size_t(tx)];
         t.minM = t.maxM = NAN;
         t.crc = crc32(tile.data(), tileBytes);
+        // A drawn layer's empty tile stays a hole in the sized file (reads as zeros): a sparse
+        // overlay takes the disk its features cover.
+        ++st.tiles;
+        if (draw && std::all_of(tile.begin(), tile.end(), [](uint8_t b) { return b == 0; })) continue;
         pwriteAll(lv.fd, tile.data(), tileBytes, off_t((uint64_t(ty) * uint64_t(lv.info.tilesX) + uint64_t(tx)) * tileBytes),
                   lv.path);
-        ++st.tiles;
       }
-      if (size_t(l) + 1 < levels.size()) {
+      if (!draw && size_t(l) + 1 < levels.size()) {
         ColorLevel& up = *levels[size_t(l) + 1];
         // tileSize is even and every band but a level's last is full: band ty fills rows
         // [(ty % 2) * tileSize / 2, ...) of the parent band.
@@ -198,13 +206,20 @@ BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, 
       lv.rowsInBand = 0;
       lv.nextTileRow++;
     };
-    ColorLevel& l0 = *levels[0];
-    for (int ty = 0; ty < l0.info.tilesY; ++ty) {
-      if (cancel && cancel->load()) throw Error(outDir + ": build interrupted");
-      const int64_t row0 = int64_t(ty) * tileSize, rows = std::min<int64_t>(tileSize, src.height - row0);
-      src.readRows(row0, rows, l0.band.data());
-      l0.rowsInBand = rows;
-      emit(0);
+    for (int l = 0; l < (draw ? L : 1); ++l) {
+      ColorLevel& lv = *levels[size_t(l)];
+      for (int ty = 0; ty < lv.info.tilesY; ++ty) {
+        if (cancel && cancel->load()) throw Error(outDir + ": build interrupted");
+        const int64_t row0 = int64_t(ty) * tileSize, rows = std::min<int64_t>(tileSize, lv.info.height - row0);
+        if (draw) {
+          std::fill(lv.band.begin(), lv.band.end(), uint8_t(0));
+          (*draw)(l, row0, rows, lv.band.data());
+        } else {
+          src.readRows(row0, rows, lv.band.data());
+        }
+        lv.rowsInBand = rows;
+        emit(l);
+      }
     }
     for (const auto& lv : levels) {
       if (::fsync(lv->fd) != 0) throw fileError(lv->path, "fsync failed");
@@ -215,6 +230,18 @@ BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, 
     geo::writeFileAtomically(tmp + "/" + kManifestName, text);
     return st;
   });
+}
+
+}  // namespace
+
+BuildStats buildColorLayer(layers::ColorSource& src, const std::string& outDir, int tileSize, bool force,
+                           const std::atomic<bool>* cancel) {
+  return buildLayer(src, nullptr, outDir, tileSize, force, cancel);
+}
+
+BuildStats buildDrawnLayer(layers::ColorSource& grid, const DrawLevelRows& draw, const std::string& outDir,
+                           int tileSize, bool force, const std::atomic<bool>* cancel) {
+  return buildLayer(grid, &draw, outDir, tileSize, force, cancel);
 }
 
 }  // namespace tc::clipmap

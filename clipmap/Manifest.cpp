@@ -103,6 +103,7 @@ std::string Manifest::serialize() const {
   o << "levels " << levels.size() << "\n";
   o << "height-range " << fmt(hMinM) << " " << fmt(hMaxM) << "\n";
   if (texel == Texel::F32) o << "vertical-datum " << geo::toString(datum) << "\n";
+  if (texel != Texel::F32 && overlay) o << "layer-role overlay\n";
   if (codec == Codec::Lerc)
     o << "codec lerc " << fmt(codecMaxError) << "\n";
   else if (codec != Codec::Raw)
@@ -317,6 +318,14 @@ void parseHeader(Records& r, Manifest& m) {
       m.datum = geo::HeightDatum::Ellipsoid;
     else if (f[0] != "geoid")
       throw r.fail("unknown vertical-datum " + quoted(f[0]) + " (geoid or ellipsoid)");
+  }
+  if (r.peek("layer-role")) {
+    const auto& f = r.next("layer-role", 1);
+    if (m.texel == Texel::F32) throw r.fail("layer-role in a height store (only colour layers have one)");
+    if (f[0] == "overlay")
+      m.overlay = true;
+    else if (f[0] != "imagery")
+      throw r.fail("unknown layer-role " + quoted(f[0]) + " (imagery or overlay)");
   }
   if (r.peek("codec lerc")) {
     const auto& f = r.next("codec", 2);

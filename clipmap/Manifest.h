@@ -56,6 +56,9 @@ struct Manifest {
   double hMinM = 0, hMaxM = 0;
   /// `vertical-datum geoid|ellipsoid` (absent in older stores: geoid)
   geo::HeightDatum datum = geo::HeightDatum::Geoid;
+  /// Colour layers: `layer-role overlay` (a vector layer, drawn afresh per level: above the
+  /// imagery in the default stack); absent = imagery.
+  bool overlay = false;
   std::vector<LevelInfo> levels;
   std::vector<std::vector<TileInfo>> tiles;  ///< [level][ty * tilesX + tx]
 

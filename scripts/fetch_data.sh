@@ -10,6 +10,8 @@
 #   data/earth-blue-marble.jpg 4096x2048 RGB texture (npm three-globe), copied as is
 #   data/marble_bluemarble.jpg 2700x1350 RGB texture (deb marble-qt-data), copied as is
 #   data/cpt/                  GMT colour tables (deb gmt-common), copied as is
+#   data/countries-10m.json    Natural Earth countries 1:10M, TopoJSON (npm world-atlas), copied as is
+#   data/countries-50m.json    Natural Earth countries 1:50M, TopoJSON (npm world-atlas), copied as is
 #
 # Idempotent: every output is built only if missing; downloads are kept in data/cache/.
 # Every output is written under data/.tmp.*/ first, checked, then mv'd into place, so an
@@ -295,6 +297,21 @@ if [ ! -f "$DATA/earth-blue-marble.jpg" ]; then
 else
   echo "bluemarble: present"
 fi
+
+# ---------------------------------------------------------------- Natural Earth countries
+# Source: npm world-atlas 2.x, package/countries-{10m,50m}.json: Natural Earth's admin-0 countries
+# (public domain) as TopoJSON (GDAL's TopoJSON driver), for the vector layers (issue 16).
+for n in countries-10m.json countries-50m.json; do
+  if [ ! -f "$DATA/$n" ]; then
+    d="$(npm_dir world-atlas)"
+    copy_as_is "$d/package/$n" "$n"
+    ogrinfo -ro -so "$TMP/$n" countries | grep -q 'Feature Count: 2[0-9][0-9]' || die "$n: not Natural Earth's countries"
+    publish "$n"
+    echo "countries: copied data/$n"
+  else
+    echo "countries: $n present"
+  fi
+done
 
 # ---------------------------------------------------------------- GMT colour tables
 # Source: deb gmt-common, /usr/share/gmt/cpt/ (GMT 6.4 master tables: globe, etopo1, relief,

@@ -132,5 +132,8 @@ tc_test(test_curved_reference unit test_curved_reference.cpp)  # the curved flat
 target_link_libraries(test_curved_reference PRIVATE tc_refcast tc_clipmap tc_geo PkgConfig::GEOGRAPHICLIB)
 tc_test(test_los unit test_los.cpp)  # issue 16: line of sight against a brute force on the real SRTM3 and the horizon
 target_link_libraries(test_los PRIVATE tc_measure tc_clipmap tc_geo PkgConfig::GDAL PkgConfig::GEOGRAPHICLIB)
+tc_test(test_vector_layer unit test_vector_layer.cpp)  # issue 16: vector layers against GDAL's rasterizer, the mix in linear light
+target_link_libraries(test_vector_layer PRIVATE tc_clipmap tc_layers tc_geo PkgConfig::GDAL PkgConfig::OIIO)
+add_dependencies(test_vector_layer terracast)
 tc_test(test_viewshed unit test_viewshed.cpp)  # issue 16: viewshed against lineOfSight and gdal_viewshed
 target_link_libraries(test_viewshed PRIVATE tc_measure tc_clipmap tc_layers tc_geo PkgConfig::GDAL)

@@ -20,6 +20,7 @@
 #include "layers/ColorImage.h"
 #include "layers/Colormap.h"
 #include "layers/GdalSource.h"
+#include "layers/VectorOverlay.h"
 
 namespace tc::cli {
 
@@ -111,11 +112,12 @@ std::unique_ptr<layers::ColorSource> readColorOption(const Args& a, const geo::G
   return src;
 }
 
-/// The colour layer's name: --color-name, else the image's file name. It becomes a directory
-/// name (STORE/color/NAME.tcs), so it is checked before anything is read or built.
-std::string colorName(const Args& a) {
-  const bool given = a.get("--color-name").has_value();
-  const std::string name = a.get("--color-name").value_or(std::filesystem::path(*a.get("--color")).stem().string());
+/// A layer's name: --color-name (--vector-name), else the image's (vector file's) file name. It
+/// becomes a directory name (STORE/color/NAME.tcs), so it is checked before anything is read or built.
+std::string layerName(const Args& a, const std::string& fileOpt = "--color") {
+  const std::string opt = fileOpt + "-name";
+  const bool given = a.get(opt).has_value();
+  const std::string name = a.get(opt).value_or(std::filesystem::path(*a.get(fileOpt)).stem().string());
   std::string shown;  // control bytes are never echoed to the terminal
   for (char c : name.substr(0, 80)) {
     char hex[8];
@@ -123,17 +125,80 @@ std::string colorName(const Args& a) {
     shown += std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c) : std::string(hex);
   }
   if (name.size() > 80) shown += "...";
-  const std::string what = given
-                               ? "--color-name: '" + shown + "'"
-                               : "the colour layer name '" + shown + "' (from the image's file name; set --color-name)";
+  const std::string what =
+      given ? opt + ": '" + shown + "'"
+            : "the " + std::string(fileOpt == "--color" ? "colour" : "vector") + " layer name '" + shown + "' (from the " +
+                  (fileOpt == "--color" ? "image's" : "vector file's") + " file name; set " + opt + ")";
   constexpr size_t kMaxName = 64;
-  if (name.empty())
-    throw Error(given ? "--color-name: empty; give a name (letters, digits, '-' and '_')" : what + " is empty");
+  if (name.empty()) throw Error(given ? opt + ": empty; give a name (letters, digits, '-' and '_')" : what + " is empty");
   if (name.size() > kMaxName) throw Error(what + " is longer than 64 characters");
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
       throw Error(what + " may use letters, digits, '-' and '_' only");
   return name;
+}
+
+/// terracast build --vector FILE -o STORE: the vector file drawn into a colour layer of STORE on
+/// the heights' grid, --vector-resolution times finer, cut to the features' extent.
+int buildVectorLayer(const Args& a, const std::string& out, int tileSize, const std::atomic<bool>* cancel) {
+  const std::string file = *a.get("--vector");
+  const std::string name = layerName(a, "--vector");
+  const layers::VectorStyle style = layers::parseVectorStyle(a.get("--vector-style").value_or(""));
+  const clipmap::Store store = clipmap::Store::open(out);
+  const geo::Georef g = store.manifest().georef();
+  // Texels per height cell each way: --vector-resolution, else the most of 1..4 that keeps the
+  // layer's level 0 within 8192 texels a side (a layer is RGBA8, 4 bytes a texel).
+  const int finer = a.has("--vector-resolution")
+                        ? a.integer("--vector-resolution", 4, 1, 64, "texels")
+                        : int(std::clamp<int64_t>(8192 / std::max(g.width(), g.height()), 1, 4));
+  const geo::GeoTransform& gt0 = g.transform();
+  const std::array<double, 4> area{std::min(gt0.x0, gt0.x0 + double(g.width()) * gt0.dx),
+                                   std::min(gt0.y0, gt0.y0 + double(g.height()) * gt0.dy),
+                                   std::max(gt0.x0, gt0.x0 + double(g.width()) * gt0.dx),
+                                   std::max(gt0.y0, gt0.y0 + double(g.height()) * gt0.dy)};
+  const layers::VectorOverlay overlay(file, style, g.crs(), area);
+  // The layer's grid: the heights' cells split `finer` times, over the features' extent (and a
+  // line's width) within the heights' own (and, geographic, within the poles).
+  const geo::GeoTransform& t = g.transform();
+  const std::array<double, 4> e = overlay.extent();
+  const double cellM = std::min(g.metresPerColumn(), g.metresPerRow());
+  const double marginCells = (style.widthMetres ? style.width / cellM : style.width / finer) + 1;
+  const double k = double(finer);
+  auto texels = [&](double v, double lo, double hi) { return int64_t(std::clamp(v, lo, hi)); };
+  const int64_t x0 = texels(std::floor(((e[0] - t.x0) / t.dx - marginCells) * k), 0, double(g.width()) * k);
+  const int64_t x1 = texels(std::ceil(((e[2] - t.x0) / t.dx + marginCells) * k), 0, double(g.width()) * k);
+  double yTop = 0, yBottom = double(g.height()) * k;
+  if (g.crs().kind == geo::CrsKind::Geographic) {
+    yTop = std::max(yTop, std::ceil((90 - t.y0) / t.dy * k));
+    yBottom = std::min(yBottom, std::floor((-90 - t.y0) / t.dy * k));
+  }
+  const int64_t y0 = texels(std::floor(((e[3] - t.y0) / t.dy - marginCells) * k), yTop, yBottom);
+  const int64_t y1 = texels(std::ceil(((e[1] - t.y0) / t.dy + marginCells) * k), yTop, yBottom);
+  if (x1 <= x0 || y1 <= y0)
+    throw Error(file + ": its features lie outside " + out + " (terracast info shows the store's extent)");
+  struct Grid final : layers::ColorSource {
+    void readRows(int64_t, int64_t, uint8_t*) override {}
+  } grid;
+  grid.source = file;
+  grid.crs = g.crs();
+  grid.transform = {t.x0 + double(x0) * t.dx / k, t.dx / k, t.y0 + double(y0) * t.dy / k, t.dy / k};
+  grid.width = x1 - x0;
+  grid.height = y1 - y0;
+  const clipmap::DrawLevelRows draw = [&](int level, int64_t r, int64_t rows, uint8_t* rgba) {
+    const double scale = std::ldexp(1.0, level);
+    const geo::GeoTransform lt{grid.transform.x0, grid.transform.dx * scale, grid.transform.y0, grid.transform.dy * scale};
+    const int64_t w = (grid.width + (int64_t(1) << level) - 1) >> level;
+    overlay.draw(lt, cellM * scale / finer, w, r, rows, rgba);
+  };
+  const std::string dir = clipmap::colorLayerDir(out, name);
+  const clipmap::BuildStats st = clipmap::buildDrawnLayer(grid, draw, dir, tileSize, a.has("--force"), cancel);
+  if (!a.has("--quiet"))
+    std::printf("%s: vector layer, %zu lines and %zu polygons drawn into %lld x %lld texels (%.3g m), %d levels, %lld "
+                "tiles, %.1f MiB%s\n",
+                dir.c_str(), overlay.lines(), overlay.polygons(), (long long)grid.width, (long long)grid.height,
+                cellM / finer, st.levels, (long long)st.tiles, double(st.bytes) / 1048576.0,
+                overlay.skipped() ? ("; " + std::to_string(overlay.skipped()) + " features beyond the CRS's domain skipped").c_str() : "");
+  return 0;
 }
 
 /// Removes a directory tree when it goes out of scope (a colour layer's working directory).
@@ -148,6 +213,14 @@ struct RemoveOnExit {
 }  // namespace
 
 int runBuild(const Args& a) {
+  if (a.get("--vector")) {
+    if (!a.positional.empty() || a.get("--color"))
+      throw Error("--vector adds a layer to an existing store: build the store first (terracast build SRC -o STORE), "
+                  "then terracast build --vector FILE -o STORE");
+    if (!a.get("-o")) throw Error("--vector FILE needs -o STORE, the store to add the layer to");
+    return buildVectorLayer(a, *a.get("-o"), a.integer("--color-tile-size", 512, 16, 8192, "texels"),
+                            catchBuildSignals());
+  }
   const bool colorOnly = a.positional.empty() && a.get("--color");
   if ((a.positional.empty() && !colorOnly) || !a.get("-o"))
     throw Error(
@@ -158,7 +231,7 @@ int runBuild(const Args& a) {
   const int colorTile = a.integer("--color-tile-size", 512, 16, 8192, "texels");
   const std::atomic<bool>* cancel = catchBuildSignals();
   if (colorOnly) {
-    const std::string name = colorName(a);
+    const std::string name = layerName(a);
     const clipmap::Store store = clipmap::Store::open(out);
     const std::unique_ptr<layers::ColorSource> ci = readColorOption(a, store.manifest().georef());
     const std::string dir = clipmap::colorLayerDir(out, name);
@@ -176,7 +249,7 @@ int runBuild(const Args& a) {
   if (a.has("--z-factor")) so.zFactor = a.number("--z-factor", 1.0, {1e-6, 1e6});
   so.assignCrs = a.get("--assign-crs").value_or("");
   so.targetCrs = a.get("--crs").value_or("");
-  const std::string colorDirName = a.get("--color") ? colorName(a) : "";
+  const std::string colorDirName = a.get("--color") ? layerName(a) : "";
   std::unique_ptr<layers::RasterSource> source = a.positional.size() == 1 ? openSyntheticSpec(src) : nullptr;
   // One raster, or the tiles of a folder, a list or a glob as one mosaic.
   if (!source) source = layers::openGdalMosaic(a.positional, so);

@@ -71,7 +71,15 @@ const std::vector<CommandDecl>& commands() {
                 "place a plain image by its extent in the heights' CRS"},
                {"--color-bands", "R,G,B", "", "1,2,3", "bands of the image used as red, green, blue"},
                {"--color-stretch", "none|auto|LO/HI", "", "none", "contrast stretch (auto: each band's 2-98 % cut)"},
-               {"--color-tile-size", "N", "texels", "512", "colour layer tile side"}}),
+               {"--color-tile-size", "N", "texels", "512", "colour layer tile side"},
+               {"--vector", "FILE", "", "",
+                "draw lines and polygons from any OGR source (GeoJSON, Shapefile, GeoPackage, KML; any CRS) into a "
+                "colour layer of the existing store -o (without SRC)"},
+               {"--vector-name", "NAME", "", "the file's name", "vector layer name (letters, digits, - and _)"},
+               {"--vector-style", "STYLE", "", "stroke=gold,width=2px",
+                "stroke=COLOUR,width=N[px|m],fill=COLOUR|none,opacity=A (COLOUR: #RRGGBB[AA] or an X11 name; polygons "
+                "are filled only with fill=)"},
+               {"--vector-resolution", "K", "texels", "4", "vector layer texels per height cell, each way"}}),
        0, runBuild, kBuildFooter},
       {"info",
        "what a store holds: CRS, grid, levels, extent, heights, colour layers",

@@ -245,16 +245,19 @@ std::vector<LayerChoice> resolveLayers(const RenderOptions& o, const std::string
   checkLayerNames(o, storePath, names);
   if (!o.layers.empty()) return o.layers;
   // Every layer, coarsest at the bottom: by the ground size of a texel (the layers share the
-  // heights' CRS, so their grid steps compare), then by name.
-  std::vector<std::pair<double, std::string>> bySize;
+  // heights' CRS, so their grid steps compare), then by name; overlays (vector layers) above all
+  // imagery.
+  std::vector<std::pair<std::pair<bool, double>, std::string>> bySize;
   for (const std::string& n : names) {
     double texel = 0;
+    bool overlay = false;
     if (names.size() > 1) {
       const clipmap::Manifest m =
           clipmap::Store::open(clipmap::colorLayerDir(storePath, n), clipmap::Texel::Rgba8Srgb).manifest();
       texel = std::abs(m.transform.dx * m.transform.dy);
+      overlay = m.overlay;
     }
-    bySize.emplace_back(-texel, n);
+    bySize.push_back({{overlay, -texel}, n});
   }
   std::sort(bySize.begin(), bySize.end());
   if (int(bySize.size()) > kMaxDrawnLayers) bySize.erase(bySize.begin(), bySize.end() - kMaxDrawnLayers);
