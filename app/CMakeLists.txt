@@ -4,7 +4,7 @@ add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp rend
                              render/Footprint.cpp render/StoreStack.cpp render/CpuCaster.cpp)
 tc_target_defaults(tc_render)
 target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
-                                PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO)
+                                PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO PkgConfig::GDAL)
 
 add_subdirectory(reference)
 

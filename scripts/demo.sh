@@ -27,6 +27,10 @@ store data/etopo5.tif etopo5 --color data/earth-blue-marble.jpg --color-extent -
 store data/marble_srtm3.tif marble --color data/marble_bluemarble.jpg --color-extent -180,-90,180,90 --color-name bluemarble
 store data/N57E011.hgt srtm3
 store data/olinda_dem_utm25s.tif olinda --color data/L7_ETMs.tif --color-bands 3,2,1 --color-stretch auto --color-name landsat
+# A vector layer (issue 16): Natural Earth's 1:50M country borders and coastlines (npm world-atlas),
+# drawn afresh at every level into an overlay of ETOPO5: above Blue Marble in its textured views.
+[ -f stores/etopo5.tcs/color/borders.tcs/manifest.txt ] ||
+  "$TC" build --vector data/countries-50m.json --vector-name borders --vector-style stroke=white,width=1px -o stores/etopo5.tcs
 render() {  # render STORE NAME CAMERA [options...]
   local s=$1 n=$2 c=$3
   shift 3
@@ -74,4 +78,7 @@ render olinda olinda_down_textured     -7.995,-34.871,14000,0,-90 --mode texture
 render olinda olinda_l_tex             -8.07,-34.87,2500,0,-35 --height-scale 5 --mode l_tex
 render etopo5 etopo5_himalaya_l_opt    18,86,900000,0,-22 --height-scale 20 --mode l_opt
 render etopo5 etopo5_himalaya_steps    18,86,900000,0,-22 --height-scale 20 --mode steps
+render etopo5 etopo5_europe_borders     45,14,5000000,0,-85 --height-scale 20 --mode textured
+# A viewshed (issue 16): what an observer 30 m above Gothenburg's hills sees within 8 km, as a GeoTIFF.
+"$TC" viewshed stores/srtm3.tcs --observer "57.70, 11.97" --observer-height 30 --radius 8000 -o renders/viewshed_gothenburg.tif
 echo "renders written to $ROOT/renders/"

@@ -135,5 +135,8 @@ target_link_libraries(test_los PRIVATE tc_measure tc_clipmap tc_geo PkgConfig::G
 tc_test(test_vector_layer unit test_vector_layer.cpp)  # issue 16: vector layers against GDAL's rasterizer, the mix in linear light
 target_link_libraries(test_vector_layer PRIVATE tc_clipmap tc_layers tc_geo PkgConfig::GDAL PkgConfig::OIIO)
 add_dependencies(test_vector_layer terracast)
+tc_test(test_output_formats unit test_output_formats.cpp)  # issue 16: -o as PNG, JPEG, TIFF, EXR
+target_link_libraries(test_output_formats PRIVATE PkgConfig::OIIO)
+add_dependencies(test_output_formats terracast)
 tc_test(test_viewshed unit test_viewshed.cpp)  # issue 16: viewshed against lineOfSight and gdal_viewshed
 target_link_libraries(test_viewshed PRIVATE tc_measure tc_clipmap tc_layers tc_geo PkgConfig::GDAL)

@@ -174,7 +174,7 @@ TEST(Cli, InfoAndRenderRejectBadInput) {
   EXPECT_NE(r.err.find("--lod: 'fastest'"), std::string::npos) << r.err;
   r = run("render '" + store + "' --camera -8,-34.9,500,0,-30 -o x.nosuchformat", tmp.path());
   EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.err.find("x.nosuchformat: -o writes PNG"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("x.nosuchformat: -o writes PNG, JPEG, TIFF or OpenEXR"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.nosuchformat"));
   // Colour and view options (issue 4): one line naming the option and the problem, no image.
   sh("printf '0 red 10 nocolour\\n' > '" + tmp / "bad.cpt'");

@@ -340,7 +340,7 @@ TEST_F(ScriptTest, BadValuesGiveTheOptionsModelsErrorAndChangeNothing) {
 }
 
 TEST_F(ScriptTest, BadLinesWriteNoScreenshotAndTheScriptGoesOn) {
-  const Ran r = run({"set lod-bias nan", "screenshot " + tmp_ / "a.jpg", "screenshot", "set lod-bias 2",
+  const Ran r = run({"set lod-bias nan", "screenshot " + tmp_ / "a.bmp", "screenshot", "set lod-bias 2",
                      "screenshot " + tmp_ / "good.png"});
   EXPECT_TRUE(r.failed);
   std::istringstream err(r.err);
@@ -348,7 +348,8 @@ TEST_F(ScriptTest, BadLinesWriteNoScreenshotAndTheScriptGoesOn) {
   for (std::string l; std::getline(err, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 3u) << r.err;
   EXPECT_EQ(lines[0], "terracast view: s.txt: line 1: --lod-bias: 'nan' is not a number in -16..16 levels");
-  EXPECT_EQ(lines[1], "terracast view: s.txt: line 2: screenshot: '" + tmp_ / "a.jpg" + "' is not a .png name");
+  EXPECT_EQ(lines[1], "terracast view: s.txt: line 2: screenshot: '" + tmp_ / "a.bmp" +
+                          "' is not an image name (.png, .jpg, .tif or .exr)");
   EXPECT_EQ(lines[2], "terracast view: s.txt: line 3: screenshot: expected FILE.png");
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(tmp_.path())) files.push_back(e.path().filename().string());

@@ -43,7 +43,7 @@ FramePattern parseFramePattern(const std::string& o) {
   const size_t p = o.find('%');
   if (p == std::string::npos) return {o + "/frame_", ".png", 5};
   const auto bad = [&](const std::string& why) {
-    return Error("-o: '" + o + "' " + why + "; give a directory or a PNG name with one %d or %0Nd (frames/f_%05d.png)");
+    return Error("-o: '" + o + "' " + why + "; give a directory or an image name with one %d or %0Nd (frames/f_%05d.png)");
   };
   size_t q = p + 1, digits = 0;
   if (q < o.size() && o[q] == '0') {
@@ -56,9 +56,7 @@ FramePattern parseFramePattern(const std::string& o) {
   if (q >= o.size() || o[q] != 'd') throw bad("has a '%' that is not %d or %0Nd");
   FramePattern f{o.substr(0, p), o.substr(q + 1), digits};
   if (f.suffix.find('%') != std::string::npos) throw bad("has more than one '%'");
-  const std::string png = ".png";
-  if (f.suffix.size() < png.size() || f.suffix.compare(f.suffix.size() - png.size(), png.size(), png) != 0)
-    throw bad("does not end in .png");
+  if (!render::isDisplayImageName(f.suffix)) throw bad(std::string("does not end in ") + render::kDisplayImageNames);
   return f;
 }
 
@@ -91,7 +89,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     const render::RenderOptions co = render::cpuBackendOptions(ro);
     render::CpuCaster caster(stores[0], co, a.integer("--threads", 0, 1, 4096, "threads"));
     for (int i = 0; i < n; ++i)
-      render::writePng(frames.path(i),
+      render::writeDisplayImage(frames.path(i),
                        caster.render(geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h)));
     if (!a.has("--quiet")) std::printf("%d frames written (%s), %s\n", n, pattern.c_str(), caster.describe().c_str());
     return 0;
@@ -105,7 +103,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     for (const clipmap::Store& st : stores) ptrs.push_back(&st);
     render::StoreStack stack(ptrs, ro);
     for (int i = 0; i < n; ++i)
-      render::writePng(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
+      render::writeDisplayImage(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
     if (!a.has("--quiet"))
       std::printf("%d frames written (%s), %zu stores, each frame settled\n", n, pattern.c_str(), stores.size());
     return 0;
@@ -117,7 +115,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);
     caster.step(cam);  // residency for this frame, as in a live flight
     const render::Frame f = caster.render(cam);
-    render::writePng(frames.path(i), f);
+    render::writeDisplayImage(frames.path(i), f);
   }
   if (!a.has("--quiet")) std::printf("%d frames written (%s)\n", n, pattern.c_str());
   return 0;

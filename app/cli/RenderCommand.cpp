@@ -96,7 +96,7 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
     renderer = ctx.renderer();
     timing = gpuTime(f.gpuMs, f.wallMs);
   }
-  if (auto o = a.get("-o")) render::writePng(*o, f);
+  if (auto o = a.get("-o")) render::writeDisplayImage(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
   if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
   if (!a.has("--quiet")) {
@@ -137,7 +137,7 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
     georefs.push_back(stack.store(i).manifest().georef());
     paths.push_back(stack.store(i).path());
   }
-  if (auto o = a.get("-o")) render::writePng(*o, f);
+  if (auto o = a.get("-o")) render::writeDisplayImage(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georefs);
   if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", paths, pose, ro);
   if (!a.has("--quiet")) {
@@ -214,7 +214,8 @@ int runRender(const Args& a) {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
   };
   if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
-  if (auto o = a.get("-o"); o && !endsWith(*o, ".png")) throw Error(*o + ": -o writes PNG; give a .png name");
+  if (auto o = a.get("-o"); o && !render::isDisplayImageName(*o))
+    throw Error(*o + ": -o writes PNG, JPEG, TIFF or OpenEXR; give a name ending in " + render::kDisplayImageNames);
   if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
   if (a.has("--sidecar") && !a.get("-o")) throw Error("--sidecar writes PNG.json beside -o PNG: give -o");
   // Where the outputs go is checked before anything is rendered (issue 11).

@@ -1,11 +1,14 @@
 #include "app/render/ImageFiles.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
 #include <vector>
 
 #include <OpenImageIO/filesystem.h>
+#include <cpl_vsi.h>
+#include <gdal.h>
 #include <OpenImageIO/imageio.h>
 
 #include "geo/AtomicFile.h"
@@ -38,6 +41,85 @@ void writePng(const std::string& path, const Frame& f) {
   OIIO::ImageSpec spec(f.width, f.height, 4, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
   writeImage(path, spec, OIIO::TypeDesc::UINT8, f.rgba.data());
+}
+
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot);
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace
+
+bool isDisplayImageName(const std::string& path) {
+  const std::string e = lowerExtension(path);
+  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".exr";
+}
+
+void writeDisplayImage(const std::string& path, const Frame& f) {
+  const std::string e = lowerExtension(path);
+  const size_t n = size_t(f.width) * size_t(f.height);
+  if (e == ".png") return writePng(path, f);
+  if (e == ".jpg" || e == ".jpeg") {
+    std::vector<uint8_t> rgb(n * 3);
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) rgb[3 * i + size_t(c)] = f.rgba[4 * i + size_t(c)];
+    OIIO::ImageSpec spec(f.width, f.height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("CompressionQuality", 92);
+    return writeImage(path, spec, OIIO::TypeDesc::UINT8, rgb.data());
+  }
+  if (e == ".tif" || e == ".tiff") {
+    // Through GDAL's GTiff into memory: OIIO 2.4's TIFF writer makes a broken file through an
+    // IOProxy (no ImageLength), and its own file writes do not report a full disk.
+    GDALAllRegister();
+    GDALDatasetH mem = GDALCreate(GDALGetDriverByName("MEM"), "", f.width, f.height, 4, GDT_Byte, nullptr);
+    if (!mem) throw fileError(path, std::string("GDAL cannot make the image (") + CPLGetLastErrorMsg() + ")");
+    int bands[4] = {1, 2, 3, 4};
+    CPLErr err = GDALDatasetRasterIO(mem, GF_Write, 0, 0, f.width, f.height, const_cast<uint8_t*>(f.rgba.data()),
+                                     f.width, f.height, GDT_Byte, 4, bands, 4, 4 * f.width, 1);
+    const std::string vsi = "/vsimem/tc_display_" + std::to_string(uintptr_t(&f)) + ".tif";
+    const char* opts[] = {"PHOTOMETRIC=RGB", "ALPHA=NON-PREMULTIPLIED", "COMPRESS=DEFLATE", nullptr};
+    GDALDatasetH tif = err == CE_None ? GDALCreateCopy(GDALGetDriverByName("GTiff"), vsi.c_str(), mem, FALSE,
+                                                       const_cast<char**>(opts), nullptr, nullptr)
+                                      : nullptr;
+    GDALClose(mem);
+    if (!tif) throw fileError(path, std::string("cannot encode the image: ") + CPLGetLastErrorMsg());
+    GDALClose(tif);
+    vsi_l_offset bytes = 0;
+    GByte* buf = VSIGetMemFileBuffer(vsi.c_str(), &bytes, FALSE);
+    try {
+      if (!buf || bytes == 0) throw fileError(path, "GDAL wrote no TIFF");
+      geo::writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buf), size_t(bytes)));
+    } catch (...) {
+      VSIUnlink(vsi.c_str());
+      throw;
+    }
+    VSIUnlink(vsi.c_str());
+    return;
+  }
+  if (e == ".exr") {
+    // The display's sRGB curve undone (IEC 61966-2-1), alpha as is: linear light, as EXR is.
+    float lut[256];
+    for (int i = 0; i < 256; ++i) {
+      const float v = float(i) / 255.f;
+      lut[i] = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    }
+    std::vector<float> px(n * 4);
+    for (size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) px[4 * i + size_t(c)] = lut[f.rgba[4 * i + size_t(c)]];
+      px[4 * i + 3] = float(f.rgba[4 * i + 3]) / 255.f;
+    }
+    OIIO::ImageSpec spec(f.width, f.height, 4, OIIO::TypeDesc::HALF);
+    spec.attribute("oiio:ColorSpace", "Linear");
+    spec.attribute("compression", "zip");
+    return writeImage(path, spec, OIIO::TypeDesc::FLOAT, px.data());
+  }
+  throw fileError(path, std::string("-o writes ") + kDisplayImageNames + "; give one of those names");
 }
 
 void writeExr(const std::string& path, const Frame& f, const geo::Georef& georef) {

@@ -14,6 +14,15 @@ namespace tc::render {
 /// Throws tc::Error naming the file.
 void writePng(const std::string& path, const Frame& frame);
 
+/// The displayed image in the format its name asks for (OIIO's writers): .png (8-bit sRGB RGBA),
+/// .jpg/.jpeg (8-bit sRGB RGB, quality 92), .tif/.tiff (8-bit sRGB RGBA, deflate), .exr (half
+/// float RGBA in linear light: the display's sRGB encoding undone). Throws tc::Error naming the file.
+void writeDisplayImage(const std::string& path, const Frame& frame);
+/// Whether writeDisplayImage takes `path`'s extension (case-insensitive).
+bool isDisplayImageName(const std::string& path);
+/// What a display image's name may end in, for errors: ".png, .jpg, .tif or .exr".
+inline constexpr const char* kDisplayImageNames = ".png, .jpg, .tif or .exr";
+
 /// Channels lat, lon, height, col, row, distance, level, steps (float32; NaN where the ray
 /// misses, steps always). lat/lon are computed in double from (col, row) through georef.
 void writeExr(const std::string& path, const Frame& frame, const geo::Georef& georef);

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/render/ImageFiles.h"
 #include "app/render/RenderOptions.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
@@ -73,8 +74,8 @@ bool onOff(const std::string& cmd, const std::string& rest) {
 
 std::string pngName(const std::string& cmd, const std::string& rest) {
   if (rest.empty()) throw Error(cmd + ": expected FILE.png");
-  if (rest.size() < 4 || rest.compare(rest.size() - 4, 4, ".png") != 0)
-    throw Error(cmd + ": '" + rest + "' is not a .png name");
+  if (!render::isDisplayImageName(rest))
+    throw Error(cmd + ": '" + rest + "' is not an image name (" + render::kDisplayImageNames + ")");
   return rest;
 }
 

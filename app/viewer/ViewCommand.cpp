@@ -197,7 +197,7 @@ void windowshot(const std::string& png, int width, int height) {
   for (int y = 0; y < height / 2; ++y)  // bottom-up -> top row first
     std::swap_ranges(f.rgba.begin() + ptrdiff_t(y) * width * 4, f.rgba.begin() + ptrdiff_t(y + 1) * width * 4,
                      f.rgba.begin() + ptrdiff_t(height - 1 - y) * width * 4);
-  render::writePng(png, f);
+  render::writeDisplayImage(png, f);
 }
 
 /// The frame loop: input, the script's next lines, time, a frame; returns the exit status.

@@ -357,7 +357,7 @@ void ViewerModel::play(const std::string& path) {
 void ViewerModel::screenshot(const std::string& png) {
   if (stack_) {
     const render::Frame f = stack_->render(pose_);
-    render::writePng(png, f);
+    render::writeDisplayImage(png, f);
     std::vector<std::string> paths;
     for (const clipmap::Store* st : stores()) paths.push_back(st->path());
     render::writeSidecar(png + ".json", paths, pose_, ro_);
@@ -365,7 +365,7 @@ void ViewerModel::screenshot(const std::string& png) {
   }
   if (!caster_) throw Error("screenshot: nothing is rendered yet");
   const render::Frame f = caster_->render(camera());
-  render::writePng(png, f);
+  render::writeDisplayImage(png, f);
   render::writeSidecar(png + ".json", store_.path(), pose_, ro_);
 }
 
