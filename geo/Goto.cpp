@@ -1,7 +1,9 @@
 #include "geo/Goto.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include <GeographicLib/GeoCoords.hpp>
 #include <GeographicLib/Geodesic.hpp>
@@ -18,8 +20,35 @@ LatLon parseGoto(const std::string& text) {
     if (c == ',' || c == ';') c = ' ';
   const auto first = s.find_first_not_of(" \t");
   if (first == std::string::npos) throw Error("--goto: empty position");
+  // UTM with a latitude band ("32V 676986 6399189", as GPS units and maps write it): GeoCoords
+  // takes only a hemisphere, so the band becomes one and is checked against the latitude after.
+  // N and S stay hemispheres (GeoCoords' reading; they are also bands, 0-8 N and 32-40 N).
+  char band = 0;
+  {
+    const size_t end = s.find_first_of(" \t", first);
+    const std::string zone = s.substr(first, end == std::string::npos ? std::string::npos : end - first);
+    size_t digits = 0;
+    while (digits < zone.size() && std::isdigit(static_cast<unsigned char>(zone[digits]))) ++digits;
+    if (digits >= 1 && digits <= 2 && zone.size() == digits + 1 && end != std::string::npos) {
+      const char b = char(std::toupper(static_cast<unsigned char>(zone[digits])));
+      if (b >= 'C' && b <= 'X' && b != 'I' && b != 'O' && b != 'N' && b != 'S') {
+        band = b;
+        s[first + digits] = b <= 'M' ? 's' : 'n';
+      }
+    }
+  }
   try {
     const GeographicLib::GeoCoords g(s);
+    if (band) {
+      // Bands C..X from 80 S, 8 degrees each (no I or O), X 12 degrees (72..84 N).
+      static const std::string kBands = "CDEFGHJKLMNPQRSTUVWX";
+      const double south = -80.0 + 8.0 * double(kBands.find(band)), north = band == 'X' ? 84.0 : south + 8.0;
+      if (g.Latitude() < south - 0.5 || g.Latitude() > north + 0.5) {
+        char b[160];
+        std::snprintf(b, sizeof b, "latitude %.4f is not in band %c, %g..%g degrees", g.Latitude(), band, south, north);
+        throw Error("--goto: '" + text + "' is not a position (" + b + ")");
+      }
+    }
     // GeoCoords reads "nan" as a number (an MGRS/UTM "NAN 448252411933" gives a NaN latitude).
     if (!std::isfinite(g.Latitude()) || !std::isfinite(g.Longitude()))
       throw Error("--goto: '" + text + "' is not a position (not a finite latitude and longitude)");

@@ -29,6 +29,9 @@ TEST(Goto, ParsesDecimalDmsUtmAndMgrs) {
       {"48d51'30.1\"N 2d17'40.1\"E", 48.858361, 2.294472, 1e-5},
       {"31n 448250.58 5411951.59", 48.85837, 2.294481, 1e-7},
       {"31UDQ4825011951", 48.85837, 2.294481, 1e-5},  // 1 m precision: the square's centre
+      {"31U 448250.58 5411951.59", 48.85837, 2.294481, 1e-7},  // UTM with its latitude band
+      {"31u 448250.58 5411951.59", 48.85837, 2.294481, 1e-7},
+      {"25L 290000 9115000", -8.0019525, -34.9053092, 1e-6},  // Olinda: band L, south of the equator
       {"-8.05, -34.9", -8.05, -34.9, 1e-12},
       {"10, 190", 10, -170, 1e-12},  // normalised to [-180, 180)
       {"0 180", 0, -180, 1e-12},
@@ -42,7 +45,8 @@ TEST(Goto, ParsesDecimalDmsUtmAndMgrs) {
 }
 
 TEST(Goto, BadInputIsOneClearError) {
-  for (const char* bad : {"91, 0", "garbage", "", "  ", "48.8 2.3 7", "31Z 448252 5411935", "XX123"}) {
+  for (const char* bad : {"91, 0", "garbage", "", "  ", "48.8 2.3 7", "31Z 448252 5411935", "XX123",
+                          "31T 448250 5411951" /* 48.9 N is band U, not T */, "31I 448250 5411951"}) {
     SCOPED_TRACE(bad);
     try {
       geo::parseGoto(bad);
