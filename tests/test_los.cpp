@@ -243,3 +243,30 @@ TEST(Profile, HeightsAreTheLevel0HeightsGdalReads) {
   EXPECT_LE(s.minM, s.maxM);
   EXPECT_NEAR(s.ascentM - s.descentM, p.back().heightM - p.front().heightM, 1e-6);
 }
+
+// --sea-surface on a store with bathymetry: ETOPO5's Kattegat floor (7..24 m deep here) becomes
+// the sea's surface (0 above the geoid), and over it the horizon is where the earth curves away,
+// as over SRTM3's sea; without it the sight line runs on under the water to the floor.
+TEST(LineOfSight, TheSeaSurfaceIsGroundWhereAsked) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const measure::GroundModel floor(store), sea(store, true);
+  const double lat = 57.0, lon0 = 11.0, h = 20;
+  for (double lon = lon0; lon <= 11.6; lon += 0.01) {
+    ASSERT_LT(floor.storeHeightAt({lat, lon}), -5.0) << lon;
+    EXPECT_EQ(sea.storeHeightAt({lat, lon}), 0.0) << lon;
+    EXPECT_NEAR(sea.heightAt({lat, lon}), geo::proj::egm96UndulationM(lat, lon), 1e-3);  // ellipsoidal: the geoid
+  }
+  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
+  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
+  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const measure::SightEnd obs{{lat, lon0}, sea.heightAt({lat, lon0}) + h};
+  for (double f : {0.9, 1.1}) {
+    const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};
+    const measure::SightResult r = measure::lineOfSight(sea, obs, {t, sea.heightAt(t)});
+    EXPECT_EQ(r.visible, f < 1) << f << " of the horizon, " << horizon << " m";
+    // Without the sea surface the same line (ending on the sea surface) is not blocked at the
+    // horizon: the floor is metres below where the sea would stop it.
+    const measure::SightResult under = measure::lineOfSight(floor, obs, {t, sea.heightAt(t)});
+    EXPECT_TRUE(under.visible) << f;
+  }
+}

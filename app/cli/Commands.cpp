@@ -129,6 +129,7 @@ const std::vector<CommandDecl>& commands() {
         {"--refraction", "K", "", "0.142857",
          "the atmosphere's refraction coefficient: the sight line bends towards the ground with K times the earth's "
          "curvature (1/7: standard, gdal_viewshed's -cc 0.85714; 0: a straight line)"},
+        {"--sea-surface", nullptr, "", "", "the sea's surface is the ground, not its floor (stores with bathymetry: ETOPO5)"},
         {"--json", "FILE", "", "", "also write the answer as JSON (places, heights, distances, the block or clearance)"}},
        0, runLos,
        "The line is straight in ECEF, bent by --refraction, so the earth's curvature is exact; the ground is level "
@@ -146,6 +147,7 @@ const std::vector<CommandDecl>& commands() {
         {"--radius", "M", "m", "10000", "the farthest target, along the geodesic (gdal_viewshed's -md)"},
         {"--refraction", "K", "", "0.142857",
          "the atmosphere's refraction coefficient (as los; 1/7 is gdal_viewshed's -cc 0.85714; 0: straight lines)"},
+        {"--sea-surface", nullptr, "", "", "the sea's surface is the ground, not its floor (stores with bathymetry: ETOPO5)"},
         {"--threads", "N", "threads", "all cores", "threads casting the sight lines"},
         {"-o", "VIEWSHED.tif", "", "", "the GeoTIFF: one byte per level-0 cell of the window, the store's grid and CRS"},
         {"--visible-value", "V", "", "255", "the value of a visible cell (gdal_viewshed's -vv)"},
@@ -163,6 +165,7 @@ const std::vector<CommandDecl>& commands() {
        {{"--from", "PLACE", "", "", "where the profile starts: decimal degrees, DMS, UTM or MGRS (as --goto)"},
         {"--to", "PLACE", "", "", "where it ends (as --from)"},
         {"--samples", "N", "samples", "one per level-0 cell", "points along the geodesic, both ends included"},
+        {"--sea-surface", nullptr, "", "", "the sea's surface is the ground, not its floor (stores with bathymetry: ETOPO5)"},
         {"-o", "PROFILE.csv", "", "", "distance_m,lat,lon,height_m per point (height: the store's, NaN on nodata)"},
         {"--plot", "PNG", "", "", "also draw the profile: height against distance"}},
        0, runProfile,

@@ -57,7 +57,7 @@ std::string place(const geo::LatLon& ll) {
 int runLos(const Args& a) {
   if (a.positional.size() != 1) throw Error("usage: terracast los STORE --from PLACE --to PLACE");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const measure::GroundModel ground(store);
+  const measure::GroundModel ground(store, a.has("--sea-surface"));
   const geo::NumberRange heights{-1e4, 1e8, "m"};
   const double fromH = a.number("--from-height", 2.0, heights), toH = a.number("--to-height", 0.0, heights);
   const bool absolute = a.has("--absolute");
@@ -122,7 +122,7 @@ int runProfile(const Args& a) {
   const auto plot = a.get("--plot");
   if (plot) geo::checkCanWrite(*plot, "--plot");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const measure::GroundModel ground(store);
+  const measure::GroundModel ground(store, a.has("--sea-surface"));
   const geo::LatLon from = placeOption(a, "--from", ground, store.path());
   const geo::LatLon to = placeOption(a, "--to", ground, store.path());
   double length = 0;
@@ -168,7 +168,7 @@ int runViewshed(const Args& a) {
   if (!out) throw Error("-o VIEWSHED.tif is required (a GeoTIFF on the store's grid: visible, invisible, out of range)");
   geo::checkCanWrite(*out, "-o");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const measure::GroundModel ground(store);
+  const measure::GroundModel ground(store, a.has("--sea-surface"));
   measure::ViewshedSpec spec;
   spec.observer = placeOption(a, "--observer", ground, store.path());
   const geo::NumberRange heights{-1e4, 1e8, "m"};

@@ -13,13 +13,26 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-GroundModel::GroundModel(const clipmap::Store& store)
+GroundModel::GroundModel(const clipmap::Store& store, bool seaSurface)
     : georef_(store.manifest().georef()),
       geoid_(store.manifest().datum == geo::HeightDatum::Geoid),
       width_(store.manifest().width),
       height_(store.manifest().height),
       wrap_(georef_.wrapColumns()),
-      h_(store.readLevel(0)) {}
+      h_(store.readLevel(0)) {
+  if (!seaSurface) return;
+  for (int64_t r = 0; r < height_; ++r)
+    for (int64_t c = 0; c < width_; ++c) {
+      float& h = h_[size_t(r * width_ + c)];
+      if (std::isnan(h)) continue;
+      double sea = 0;
+      if (!geoid_) {
+        const geo::LatLon p = georef_.gridToGeo(glm::dvec2(double(c) + 0.5, double(r) + 0.5));
+        sea = geo::proj::egm96UndulationM(p.latDeg, p.lonDeg);
+      }
+      h = std::max(h, float(sea));
+    }
+}
 
 double GroundModel::sample(int64_t col, int64_t row) const {
   if (wrap_ > 0) col = ((col % wrap_) + wrap_) % wrap_;

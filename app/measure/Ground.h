@@ -15,7 +15,10 @@ namespace tc::measure {
 /// Level 0 of a store in memory, sampled as the renderer's refined surface.
 class GroundModel {
  public:
-  explicit GroundModel(const clipmap::Store& store);
+  /// `seaSurface`: the sea's surface is ground, not its floor: heights below mean sea level are
+  /// raised to it (0 in a geoid store; EGM96's geoid at the cell in an ellipsoidal one), for
+  /// stores with bathymetry (ETOPO5) where a sight line over the sea would otherwise pass under water.
+  explicit GroundModel(const clipmap::Store& store, bool seaSurface = false);
   /// The ground height (metres above the ellipsoid) at a place: bilinear between the four cell centres around it
   /// (clamped at the grid's edges, wrapped across a 360-degree grid's seam); where some of the
   /// four are nodata, the nearest cell's height; NaN where that is nodata or off the grid.
