@@ -16,6 +16,16 @@ namespace tc::cli {
 
 namespace {
 
+/// CLI11's usage line shows a positional declared to take up to 2^20 values (so that extras reach
+/// checkPositionals, which names them) as "STORE(0x)": it is one.
+class UsageFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_usage(const CLI::Option* opt) const override {
+    if (opt->get_expected_max() == 1 << 20) return "[" + make_option_name(opt, true) + "]";
+    return CLI::Formatter::make_option_usage(opt);
+  }
+};
+
 /// "help (unit; default: X)" — CLI11's formatter shows the description as given.
 std::string describe(const std::string& help, const std::string& unit, const std::string& def) {
   std::string d = help;
@@ -222,6 +232,7 @@ int runCommandLine(int argc, char** argv) {
       "(Feldmann & Hinrichs 2012)",
       prog);
   app.footer(programFooter());
+  app.formatter(std::make_shared<UsageFormatter>());
   bool showVersion = false;
   app.add_flag("--version", showVersion, "print the version and exit");
   app.allow_extras();
