@@ -97,7 +97,7 @@ TEST(HostileFiles, FlightPatternAcceptsOnlyOneZeroPaddedNumber) {
   tc::test::TempDir d;
   writeText(d / "f.csv", kFlight);
   for (const char* bad : {"f_%s.png", "f_%n.png", "f_%%.png", "f_%d_%d.png", "f_%5d.png", "f_%x.png", "f_%0d.png",
-                          "f_%05d.jpg", "f_%.png", "f_%"}) {
+                          "f_%05d.bmp", "f_%.png", "f_%"}) {
     const Finished r =
         runLimited({"render", olindaStore(), "--flight", "f.csv", "--size", "32x24", "-o", bad}, d.path());
     expectOneLineError(r, std::string("-o: '") + bad + "'");
