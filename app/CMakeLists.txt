@@ -48,6 +48,10 @@ target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers 
 add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp measure/Viewshed.cpp)
 tc_target_defaults(tc_measure)
 target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB PkgConfig::GDAL)
+# The viewshed on the GPU (shaders/viewshed.comp through EGL).
+add_library(tc_measure_gl STATIC measure/ViewshedGl.cpp)
+tc_target_defaults(tc_measure_gl)
+target_link_libraries(tc_measure_gl PUBLIC tc_measure PRIVATE tc_render tc_shaders PkgConfig::EPOXY)
 
 # The commands (CLI11 command line, the options model's CLI/JSON faces) and the viewer (app/viewer:
 # model, script, HUD, window loop; app/viewer includes app/cli headers, never the reverse): linked by the binary
@@ -58,7 +62,7 @@ add_library(tc_cli STATIC cli/CommandLine.cpp cli/Commands.cpp cli/BuildCommand.
 tc_target_defaults(tc_cli)
 add_dependencies(tc_cli tc_version)
 target_include_directories(tc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tc_cli PUBLIC tc_measure tc_plot tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
+target_link_libraries(tc_cli PUBLIC tc_measure tc_measure_gl tc_plot tc_bench tc_render tc_refcast tc_clipmap tc_layers tc_geo glfw tc_imgui)
 
 add_executable(terracast cli/main.cpp)
 tc_target_defaults(terracast)

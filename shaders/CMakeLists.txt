@@ -4,6 +4,7 @@
 set(TC_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/composite.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/viewshed.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/ShaderEnums.h
   ${CMAKE_CURRENT_SOURCE_DIR}/params.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/tiles.glsl

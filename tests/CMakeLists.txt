@@ -138,5 +138,7 @@ add_dependencies(test_vector_layer terracast)
 tc_test(test_output_formats unit test_output_formats.cpp)  # issue 16: -o as PNG, JPEG, TIFF, EXR
 target_link_libraries(test_output_formats PRIVATE PkgConfig::OIIO)
 add_dependencies(test_output_formats terracast)
+tc_test(test_viewshed_gpu gpu test_viewshed_gpu.cpp)  # issue 16: the GPU viewshed against the CPU's
+target_link_libraries(test_viewshed_gpu PRIVATE tc_measure_gl tc_render tc_clipmap)
 tc_test(test_viewshed unit test_viewshed.cpp)  # issue 16: viewshed against lineOfSight and gdal_viewshed
 target_link_libraries(test_viewshed PRIVATE tc_measure tc_clipmap tc_layers tc_geo PkgConfig::GDAL)

@@ -148,7 +148,10 @@ const std::vector<CommandDecl>& commands() {
         {"--refraction", "K", "", "0.142857",
          "the atmosphere's refraction coefficient (as los; 1/7 is gdal_viewshed's -cc 0.85714; 0: straight lines)"},
         {"--sea-surface", nullptr, "", "", "the sea's surface is the ground, not its floor (stores with bathymetry: ETOPO5)"},
-        {"--threads", "N", "threads", "all cores", "threads casting the sight lines"},
+        {"--backend", "auto|gl|cpu", "", "auto",
+         "who casts the sight lines: gl (a compute shader through EGL: a GPU, or Mesa's llvmpipe), cpu (every core), "
+         "auto (gl where a GL 4.5 device is, else cpu)"},
+        {"--threads", "N", "threads", "all cores", "--backend cpu: threads casting the sight lines"},
         {"-o", "VIEWSHED.tif", "", "", "the GeoTIFF: one byte per level-0 cell of the window, the store's grid and CRS"},
         {"--visible-value", "V", "", "255", "the value of a visible cell (gdal_viewshed's -vv)"},
         {"--invisible-value", "V", "", "0", "the value of a hidden cell (-iv)"},
@@ -158,7 +161,7 @@ const std::vector<CommandDecl>& commands() {
        "Each cell centre within the radius is a target on the ground (plus --target-height); its sight line is tested "
        "exactly against the ground los uses (level 0 bilinear between cell centres, the line straight in ECEF and "
        "bent by --refraction, the earth's curvature exact): cut at every edge of that surface's patches, the "
-       "clearance on each is a quadratic, its minimum taken in closed form. On the CPU, on every core.\n"
+       "clearance on each is a quadratic, its minimum taken in closed form. On the GPU (a compute shader) or on every core.\n"
        "Example: terracast viewshed build/test-stores/srtm3.tcs --observer \"57.70, 11.97\" --observer-height 30 "
        "--radius 8000 -o viewshed.tif"},
       {"profile", "an elevation profile between two places along the geodesic -> CSV", "STORE", "the tile store", 1, 1,

@@ -16,6 +16,7 @@
 #include "app/measure/LineOfSight.h"
 #include "app/measure/Profile.h"
 #include "app/measure/Viewshed.h"
+#include "app/measure/ViewshedGl.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Error.h"
@@ -181,15 +182,32 @@ int runViewshed(const Args& a) {
   int values[3] = {a.integer("--visible-value", 255, 0, 255, "value"), a.integer("--invisible-value", 0, 0, 255, "value"),
                    a.integer("--out-of-range-value", 0, 0, 255, "value")};
   const int nodata = a.has("--nodata") ? a.integer("--nodata", 0, 0, 255, "value") : -1;
-  const measure::Viewshed v = measure::viewshed(ground, spec);
+  const std::string backend = a.get("--backend").value_or("auto");
+  if (backend != "auto" && backend != "gl" && backend != "cpu")
+    throw Error("--backend: '" + backend + "' is not auto, gl or cpu");
+  measure::Viewshed v;
+  std::string where = "cpu";
+  if (backend == "cpu") {
+    v = measure::viewshed(ground, spec);
+  } else {
+    try {
+      std::string renderer;
+      v = measure::viewshedGl(ground, spec, &renderer);
+      where = "gl, " + renderer;
+    } catch (const Error& e) {
+      if (backend == "gl") throw;
+      std::fprintf(stderr, "terracast viewshed: no GL 4.5 device here (%s): casting on the CPU\n", e.what());
+      v = measure::viewshed(ground, spec);
+    }
+  }
   measure::writeViewshedTiff(*out, ground, v, values, nodata);
   const int64_t seen = v.visible + v.invisible;
   std::printf(
       "%s: %lldx%lld cells, %lld within %.0f m: %lld visible (%.1f %%), %lld not; observer %s at %.2f m (above the "
-      "ellipsoid); %.2f s, %.1f nodes and %.1f patches per target\n",
+      "ellipsoid); %.2f s (%s), %.1f nodes and %.1f patches per target\n",
       out->c_str(), (long long)v.width, (long long)v.height, (long long)seen, spec.radiusM, (long long)v.visible,
       seen ? 100.0 * double(v.visible) / double(seen) : 0.0, (long long)v.invisible, place(spec.observer).c_str(),
-      v.observerHeightM, v.seconds, seen ? double(v.nodes) / double(seen) : 0.0,
+      v.observerHeightM, v.seconds, where.c_str(), seen ? double(v.nodes) / double(seen) : 0.0,
       seen ? double(v.patches) / double(seen) : 0.0);
   return 0;
 }

@@ -23,6 +23,19 @@ namespace tc::measure {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMeanEarthRadiusM = 6371008.8;  // as lineOfSight: IUGG's mean radius R1
+
+/// fn(thread, row) for every row in [0, rows), rows handed out one at a time to `threads` threads.
+template <class Fn>
+void forRows(int threads, int64_t rows, const Fn& fn) {
+  std::atomic<int64_t> next{0};
+  auto work = [&](int t) {
+    for (int64_t r; (r = next.fetch_add(1)) < rows;) fn(t, r);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& t : pool) t.join();
+}
 }  // namespace
 
 double GeoidWindow::at(glm::dvec2 g) const {
@@ -147,9 +160,9 @@ PatchSight sightOverPatches(const GroundModel& ground, glm::dvec3 from, glm::dve
   return r;
 }
 
-Viewshed viewshed(const GroundModel& ground, const ViewshedSpec& spec) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Viewshed v;
+ViewshedSetup setupViewshed(const GroundModel& ground, const ViewshedSpec& spec) {
+  ViewshedSetup setup;
+  Viewshed& v = setup.v;
   const geo::LatLon o = spec.observer;
   if (spec.absolute) {
     v.observerHeightM = spec.observerHeightM;
@@ -199,53 +212,67 @@ Viewshed viewshed(const GroundModel& ground, const ViewshedSpec& spec) {
   v.cells.assign(size_t(v.width * v.height), Viewshed::kOutOfRange);
 
   // Each cell centre's place, and the geoid there for a geoid store.
-  std::vector<geo::LatLon> places(v.cells.size());
+  std::vector<geo::LatLon>& places = setup.places;
+  places.resize(v.cells.size());
   for (int64_t r = 0; r < v.height; ++r)
     for (int64_t c = 0; c < v.width; ++c)
       places[size_t(r * v.width + c)] =
           ground.georef().gridToGeo(glm::dvec2(double(v.col0 + c) + 0.5, double(v.row0 + r) + 0.5));
-  const GeoidWindow geoid = geoidWindow(ground, v.col0, v.row0, v.width, v.height);
-  const double cellM = ground.cellMetresAt(o);
-  const glm::dvec3 from = geo::ecefFromGeodetic(o.latDeg, o.lonDeg, v.observerHeightM);
-
-  const int threads = std::max(1, spec.threads > 0 ? spec.threads : int(std::thread::hardware_concurrency()));
-  std::atomic<int64_t> nextRow{0};
-  const size_t nt = size_t(threads);
-  std::vector<int64_t> visible(nt), invisible(nt), nodes(nt), patches(nt);
-  auto work = [&](int t) {
-    for (int64_t r; (r = nextRow.fetch_add(1)) < v.height;) {
-      for (int64_t c = 0; c < v.width; ++c) {
-        const size_t k = size_t(r * v.width + c);
-        const geo::LatLon& p = places[k];
-        double s = 0;
-        geod.Inverse(o.latDeg, o.lonDeg, p.latDeg, p.lonDeg, s);
-        if (s > spec.radiusM) continue;
-        const double h = ground.cell(v.col0 + c, v.row0 + r);
-        if (std::isnan(h)) continue;  // no ground: out of range, as gdal_viewshed's nodata
-        const double hE = h + (geoid.n.empty() ? 0.0 : double(geoid.n[k]));
-        const glm::dvec3 to = geo::ecefFromGeodetic(p.latDeg, p.lonDeg, hE + spec.targetHeightM);
-        const PatchSight ps =
-            sightOverPatches(ground, from, to, spec.refraction, cellM, geoid.n.empty() ? nullptr : &geoid);
-        nodes[size_t(t)] += ps.nodes;
-        patches[size_t(t)] += ps.patches;
-        v.cells[k] = ps.visible ? Viewshed::kVisible : Viewshed::kInvisible;
-        ++(ps.visible ? visible : invisible)[size_t(t)];
-      }
+  setup.geoid = geoidWindow(ground, v.col0, v.row0, v.width, v.height);
+  setup.cellM = ground.cellMetresAt(o);
+  setup.from = geo::ecefFromGeodetic(o.latDeg, o.lonDeg, v.observerHeightM);
+  setup.threads = std::max(1, spec.threads > 0 ? spec.threads : int(std::thread::hardware_concurrency()));
+  // The targets: each cell centre within the radius (along the geodesic) on ground, at the
+  // target height above it.
+  setup.targets.assign(v.cells.size(), glm::dvec3(0));
+  setup.inRange.assign(v.cells.size(), 0);
+  const GeoidWindow& geoid = setup.geoid;
+  forRows(setup.threads, v.height, [&](int, int64_t r) {
+    for (int64_t c = 0; c < v.width; ++c) {
+      const size_t k = size_t(r * v.width + c);
+      const geo::LatLon& p = places[k];
+      double s = 0;
+      geod.Inverse(o.latDeg, o.lonDeg, p.latDeg, p.lonDeg, s);
+      if (s > spec.radiusM) continue;
+      const double h = ground.cell(v.col0 + c, v.row0 + r);
+      if (std::isnan(h)) continue;  // no ground: out of range, as gdal_viewshed's nodata
+      const double hE = h + (geoid.n.empty() ? 0.0 : double(geoid.n[k]));
+      setup.targets[k] = geo::ecefFromGeodetic(p.latDeg, p.lonDeg, hE + spec.targetHeightM);
+      setup.inRange[k] = 1;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& t : pool) t.join();
-  for (int t = 0; t < threads; ++t) {
-    v.visible += visible[size_t(t)];
-    v.invisible += invisible[size_t(t)];
-    v.nodes += nodes[size_t(t)];
-    v.patches += patches[size_t(t)];
+  });
+  return setup;
+}
+
+Viewshed viewshed(const GroundModel& ground, const ViewshedSpec& spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ViewshedSetup setup = setupViewshed(ground, spec);
+  Viewshed& v = setup.v;
+  const GeoidWindow& geoid = setup.geoid;
+  const size_t nt = size_t(setup.threads);
+  std::vector<int64_t> visible(nt), invisible(nt), nodes(nt), patches(nt);
+  forRows(setup.threads, v.height, [&](int t, int64_t r) {
+    for (int64_t c = 0; c < v.width; ++c) {
+      const size_t k = size_t(r * v.width + c);
+      if (!setup.inRange[k]) continue;
+      const PatchSight ps = sightOverPatches(ground, setup.from, setup.targets[k], spec.refraction, setup.cellM,
+                                             geoid.n.empty() ? nullptr : &geoid);
+      nodes[size_t(t)] += ps.nodes;
+      patches[size_t(t)] += ps.patches;
+      v.cells[k] = ps.visible ? Viewshed::kVisible : Viewshed::kInvisible;
+      ++(ps.visible ? visible : invisible)[size_t(t)];
+    }
+  });
+  for (size_t t = 0; t < nt; ++t) {
+    v.visible += visible[t];
+    v.invisible += invisible[t];
+    v.nodes += nodes[t];
+    v.patches += patches[t];
   }
   v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return v;
+  return std::move(setup.v);
 }
+
 
 void writeViewshedTiff(const std::string& path, const GroundModel& ground, const Viewshed& v, const int values[3],
                        int nodata) {

@@ -42,6 +42,7 @@ struct Viewshed {
 /// The viewshed of `spec`. Throws tc::Error when the observer stands on nodata (and not `absolute`).
 Viewshed viewshed(const GroundModel& ground, const ViewshedSpec& spec);
 
+
 /// The geoid's height (EGM96, m) over a window of the grid, sampled at its cell centres and
 /// bilinear between (EGM96 is a 15' grid: bilinear over a level-0 cell is exact to far under a mm).
 struct GeoidWindow {
@@ -63,6 +64,20 @@ struct PatchSight {
 };
 PatchSight sightOverPatches(const GroundModel& ground, glm::dvec3 from, glm::dvec3 to, double refraction, double cellM,
                             const GeoidWindow* geoid);
+
+/// What the CPU and GPU paths share: the window (v, its cells out of range), each cell centre's
+/// place, EGM96 there, the observer (ECEF), the targets (ECEF, where in range), the node spacing.
+struct ViewshedSetup {
+  Viewshed v;
+  std::vector<geo::LatLon> places;
+  GeoidWindow geoid;
+  double cellM = 0;
+  glm::dvec3 from{0};
+  std::vector<glm::dvec3> targets;
+  std::vector<uint8_t> inRange;
+  int threads = 1;
+};
+ViewshedSetup setupViewshed(const GroundModel& ground, const ViewshedSpec& spec);
 
 /// Writes the viewshed as a georeferenced single-band Byte GeoTIFF (DEFLATE) on the store's grid
 /// and CRS: `values` for visible, invisible and out of range (gdal_viewshed's -vv -iv -ov), with
