@@ -188,7 +188,8 @@ TEST(Viewshed, TheCommandWritesAGeoTiffOrSaysWhatIsWrong) {
   test::TempDir tmp;
   const std::string store = test::storeDir() + "/srtm3.tcs";
   const test::CmdResult r = test::runTerracast(
-      "viewshed '" + store + "' --observer '57.70, 11.97' --observer-height 30 --radius 3000 -o v.tif", tmp.path());
+      "viewshed '" + store + "' --observer '57.70, 11.97' --observer-height 30 --radius 3000 --backend cpu -o v.tif",
+      tmp.path());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("v.tif: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" visible ("), std::string::npos) << r.out;
@@ -230,6 +231,7 @@ TEST(Viewshed, TheCommandWritesAGeoTiffOrSaysWhatIsWrong) {
            {"--observer '60, 11.9' -o w.tif", "--observer: 60.000000, 11.900000 is outside"},
            {"--observer '57.7, 11.9' --radius 0 -o w.tif", "--radius"},
            {"--observer '57.7, 11.9' --visible-value 300 -o w.tif", "--visible-value"},
+           {"--observer '57.7, 11.9' --backend vulkan -o w.tif", "--backend: 'vulkan' is not auto, gl or cpu"},
            {"--observer '57.7, 11.9' -o /nonexistent/w.tif", "-o: /nonexistent/w.tif"}}) {
     const test::CmdResult e = test::runTerracast("viewshed '" + store + "' " + args, tmp.path());
     EXPECT_EQ(e.rc, 1) << args;
