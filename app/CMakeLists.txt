@@ -39,13 +39,14 @@ add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ap
 # and the synthetic builder, with their camera sets read from assets/bench/ at run time.
 add_library(tc_bench STATIC cli/Args.cpp cli/BenchCommand.cpp cli/BuildSynthetic.cpp bench/BenchViewSet.cpp
                             bench/BenchViews.cpp bench/BenchShading.cpp bench/BenchLayers.cpp bench/BenchRefine.cpp bench/RefineQuality.cpp bench/BenchSweep.cpp
-                            bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp bench/BenchCpu.cpp)
+                            bench/Extremes.cpp bench/BenchExtremes.cpp bench/BenchSoak.cpp bench/BenchCpu.cpp bench/BenchViewshed.cpp)
 tc_target_defaults(tc_bench)
 target_compile_definitions(tc_bench PRIVATE TC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo)
+target_link_libraries(tc_bench PUBLIC tc_render tc_refcast tc_clipmap tc_layers tc_geo tc_measure_gl)
 
 # Measurement on the terrain (issue 16): line of sight, elevation profiles.
-add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp measure/Viewshed.cpp)
+add_library(tc_measure STATIC measure/Ground.cpp measure/LineOfSight.cpp measure/Profile.cpp measure/Viewshed.cpp
+                              measure/ViewshedTiff.cpp)
 tc_target_defaults(tc_measure)
 target_link_libraries(tc_measure PUBLIC tc_clipmap tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB PkgConfig::GDAL)
 # The viewshed on the GPU (shaders/viewshed.comp through EGL).

@@ -11,7 +11,7 @@ layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Heights { float hgt[]; };   // the store's, the window's cells
 layout(std430, binding = 1) readonly buffer Geoid { float und[]; };     // EGM96 at the cells (u_geoid)
 layout(std430, binding = 2) readonly buffer Origins { double p0[]; };   // 3 a cell: centre at h = 0 - observer
-layout(std430, binding = 3) readonly buffer Frames { float fr[]; };     // 9 a cell: up, a0, a1
+layout(std430, binding = 3) readonly buffer Frames { float fr[]; };     // 10 a cell: up, a0, a1, 1 / 2R
 layout(std430, binding = 4) readonly buffer Targets { double tg[]; };   // 4 a cell: ECEF - observer, in range
 layout(std430, binding = 5) writeonly buffer Result { uint res[]; };    // 0 out of range, 1 hidden, 2 seen
 layout(std430, binding = 6) buffer Counters { uint cnt[]; };            // nodes, patches
@@ -60,11 +60,16 @@ void locate(dvec3 x, inout ivec2 cell, out dvec2 g, out double h) {
   for (int it = 0; it < 4; ++it) {
     int k = cell.y * u_win.x + cell.x;
     dvec3 d = x - dvec3(p0[3 * k], p0[3 * k + 1], p0[3 * k + 2]);
-    dvec3 n = dvec3(fr[9 * k], fr[9 * k + 1], fr[9 * k + 2]);
-    dvec3 a0 = dvec3(fr[9 * k + 3], fr[9 * k + 4], fr[9 * k + 5]);
-    dvec3 a1 = dvec3(fr[9 * k + 6], fr[9 * k + 7], fr[9 * k + 8]);
+    dvec3 n = dvec3(fr[10 * k], fr[10 * k + 1], fr[10 * k + 2]);
+    dvec3 a0 = dvec3(fr[10 * k + 3], fr[10 * k + 4], fr[10 * k + 5]);
+    dvec3 a1 = dvec3(fr[10 * k + 6], fr[10 * k + 7], fr[10 * k + 8]);
     g = dvec2(cell) + 0.5 + dvec2(dot(a0, d), dot(a1, d));
-    h = dot(n, d);
+    // The height over the tangent plane, plus the ellipsoid's fall below it over the horizontal
+    // offset u (|u|^2 / 2R, R the Gaussian mean radius there): 1.7 m at half an ETOPO5 cell,
+    // 0.2 mm at half a 90 m cell.
+    double t = dot(n, d);
+    dvec3 u = d - n * t;
+    h = t + dot(u, u) * double(fr[10 * k + 9]);
     ivec2 c2 = clamp(ivec2(floor(g)), ivec2(0), u_win - 1);
     if (c2 == cell) return;
     cell = c2;
@@ -85,6 +90,7 @@ void main() {
     return;
   }
   int n = max(1, int(ceil(float(len) / u_cellM)));
+  double chord = len / double(n), sag = chord * chord / (2.0 * double(kMeanEarthRadiusM));
   double sLo = min(0.5, 1e-3 / len), sHi = 1.0 - sLo;
   uint nodes = 1u, patches = 0u;
   ivec2 cell = u_obsCell;
@@ -134,14 +140,14 @@ void main() {
         for (int q = 0; q <= 8; ++q) {
           double v = v0 + (v1 - v0) * double(q) / 8.0;
           double g = storeHeight(pa + v * dp + 0.5);
-          if (!isnan(float(g))) m = min(m, ha + v * (hb - ha) - g);
+          if (!isnan(float(g))) m = min(m, ha + v * (hb - ha) - sag * v * (1.0 - v) - g);
         }
       } else {
         double ax = pa.x - double(i), bx = dp.x, ay = pa.y - double(j), by = dp.y;
         double dx = h10 - h00, dy = h01 - h00, dxy = h00 - h10 - h01 + h11;
-        double c0 = ha - (h00 + dx * ax + dy * ay + dxy * ax * ay);
-        double c1 = (hb - ha) - (dx * bx + dy * by + dxy * (ax * by + bx * ay));
-        double c2 = -dxy * bx * by;
+        double c0 = ha - (h00 + dx * ax + dy * ay + dxy * ax * ay);  // the chord's sag kept, as on the CPU
+        double c1 = (hb - ha) - sag - (dx * bx + dy * by + dxy * (ax * by + bx * ay));
+        double c2 = sag - dxy * bx * by;
         m = min(c0 + v0 * (c1 + v0 * c2), c0 + v1 * (c1 + v1 * c2));
         if (c2 > 0.0) {
           double vs = -c1 / (2.0 * c2);

@@ -29,6 +29,8 @@ void setPlotWriter(PlotWriter writer);
 cli::CommandDecl benchExtremesCommand();
 /// The CPU backend against the GL backend on one view, and that view as a POV-Ray scene (issue 15).
 cli::CommandDecl benchCpuCommand();
+/// `bench viewshed`: the GPU viewshed beside the CPU's (issue 16).
+cli::CommandDecl benchViewshedCommand();
 /// A looped streamed flight with memory sampled (issue 11's soak): RSS, VRAM, RAM cache, a verdict.
 cli::CommandDecl benchSoakCommand();
 

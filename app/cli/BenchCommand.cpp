@@ -114,7 +114,7 @@ CommandDecl benchCommand() {
           "--help).",
           {bench::benchViewsCommand(), bench::benchShadingCommand(), bench::benchLayersCommand(),
            bench::benchRefineCommand(), bench::benchSweepCommand(), bench::benchExtremesCommand(),
-           bench::benchSoakCommand(), bench::benchCpuCommand()}};
+           bench::benchSoakCommand(), bench::benchCpuCommand(), bench::benchViewshedCommand()}};
 }
 
 double flightStep(const Args& a, double fallback) {

@@ -150,7 +150,7 @@ const std::vector<CommandDecl>& commands() {
         {"--sea-surface", nullptr, "", "", "the sea's surface is the ground, not its floor (stores with bathymetry: ETOPO5)"},
         {"--backend", "auto|gl|cpu", "", "auto",
          "who casts the sight lines: gl (a compute shader through EGL: a GPU, or Mesa's llvmpipe), cpu (every core), "
-         "auto (gl where a GL 4.5 device is, else cpu)"},
+         "auto (gl where a GL 4.5 device is and the cells are at most 1 km, else cpu)"},
         {"--threads", "N", "threads", "all cores", "--backend cpu: threads casting the sight lines"},
         {"-o", "VIEWSHED.tif", "", "", "the GeoTIFF: one byte per level-0 cell of the window, the store's grid and CRS"},
         {"--visible-value", "V", "", "255", "the value of a visible cell (gdal_viewshed's -vv)"},

@@ -187,7 +187,10 @@ int runViewshed(const Args& a) {
     throw Error("--backend: '" + backend + "' is not auto, gl or cpu");
   measure::Viewshed v;
   std::string where = "cpu";
-  if (backend == "cpu") {
+  // auto: the GPU where cells are at most 1 km (its per-cell local frames are exact to well under a
+  // centimetre there; on ETOPO5's 9 km cells a grazing line 300 km long can tip), else every core.
+  const bool fine = ground.cellMetresAt(spec.observer) <= 1000;
+  if (backend == "cpu" || (backend == "auto" && !fine)) {
     v = measure::viewshed(ground, spec);
   } else {
     try {

@@ -1,9 +1,6 @@
 #include "app/measure/Viewshed.h"
 
 #include <GeographicLib/Geodesic.hpp>
-#include <cpl_vsi.h>
-#include <gdal.h>
-#include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <atomic>
@@ -13,7 +10,6 @@
 #include <limits>
 #include <thread>
 
-#include "geo/AtomicFile.h"
 #include "geo/Error.h"
 #include "geo/Globe.h"
 #include "geo/Proj.h"
@@ -70,6 +66,7 @@ PatchSight sightOverPatches(const GroundModel& ground, glm::dvec3 from, glm::dve
   const double len = glm::length(d);
   if (!(len > 0)) return r;
   const int64_t n = std::max<int64_t>(1, int64_t(std::ceil(len / cellM)));
+  const double chord = len / double(n), sag = chord * chord / (2 * kMeanEarthRadiusM);
   const double sLo = std::min(0.5, 1e-3 / len), sHi = 1.0 - sLo;  // the ends' own millimetre
   const double margin = 1.0 / double(n);                          // the lowest clearance: a node from the ends
   const double width = double(ground.width()), height = double(ground.height());
@@ -132,16 +129,19 @@ PatchSight sightOverPatches(const GroundModel& ground, glm::dvec3 from, glm::dve
         for (int q = 0; q <= 8; ++q) {
           const double v = v0 + (v1 - v0) * q / 8.0;
           const double g = ground.storeHeightAtGrid(pa + v * dp + 0.5);
-          if (!std::isnan(g)) m = std::min(m, a.h + v * (b.h - a.h) - g);
+          if (!std::isnan(g)) m = std::min(m, a.h + v * (b.h - a.h) - sag * v * (1 - v) - g);
         }
       } else {
         // The bilinear ground along a straight track is a quadratic in v, the line linear:
         // clearance C0 + C1 v + C2 v^2, its minimum in closed form.
         const double ax = pa.x - double(i), bx = dp.x, ay = pa.y - double(j), by = dp.y;
         const double dx = h10 - h00, dy = h01 - h00, dxy = h00 - h10 - h01 + h11;
+        // The chord between the nodes sags below their heights' linear blend by v (1 - v) l^2 / 2R
+        // (l the chord's length: 0.2 mm for 50 m, 0.8 m for ETOPO5's 6.4 km): kept, so a piece's
+        // line is exact to second order whatever the cell size.
         const double c0 = a.h - (h00 + dx * ax + dy * ay + dxy * ax * ay);
-        const double c1 = (b.h - a.h) - (dx * bx + dy * by + dxy * (ax * by + bx * ay));
-        const double c2 = -dxy * bx * by;
+        const double c1 = (b.h - a.h) - sag - (dx * bx + dy * by + dxy * (ax * by + bx * ay));
+        const double c2 = sag - dxy * bx * by;
         auto clear = [&](double v) { return c0 + v * (c1 + v * c2); };
         m = std::min(clear(v0), clear(v1));
         if (c2 > 0) {
@@ -273,42 +273,5 @@ Viewshed viewshed(const GroundModel& ground, const ViewshedSpec& spec) {
   return std::move(setup.v);
 }
 
-
-void writeViewshedTiff(const std::string& path, const GroundModel& ground, const Viewshed& v, const int values[3],
-                       int nodata) {
-  GDALAllRegister();
-  std::vector<uint8_t> px(v.cells.size());
-  for (size_t k = 0; k < px.size(); ++k)
-    px[k] = uint8_t(values[v.cells[k] == Viewshed::kVisible ? 0 : v.cells[k] == Viewshed::kInvisible ? 1 : 2]);
-  GDALDatasetH mem = GDALCreate(GDALGetDriverByName("MEM"), "", int(v.width), int(v.height), 1, GDT_Byte, nullptr);
-  if (!mem) throw Error(path + ": GDAL cannot make the viewshed raster (" + CPLGetLastErrorMsg() + ")");
-  const geo::GeoTransform& g = ground.georef().transform();
-  double gt[6] = {g.x0 + double(v.col0) * g.dx, g.dx, 0, g.y0 + double(v.row0) * g.dy, 0, g.dy};
-  GDALSetGeoTransform(mem, gt);
-  GDALSetProjection(mem, ground.georef().crs().gdalDefinition().c_str());
-  GDALRasterBandH band = GDALGetRasterBand(mem, 1);
-  CPLErr e = GDALRasterIO(band, GF_Write, 0, 0, int(v.width), int(v.height), px.data(), int(v.width), int(v.height),
-                          GDT_Byte, 0, 0);
-  if (nodata >= 0) GDALSetRasterNoDataValue(band, nodata);
-  GDALSetDescription(band, "visibility");
-  const std::string vsi = "/vsimem/tc_viewshed_" + std::to_string(uintptr_t(&v)) + ".tif";
-  const char* opts[] = {"COMPRESS=DEFLATE", "TILED=YES", nullptr};
-  GDALDatasetH tif = e == CE_None ? GDALCreateCopy(GDALGetDriverByName("GTiff"), vsi.c_str(), mem, FALSE,
-                                                   const_cast<char**>(opts), nullptr, nullptr)
-                                  : nullptr;
-  GDALClose(mem);
-  if (!tif) throw Error(path + ": GDAL cannot write the GeoTIFF (" + CPLGetLastErrorMsg() + ")");
-  GDALClose(tif);
-  vsi_l_offset bytes = 0;
-  GByte* buf = VSIGetMemFileBuffer(vsi.c_str(), &bytes, FALSE);
-  try {
-    if (!buf || bytes == 0) throw Error(path + ": GDAL wrote no GeoTIFF");
-    geo::writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buf), size_t(bytes)));
-  } catch (...) {
-    VSIUnlink(vsi.c_str());
-    throw;
-  }
-  VSIUnlink(vsi.c_str());
-}
 
 }  // namespace tc::measure

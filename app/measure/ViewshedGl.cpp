@@ -42,8 +42,9 @@ Viewshed viewshedGl(const GroundModel& ground, const ViewshedSpec& spec, std::st
     for (int64_t c = 0; c < w; ++c) hgt[size_t(r * w + c)] = float(ground.cell(v.col0 + c, v.row0 + r));
   if (!s.geoid.n.empty()) und = s.geoid.n;
   // Each cell's local frame: its centre on the ellipsoid relative to the observer, the up vector,
-  // and the rows of the map from a tangent-plane offset to (columns, rows): the inverse of the
-  // centres' steps east and south, projected into the tangent plane.
+  // the rows of the map from a tangent-plane offset to (columns, rows) (the inverse of the
+  // centres' steps east and south, projected into the tangent plane), and 1 / 2R for the
+  // ellipsoid's fall below the tangent plane.
   // Centres on a lattice one cell wider each way: central differences (the Jacobian at the
   // centre, not half a cell off: 6 cm over half a 90 m cell at 57 N with a forward difference).
   const int64_t lw = w + 2;
@@ -55,7 +56,7 @@ Viewshed viewshedGl(const GroundModel& ground, const ViewshedSpec& spec, std::st
     }
   auto at = [&](int64_t c, int64_t r) { return centre[size_t((r + 1) * lw + c + 1)]; };
   std::vector<double> origin(size_t(3 * n));
-  std::vector<float> frame(size_t(9 * n));
+  std::vector<float> frame(size_t(10 * n));
   std::vector<double> targets(size_t(4 * n), 0.0);
   for (int64_t r = 0; r < h; ++r)
     for (int64_t c = 0; c < w; ++c) {
@@ -70,10 +71,15 @@ Viewshed viewshedGl(const GroundModel& ground, const ViewshedSpec& spec, std::st
       const glm::dvec3 o = p - s.from;
       for (int q = 0; q < 3; ++q) {
         origin[3 * k + size_t(q)] = o[q];
-        frame[9 * k + size_t(q)] = float(up[q]);
-        frame[9 * k + 3 + size_t(q)] = float(a0[q]);
-        frame[9 * k + 6 + size_t(q)] = float(a1[q]);
+        frame[10 * k + size_t(q)] = float(up[q]);
+        frame[10 * k + 3 + size_t(q)] = float(a0[q]);
+        frame[10 * k + 6 + size_t(q)] = float(a1[q]);
       }
+      // 1 / 2R, R = sqrt(M N) the Gaussian mean radius of curvature at the cell's latitude.
+      const double sl = std::sin(s.places[k].latDeg * 3.14159265358979323846 / 180), e2 = geo::wgs84EccentricitySq();
+      const double w2 = 1 - e2 * sl * sl, aAxis = 6378137.0;
+      const double radius = aAxis * std::sqrt(1 - e2) / w2;  // sqrt(M N) = a sqrt(1 - e2) / (1 - e2 sin^2)
+      frame[10 * k + 9] = float(0.5 / radius);
       if (s.inRange[k]) {
         const glm::dvec3 t = s.targets[k] - s.from;
         targets[4 * k] = t.x;
