@@ -55,11 +55,6 @@ std::string lowerExtension(const std::string& path) {
 
 }  // namespace
 
-bool isDisplayImageName(const std::string& path) {
-  const std::string e = lowerExtension(path);
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".exr";
-}
-
 void writeDisplayImage(const std::string& path, const Frame& f) {
   const std::string e = lowerExtension(path);
   const size_t n = size_t(f.width) * size_t(f.height);

@@ -11,6 +11,10 @@ void writePng(const std::string& path, const Frame&) {
   throw Error(path + ": images are not written in the script fuzzer");
 }
 
+void writeDisplayImage(const std::string& path, const Frame&) {
+  throw Error(path + ": images are not written in the script fuzzer");
+}
+
 void writeExr(const std::string& path, const Frame&, const geo::Georef&) {
   throw Error(path + ": images are not written in the script fuzzer");
 }
