@@ -132,15 +132,26 @@ TEST(LineOfSight, AgreesWithABruteForceOverRealTerrain) {
 // Over the open Kattegat (SRTM3's sea is 0 m: checked along the line), an observer h = 20 m up
 // sees a target on the sea out to the geometric horizon sqrt(2 N h + h^2), N the prime vertical
 // radius (the line runs east-west), and not beyond: 10 % either side.
+/// The sea horizon seen from h metres up at latitude lat (sqrt(2 N h + h^2), N the prime
+/// vertical radius) and the metres in a degree of longitude there.
+struct Horizon {
+  double distanceM = 0, metresPerDegLon = 0;
+  Horizon(double lat, double h) {
+    const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
+    const double N = a / std::sqrt(1 - e2 * sl * sl);
+    distanceM = std::sqrt(2 * N * h + h * h);
+    metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  }
+};
+
 TEST(LineOfSight, TheHorizonIsWhereTheEarthCurvesAway) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
   const measure::GroundModel ground(store);
   const GdalGround gdal;
   const double lat = 57.2, lon0 = 11.05, h = 20;
   for (double lon = lon0; lon <= 11.40; lon += 0.002) ASSERT_EQ(gdal.raw(lat, lon), 0.0) << lon;
-  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
-  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
-  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const Horizon hz(lat, h);
+  const double horizon = hz.distanceM, metresPerDegLon = hz.metresPerDegLon;
   const measure::SightEnd obs{{lat, lon0}, ground.heightAt({lat, lon0}) + h};
   for (double f : {0.9, 1.1}) {
     const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};
@@ -202,9 +213,8 @@ TEST(LineOfSight, RefractionMovesTheHorizonOut) {
   const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
   const measure::GroundModel ground(store);
   const double lat = 57.2, lon0 = 11.05, h = 20;
-  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
-  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
-  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const Horizon hz(lat, h);
+  const double horizon = hz.distanceM, metresPerDegLon = hz.metresPerDegLon;
   const measure::SightEnd obs{{lat, lon0}, ground.heightAt({lat, lon0}) + h};
   auto target = [&](double f) {
     const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};
@@ -256,9 +266,8 @@ TEST(LineOfSight, TheSeaSurfaceIsGroundWhereAsked) {
     EXPECT_EQ(sea.storeHeightAt({lat, lon}), 0.0) << lon;
     EXPECT_NEAR(sea.heightAt({lat, lon}), geo::proj::egm96UndulationM(lat, lon), 1e-3);  // ellipsoidal: the geoid
   }
-  const double a = 6378137.0, e2 = 0.00669437999014, sl = std::sin(lat * M_PI / 180);
-  const double N = a / std::sqrt(1 - e2 * sl * sl), horizon = std::sqrt(2 * N * h + h * h);
-  const double metresPerDegLon = M_PI / 180 * N * std::cos(lat * M_PI / 180);
+  const Horizon hz(lat, h);
+  const double horizon = hz.distanceM, metresPerDegLon = hz.metresPerDegLon;
   const measure::SightEnd obs{{lat, lon0}, sea.heightAt({lat, lon0}) + h};
   for (double f : {0.9, 1.1}) {
     const geo::LatLon t{lat, lon0 + f * horizon / metresPerDegLon};

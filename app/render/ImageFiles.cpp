@@ -43,17 +43,6 @@ void writePng(const std::string& path, const Frame& f) {
   writeImage(path, spec, OIIO::TypeDesc::UINT8, f.rgba.data());
 }
 
-namespace {
-
-std::string lowerExtension(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot);
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
-}  // namespace
 
 void writeDisplayImage(const std::string& path, const Frame& f) {
   const std::string e = lowerExtension(path);

@@ -19,13 +19,18 @@ void writePng(const std::string& path, const Frame& frame);
 /// .jpg/.jpeg (8-bit sRGB RGB, quality 92), .tif/.tiff (8-bit sRGB RGBA, deflate), .exr (half
 /// float RGBA in linear light: the display's sRGB encoding undone). Throws tc::Error naming the file.
 void writeDisplayImage(const std::string& path, const Frame& frame);
+/// `path`'s extension, lower case, with its dot ("" without one).
+inline std::string lowerExtension(const std::string& path) {
+  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot);
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
 /// Whether writeDisplayImage takes `path`'s extension (case-insensitive). Inline: the script
 /// fuzzer, which links no image writers (tests/fuzz/NoImageFiles.cpp), checks names with it too.
 inline bool isDisplayImageName(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return false;
-  std::string e = path.substr(dot);
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string e = lowerExtension(path);
   return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".exr";
 }
 /// What a display image's name may end in, for errors: ".png, .jpg, .tif or .exr".
