@@ -1,9 +1,10 @@
 add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/RayCasterParams.cpp
                              render/ShaderParams.cpp render/GpuLayer.cpp render/RenderOptions.cpp render/OptionTable.cpp render/Sidecar.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
                              render/ImageFiles.cpp render/CameraGround.cpp render/CentreHit.cpp render/GlobeFrame.cpp
-                             render/Footprint.cpp render/StoreStack.cpp render/CpuCaster.cpp)
+                             render/Footprint.cpp render/StoreStack.cpp render/CpuCaster.cpp
+                             render/FrameFurniture.cpp)
 tc_target_defaults(tc_render)
-target_link_libraries(tc_render PUBLIC tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
+target_link_libraries(tc_render PUBLIC tc_draw tc_clipmap tc_layers tc_geo PkgConfig::EPOXY
                                 PRIVATE tc_shaders PkgConfig::OIIO PkgConfig::OCIO PkgConfig::GDAL)
 
 add_subdirectory(reference)
@@ -23,12 +24,18 @@ if(TC_SANITIZE)
   target_compile_options(tc_imgui PRIVATE -fno-sanitize=undefined)
 endif()
 
+# Drawing on the CPU (a canvas, Dear ImGui's pixel font from its atlas) and the map furniture
+# (legend, scale bar, north arrow, read-out) laid out once for renders and the viewer.
+add_library(tc_draw STATIC draw/Canvas.cpp draw/Furniture.cpp)
+tc_target_defaults(tc_draw)
+target_link_libraries(tc_draw PUBLIC tc_layers tc_geo PRIVATE PkgConfig::IMGUI PkgConfig::GEOGRAPHICLIB)
+
 # Plots (Pareto scatter of frame time against error) drawn on the CPU with Dear ImGui's font atlas
 # for text (no GL, no ImGui context) and written as PNG: no tc_render, so plotting tools and tests
 # need no GPU stack.
 add_library(tc_plot STATIC cli/ParetoPlot.cpp)
 tc_target_defaults(tc_plot)
-target_link_libraries(tc_plot PUBLIC tc_geo PRIVATE PkgConfig::OIIO PkgConfig::IMGUI)
+target_link_libraries(tc_plot PUBLIC tc_geo PRIVATE tc_draw PkgConfig::OIIO PkgConfig::IMGUI)
 
 # The version (git describe), regenerated each build, rewritten only when it changes.
 add_custom_target(tc_version BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/app/cli/Version.h

@@ -142,3 +142,9 @@ tc_test(test_viewshed_gpu gpu test_viewshed_gpu.cpp)  # issue 16: the GPU viewsh
 target_link_libraries(test_viewshed_gpu PRIVATE tc_measure_gl tc_render tc_clipmap)
 tc_test(test_viewshed unit test_viewshed.cpp)  # issue 16: viewshed against lineOfSight and gdal_viewshed
 target_link_libraries(test_viewshed PRIVATE tc_measure tc_clipmap tc_layers tc_geo PkgConfig::GDAL)
+tc_test(test_furniture unit test_furniture.cpp)  # map furniture laid out and painted on the CPU
+target_link_libraries(test_furniture PRIVATE tc_draw tc_layers tc_geo PkgConfig::GEOGRAPHICLIB)
+set_tests_properties(test_furniture PROPERTIES FIXTURES_REQUIRED "")
+tc_test(test_furniture_render unit test_furniture_render.cpp)  # issue 16: furniture on real renders (CPU backend)
+target_link_libraries(test_furniture_render PRIVATE tc_render tc_clipmap PkgConfig::OIIO)
+add_dependencies(test_furniture_render terracast)

@@ -201,6 +201,36 @@ TEST(Viewer, HudIsDrawnOverTheImageAndCanBeHidden) {
   EXPECT_LE(double(x1) * y1, 0.10 * 1280 * 720) << x1 << " x " << y1;
 }
 
+TEST(Viewer, HudAndMapFurnitureCoverAtMostATenthOfTheWindowAndWaitSettles) {
+  // The default view: the compact panel and every piece of map furniture (legend, scale bar,
+  // north arrow, cursor read-out), against the same view with neither. `wait` draws until the
+  // view has settled; a wait too short for a flyto fails its line.
+  test::TempDir tmp;
+  {
+    std::ofstream s(tmp / "cover.txt");
+    s << "goto 57.70, 11.97 @ 8000\nwait\nwindowshot " << tmp / "on.png" << "\nhud off\nset furniture none\nwait\nwindowshot "
+      << tmp / "off.png" << "\nquit\n";
+    std::ofstream w(tmp / "wait.txt");
+    w << "goto 57.70, 11.97 @ 8000\nflyto 57.6, 11.8 @ 20000\nwait 2\nwait\nquit\n";
+  }
+  const std::string log = tmp / "view.log";
+  const std::string view = test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + test::storeDir() + "/srtm3.tcs'";
+  ASSERT_EQ(sh(view + " --size 1280x720 --script '" + tmp / "cover.txt" + "' > '" + log + "' 2>&1"), 0);
+  // A small window for the flyto (llvmpipe draws each of its frames).
+  const int rc = sh(view + " --size 160x90 --script '" + tmp / "wait.txt" + "' > '" + log + "' 2>&1");
+  std::ifstream lf(log);
+  const std::string out((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 1) << out;  // the short wait's line failed
+  EXPECT_NE(out.find("line 3: wait: not settled after 2 frames (0 tiles pending, still moving)"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("wait: settled after"), std::string::npos) << out;
+  const auto [mx, frac] = compare(tmp / "on.png", tmp / "off.png");
+  EXPECT_GT(mx, 100);
+  EXPECT_GT(frac, 0.02) << "panel and furniture drawn";
+  EXPECT_LE(frac, 0.10) << "the HUD covers at most a tenth of the window";
+  std::printf("HUD panel + map furniture cover %.1f %% of a 1280 x 720 window\n", 100 * frac);
+}
+
 TEST(Viewer, ScriptSetAndGetGoThroughTheOptionsModel) {
   // Through the binary: `set` and `get`, a bad value's one-line error (the options model's), the
   // script going on, exit status 1 at the end; the screenshot carries the good value only.
@@ -287,7 +317,7 @@ TEST(Viewer, SeveralStoresOnOneGlobe) {
   const std::string world = test::storeDir() + "/etopo5.tcs", city = test::storeDir() + "/srtm3.tcs";
   {
     std::ofstream s(tmp / "script.txt");
-    s << "goto 57.7, 11.9 @ 30000\nhud off\nframes 60\nwindowshot " << tmp / "w.png" << "\nscreenshot " << tmp / "a.png"
+    s << "goto 57.7, 11.9 @ 30000\nhud off\nset furniture none\nframes 60\nwindowshot " << tmp / "w.png" << "\nscreenshot " << tmp / "a.png"
       << "\nquit\n";
   }
   const std::string log = tmp / "view.log";

@@ -14,6 +14,7 @@
 #include "app/cli/CommandLine.h"
 #include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
+#include "app/render/FrameFurniture.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "app/render/StoreStack.h"
@@ -88,9 +89,12 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     const geo::Georef g = stores[0].manifest().georef();
     const render::RenderOptions co = render::cpuBackendOptions(ro);
     render::CpuCaster caster(stores[0], co, a.integer("--threads", 0, 1, 4096, "threads"));
-    for (int i = 0; i < n; ++i)
-      render::writeDisplayImage(frames.path(i),
-                       caster.render(geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h)));
+    for (int i = 0; i < n; ++i) {
+      const geo::CameraPose pose = flight.at(flight.startTime() + i * step);
+      render::Frame f = caster.render(geo::makeCamera(g, pose, fov, w, h));
+      render::drawFurniture(f, {&stores[0]}, pose, co);
+      render::writeDisplayImage(frames.path(i), f);
+    }
     if (!a.has("--quiet")) std::printf("%d frames written (%s), %s\n", n, pattern.c_str(), caster.describe().c_str());
     return 0;
   }
@@ -102,8 +106,12 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     std::vector<const clipmap::Store*> ptrs;
     for (const clipmap::Store& st : stores) ptrs.push_back(&st);
     render::StoreStack stack(ptrs, ro);
-    for (int i = 0; i < n; ++i)
-      render::writeDisplayImage(frames.path(i), stack.render(flight.at(flight.startTime() + i * step)));
+    for (int i = 0; i < n; ++i) {
+      const geo::CameraPose pose = flight.at(flight.startTime() + i * step);
+      render::Frame f = stack.render(pose);
+      render::drawFurniture(f, ptrs, pose, ro, stack.sceneHeights());
+      render::writeDisplayImage(frames.path(i), f);
+    }
     if (!a.has("--quiet"))
       std::printf("%d frames written (%s), %zu stores, each frame settled\n", n, pattern.c_str(), stores.size());
     return 0;
@@ -112,9 +120,11 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
   const geo::Georef g = store.manifest().georef();
   render::RayCaster caster(store, ro);
   for (int i = 0; i < n; ++i) {
-    const geo::Camera cam = geo::makeCamera(g, flight.at(flight.startTime() + i * step), fov, w, h);
+    const geo::CameraPose pose = flight.at(flight.startTime() + i * step);
+    const geo::Camera cam = geo::makeCamera(g, pose, fov, w, h);
     caster.step(cam);  // residency for this frame, as in a live flight
-    const render::Frame f = caster.render(cam);
+    render::Frame f = caster.render(cam);
+    render::drawFurniture(f, {&store}, pose, ro);
     render::writeDisplayImage(frames.path(i), f);
   }
   if (!a.has("--quiet")) std::printf("%d frames written (%s)\n", n, pattern.c_str());

@@ -9,6 +9,7 @@
 #include "app/render/CameraGround.h"
 #include "app/render/CpuCaster.h"
 #include "app/render/EglContext.h"
+#include "app/render/FrameFurniture.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "app/render/Sidecar.h"
@@ -96,6 +97,7 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
     renderer = ctx.renderer();
     timing = gpuTime(f.gpuMs, f.wallMs);
   }
+  render::drawFurniture(f, {&store}, pose, ro);
   if (auto o = a.get("-o")) render::writeDisplayImage(*o, f);
   if (auto e = a.get("--exr")) render::writeExr(*e, f, georef);
   if (a.has("--sidecar")) render::writeSidecar(*a.get("-o") + ".json", store.path(), pose, ro);
@@ -130,7 +132,8 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
     throw Error(source + ": " + e.what());
   }
   std::vector<render::StoreStack::View> used;
-  const render::Frame f = stack.render(pose, &used);
+  render::Frame f = stack.render(pose, &used);
+  render::drawFurniture(f, stores, pose, ro, stack.sceneHeights());
   std::vector<geo::Georef> georefs;
   std::vector<std::string> paths;
   for (size_t i = 0; i < stack.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "app/render/OptionText.h"
+#include "geo/Error.h"
 
 namespace tc::render::detail {
 
@@ -303,6 +304,39 @@ std::vector<OptionSpec> makeTable() {
        false,
        [](const O& o) { return formatLayers(o.layers); },
        [](O& o, const std::string& v) { o.layers = parseLayers(v); }},
+      // Map furniture (issue 16).
+      {"furniture",
+       "map furniture",
+       T::Text,
+       "",
+       "what is drawn over the image: none, all, or a comma list of legend (the colour map, in metres), scale "
+       "(a scale bar at the centre), north (an arrow), readout (the centre's position and height, the camera's "
+       "height above ground and heading)",
+       0,
+       0,
+       {},
+       kAll,
+       false,
+       [](const O& o) { return draw::formatFurniture(o.furniture); },
+       [](O& o, const std::string& v) {
+         try {
+           o.furniture = draw::parseFurniture(v);
+         } catch (const std::exception& e) {
+           throw Error(std::string("--furniture: ") + e.what());
+         }
+       }},
+      {"coords",
+       "map furniture",
+       T::Choice,
+       "",
+       "how positions are written in the read-out and the viewer's cursor: decimal degrees, DMS, UTM/UPS or MGRS",
+       0,
+       0,
+       {draw::kNotationNames[0], draw::kNotationNames[1], draw::kNotationNames[2], draw::kNotationNames[3]},
+       kAll,
+       false,
+       [](const O& o) { return std::string(draw::toString(o.coords)); },
+       [](O& o, const std::string& v) { o.coords = draw::parseNotation(v); }},
       // Colour management (OpenColorIO).
       {"ocio-config",
        "colour management",

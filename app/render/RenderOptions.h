@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/draw/Furniture.h"
 #include "app/render/DisplayTransform.h"
 #include "clipmap/ClipmapCache.h"
 #include "shaders/ShaderEnums.h"
@@ -122,6 +123,10 @@ struct RenderOptions {
   /// store, coarsest at the bottom, opaque (resolveLayers).
   std::vector<LayerChoice> layers;
   DisplayOptions display;  ///< OCIO display transform (built-in sRGB by default)
+  // Map furniture (issue 16): draw::FurniturePart bits; renders draw none unless asked, the viewer
+  // its own default (ViewCommand); the notation of the read-out and the viewer's cursor.
+  unsigned furniture = 0;
+  draw::Notation coords = draw::Notation::Decimal;
   // Streaming. Stream through the clipmap (active/clip areas, reader threads, per-frame upload
   // budget) instead of making every tile resident. Fixed at construction of a RayCaster.
   bool streaming = false;

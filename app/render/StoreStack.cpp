@@ -111,6 +111,7 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
     casters_[i]->setHoles(finer);
     casters_[i]->setSceneHeights(lo, hi);
   }
+  sceneHeights_ = {lo, hi};
 }
 
 void StoreStack::setOptions(const RenderOptions& o) {

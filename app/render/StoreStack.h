@@ -75,6 +75,8 @@ class StoreStack {
   /// Each store's earth model from this pose, for the HUD: "etopo5 globe, olinda curved" (the
   /// store's file name without .tcs; "olinda not cast" where views() leaves it out).
   std::string earthText(const geo::CameraPose& pose) const;
+  /// Every store's lowest and highest height on the common datum (the colour map is fitted to them).
+  std::pair<double, double> sceneHeights() const { return sceneHeights_; }
   /// "PATH: heights above the ellipsoid, placed on the geoid of BASE: -35.21 m (...)"; "" when none.
   std::string describeShift(size_t i) const;
 
@@ -90,6 +92,7 @@ class StoreStack {
   std::vector<size_t> castOrder_;  ///< the base, then order_ without it
   size_t base_ = 0;
   RenderOptions opt_;
+  std::pair<double, double> sceneHeights_{0, 0};
   // step(): the composite (t, owner) and colour images, and its program.
   GlProgram composite_;
   GlTexture depth_, color_;

@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 
+#include "app/render/FrameParams.h"
 #include "app/render/RenderOptions.h"
+#include "app/render/StoreStack.h"
 #include "app/viewer/ViewerModel.h"
 #include "geo/Error.h"
 
@@ -90,25 +93,30 @@ void Hud::frameTime(float ms) {
 }
 
 void Hud::stats(ViewerModel& model, const render::FrameTiming& last) {
+  // Compact (issue 16: the HUD covers at most a tenth of the window): a line each for the frame
+  // time, the earth model and accuracy, residency and memory; the graph in the options section.
   const float ms = frameMs_[(frameIdx_ + frameMs_.size() - 1) % frameMs_.size()];
   ImGui::Text("%.0f fps  %.2f ms  (GPU %.2f ms)", ms > 0 ? 1000.0 / double(ms) : 0.0, double(ms), last.gpuMs);
-  ImGui::PlotLines("##ms", frameMs_.data(), int(frameMs_.size()), int(frameIdx_), "frame ms", 0.f, 40.f,
-                   ImVec2(230, 30));
   // The earth model this frame used (--earth auto resolves per store: docs/GLOBE.md).
   // Several stores: each one's (a projected store may be curved or left out while the globe is cast).
   const char* autoNote = model.options().earth == render::EarthModel::Auto ? " (auto)" : "";
+  std::string earth;
   if (const render::StoreStack* st = model.stack())
-    ImGui::Text("earth %s%s", st->earthText(model.pose()).c_str(), autoNote);
+    earth = st->earthText(model.pose());
   else if (const render::RayCaster* rc = model.caster())
-    ImGui::Text("earth %s%s", render::toString(rc->frameModel(model.camera())), autoNote);
-  ImGui::Text("%s", render::accuracyText(model.options()).c_str());
+    earth = render::toString(rc->frameModel(model.camera()));
+  const render::RenderOptions& o = model.options();
+  const bool autoAccuracy = o.lod == render::LodMode::Auto && o.refine == render::RefineMode::Auto;
+  char maxError[48];
+  std::snprintf(maxError, sizeof maxError, "max-error %g px", o.maxErrorPx);
+  ImGui::Text("earth %s%s, %s", earth.c_str(), autoNote,
+              autoAccuracy ? maxError : render::accuracyText(o).c_str());
   if (const clipmap::ClipmapCache* c = model.caster() ? model.caster()->cache() : nullptr) {
     ImGui::Text("tiles %zu GPU, %zu RAM, %zu loading", c->tilesResident(), c->tilesInRam(), last.residency.pending);
-    ImGui::Text("RAM %.1f MiB  VRAM %.1f MiB",
-                double(c->tilesInRam() * model.store().manifest().tileBytes()) / 1048576.0,
+    ImGui::Text("%.0f MiB RAM, %.0f MiB VRAM", double(c->tilesInRam() * model.store().manifest().tileBytes()) / 1048576.0,
                 double(c->vramBytesNeeded()) / 1048576.0);
   }
-  ImGui::Text("cursor %s", cursor.c_str());
+  if (!(model.options().furniture & draw::kReadout)) ImGui::Text("cursor %s", cursor.c_str());
   if (model.recording()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "recording %s", model.recordPath().c_str());
 }
 
@@ -203,13 +211,16 @@ std::optional<std::string> Hud::layerStack(ViewerModel& model, const render::Opt
 }
 
 void Hud::options(ViewerModel& model) {
+  // One header, closed at first (a small panel), the option groups inside it, then the frame times.
+  if (!ImGui::CollapsingHeader("options")) return;
   const char* group = nullptr;
   bool open = false;
   for (const render::OptionSpec& s : render::optionTable()) {
     if (!(s.scope & render::kScript)) continue;
     if (!group || std::strcmp(group, s.group) != 0) {
+      if (group && open) ImGui::TreePop();
       group = s.group;
-      open = ImGui::CollapsingHeader(group);  // closed at first: a small panel
+      open = ImGui::TreeNode(group);
     }
     if (!open) continue;
     const bool isLayers = std::strcmp(s.name, "layers") == 0;
@@ -221,6 +232,12 @@ void Hud::options(ViewerModel& model) {
         message = e.what();
       }
     }
+  }
+  if (group && open) ImGui::TreePop();
+  if (ImGui::TreeNode("frame times"))  {
+    ImGui::PlotLines("##ms", frameMs_.data(), int(frameMs_.size()), int(frameIdx_), "frame ms", 0.f, 40.f,
+                     ImVec2(230, 30));
+    ImGui::TreePop();
   }
 }
 
@@ -238,35 +255,100 @@ void Hud::helpOverlay(const ViewerModel& model) {
   ImGui::End();
 }
 
+void Hud::furniture(ViewerModel& model) {
+  const render::RenderOptions& o = model.options();
+  if (o.furniture == 0) return;
+  draw::FurnitureScene sc;
+  sc.width = o.width;
+  sc.height = o.height;
+  sc.ground = [&model](int px, int py) -> std::optional<draw::GroundPoint> {
+    glm::dvec3 h;
+    if (!model.probe(px, py, h)) return std::nullopt;
+    const geo::LatLon ll = model.georef().gridToGeo({h.x, h.y});
+    return draw::GroundPoint{ll.latDeg, ll.lonDeg, h.z};
+  };
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  if (mouse.x >= 0 && mouse.y >= 0 && mouse.x < float(o.width) && mouse.y < float(o.height)) {
+    sc.readoutAt = std::make_pair(int(mouse.x), int(mouse.y));
+    sc.readoutLabel = "cursor";
+  }
+  const geo::CameraPose& pose = model.pose();
+  sc.headingDeg = pose.headingDeg;
+  sc.cameraAboveGroundM = pose.altM - model.groundAt({pose.latDeg, pose.lonDeg}) * o.heightScale;
+  if (o.mode == render::ViewMode::Colormap || o.mode == render::ViewMode::Split) {
+    // The frame's colour map (as the casters fit it), kept until the table or its range changes.
+    const render::StoreStack* st = model.stack();
+    const clipmap::Manifest& m = model.store().manifest();
+    const std::optional<std::pair<double, double>> scene =
+        st ? std::optional(st->sceneHeights()) : std::optional<std::pair<double, double>>();
+    const std::pair<double, double> data = scene ? *scene : std::make_pair(m.hMinM, m.hMaxM);
+    const std::pair<double, double> r = o.colormapRange ? *o.colormapRange : data;
+    const std::string key = o.colormap + "|" + std::to_string(r.first) + "/" + std::to_string(r.second);
+    if (key != colormapKey_) {
+      colormap_ = render::frameColormap(m, o, scene);
+      colormapKey_ = key;
+    }
+    sc.colormap = &colormap_;
+    sc.legendLoM = r.first;
+    sc.legendHiM = r.second;
+  }
+  const draw::FurnitureLayout l = draw::layoutFurniture(sc, o.furniture, o.coords);
+  // Below the HUD's windows (the background list), in the same pixels a render's furniture takes.
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const float fontPx = ImGui::GetFontSize() * float(l.textScale);
+  for (const draw::FurnitureItem& it : l.items) {
+    const ImU32 c = IM_COL32(it.colour[0], it.colour[1], it.colour[2], int(std::lround(it.alpha * 255)));
+    switch (it.kind) {
+      case draw::FurnitureItem::Rect:
+        dl->AddRectFilled(ImVec2(it.x0, it.y0), ImVec2(it.x1, it.y1), c);
+        break;
+      case draw::FurnitureItem::Line:
+        dl->AddLine(ImVec2(it.x0, it.y0), ImVec2(it.x1, it.y1), c, it.width);
+        break;
+      case draw::FurnitureItem::Triangle:
+        dl->AddTriangleFilled(ImVec2(it.x0, it.y0), ImVec2(it.x1, it.y1), ImVec2(it.x2, it.y2), c);
+        break;
+      case draw::FurnitureItem::Text:
+        dl->AddText(ImGui::GetFont(), fontPx, ImVec2(it.x0, it.y0), c, it.text.c_str());
+        break;
+    }
+  }
+}
+
 bool Hud::draw(ViewerModel& model, const render::FrameTiming& last, bool& vsync) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowBgAlpha(0.75f);
-  ImGui::Begin("terracast", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-  ImGui::PushItemWidth(kItemWidth);
-  stats(model, last);
-  options(model);
-  std::array<char, 256>& go = text_["goto"];
-  if (ImGui::InputText("goto", go.data(), go.size(), ImGuiInputTextFlags_EnterReturnsTrue)) {
-    try {
-      model.gotoText(go.data(), ViewerModel::kGotoRangeM, true);
-      message.clear();
-    } catch (const std::exception& e) {
-      message = e.what();  // bad input: shown here, never a crash
+  furniture(model);  // drawn with the HUD hidden too (set furniture none takes it away)
+  bool vsyncToggled = false;
+  if (visible) {
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.75f);
+    ImGui::Begin("terracast", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::PushItemWidth(kItemWidth);
+    stats(model, last);
+    options(model);
+    std::array<char, 256>& go = text_["goto"];
+    if (ImGui::InputText("goto", go.data(), go.size(), ImGuiInputTextFlags_EnterReturnsTrue)) {
+      try {
+        model.gotoText(go.data(), ViewerModel::kGotoRangeM, true);
+        message.clear();
+      } catch (const std::exception& e) {
+        message = e.what();  // bad input: shown here, never a crash
+      }
     }
+    ImGui::SameLine();
+    vsyncToggled = ImGui::Checkbox("vsync", &vsync);
+    ImGui::SameLine();
+    ImGui::Checkbox("help", &help);
+    if (!message.empty()) {
+      ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 300);
+      ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s", message.c_str());
+      ImGui::PopTextWrapPos();
+    }
+    ImGui::PopItemWidth();
+    ImGui::End();
   }
-  const bool vsyncToggled = ImGui::Checkbox("vsync", &vsync);
-  ImGui::SameLine();
-  ImGui::Checkbox("help", &help);
-  if (!message.empty()) {
-    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 300);
-    ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "%s", message.c_str());
-    ImGui::PopTextWrapPos();
-  }
-  ImGui::PopItemWidth();
-  ImGui::End();
   if (help) helpOverlay(model);
   ImGui::Render();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

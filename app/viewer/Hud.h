@@ -1,6 +1,7 @@
 #pragma once
-// The viewer's HUD (Dear ImGui, issue 6/10): fps and a frame-time graph, residency and memory,
-// the point under the cursor, every script-scoped render option in collapsible sections built
+// The viewer's HUD (Dear ImGui, issue 6/10/16): fps, the earth model, residency and memory, the
+// map furniture (legend, scale bar, north arrow, the read-out of the point under the cursor:
+// app/draw/Furniture.h), every script-scoped render option in collapsible sections built
 // from the options table (render::optionTable(): ranges, choices, types) and applied through the
 // model's setOption (validated as the command line and scripts are), a goto field and the key
 // help. Owns the ImGui context and its GLFW / OpenGL 3 backends; GL thread only.
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "app/render/RayCaster.h"
+#include "layers/Colormap.h"
 
 struct GLFWwindow;
 
@@ -54,11 +56,15 @@ class Hud {
   std::optional<std::string> textField(const render::OptionSpec& s, const std::string& value);
   std::optional<std::string> layerStack(ViewerModel& model, const render::OptionSpec& s);
   void helpOverlay(const ViewerModel& model);
+  /// The map furniture (o.furniture) over the image, under the HUD's windows.
+  void furniture(ViewerModel& model);
 
   std::vector<float> frameMs_ = std::vector<float>(120, 0.f);
   size_t frameIdx_ = 0;
   std::map<std::string, std::array<char, 256>> text_;  ///< text fields by option name (and "goto")
   std::map<std::string, bool> editing_;                ///< a text field being typed in
+  layers::Colormap colormap_;                           ///< the legend's, for colormapKey_
+  std::string colormapKey_;
 };
 
 }  // namespace tc::viewer

@@ -177,6 +177,11 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
        [](Context& c, const std::string& cmd, const std::string& r) {
          c.req.frames = int(numbers(cmd, r, {{"N", {1, 1e6, "", true}}}, 1)[0]);
        }},
+      {"wait",
+       [](Context& c, const std::string& cmd, const std::string& r) {
+         const std::vector<double> v = numbers(cmd, r, {{"MAXFRAMES", {1, 1e6, "", true}}}, 0);
+         c.req.waitFrames = v.empty() ? kWaitFramesDefault : int(v[0]);
+       }},
       {"screenshot", fileCommand},
       {"windowshot", fileCommand},
       {"record", fileCommand},
@@ -225,7 +230,7 @@ Script Script::load(const std::string& path) {
 }
 
 void Script::run(ViewerModel& model, ScriptRequests& requests, std::ostream& out, std::ostream& err) {
-  while (requests.frames == 0 && !requests.quit && next_ < lines_.size()) {
+  while (requests.frames == 0 && requests.waitFrames == 0 && !requests.quit && next_ < lines_.size()) {
     try {
       runCommand(model, lines_[next_], requests, out);
     } catch (const std::exception& e) {
@@ -234,6 +239,11 @@ void Script::run(ViewerModel& model, ScriptRequests& requests, std::ostream& out
     }
     ++next_;
   }
+}
+
+void Script::lastLineFailed(const std::string& message, std::ostream& err) {
+  err << "terracast view: " << name_ << ": line " << next_ << ": " << message << std::endl;
+  failed_ = true;
 }
 
 }  // namespace tc::viewer

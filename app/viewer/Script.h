@@ -15,6 +15,10 @@
 //   get OPTION                 prints OPTION=VALUE
 //   mode M | refine R | lod L  short for set mode / set refine / set lod
 //   frames N                   draw N frames (1..1000000) before the next line
+//   wait [MAXFRAMES]           draw frames until the view has settled: a flyto or a flight played
+//                              has ended and every tile the view wants is resident (nothing
+//                              pending, loaded or uploaded); at most MAXFRAMES (default 10000),
+//                              else the line fails ("wait: not settled after N frames")
 //   screenshot FILE.png        the view and its JSON sidecar
 //   windowshot FILE.png        the window as shown, HUD included
 //   hud on|off, help on|off, record [FILE], play FILE, quit
@@ -28,9 +32,13 @@ namespace tc::viewer {
 
 class ViewerModel;
 
+/// `wait`'s cap on the frames it draws when none is given.
+inline constexpr int kWaitFramesDefault = 10000;
+
 /// What a command asks of the window loop.
 struct ScriptRequests {
   int frames = 0;  ///< frames to draw before the next command
+  int waitFrames = 0;  ///< wait: draw until settled, at most this many frames (0: no wait)
   bool quit = false;
   std::optional<bool> hud, help;  ///< show or hide them
   std::string windowshot;         ///< after the next frame is drawn, before it is shown
@@ -56,6 +64,9 @@ class Script {
   void run(ViewerModel& model, ScriptRequests& requests, std::ostream& out, std::ostream& err);
   bool empty() const { return lines_.empty(); }
   bool finished() const { return next_ >= lines_.size(); }
+  /// The line run last failed after it ran (a wait that never settled): reported as run() reports
+  /// a bad line, and failed() from now on.
+  void lastLineFailed(const std::string& message, std::ostream& err);
   /// Some line was bad (the viewer's exit status is then 1).
   bool failed() const { return failed_; }
 

@@ -57,6 +57,7 @@ struct Window {
   double lastX = 0, lastY = 0;  // the cursor at the last frame
   bool looking = false, orbiting = false;
   render::FrameTiming lastFrame;
+  int waited = 0;  // frames drawn in a script's wait so far
 };
 
 Window& of(GLFWwindow* w) { return *static_cast<Window*>(glfwGetWindowUserPointer(w)); }
@@ -161,7 +162,7 @@ void drawFrame(Window& w) {
   // Row 0 of the image is the top: flip while blitting to the bottom-up window.
   glDisable(GL_SCISSOR_TEST);  // blits obey the scissor test, which the HUD leaves set up
   glBlitNamedFramebuffer(w.fbo, 0, 0, 0, width, height, 0, height, width, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  if (w.hud->visible && w.hud->draw(m, w.lastFrame, w.vsync)) glfwSwapInterval(w.vsync ? 1 : 0);
+  if (w.hud->draw(m, w.lastFrame, w.vsync)) glfwSwapInterval(w.vsync ? 1 : 0);  // the furniture with the HUD hidden too
   w.hud->frameTime(float(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()));
 }
 
@@ -200,6 +201,28 @@ void windowshot(const std::string& png, int width, int height) {
   render::writeDisplayImage(png, f);
 }
 
+/// A script's `wait`, after each frame: settled when no animation runs and the frame had nothing
+/// pending, loaded or uploaded (as RayCaster::settle asks), from its third frame on; the line fails
+/// when its cap of frames is reached first.
+void waitStep(Window& w, viewer::ScriptRequests& req, viewer::Script& script) {
+  const clipmap::FrameStats& fs = w.lastFrame.residency;
+  ++w.waited;
+  const bool settled = w.waited >= 3 && !w.model.animating() && fs.pending == 0 && fs.tilesLoaded == 0 &&
+                       fs.tilesUploaded == 0;
+  if (settled) {
+    std::printf("wait: settled after %d frames\n", w.waited);
+  } else if (w.waited >= req.waitFrames) {
+    script.lastLineFailed("wait: not settled after " + std::to_string(w.waited) + " frames (" +
+                              std::to_string(fs.pending) + " tiles pending" +
+                              (w.model.animating() ? ", still moving)" : ")"),
+                          std::cerr);
+  } else {
+    return;
+  }
+  req.waitFrames = 0;
+  w.waited = 0;
+}
+
 /// The frame loop: input, the script's next lines, time, a frame; returns the exit status.
 int frameLoop(Window& w, viewer::Script& script) {
   viewer::ScriptRequests req;
@@ -214,10 +237,11 @@ int frameLoop(Window& w, viewer::Script& script) {
     script.run(w.model, req, std::cout, std::cerr);  // until a line asks for frames
     if (req.hud) w.hud->visible = *std::exchange(req.hud, std::nullopt);
     if (req.help) w.hud->help = *std::exchange(req.help, std::nullopt);
-    if (req.quit || (!script.empty() && script.finished() && req.frames == 0)) w.quit = true;
+    if (req.quit || (!script.empty() && script.finished() && req.frames == 0 && req.waitFrames == 0)) w.quit = true;
     w.model.advance(script.empty() ? dt : 1.0 / 60.0);  // scripts step time exactly: reproducible
     drawFrame(w);
     if (req.frames > 0) --req.frames;
+    if (req.waitFrames > 0) waitStep(w, req, script);
     showCursor(w);
     if (!req.windowshot.empty()) {
       try {
@@ -271,7 +295,10 @@ int runView(const Args& a) {
   for (size_t i = 0; i < stores.size(); ++i)
     if (i != lead) more.push_back(&stores[i]);
   const clipmap::Store& store = stores[lead];
-  ViewerModel model(store, renderOptionsFrom(a), more);
+  render::RenderOptions ro = renderOptionsFrom(a);
+  // The viewer shows every piece of map furniture unless told otherwise (renders: on request).
+  if (!a.has("--furniture")) ro.furniture = draw::kAllFurniture;
+  ViewerModel model(store, ro, more);
   viewer::Script script;
   if (auto s = a.get("--script")) script = viewer::Script::load(*s);
   // The first view: --camera, --goto, or the whole store from above.

@@ -8,6 +8,7 @@
 
 #include "app/render/CameraGround.h"
 #include "app/render/GlobeFrame.h"
+#include "app/render/FrameFurniture.h"
 #include "app/render/ImageFiles.h"
 #include "app/render/Sidecar.h"
 #include "geo/Error.h"
@@ -356,7 +357,10 @@ void ViewerModel::play(const std::string& path) {
 
 void ViewerModel::screenshot(const std::string& png) {
   if (stack_) {
-    const render::Frame f = stack_->render(pose_);
+    render::Frame f = stack_->render(pose_);
+    std::vector<const clipmap::Store*> drawn;  // in the stack's order (frame.store's indices)
+    for (size_t i = 0; i < stack_->size(); ++i) drawn.push_back(&stack_->store(i));
+    render::drawFurniture(f, drawn, pose_, ro_, stack_->sceneHeights());  // as render --from-json draws it
     render::writeDisplayImage(png, f);
     std::vector<std::string> paths;
     for (const clipmap::Store* st : stores()) paths.push_back(st->path());
@@ -364,7 +368,8 @@ void ViewerModel::screenshot(const std::string& png) {
     return;
   }
   if (!caster_) throw Error("screenshot: nothing is rendered yet");
-  const render::Frame f = caster_->render(camera());
+  render::Frame f = caster_->render(camera());
+  render::drawFurniture(f, {&store_}, pose_, ro_);
   render::writeDisplayImage(png, f);
   render::writeSidecar(png + ".json", store_.path(), pose_, ro_);
 }

@@ -1,0 +1,76 @@
+#include "app/render/FrameFurniture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "app/render/FrameParams.h"
+
+namespace tc::render {
+
+namespace {
+
+/// The finest store whose grid holds `ll` (the ground under the camera), or null.
+const clipmap::Store* finestHolding(const std::vector<const clipmap::Store*>& stores, const geo::LatLon& ll) {
+  const clipmap::Store* best = nullptr;
+  double bestCell = std::numeric_limits<double>::infinity();
+  for (const clipmap::Store* s : stores) {
+    const clipmap::Manifest& m = s->manifest();
+    const geo::Georef g = m.georef();
+    const glm::dvec2 cr = g.geoToGrid(ll);
+    if (!(cr.x >= 0 && cr.y >= 0 && cr.x <= double(m.width) && cr.y <= double(m.height))) continue;
+    const glm::dvec2 a = g.gridToLocal({0, 0}), b = g.gridToLocal({1, 1});
+    const double cell = std::abs(b.x - a.x) * std::abs(b.y - a.y);
+    if (cell < bestCell) bestCell = cell, best = s;
+  }
+  return best;
+}
+
+}  // namespace
+
+draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clipmap::Store*>& stores,
+                                    const geo::CameraPose& pose, const RenderOptions& o,
+                                    const std::optional<std::pair<double, double>>& sceneHeights,
+                                    layers::Colormap& colormap) {
+  draw::FurnitureScene s;
+  s.width = f.width;
+  s.height = f.height;
+  std::vector<geo::Georef> georefs;
+  for (const clipmap::Store* st : stores) georefs.push_back(st->manifest().georef());
+  s.ground = [&f, georefs](int px, int py) -> std::optional<draw::GroundPoint> {
+    if (px < 0 || py < 0 || px >= f.width || py >= f.height) return std::nullopt;
+    const size_t i = size_t(py) * size_t(f.width) + size_t(px);
+    const float col = f.hit[4 * i], row = f.hit[4 * i + 1], h = f.hit[4 * i + 2];
+    if (!std::isfinite(col) || !std::isfinite(row) || !std::isfinite(h)) return std::nullopt;
+    const size_t k = f.store.empty() ? 0 : size_t(f.store[i]);
+    if (k >= georefs.size()) return std::nullopt;
+    const geo::LatLon ll = georefs[k].gridToGeo({double(col), double(row)});
+    return draw::GroundPoint{ll.latDeg, ll.lonDeg, double(h)};
+  };
+  s.headingDeg = pose.headingDeg;
+  if (const clipmap::Store* g = finestHolding(stores, {pose.latDeg, pose.lonDeg}))
+    s.cameraAboveGroundM = pose.altM - g->groundHeight({pose.latDeg, pose.lonDeg}) * o.heightScale;
+  if ((o.mode == ViewMode::Colormap || o.mode == ViewMode::Split) && !stores.empty()) {
+    const clipmap::Manifest& m = stores.front()->manifest();
+    colormap = frameColormap(m, o, sceneHeights);
+    const std::pair<double, double> data = sceneHeights ? *sceneHeights : std::make_pair(m.hMinM, m.hMaxM);
+    const std::pair<double, double> r = o.colormapRange ? *o.colormapRange : data;
+    s.colormap = &colormap;
+    s.legendLoM = r.first;
+    s.legendHiM = r.second;
+  }
+  return s;
+}
+
+void drawFurniture(Frame& f, const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
+                   const RenderOptions& o, const std::optional<std::pair<double, double>>& sceneHeights) {
+  if (o.furniture == 0 || f.width <= 0 || f.height <= 0) return;
+  layers::Colormap cm;
+  const draw::FurnitureScene s = furnitureScene(f, stores, pose, o, sceneHeights, cm);
+  const draw::FurnitureLayout l = draw::layoutFurniture(s, o.furniture, o.coords);
+  draw::Canvas cv(f.width, f.height, std::move(f.rgba));
+  draw::paintFurniture(l, cv);
+  f.rgba = cv.take();
+}
+
+}  // namespace tc::render

@@ -1,0 +1,103 @@
+// Map furniture on real renders (issue 16): `render --furniture all` changes the image only where
+// the furniture stands, and its scale bar's metres per pixel, measured from the frame's own hits,
+// is the pinhole's 2 D tan(fov/2) / H at the centre of a view straight down on SRTM3's sea (flat
+// at 0 m), from 2 km to 200 km up. The CPU backend casts (no GL needed).
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/render/CpuCaster.h"
+#include "app/render/FrameFurniture.h"
+#include "clipmap/Store.h"
+#include "geo/Camera.h"
+#include "tests/TestSupport.h"
+
+using namespace tc;
+
+namespace {
+
+std::vector<unsigned char> readRgb(const std::string& path, int& w, int& h) {
+  OIIO::ImageBuf b(path);
+  EXPECT_TRUE(b.read(0, 0, true, OIIO::TypeDesc::UINT8)) << path << ": " << b.geterror();
+  w = b.spec().width;
+  h = b.spec().height;
+  std::vector<unsigned char> px(size_t(w) * size_t(h) * 3);
+  b.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, px.data());
+  return px;
+}
+
+}  // namespace
+
+TEST(FurnitureRender, OnlyTheFurnituresPixelsChange) {
+  test::TempDir tmp;
+  const std::string base = "render '" + test::storeDir() +
+                           "/srtm3.tcs' --backend cpu --goto '57.70, 11.97' --range 8000 --heading 30 --pitch -40 "
+                           "--size 640x360 --quiet -o ";
+  ASSERT_EQ(test::runTerracast(base + "plain.png", tmp.path()).rc, 0);
+  ASSERT_EQ(test::runTerracast(base + "all.png --furniture all --coords mgrs", tmp.path()).rc, 0);
+  ASSERT_EQ(test::runTerracast(base + "legend.png --furniture legend", tmp.path()).rc, 0);
+  int w = 0, h = 0;
+  const std::vector<unsigned char> plain = readRgb(tmp / "plain.png", w, h), all = readRgb(tmp / "all.png", w, h),
+                                   legend = readRgb(tmp / "legend.png", w, h);
+  ASSERT_EQ(w, 640);
+  // Which quarter-columns / rows differ: the middle of the image never; the read-out and scale
+  // bar bottom left, the north arrow and legend top right.
+  auto differs = [&](const std::vector<unsigned char>& a, int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int k = 0; k < 3; ++k) n += a[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)] != plain[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)];
+    return n;
+  };
+  EXPECT_EQ(differs(all, 160, 90, 480, 270), 0);
+  EXPECT_GT(differs(all, 0, 300, 160, 360), 1000);  // read-out and scale bar
+  EXPECT_GT(differs(all, 560, 0, 640, 60), 1000);   // north arrow
+  EXPECT_GT(differs(all, 560, 60, 640, 200), 1000); // legend
+  EXPECT_EQ(differs(legend, 0, 300, 160, 360), 0);  // only what was asked for
+  EXPECT_GT(differs(legend, 560, 60, 640, 200), 1000);
+  // A bad part is one line naming the option, before anything is cast.
+  const test::CmdResult bad = test::runTerracast(base + "x.png --furniture legend,compass", tmp.path());
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("--furniture: 'legend,compass': 'compass' is not a map furniture part"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.png"));
+}
+
+TEST(FurnitureRender, ScaleBarMatchesThePinholeStraightDown) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  render::RenderOptions ro;
+  ro.width = 400;
+  ro.height = 300;
+  ro.furniture = draw::kAllFurniture;
+  render::CpuCaster caster(store, ro);
+  for (double alt : {2000.0, 20000.0, 200000.0}) {
+    // The Kattegat west of Gothenburg: sea, 0 m, in SRTM3's tile.
+    geo::CameraPose pose{57.55, 11.35, alt, 0, -90, 0};
+    render::Frame f = caster.render(geo::makeCamera(store.manifest().georef(), pose, ro.fovDeg, ro.width, ro.height));
+    const size_t c = size_t(150) * 400 + 200;
+    ASSERT_TRUE(std::isfinite(f.hit[4 * c + 2])) << alt;
+    const double ground = double(f.hit[4 * c + 2]);
+    ASSERT_NEAR(ground, 0.0, 1.0) << "not the sea";
+    layers::Colormap cm;
+    const draw::FurnitureScene sc = render::furnitureScene(f, {&store}, pose, ro, std::nullopt, cm);
+    const draw::FurnitureLayout l = draw::layoutFurniture(sc, draw::kAllFurniture, draw::Notation::Decimal);
+    const double pinhole = 2 * (alt - ground) * std::tan(ro.fovDeg / 2 * M_PI / 180) / ro.height;
+    // The ellipsoid curves away from the pinhole's plane by (16 px * mpp)^2 / 2R: under 1e-4 here.
+    EXPECT_NEAR(l.metresPerPixel / pinhole, 1.0, alt < 100000 ? 2e-3 : 5e-3) << alt;
+    EXPECT_NEAR(l.scaleBarPx * l.metresPerPixel, l.scaleBarM, 1e-6 * l.scaleBarM);
+    ASSERT_TRUE(sc.cameraAboveGroundM.has_value());
+    EXPECT_NEAR(*sc.cameraAboveGroundM, alt, 1.0);
+    EXPECT_NE(l.readout.find("heading 000°"), std::string::npos) << l.readout;
+    // "centre 57.549xxx°N 11.35xxxx°E": the ground under the centre pixel, half a pixel from the nadir.
+    double lat = 0, lon = 0;
+    ASSERT_EQ(std::sscanf(l.readout.c_str(), "centre %lf°N %lf°E", &lat, &lon), 2) << l.readout;
+    EXPECT_NEAR(lat, 57.55, 2 * l.metresPerPixel / 111000) << l.readout;
+    EXPECT_NEAR(lon, 11.35, 2 * l.metresPerPixel / 59000) << l.readout;
+  }
+}
