@@ -79,6 +79,10 @@ render olinda olinda_l_tex             -8.07,-34.87,2500,0,-35 --height-scale 5 
 render etopo5 etopo5_himalaya_l_opt    18,86,900000,0,-22 --height-scale 20 --mode l_opt
 render etopo5 etopo5_himalaya_steps    18,86,900000,0,-22 --height-scale 20 --mode steps
 render etopo5 etopo5_europe_borders     45,14,5000000,0,-85 --height-scale 20 --mode textured
+# Map furniture (issue 16): the colour legend, a scale bar, the north arrow, the read-out in DMS and
+# three placemarks (each drawn only where the ray cast sees its ground).
+render srtm3  srtm3_gothenburg_furniture 57.55,11.70,6000,30,-30 --height-scale 3 --furniture all --coords dms \
+  --placemark "57.7089,11.9746,Gothenburg" --placemark "57.6886,11.9005,Älvsborg Bridge" --placemark "57.6150,11.7900,Styrsö"
 # A viewshed (issue 16): what an observer 30 m above Gothenburg's hills sees within 8 km, as a GeoTIFF.
 "$TC" viewshed stores/srtm3.tcs --observer "57.70, 11.97" --observer-height 30 --radius 8000 -o renders/viewshed_gothenburg.tif
 echo "renders written to $ROOT/renders/"

@@ -57,11 +57,30 @@ TEST(Furniture, PartsParseAndPrintBack) {
     draw::parseFurniture("legend,compass");
     FAIL() << "compass is no part";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'compass' is not a map furniture part"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'legend,compass' is not none, all"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("('compass' is not one of them)"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("legend, scale, north, readout"), std::string::npos) << e.what();
   }
   EXPECT_THROW(draw::parseNotation("degrees"), Error);
   EXPECT_EQ(draw::parseNotation("mgrs"), Notation::Mgrs);
+}
+
+TEST(Furniture, PlacemarksParseAndPrintBack) {
+  const std::vector<draw::Placemark> p =
+      draw::parsePlacemarks("57.7,11.97,Gothenburg, the city; -8.0084 , -34.875 ,Olinda");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].text, "Gothenburg, the city");
+  EXPECT_DOUBLE_EQ(p[1].lonDeg, -34.875);
+  EXPECT_EQ(draw::parsePlacemarks(draw::formatPlacemarks(p)), p);
+  EXPECT_TRUE(draw::parsePlacemarks("").empty());
+  for (const char* bad : {"57.7", "91,0,x", "nan,0,x", "1,2e400,x", "57.7,11.97,a;5,y"}) {
+    try {
+      draw::parsePlacemarks(bad);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("'" + std::string(bad) + "' is not LAT,LON,TEXT", 0), 0u) << e.what();
+    }
+  }
 }
 
 TEST(Furniture, PositionsInEveryNotationReadBackThroughGoto) {
@@ -141,7 +160,8 @@ TEST(Furniture, LegendRowsAreTheColourMapsColours) {
     const layers::Rgb c = cm.linearAt(vAtRow);
     const uint8_t* px = &cv.pixels()[(size_t(y) * 1280 + size_t(x)) * 4];
     for (int k = 0; k < 3; ++k)
-      EXPECT_NEAR(double(px[k]), std::round(double(layers::linearToSrgb(c[size_t(k)])) * 255), 1) << v << " m, channel " << k;
+      EXPECT_NEAR(double(px[k]), std::round(double(layers::linearToSrgb(c[size_t(k)])) * 255), 1)
+          << v << " m, channel " << k;
   }
   // Water blue at the bottom, land above 0 m: the hinge is where the colour map has it.
   const uint8_t* bottom = &cv.pixels()[(size_t(l.legendY1 - 1) * 1280 + size_t(x)) * 4];
@@ -175,8 +195,8 @@ TEST(Furniture, NorthArrowTurnsAgainstTheHeading) {
     for (int y = 0; y < 480; ++y)
       for (int x = 0; x < 640; ++x) {
         const uint8_t* p = &cv.pixels()[(size_t(y) * 640 + size_t(x)) * 4];
-        if (p[0] > 150 && p[1] < 80) sx += x, sy += y, ++n;                       // the red half
-        if (p[0] > 200 && p[1] > 200 && p[2] > 200) wx += x, wy += y, ++wn;     // the white half (and the N)
+        if (p[0] > 150 && p[1] < 80) sx += x, sy += y, ++n;                  // the red half
+        if (p[0] > 200 && p[1] > 200 && p[2] > 200) wx += x, wy += y, ++wn;  // the white half (and the N)
       }
     ASSERT_GT(n, 20);
     // From the white half's centre towards the red's: north.
@@ -198,4 +218,32 @@ TEST(Furniture, ReadoutNamesThePlaceGroundCameraAndHeading) {
   s.readoutLabel = "cursor";
   EXPECT_EQ(draw::layoutFurniture(s, draw::kReadout, Notation::Decimal).readout,
             "cursor 57.700000°N 11.970000°E  ground 100 m\ncamera 10288 km above ground  heading 270°");
+}
+
+TEST(Furniture, PlacemarkLabelsAreDeclutteredInTheOrderGiven) {
+  // Three places on a plane seen straight down, the first two 3 px apart: the first keeps its
+  // label, the second shows its marker only, the third (60 px below) its label.
+  FurnitureScene s = planeScene(640, 480, 0, 0, 10);
+  const std::pair<int, int> at[] = {{300, 200}, {303, 201}, {300, 260}};
+  for (int k = 0; k < 3; ++k) {
+    const draw::GroundPoint g = *s.ground(at[k].first, at[k].second);
+    s.placemarks.push_back({g.latDeg, g.lonDeg, "place " + std::to_string(k)});
+  }
+  s.project = [&](const draw::Placemark& p) -> std::optional<std::pair<double, double>> {
+    for (int k = 0; k < 3; ++k)
+      if (p.text == "place " + std::to_string(k)) return std::make_pair(at[k].first + 0.5, at[k].second + 0.5);
+    return std::nullopt;
+  };
+  const FurnitureLayout l = draw::layoutFurniture(s, 0, Notation::Decimal);
+  ASSERT_EQ(l.placemarks.size(), 3u);
+  for (const auto& p : l.placemarks) EXPECT_TRUE(p.onImage && p.seen);
+  EXPECT_TRUE(l.placemarks[0].labelled);
+  EXPECT_FALSE(l.placemarks[1].labelled);
+  EXPECT_TRUE(l.placemarks[2].labelled);
+  // A place whose pixel sees other ground (a ridge in front: here the plane 1 km off) is hidden.
+  s.placemarks = {{0.05, 0.05, "behind"}};
+  s.project = [](const draw::Placemark&) { return std::make_optional(std::make_pair(320.5, 240.5)); };
+  const FurnitureLayout hidden = draw::layoutFurniture(s, 0, Notation::Decimal);
+  EXPECT_TRUE(hidden.placemarks[0].onImage);
+  EXPECT_FALSE(hidden.placemarks[0].seen);
 }

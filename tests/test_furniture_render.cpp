@@ -1,7 +1,8 @@
 // Map furniture on real renders (issue 16): `render --furniture all` changes the image only where
 // the furniture stands, and its scale bar's metres per pixel, measured from the frame's own hits,
 // is the pinhole's 2 D tan(fov/2) / H at the centre of a view straight down on SRTM3's sea (flat
-// at 0 m), from 2 km to 200 km up. The CPU backend casts (no GL needed).
+// at 0 m), from 2 km to 200 km up; a placemark behind the Himalaya is hidden, and seen from the
+// other side, as the exact line of sight says. The CPU backend casts (no GL needed).
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imagebuf.h>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/measure/LineOfSight.h"
 #include "app/render/CpuCaster.h"
 #include "app/render/FrameFurniture.h"
 #include "clipmap/Store.h"
@@ -52,19 +54,22 @@ TEST(FurnitureRender, OnlyTheFurnituresPixelsChange) {
     int n = 0;
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x)
-        for (int k = 0; k < 3; ++k) n += a[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)] != plain[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)];
+        for (int k = 0; k < 3; ++k)
+          n += a[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)] != plain[(size_t(y) * 640 + size_t(x)) * 3 + size_t(k)];
     return n;
   };
   EXPECT_EQ(differs(all, 160, 90, 480, 270), 0);
-  EXPECT_GT(differs(all, 0, 300, 160, 360), 1000);  // read-out and scale bar
-  EXPECT_GT(differs(all, 560, 0, 640, 60), 1000);   // north arrow
-  EXPECT_GT(differs(all, 560, 60, 640, 200), 1000); // legend
-  EXPECT_EQ(differs(legend, 0, 300, 160, 360), 0);  // only what was asked for
+  EXPECT_GT(differs(all, 0, 300, 160, 360), 1000);   // read-out and scale bar
+  EXPECT_GT(differs(all, 560, 0, 640, 60), 1000);    // north arrow
+  EXPECT_GT(differs(all, 560, 60, 640, 200), 1000);  // legend
+  EXPECT_EQ(differs(legend, 0, 300, 160, 360), 0);   // only what was asked for
   EXPECT_GT(differs(legend, 560, 60, 640, 200), 1000);
   // A bad part is one line naming the option, before anything is cast.
   const test::CmdResult bad = test::runTerracast(base + "x.png --furniture legend,compass", tmp.path());
   EXPECT_EQ(bad.rc, 1);
-  EXPECT_NE(bad.err.find("--furniture: 'legend,compass': 'compass' is not a map furniture part"), std::string::npos)
+  EXPECT_NE(bad.err.find("--furniture: 'legend,compass' is not none, all, or a comma list of legend, scale, north, "
+                         "readout ('compass' is not one of them)"),
+            std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.png"));
 }
@@ -99,5 +104,46 @@ TEST(FurnitureRender, ScaleBarMatchesThePinholeStraightDown) {
     ASSERT_EQ(std::sscanf(l.readout.c_str(), "centre %lf°N %lf°E", &lat, &lon), 2) << l.readout;
     EXPECT_NEAR(lat, 57.55, 2 * l.metresPerPixel / 111000) << l.readout;
     EXPECT_NEAR(lon, 11.35, 2 * l.metresPerPixel / 59000) << l.readout;
+  }
+}
+
+TEST(FurnitureRender, PlacemarkBehindTheHimalayaIsHiddenAndSeenFromTheOtherSide) {
+  // A place on the Tibetan plateau (28.3 N) seen over ETOPO5 from the south, low (the Himalaya's
+  // front in between), from the north, and from high above the south: hidden, seen, seen — each
+  // as the exact line of sight from the camera to the place over level 0 says (tc::measure).
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  const measure::GroundModel ground(store);
+  render::RenderOptions ro;
+  ro.width = 480;
+  ro.height = 270;
+  ro.placemarks = draw::parsePlacemarks("28.3,86.925,Tibet");
+  render::CpuCaster caster(store, ro);
+  const struct {
+    geo::CameraPose pose;
+    bool seen;
+  } cases[] = {{{27.5, 86.925, 5050, 0, -1, 0}, false},
+               {{28.8, 86.925, 8400, 180, -3, 0}, true},
+               {{27.3, 86.925, 40000, 0, -25, 0}, true}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.pose.latDeg);
+    render::Frame f = caster.render(geo::makeCamera(store.manifest().georef(), c.pose, ro.fovDeg, ro.width, ro.height));
+    layers::Colormap cm;
+    const draw::FurnitureScene sc = render::furnitureScene(f, {&store}, c.pose, ro, std::nullopt, cm);
+    const draw::FurnitureLayout l = draw::layoutFurniture(sc, 0, draw::Notation::Decimal);
+    ASSERT_EQ(l.placemarks.size(), 1u);
+    EXPECT_TRUE(l.placemarks[0].onImage);
+    EXPECT_EQ(l.placemarks[0].seen, c.seen);
+    EXPECT_EQ(l.placemarks[0].labelled, c.seen);
+    // The exact sight line, the camera's height above its ground kept (the store is above the
+    // geoid: GroundModel's heights are ellipsoidal, the renderer's the store's own).
+    const geo::LatLon cam{c.pose.latDeg, c.pose.lonDeg}, place{28.3, 86.925};
+    const measure::SightResult los = measure::lineOfSight(
+        ground, {cam, ground.heightAt(cam) + c.pose.altM - store.groundHeight(cam)}, {place, ground.heightAt(place)});
+    EXPECT_EQ(los.visible, c.seen);
+    // Drawn: the marker's red centre where the layout put it, or nothing of it.
+    render::drawFurniture(f, {&store}, c.pose, ro);
+    const size_t i = size_t(l.placemarks[0].y) * size_t(ro.width) + size_t(l.placemarks[0].x);
+    const bool red = f.rgba[4 * i] == 200 && f.rgba[4 * i + 1] == 30 && f.rgba[4 * i + 2] == 30;
+    EXPECT_EQ(red, c.seen);
   }
 }

@@ -84,6 +84,9 @@ std::map<std::string, std::string> goodValues(const std::string& ocioConfig) {
           {"ambient", "0.55"},
           {"shade", "off"},
           {"layers", "landsat"},
+          {"furniture", "legend,north"},
+          {"placemark", "57.7,11.97,Gothenburg;57.6,11.8,Kattegat"},
+          {"coords", "mgrs"},
           {"ocio-config", ocioConfig},
           {"display", "sRGB"},
           {"view", "Standard"},
@@ -123,6 +126,8 @@ std::vector<std::string> badValues(const OptionSpec& s) {
   }
   static const std::map<std::string, std::vector<std::string>> text = {{"colormap", {"", "no-such-table"}},
                                                                        {"layers", {"nope", "nope,nope", "a:2", "a:x", ":0.5", "a,b,c,d,e"}},
+                                                                       {"furniture", {"compass", "legend,compass"}},
+                                                                       {"placemark", {"57.7", "91,0,x", "1,x,y"}},
                                                                        {"ocio-config", {"/no/such.ocio"}},
                                                                        {"display", {"nope"}},
                                                                        {"view", {"nope"}},

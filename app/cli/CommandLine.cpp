@@ -96,10 +96,14 @@ void declare(CLI::App& sub, const CommandDecl& c, Parsed& p) {
       sub.add_flag(name, p.flags[name], s.help)->group(group + " options");
     } else {
       const std::string def = s.get(defaults);
-      sub.add_option(name, p.values[name], describe(s.help, s.unit, def.empty() ? "\"\"" : def))
-          ->type_name(typeName(s))
-          ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
-          ->group(group + " options");
+      CLI::Option* opt = sub.add_option(name, p.values[name], describe(s.help, s.unit, def.empty() ? "\"\"" : def))
+                             ->type_name(typeName(s))
+                             ->group(group + " options");
+      // A repeated option: the last wins, but placemarks add up (the option's list, ';' between).
+      if (std::string_view(s.name) == "placemark")
+        opt->delimiter(';')->multi_option_policy(CLI::MultiOptionPolicy::Join);
+      else
+        opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     }
   }
 }

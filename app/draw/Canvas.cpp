@@ -77,13 +77,12 @@ void Canvas::line(double x0, double y0, double x1, double y1, double width, Rgb 
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
   x0 = clampCoord(x0), y0 = clampCoord(y0), x1 = clampCoord(x1), y1 = clampCoord(y1);
   const double hw = width / 2, dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
-  forBox(std::min(x0, x1) - hw, std::min(y0, y1) - hw, std::max(x0, x1) + hw, std::max(y0, y1) + hw,
-         [&](int x, int y) {
-           const double px = x + 0.5, py = y + 0.5;
-           const double t = len2 > 0 ? std::clamp(((px - x0) * dx + (py - y0) * dy) / len2, 0.0, 1.0) : 0.0;
-           const double d = std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
-           blend(x, y, c, a * std::min(1.0, hw + 0.5 - d));
-         });
+  forBox(std::min(x0, x1) - hw, std::min(y0, y1) - hw, std::max(x0, x1) + hw, std::max(y0, y1) + hw, [&](int x, int y) {
+    const double px = x + 0.5, py = y + 0.5;
+    const double t = len2 > 0 ? std::clamp(((px - x0) * dx + (py - y0) * dy) / len2, 0.0, 1.0) : 0.0;
+    const double d = std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
+    blend(x, y, c, a * std::min(1.0, hw + 0.5 - d));
+  });
 }
 
 void Canvas::annulus(double cx, double cy, double rIn, double rOut, Rgb c, double a) {

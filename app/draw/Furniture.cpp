@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -24,7 +25,8 @@ struct PartName {
   const char* name;
   unsigned bit;
 };
-constexpr PartName kParts[] = {{"legend", kLegend}, {"scale", kScaleBar}, {"north", kNorthArrow}, {"readout", kReadout}};
+constexpr PartName kParts[] = {
+    {"legend", kLegend}, {"scale", kScaleBar}, {"north", kNorthArrow}, {"readout", kReadout}};
 
 std::string trim(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
@@ -59,7 +61,10 @@ std::string distanceText(double m) {
   return fmt("%g cm", m * 100);
 }
 
-std::string heightText(double m) { return std::abs(m) >= 10 ? fmt("%.0f m", m) : fmt("%.1f m", m); }
+std::string heightText(double m) {
+  if (std::abs(m) < 0.05) m = 0;  // no "-0.0 m" on the sea
+  return std::abs(m) >= 10 ? fmt("%.0f m", m) : fmt("%.1f m", m);
+}
 
 /// A camera's height: metres up to 10 km, then kilometres (a globe seen from 10,000 km).
 std::string altitudeText(double m) { return std::abs(m) < 1e4 ? heightText(m) : fmt("%.0f km", m / 1000); }
@@ -124,7 +129,98 @@ Rgb srgb8(const layers::Rgb& linear) {
   return c;
 }
 
+/// The ground's spacing (metres) between pixel (px, py) and its four neighbours, the largest; NaN
+/// where none of them sees ground.
+double footprintM(const FurnitureScene& s, int px, int py, const GroundPoint& g) {
+  double f = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+    const auto n = s.ground(px + dx, py + dy);
+    if (!n) continue;
+    double d = 0;
+    GeographicLib::Geodesic::WGS84().Inverse(g.latDeg, g.lonDeg, n->latDeg, n->lonDeg, d);
+    f = std::isnan(f) ? d : std::max(f, d);
+  }
+  return f;
+}
+
+/// The placemarks: a marker where each is seen, its label beside it unless it would overlap an
+/// earlier label (in the scene's order) or leave the image.
+void layoutPlacemarks(const FurnitureScene& s, FurnitureLayout& l, Builder& b, const Font& font, int ts, float lh,
+                      float pad) {
+  struct Box {
+    float x0, y0, x1, y1;
+  };
+  std::vector<Box> taken;
+  for (const Placemark& p : s.placemarks) {
+    FurnitureLayout::PlacemarkState st;
+    const auto at = s.project ? s.project(p) : std::nullopt;
+    if (at && at->first >= 0 && at->second >= 0 && at->first < s.width && at->second < s.height) {
+      st.x = at->first;
+      st.y = at->second;
+      st.onImage = true;
+      const int px = int(std::floor(st.x)), py = int(std::floor(st.y));
+      if (const auto g = s.ground ? s.ground(px, py) : std::nullopt) {
+        double d = 0;
+        GeographicLib::Geodesic::WGS84().Inverse(g->latDeg, g->lonDeg, p.latDeg, p.lonDeg, d);
+        const double f = footprintM(s, px, py, *g);
+        st.seen = std::isfinite(f) && d <= 2.5 * f + 1.0;
+      }
+    }
+    if (st.seen) {
+      const float x = float(st.x), y = float(st.y), r = 4.0f * float(ts);
+      b.rect(x - r - 1, y - r - 1, x + r + 1, y + r + 1, kBlack, 0.8f);
+      b.rect(x - r, y - r, x + r, y + r, kWhite);
+      b.rect(x - r + 2, y - r + 2, x + r - 2, y + r - 2, kNorthRed);
+      st.x0 = x - r - 1, st.y0 = y - r - 1, st.x1 = x + r + 1, st.y1 = y + r + 1;
+      const float w = float(font.width(p.text, ts));
+      const Box box{x + r + pad / 2, y - lh / 2 - pad / 2, x + r + pad / 2 + w + pad, y + lh / 2 + pad / 2};
+      bool free = !p.text.empty() && box.x1 <= float(s.width) && box.y0 >= 0 && box.y1 <= float(s.height);
+      for (const Box& t : taken) free = free && (box.x1 <= t.x0 || box.x0 >= t.x1 || box.y1 <= t.y0 || box.y0 >= t.y1);
+      if (free) {
+        taken.push_back(box);
+        b.rect(box.x0, box.y0, box.x1, box.y1, kPanel, kPanelAlpha);
+        b.text(box.x0 + pad / 2, box.y0 + pad / 2, p.text, kWhite);
+        st.labelled = true;
+        st.x1 = box.x1, st.y0 = std::min(st.y0, box.y0), st.y1 = std::max(st.y1, box.y1);
+      }
+    }
+    l.placemarks.push_back(st);
+  }
+}
+
 }  // namespace
+
+std::vector<Placemark> parsePlacemarks(const std::string& text) {
+  std::vector<Placemark> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ';');) {
+    if (trim(item).empty()) continue;
+    const size_t a = item.find(','), b = a == std::string::npos ? a : item.find(',', a + 1);
+    const auto bad = [&](const std::string& why) {
+      return Error("'" + text + "' is not " + kPlacemarkValues + (item == text ? "" : " (in '" + item + "'") +
+                   (why.empty() ? "" : (item == text ? " (" : ": ") + why) + (item == text && why.empty() ? "" : ")"));
+    };
+    if (b == std::string::npos) throw bad("");
+    char* end = nullptr;
+    const std::string latText = trim(item.substr(0, a)), lonText = trim(item.substr(a + 1, b - a - 1));
+    Placemark p;
+    p.latDeg = std::strtod(latText.c_str(), &end);
+    const bool latOk = !latText.empty() && *end == 0 && std::isfinite(p.latDeg) && std::abs(p.latDeg) <= 90;
+    p.lonDeg = std::strtod(lonText.c_str(), &end);
+    const bool lonOk = !lonText.empty() && *end == 0 && std::isfinite(p.lonDeg) && std::abs(p.lonDeg) <= 360;
+    if (!latOk) throw bad("latitude '" + latText + "' is not a number in -90..90");
+    if (!lonOk) throw bad("longitude '" + lonText + "' is not a number in -360..360");
+    p.text = trim(item.substr(b + 1));
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string formatPlacemarks(const std::vector<Placemark>& placemarks) {
+  std::string s;
+  for (const Placemark& p : placemarks) s += (s.empty() ? "" : ";") + fmt("%.9g,%.9g,", p.latDeg, p.lonDeg) + p.text;
+  return s;
+}
 
 unsigned parseFurniture(const std::string& text) {
   const std::string t = trim(text);
@@ -138,7 +234,8 @@ unsigned parseFurniture(const std::string& text) {
     for (const PartName& n : kParts)
       if (p == n.name) bit = n.bit;
     if (bit == 0)
-      throw Error("'" + text + "': '" + p + "' is not a map furniture part (valid: " + kFurnitureValues + ")");
+      throw Error("'" + text + "' is not " + kFurnitureValues +
+                  (p == t ? std::string() : " ('" + p + "' is not one of them)"));
     parts |= bit;
   }
   return parts;
@@ -260,7 +357,7 @@ FurnitureLayout layoutFurniture(const FurnitureScene& s, unsigned parts, Notatio
     const float cx = W - margin - half, cy = top + half;
     const double a = l.northDeg * M_PI / 180.0;
     const float ux = float(std::sin(a)), uy = float(-std::cos(a));  // screen: y down
-    const float vx = -uy, vy = ux;                                   // across the needle
+    const float vx = -uy, vy = ux;                                  // across the needle
     const float w = 0.32f * r;
     b.rect(cx - half, cy - half, cx + half, cy + half, kPanel, kPanelAlpha);
     b.triangle(cx + ux * r, cy + uy * r, cx + vx * w, cy + vy * w, cx - vx * w, cy - vy * w, kNorthRed);
@@ -269,6 +366,8 @@ FurnitureLayout layoutFurniture(const FurnitureScene& s, unsigned parts, Notatio
     b.text(cx + ux * nr - tw / 2, cy + uy * nr - lh / 2, "N", kWhite);
     top += 2 * half + pad;
   }
+
+  layoutPlacemarks(s, l, b, font, ts, lh, pad);
 
   if ((parts & kLegend) && s.colormap && s.legendHiM > s.legendLoM) {
     const double lo = s.legendLoM, hi = s.legendHiM;
@@ -305,8 +404,8 @@ void paintFurniture(const FurnitureLayout& l, Canvas& cv) {
     switch (it.kind) {
       case FurnitureItem::Rect: {
         // Fractional edges rounded to pixels (the layout keeps its bars on whole pixels).
-        cv.fillRect(int(std::lround(it.x0)), int(std::lround(it.y0)), int(std::lround(it.x1)),
-                    int(std::lround(it.y1)), it.colour, it.alpha);
+        cv.fillRect(int(std::lround(it.x0)), int(std::lround(it.y0)), int(std::lround(it.x1)), int(std::lround(it.y1)),
+                    it.colour, it.alpha);
         break;
       }
       case FurnitureItem::Line:

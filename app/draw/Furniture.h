@@ -17,6 +17,20 @@
 
 namespace tc::draw {
 
+/// A labelled place (--placemark LAT,LON,TEXT, or a point of a vector file): drawn where the ray
+/// cast sees it, on the ground there.
+struct Placemark {
+  double latDeg = 0, lonDeg = 0;
+  std::string text;
+  bool operator==(const Placemark&) const = default;
+};
+/// "LAT,LON,TEXT;LAT,LON,TEXT..." (decimal degrees; the text may hold commas, not ';'). Throws
+/// tc::Error "'TEXT' is not LAT,LON,TEXT... (in 'ITEM': why)".
+std::vector<Placemark> parsePlacemarks(const std::string& text);
+inline constexpr const char* kPlacemarkValues = "LAT,LON,TEXT[;LAT,LON,TEXT...] in decimal degrees";
+/// What parsePlacemarks reads back identically ("" for none).
+std::string formatPlacemarks(const std::vector<Placemark>& placemarks);
+
 /// What may be drawn: a bit each.
 enum FurniturePart : unsigned {
   kLegend = 1,
@@ -27,7 +41,7 @@ enum FurniturePart : unsigned {
 };
 
 /// "none", "all", or a comma list of legend, scale, north, readout (any order, repeats allowed).
-/// Throws tc::Error "'TEXT': PART is not a map furniture part (valid: ...)".
+/// Throws tc::Error "'TEXT' is not none, all, or a comma list of ... ('PART' is not one of them)".
 unsigned parseFurniture(const std::string& text);
 /// What parseFurniture reads back identically: "none", "all" or the parts in the order above.
 std::string formatFurniture(unsigned parts);
@@ -64,6 +78,11 @@ struct FurnitureScene {
   const layers::Colormap* colormap = nullptr;
   double legendLoM = 0, legendHiM = 1;  ///< the heights the legend spans
   std::string legendTitle = "height (m)";
+  /// Placemarks, in priority order (an earlier one keeps its label where two would overlap), and
+  /// where each projects: the pixel (continuous, (0, 0) the top-left corner) of its ground point,
+  /// or nothing behind the camera or off the grid.
+  std::vector<Placemark> placemarks;
+  std::function<std::optional<std::pair<double, double>>(const Placemark&)> project;
 };
 
 /// One thing to draw, in order (later over earlier). Coordinates in pixels, (0, 0) the image's
@@ -88,11 +107,23 @@ struct FurnitureLayout {
   std::string readout;        ///< the read-out's text, lines joined by '\n'
   /// The legend's colour bar: [x0, x1) x [y0, y1), legendHiM at the top row, legendLoM at the bottom.
   int legendX0 = 0, legendY0 = 0, legendX1 = 0, legendY1 = 0;
+  /// Each placemark (the scene's order): on the image, seen (the ray through its pixel meets the
+  /// ground there, not terrain in front of it), and labelled (its label did not overlap an
+  /// earlier one's).
+  struct PlacemarkState {
+    double x = 0, y = 0;
+    bool onImage = false, seen = false, labelled = false;
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< what is drawn of it (marker and label): the viewer's click target
+  };
+  std::vector<PlacemarkState> placemarks;
 };
 
-/// Lays the parts out on a scene (textScale 0: from the image's height, 13 px text up to 720
-/// rows, 26 px up to 1440...). Parts that cannot be drawn are left out: the scale bar and the
-/// read-out's position where the centre sees sky, the legend without a colour map.
+/// Lays the parts out on a scene, and the scene's placemarks (whatever the parts: a placemark is
+/// drawn where asked for). A placemark is seen where the ground the pixel under it sees (scene.ground)
+/// lies within 2.5 pixel footprints (the ground's spacing between that pixel and its neighbours)
+/// plus a metre of the placemark: terrain in front of it hides it. (textScale 0: from the image's height, 13 px text up
+/// to 720 rows, 26 px up to 1440...). Parts that cannot be drawn are left out: the scale bar and the read-out's
+/// position where the centre sees sky, the legend without a colour map.
 FurnitureLayout layoutFurniture(const FurnitureScene& scene, unsigned parts, Notation notation, int textScale = 0);
 
 /// Draws the layout onto an image (the text with Font's pixel font).

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "app/render/FrameParams.h"
+#include "app/render/GlobeFrame.h"
+#include "geo/Globe.h"
 
 namespace tc::render {
 
@@ -17,7 +19,12 @@ const clipmap::Store* finestHolding(const std::vector<const clipmap::Store*>& st
   for (const clipmap::Store* s : stores) {
     const clipmap::Manifest& m = s->manifest();
     const geo::Georef g = m.georef();
-    const glm::dvec2 cr = g.geoToGrid(ll);
+    glm::dvec2 cr;
+    try {
+      cr = g.geoToGrid(ll);
+    } catch (const std::exception&) {  // beyond a UTM store's frame: not on this store
+      continue;
+    }
     if (!(cr.x >= 0 && cr.y >= 0 && cr.x <= double(m.width) && cr.y <= double(m.height))) continue;
     const glm::dvec2 a = g.gridToLocal({0, 0}), b = g.gridToLocal({1, 1});
     const double cell = std::abs(b.x - a.x) * std::abs(b.y - a.y);
@@ -27,6 +34,39 @@ const clipmap::Store* finestHolding(const std::vector<const clipmap::Store*>& st
 }
 
 }  // namespace
+
+std::function<std::optional<std::pair<double, double>>(const draw::Placemark&)> placemarkProjector(
+    const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose, const RenderOptions& o, int w,
+    int h) {
+  if (stores.empty()) return {};
+  const geo::Georef g0 = stores.front()->manifest().georef();
+  const double scale = o.heightScale;
+  if (castOnGlobe(o, g0)) {
+    const geo::GlobeCamera cam = geo::makeGlobeCamera(pose, o.fovDeg, w, h);
+    return [cam, stores, scale, w, h](const draw::Placemark& p) -> std::optional<std::pair<double, double>> {
+      const clipmap::Store* s = finestHolding(stores, {p.latDeg, p.lonDeg});
+      if (!s) return std::nullopt;
+      const double z = s->groundHeight({p.latDeg, p.lonDeg}) * scale;
+      glm::dvec2 sc;
+      if (!cam.project(geo::ecefFromGeodetic(p.latDeg, p.lonDeg, z), sc)) return std::nullopt;
+      return std::make_pair(sc.x * w, (1 - sc.y) * h);
+    };
+  }
+  const geo::Camera cam = geo::makeCamera(g0, pose, o.fovDeg, w, h);
+  return [cam, stores, g0, scale, w, h](const draw::Placemark& p) -> std::optional<std::pair<double, double>> {
+    const clipmap::Store* s = finestHolding(stores, {p.latDeg, p.lonDeg});
+    if (!s) return std::nullopt;  // off every grid (beyond a UTM frame too): not drawn
+    glm::dvec2 cr;
+    try {
+      cr = g0.geoToGrid({p.latDeg, p.lonDeg});
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    glm::dvec2 sc;
+    if (!cam.projectGrid({cr.x, cr.y, s->groundHeight({p.latDeg, p.lonDeg}) * scale}, sc)) return std::nullopt;
+    return std::make_pair(sc.x * w, (1 - sc.y) * h);
+  };
+}
 
 draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clipmap::Store*>& stores,
                                     const geo::CameraPose& pose, const RenderOptions& o,
@@ -47,6 +87,8 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
     const geo::LatLon ll = georefs[k].gridToGeo({double(col), double(row)});
     return draw::GroundPoint{ll.latDeg, ll.lonDeg, double(h)};
   };
+  s.placemarks = o.placemarks;
+  if (!o.placemarks.empty()) s.project = placemarkProjector(stores, pose, o, f.width, f.height);
   s.headingDeg = pose.headingDeg;
   if (const clipmap::Store* g = finestHolding(stores, {pose.latDeg, pose.lonDeg}))
     s.cameraAboveGroundM = pose.altM - g->groundHeight({pose.latDeg, pose.lonDeg}) * o.heightScale;
@@ -64,7 +106,7 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
 
 void drawFurniture(Frame& f, const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
                    const RenderOptions& o, const std::optional<std::pair<double, double>>& sceneHeights) {
-  if (o.furniture == 0 || f.width <= 0 || f.height <= 0) return;
+  if ((o.furniture == 0 && o.placemarks.empty()) || f.width <= 0 || f.height <= 0) return;
   layers::Colormap cm;
   const draw::FurnitureScene s = furnitureScene(f, stores, pose, o, sceneHeights, cm);
   const draw::FurnitureLayout l = draw::layoutFurniture(s, o.furniture, o.coords);

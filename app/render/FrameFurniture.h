@@ -4,6 +4,7 @@
 // from the frame's own hits (through the georef of the store each pixel hit), the legend from the
 // colour map the frame was coloured with.
 
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -24,7 +25,15 @@ draw::FurnitureScene furnitureScene(const Frame& frame, const std::vector<const 
                                     const std::optional<std::pair<double, double>>& sceneHeights,
                                     layers::Colormap& colormap);
 
-/// Draws o.furniture (nothing for none) into frame.rgba.
+/// Where a placemark's ground point (the finest of `stores` holding it, heights times
+/// o.heightScale) projects in a w x h image seen from `pose`: the globe's camera where the first
+/// store is cast on the globe, else its flat frame's (the curved frame's drop left out). Nothing
+/// behind the camera or off every grid.
+std::function<std::optional<std::pair<double, double>>(const draw::Placemark&)> placemarkProjector(
+    const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose, const RenderOptions& o, int w,
+    int h);
+
+/// Draws o.furniture and o.placemarks (nothing when neither) into frame.rgba.
 void drawFurniture(Frame& frame, const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
                    const RenderOptions& o, const std::optional<std::pair<double, double>>& sceneHeights = {});
 

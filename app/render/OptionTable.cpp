@@ -27,6 +27,16 @@ std::string onOff(bool b) { return b ? "on" : "off"; }
 std::string mib(uint64_t bytes) { return fmt(double(bytes) / kMiB); }
 uint64_t bytes(const std::string& v) { return uint64_t(std::llround(real(v) * kMiB)); }
 
+/// Runs a parser whose errors do not name the option, naming it: "--NAME: ...".
+template <class F>
+void named(const char* option, F parse) {
+  try {
+    parse();
+  } catch (const std::exception& e) {
+    throw Error(std::string("--") + option + ": " + e.what());
+  }
+}
+
 using O = RenderOptions;
 using T = OptionType;
 constexpr unsigned kAll = kCli | kJson | kScript, kCliJson = kCli | kJson;
@@ -318,13 +328,21 @@ std::vector<OptionSpec> makeTable() {
        kAll,
        false,
        [](const O& o) { return draw::formatFurniture(o.furniture); },
-       [](O& o, const std::string& v) {
-         try {
-           o.furniture = draw::parseFurniture(v);
-         } catch (const std::exception& e) {
-           throw Error(std::string("--furniture: ") + e.what());
-         }
-       }},
+       [](O& o, const std::string& v) { named("furniture", [&] { o.furniture = draw::parseFurniture(v); }); }},
+      {"placemark",
+       "map furniture",
+       T::Text,
+       "",
+       "a labelled place LAT,LON,TEXT (decimal degrees), drawn on the ground where the ray cast sees it, hidden "
+       "behind terrain, labels decluttered in the order given; give it again for more (scripts and sidecars: "
+       "';' between places)",
+       0,
+       0,
+       {},
+       kAll,
+       false,
+       [](const O& o) { return draw::formatPlacemarks(o.placemarks); },
+       [](O& o, const std::string& v) { named("placemark", [&] { o.placemarks = draw::parsePlacemarks(v); }); }},
       {"coords",
        "map furniture",
        T::Choice,

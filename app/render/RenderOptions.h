@@ -127,6 +127,7 @@ struct RenderOptions {
   // its own default (ViewCommand); the notation of the read-out and the viewer's cursor.
   unsigned furniture = 0;
   draw::Notation coords = draw::Notation::Decimal;
+  std::vector<draw::Placemark> placemarks;  ///< drawn where seen, whatever `furniture` says
   // Streaming. Stream through the clipmap (active/clip areas, reader threads, per-frame upload
   // budget) instead of making every tile resident. Fixed at construction of a RayCaster.
   bool streaming = false;

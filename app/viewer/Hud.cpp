@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "app/render/FrameFurniture.h"
 #include "app/render/FrameParams.h"
 #include "app/render/RenderOptions.h"
 #include "app/render/StoreStack.h"
@@ -257,7 +258,7 @@ void Hud::helpOverlay(const ViewerModel& model) {
 
 void Hud::furniture(ViewerModel& model) {
   const render::RenderOptions& o = model.options();
-  if (o.furniture == 0) return;
+  if (o.furniture == 0 && o.placemarks.empty()) return;
   draw::FurnitureScene sc;
   sc.width = o.width;
   sc.height = o.height;
@@ -273,6 +274,8 @@ void Hud::furniture(ViewerModel& model) {
     sc.readoutLabel = "cursor";
   }
   const geo::CameraPose& pose = model.pose();
+  sc.placemarks = o.placemarks;
+  if (!o.placemarks.empty()) sc.project = render::placemarkProjector(model.stores(), pose, o, o.width, o.height);
   sc.headingDeg = pose.headingDeg;
   sc.cameraAboveGroundM = pose.altM - model.groundAt({pose.latDeg, pose.lonDeg}) * o.heightScale;
   if (o.mode == render::ViewMode::Colormap || o.mode == render::ViewMode::Split) {
@@ -293,6 +296,17 @@ void Hud::furniture(ViewerModel& model) {
     sc.legendHiM = r.second;
   }
   const draw::FurnitureLayout l = draw::layoutFurniture(sc, o.furniture, o.coords);
+  // A click on a placemark (its marker or label) flies there, as a goto does.
+  if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ImGui::GetIO().WantCaptureMouse)
+    for (size_t k = 0; k < l.placemarks.size(); ++k) {
+      const draw::FurnitureLayout::PlacemarkState& p = l.placemarks[k];
+      if (p.seen && mouse.x >= p.x0 && mouse.x < p.x1 && mouse.y >= p.y0 && mouse.y < p.y1) {
+        char where[64];
+        std::snprintf(where, sizeof where, "%.9f, %.9f", o.placemarks[k].latDeg, o.placemarks[k].lonDeg);
+        model.gotoText(where, ViewerModel::kGotoRangeM, true);
+        break;
+      }
+    }
   // Below the HUD's windows (the background list), in the same pixels a render's furniture takes.
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   const float fontPx = ImGui::GetFontSize() * float(l.textScale);

@@ -234,7 +234,8 @@ struct GlobeWalk : FlatWalk {
     if (!insideFootprint(p)) {
       double best = DBIG;
       const double cand[4] = {u.wrapCols > 0 ? DBIG : crossMeridian(d, 0, t),
-                              u.wrapCols > 0 ? DBIG : crossMeridian(d, W.x, t), crossCone(d, 0, t), crossCone(d, W.y, t)};
+                              u.wrapCols > 0 ? DBIG : crossMeridian(d, W.x, t), crossCone(d, 0, t),
+                              crossCone(d, W.y, t)};
       for (int k = 0; k < 4; ++k) {
         if (cand[k] >= best || cand[k] > tEnd) continue;
         dvec3 q = gCam + cand[k] * d;

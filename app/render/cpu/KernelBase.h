@@ -15,10 +15,10 @@
 
 namespace tc::render::cpu {
 
+using glm::dvec3;
 using glm::ivec2;
 using glm::vec2;
 using glm::vec3;
-using glm::dvec3;
 
 constexpr float BIG = 3.0e38f;
 constexpr double DBIG = 1.0e30;
