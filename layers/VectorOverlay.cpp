@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "geo/Error.h"
+#include "layers/OgrOpen.h"
 #include "layers/X11Colours.h"
 
 namespace tc::layers {
@@ -155,20 +156,12 @@ VectorOverlay::VectorOverlay(const std::string& path, const VectorStyle& style, 
                              const std::array<double, 4>& area)
     : impl_(std::make_unique<Impl>()) {
   impl_->style = style;
-  GDALAllRegister();
-  GDALDataset* ds =
-      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
-  if (!ds)
-    throw Error(path + ": OGR cannot open it as vector data (" + CPLGetLastErrorMsg() +
-                "); give a GeoJSON, Shapefile, GeoPackage, KML, ...");
-  std::unique_ptr<GDALDataset> hold(ds);
+  const std::unique_ptr<GDALDataset> ds = openVectorSource(path);
   OGRSpatialReference target;
   if (target.SetFromUserInput(crs.gdalDefinition().c_str()) != OGRERR_NONE)
     throw Error(path + ": the store's CRS (" + crs.describe() + ") is not one OGR knows");
   target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  OGRSpatialReference wgs84;
-  wgs84.SetWellKnownGeogCS("WGS84");
-  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const OGRSpatialReference wgs84 = wgs84Lonlat();
   for (OGRLayer* layer : ds->GetLayers()) {
     const OGRSpatialReference* srcSrs = layer->GetSpatialRef();
     OGRSpatialReference src = srcSrs ? *srcSrs : wgs84;

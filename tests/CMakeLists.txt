@@ -146,5 +146,5 @@ tc_test(test_furniture unit test_furniture.cpp)  # map furniture laid out and pa
 target_link_libraries(test_furniture PRIVATE tc_draw tc_layers tc_geo PkgConfig::GEOGRAPHICLIB)
 set_tests_properties(test_furniture PROPERTIES FIXTURES_REQUIRED "")
 tc_test(test_furniture_render unit test_furniture_render.cpp)  # issue 16: furniture on real renders (CPU backend)
-target_link_libraries(test_furniture_render PRIVATE tc_measure tc_render tc_clipmap PkgConfig::OIIO)
+target_link_libraries(test_furniture_render PRIVATE tc_measure tc_render tc_clipmap PkgConfig::OIIO PkgConfig::GEOGRAPHICLIB)
 add_dependencies(test_furniture_render terracast)

@@ -5,11 +5,14 @@
 // other side, as the exact line of sight says. The CPU backend casts (no GL needed).
 #include <gtest/gtest.h>
 
+#include <GeographicLib/UTMUPS.hpp>
 #include <OpenImageIO/imagebuf.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,7 @@
 #include "app/render/FrameFurniture.h"
 #include "clipmap/Store.h"
 #include "geo/Camera.h"
+#include "geo/Error.h"
 #include "tests/TestSupport.h"
 
 using namespace tc;
@@ -146,4 +150,76 @@ TEST(FurnitureRender, PlacemarkBehindTheHimalayaIsHiddenAndSeenFromTheOtherSide)
     const bool red = f.rgba[4 * i] == 200 && f.rgba[4 * i + 1] == 30 && f.rgba[4 * i + 2] == 30;
     EXPECT_EQ(red, c.seen);
   }
+}
+
+TEST(FurnitureRender, PlacemarksFromAVectorFileInAnyCrs) {
+  // Two named points in WGS 84 and one in UTM 32N (GeoJSON's old "crs" member, as GDAL writes
+  // it): read into WGS 84 with their names, drawn exactly as the same places given by --placemark.
+  test::TempDir tmp;
+  {
+    std::ofstream f(tmp / "places.geojson");
+    f << R"({"type":"FeatureCollection","features":[
+      {"type":"Feature","properties":{"name":"Gothenburg","pop":600000},"geometry":{"type":"Point","coordinates":[11.9746,57.7089]}},
+      {"type":"Feature","properties":{"NAME":"Styrsö"},"geometry":{"type":"Point","coordinates":[11.79,57.615]}},
+      {"type":"Feature","properties":{"name":"a line"},"geometry":{"type":"LineString","coordinates":[[11,57],[12,58]]}}]})";
+    // The Älvsborg Bridge in UTM 32N (GeographicLib's forward projection).
+    int zone = 0;
+    bool north = false;
+    double x = 0, y = 0;
+    GeographicLib::UTMUPS::Forward(57.6886, 11.9005, zone, north, x, y, 32);
+    std::ofstream u(tmp / "utm.geojson");
+    u << std::setprecision(12)
+      << R"({"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"EPSG:32632"}},"features":[
+      {"type":"Feature","properties":{"label":"Bridge"},"geometry":{"type":"Point","coordinates":[)"
+      << x << "," << y << "]}}]}";
+    std::ofstream l(tmp / "lines.geojson");
+    l << R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[11,57],[12,58]]}}]})";
+  }
+  render::RenderOptions o;
+  o.placemarks = draw::parsePlacemarks("57.7,11.97,first");
+  o.placemarksFile = tmp / "places.geojson";
+  const std::vector<draw::Placemark> p = render::placemarksOf(o);
+  ASSERT_EQ(p.size(), 3u);  // the CLI's first, then the file's points (the line skipped)
+  EXPECT_EQ(p[0].text, "first");
+  EXPECT_EQ(p[1].text, "Gothenburg");
+  EXPECT_DOUBLE_EQ(p[1].latDeg, 57.7089);
+  EXPECT_DOUBLE_EQ(p[1].lonDeg, 11.9746);
+  EXPECT_EQ(p[2].text, "Styrsö");
+  o.placemarks.clear();
+  o.placemarksFile = tmp / "utm.geojson";
+  const std::vector<draw::Placemark> u = render::placemarksOf(o);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_EQ(u[0].text, "Bridge");           // the first text field where none is called name
+  EXPECT_NEAR(u[0].latDeg, 57.6886, 1e-7);  // PROJ's transverse Mercator against GeographicLib's
+  EXPECT_NEAR(u[0].lonDeg, 11.9005, 1e-7);
+  o.placemarksFile = tmp / "lines.geojson";
+  try {
+    render::placemarksOf(o);
+    FAIL() << "a file of lines has no placemarks";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--placemarks: " + tmp / "lines.geojson" +
+                  ": no points in it (placemarks are points; lines and polygons: build --vector)");
+  }
+  // The file's places render as the same places typed.
+  const std::string base = "render '" + test::storeDir() +
+                           "/srtm3.tcs' --backend cpu --camera 57.55,11.70,6000,30,-30 --size 320x180 --quiet -o ";
+  ASSERT_EQ(test::runTerracast(base + "file.png --placemarks places.geojson", tmp.path()).rc, 0);
+  ASSERT_EQ(test::runTerracast(base + "typed.png --placemark '57.7089,11.9746,Gothenburg' --placemark "
+                                      "'57.615,11.79,Styrsö'",
+                               tmp.path())
+                .rc,
+            0);
+  ASSERT_EQ(test::runTerracast(base + "none.png", tmp.path()).rc, 0);
+  int w = 0, h = 0;
+  const auto file = readRgb(tmp / "file.png", w, h), typed = readRgb(tmp / "typed.png", w, h),
+             none = readRgb(tmp / "none.png", w, h);
+  EXPECT_EQ(file, typed);
+  EXPECT_NE(file, none);
+  // A file OGR cannot open: one line naming it, nothing written.
+  const test::CmdResult bad = test::runTerracast(base + "bad.png --placemarks nope.geojson", tmp.path());
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("--placemarks: nope.geojson: OGR cannot open it as vector data"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "bad.png"));
 }

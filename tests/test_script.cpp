@@ -131,6 +131,7 @@ TEST_F(ScriptTest, SetReachesEveryScriptOptionAsTheCommandLineDoes) {
                                                    {"layers", "landsat"},
                                                    {"furniture", "scale,readout"},
                                                    {"placemark", "-8.0084,-34.875,Olinda"},
+                                                   {"placemarks", TC_SOURCE_DIR "/assets/places/placemarks.geojson"},
                                                    {"coords", "dms"},
                                                    {"ocio-config", tmp_ / "config.ocio"},
                                                    {"display", "gamma22"},

@@ -81,6 +81,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     if (ec) throw fileError(pattern, "cannot create the frames' directory: " + ec.message());
   }
   geo::checkCanWrite(frames.path(0), "-o");  // before anything is rendered
+  render::placemarksOf(ro);                 // a bad placemark file too
   std::vector<clipmap::Store> stores;
   for (const std::string& p : a.positional) stores.push_back(clipmap::Store::open(p));
   if (cpuBackend) {

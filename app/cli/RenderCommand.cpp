@@ -75,6 +75,7 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
     throw Error(source + ": " + e.what());
   }
   render::validateFor(ro, store.path());
+  render::placemarksOf(ro);  // a bad placemark file: its one line before anything is cast
   render::Frame f;
   render::FrameModel model{};
   std::string renderer, timing;
@@ -122,6 +123,7 @@ int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose
 /// a store.
 int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores, geo::CameraPose pose,
                 const render::RenderOptions& ro, const std::string& source) {
+  render::placemarksOf(ro);
   render::EglContext ctx;
   render::StoreStack stack(stores, ro);
   try {

@@ -2,11 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
+#include <mutex>
 
 #include "app/render/FrameParams.h"
 #include "app/render/GlobeFrame.h"
+#include "geo/Error.h"
 #include "geo/Globe.h"
+#include "layers/PointPlaces.h"
 
 namespace tc::render {
 
@@ -34,6 +39,29 @@ const clipmap::Store* finestHolding(const std::vector<const clipmap::Store*>& st
 }
 
 }  // namespace
+
+std::vector<draw::Placemark> placemarksOf(const RenderOptions& o) {
+  std::vector<draw::Placemark> all = o.placemarks;
+  if (o.placemarksFile.empty()) return all;
+  static std::mutex m;
+  static std::map<std::string, std::pair<std::filesystem::file_time_type, std::vector<draw::Placemark>>> cache;
+  std::error_code ec;
+  const auto when = std::filesystem::last_write_time(o.placemarksFile, ec);
+  const std::lock_guard<std::mutex> lock(m);
+  auto it = cache.find(o.placemarksFile);
+  if (it == cache.end() || ec || it->second.first != when) {
+    std::vector<draw::Placemark> read;
+    try {
+      for (const layers::PointPlace& p : layers::readPointPlaces(o.placemarksFile))
+        read.push_back({p.latDeg, p.lonDeg, p.name});
+    } catch (const std::exception& e) {
+      throw Error(std::string("--placemarks: ") + e.what());
+    }
+    it = cache.insert_or_assign(o.placemarksFile, std::make_pair(when, std::move(read))).first;
+  }
+  all.insert(all.end(), it->second.second.begin(), it->second.second.end());
+  return all;
+}
 
 std::function<std::optional<std::pair<double, double>>(const draw::Placemark&)> placemarkProjector(
     const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose, const RenderOptions& o, int w,
@@ -87,8 +115,8 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
     const geo::LatLon ll = georefs[k].gridToGeo({double(col), double(row)});
     return draw::GroundPoint{ll.latDeg, ll.lonDeg, double(h)};
   };
-  s.placemarks = o.placemarks;
-  if (!o.placemarks.empty()) s.project = placemarkProjector(stores, pose, o, f.width, f.height);
+  s.placemarks = placemarksOf(o);
+  if (!s.placemarks.empty()) s.project = placemarkProjector(stores, pose, o, f.width, f.height);
   s.headingDeg = pose.headingDeg;
   if (const clipmap::Store* g = finestHolding(stores, {pose.latDeg, pose.lonDeg}))
     s.cameraAboveGroundM = pose.altM - g->groundHeight({pose.latDeg, pose.lonDeg}) * o.heightScale;
@@ -106,7 +134,7 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
 
 void drawFurniture(Frame& f, const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
                    const RenderOptions& o, const std::optional<std::pair<double, double>>& sceneHeights) {
-  if ((o.furniture == 0 && o.placemarks.empty()) || f.width <= 0 || f.height <= 0) return;
+  if ((o.furniture == 0 && o.placemarks.empty() && o.placemarksFile.empty()) || f.width <= 0 || f.height <= 0) return;
   layers::Colormap cm;
   const draw::FurnitureScene s = furnitureScene(f, stores, pose, o, sceneHeights, cm);
   const draw::FurnitureLayout l = draw::layoutFurniture(s, o.furniture, o.coords);

@@ -25,6 +25,11 @@ draw::FurnitureScene furnitureScene(const Frame& frame, const std::vector<const 
                                     const std::optional<std::pair<double, double>>& sceneHeights,
                                     layers::Colormap& colormap);
 
+/// Every placemark the options ask for: o.placemarks, then the points of o.placemarksFile (read
+/// once per file and modification time, kept for the process). Throws tc::Error
+/// "--placemarks: FILE: ..." where the file cannot be read as points. Any thread.
+std::vector<draw::Placemark> placemarksOf(const RenderOptions& o);
+
 /// Where a placemark's ground point (the finest of `stores` holding it, heights times
 /// o.heightScale) projects in a w x h image seen from `pose`: the globe's camera where the first
 /// store is cast on the globe, else its flat frame's (the curved frame's drop left out). Nothing

@@ -128,6 +128,7 @@ struct RenderOptions {
   unsigned furniture = 0;
   draw::Notation coords = draw::Notation::Decimal;
   std::vector<draw::Placemark> placemarks;  ///< drawn where seen, whatever `furniture` says
+  std::string placemarksFile;  ///< an OGR file of named points, more placemarks (render::placemarksOf reads it)
   // Streaming. Stream through the clipmap (active/clip areas, reader threads, per-frame upload
   // budget) instead of making every tile resident. Fixed at construction of a RayCaster.
   bool streaming = false;

@@ -258,7 +258,7 @@ void Hud::helpOverlay(const ViewerModel& model) {
 
 void Hud::furniture(ViewerModel& model) {
   const render::RenderOptions& o = model.options();
-  if (o.furniture == 0 && o.placemarks.empty()) return;
+  if (o.furniture == 0 && o.placemarks.empty() && o.placemarksFile.empty()) return;
   draw::FurnitureScene sc;
   sc.width = o.width;
   sc.height = o.height;
@@ -274,8 +274,12 @@ void Hud::furniture(ViewerModel& model) {
     sc.readoutLabel = "cursor";
   }
   const geo::CameraPose& pose = model.pose();
-  sc.placemarks = o.placemarks;
-  if (!o.placemarks.empty()) sc.project = render::placemarkProjector(model.stores(), pose, o, o.width, o.height);
+  try {
+    sc.placemarks = render::placemarksOf(o);  // the file was read when it was set (cached)
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  if (!sc.placemarks.empty()) sc.project = render::placemarkProjector(model.stores(), pose, o, o.width, o.height);
   sc.headingDeg = pose.headingDeg;
   sc.cameraAboveGroundM = pose.altM - model.groundAt({pose.latDeg, pose.lonDeg}) * o.heightScale;
   if (o.mode == render::ViewMode::Colormap || o.mode == render::ViewMode::Split) {
@@ -302,7 +306,7 @@ void Hud::furniture(ViewerModel& model) {
       const draw::FurnitureLayout::PlacemarkState& p = l.placemarks[k];
       if (p.seen && mouse.x >= p.x0 && mouse.x < p.x1 && mouse.y >= p.y0 && mouse.y < p.y1) {
         char where[64];
-        std::snprintf(where, sizeof where, "%.9f, %.9f", o.placemarks[k].latDeg, o.placemarks[k].lonDeg);
+        std::snprintf(where, sizeof where, "%.9f, %.9f", sc.placemarks[k].latDeg, sc.placemarks[k].lonDeg);
         model.gotoText(where, ViewerModel::kGotoRangeM, true);
         break;
       }

@@ -98,6 +98,7 @@ void ViewerModel::setOption(std::string_view name, const std::string& value) {
   render::RenderOptions o = ro_;
   s->apply(o, value);  // the options model's one-line error for a bad value
   render::validateForStores(o, storePaths());  // a colour layer no store has is refused now, not at the next mode
+  render::placemarksOf(o);                     // a placemark file that is no vector file of points: refused now
   applyOptions(o, s->name);
 }
 
