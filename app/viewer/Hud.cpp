@@ -250,7 +250,7 @@ void Hud::helpOverlay(const ViewerModel& model) {
       "W/S/A/D fly (speed by height above ground), Shift x5, Q/E down/up\n"
       "right drag: look around    left drag: orbit the point under the cursor\n"
       "wheel: zoom towards the cursor    G: goto from the terminal (or the goto field)\n"
-      "O / Home: back to the overview (the whole globe)\n"
+      "O / Home: back to the overview (the whole globe)    click a placemark: fly there\n"
       "1-7: view modes    R: refinement    V: vsync    P: screenshot + JSON\n"
       "F: record a flight    H: this help    F1: HUD on/off    Esc: quit");
   ImGui::End();
