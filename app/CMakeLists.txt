@@ -26,9 +26,14 @@ endif()
 
 # Drawing on the CPU (a canvas, Dear ImGui's pixel font from its atlas) and the map furniture
 # (legend, scale bar, north arrow, read-out) laid out once for renders and the viewer.
+# The furniture's words (parts, notations, positions, placemark lists) apart: the options model
+# needs them, not the font (the sidecar's fuzz target links only this).
+add_library(tc_draw_text STATIC draw/FurnitureText.cpp)
+tc_target_defaults(tc_draw_text)
+target_link_libraries(tc_draw_text PUBLIC tc_geo PRIVATE PkgConfig::GEOGRAPHICLIB)
 add_library(tc_draw STATIC draw/Canvas.cpp draw/Furniture.cpp)
 tc_target_defaults(tc_draw)
-target_link_libraries(tc_draw PUBLIC tc_layers tc_geo PRIVATE PkgConfig::IMGUI PkgConfig::GEOGRAPHICLIB)
+target_link_libraries(tc_draw PUBLIC tc_draw_text tc_layers tc_geo PRIVATE PkgConfig::IMGUI PkgConfig::GEOGRAPHICLIB)
 
 # Plots (Pareto scatter of frame time against error) drawn on the CPU with Dear ImGui's font atlas
 # for text (no GL, no ImGui context) and written as PNG: no tc_render, so plotting tools and tests

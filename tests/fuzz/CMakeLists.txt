@@ -11,7 +11,7 @@ set(TC_FUZZ_LIBS_tile tc_clipmap)
 set(TC_FUZZ_LIBS_cpt tc_layers)
 set(TC_FUZZ_LIBS_flight tc_geo)
 # The sidecar reader and the options model only (not the GL half of tc_render: a shorter build).
-set(TC_FUZZ_LIBS_sidecar tc_clipmap)
+set(TC_FUZZ_LIBS_sidecar tc_clipmap tc_draw_text)
 set(TC_FUZZ_SOURCES_sidecar ${PROJECT_SOURCE_DIR}/app/render/Sidecar.cpp ${PROJECT_SOURCE_DIR}/app/render/RenderOptions.cpp
                             ${PROJECT_SOURCE_DIR}/app/render/OptionTable.cpp)
 # The viewer model and its script language over the render library, without the window, GLFW
