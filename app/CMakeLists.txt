@@ -1,6 +1,6 @@
 add_library(tc_render STATIC render/EglContext.cpp render/ShaderProgram.cpp render/RayCaster.cpp render/RayCasterParams.cpp
                              render/ShaderParams.cpp render/GpuLayer.cpp render/RenderOptions.cpp render/OptionTable.cpp render/Sidecar.cpp render/GlTileSink.cpp render/DisplayTransform.cpp
-                             render/ImageFiles.cpp render/CameraGround.cpp render/CentreHit.cpp render/GlobeFrame.cpp
+                             render/ImageFiles.cpp render/VideoFile.cpp render/CameraGround.cpp render/CentreHit.cpp render/GlobeFrame.cpp
                              render/Footprint.cpp render/StoreStack.cpp render/CpuCaster.cpp
                              render/FrameFurniture.cpp)
 tc_target_defaults(tc_render)

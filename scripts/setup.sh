@@ -12,7 +12,7 @@ PKGS=(
   libgdal-dev gdal-bin libproj-dev proj-data libzstd-dev liblerc-dev zlib1g-dev
   libgtest-dev googletest
   libimgui-dev libcli11-dev nlohmann-json3-dev
-  xvfb xauth time file
+  xvfb xauth time file ffmpeg
   clang libclang-rt-14-dev
 )
 missing=()

@@ -372,6 +372,12 @@ TEST(Cli, ProfileWritesItsCsvOrSaysWhatIsWrong) {
       "profile '" + store + "' --from '57.70, 11.97' --to '57.60, 11.60' --samples 50 -o p.csv --plot p.png", tmp.path());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("p.csv: 50 samples over 24740."), std::string::npos) << r.out;
+  // The length along the ground (through the samples' heights) beside the geodesic's.
+  const size_t g = r.out.find(" m (geodesic), "), along = r.out.find(" m along the ground");
+  ASSERT_NE(along, std::string::npos) << r.out;
+  const double ground = std::stod(r.out.substr(g + 15, along - g - 15));
+  EXPECT_GT(ground, 24740.0);
+  EXPECT_LT(ground, 24740.0 * 1.01);
   std::ifstream in(tmp / "p.csv");
   std::string line;
   std::getline(in, line);

@@ -254,6 +254,90 @@ TEST(Profile, HeightsAreTheLevel0HeightsGdalReads) {
   EXPECT_NEAR(s.ascentM - s.descentM, p.back().heightM - p.front().heightM, 1e-6);
 }
 
+// Along the ground: the 3D length of the polyline through the profile's samples, here computed
+// independently in ECEF (GeographicLib's Geocentric) through GDAL's heights at the same places;
+// longer than the geodesic over Gothenburg's hills, and within the height's scale of it over the
+// flat sea (its surface 0 m: the two agree to the millimetre).
+TEST(Profile, TheLengthAlongTheGroundIsThe3DLengthThroughTheHeights) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store);
+  const GdalGround gdal;
+  const GeographicLib::Geocentric& ec = GeographicLib::Geocentric::WGS84();
+  struct Case {
+    geo::LatLon a, b;
+    bool hilly;
+  };
+  for (const Case& c : {Case{{57.70, 11.97}, {57.60, 11.60}, true}, Case{{57.75, 11.97}, {57.68, 11.90}, true},
+                        Case{{57.45, 11.35}, {57.40, 11.10}, false}}) {
+    const int n = measure::samplesPerCell(ground, c.a, c.b);
+    const std::vector<measure::ProfilePoint> p = measure::profile(ground, c.a, c.b, n);
+    double ecef = 0, px = 0, py = 0, pz = 0;
+    for (size_t k = 0; k < p.size(); ++k) {
+      double x, y, z;
+      ec.Forward(p[k].ll.latDeg, p[k].ll.lonDeg, gdal.raw(p[k].ll.latDeg, p[k].ll.lonDeg), x, y, z);
+      if (k > 0) ecef += std::hypot(x - px, y - py, z - pz);
+      px = x, py = y, pz = z;
+    }
+    const measure::ProfileStats s = measure::profileStats(p);
+    EXPECT_NEAR(s.surfaceM, ecef, 1e-6 * s.lengthM + 1e-3) << c.a.latDeg << ", " << c.a.lonDeg;
+    if (c.hilly) {
+      EXPECT_GT(s.surfaceM, s.lengthM * 1.0005) << s.surfaceM << " against " << s.lengthM;
+    } else {
+      EXPECT_NEAR(s.surfaceM, s.lengthM, 1e-3);
+    }
+  }
+}
+
+// Level 0 a tile at a time (los, profile, the viewer's measuring tool) samples as the whole level
+// in memory does, reading only the tiles a line crosses; the sea surface too.
+TEST(Profile, TilesAsNeededSampleAsTheWholeLevel) {
+  for (const char* name : {"srtm3.tcs", "etopo5.tcs"}) {
+    const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/" + name);
+    for (const bool sea : {false, true}) {
+      const measure::GroundModel whole(store, sea), tiles(store, sea, measure::GroundModel::Load::Tiles);
+      const geo::LatLon a{57.70, 11.97}, b{57.10, 11.10};
+      const std::vector<measure::ProfilePoint> pw = measure::profile(whole, a, b, 2000),
+                                               pt = measure::profile(tiles, a, b, 2000);
+      for (size_t k = 0; k < pw.size(); ++k) ASSERT_EQ(pw[k].heightM, pt[k].heightM) << name << " " << k;
+      const clipmap::Manifest& m = store.manifest();
+      const int64_t all = ((m.width + m.tileW - 1) / m.tileW) * ((m.height + m.tileH - 1) / m.tileH);
+      EXPECT_GE(tiles.tilesRead(), 1);
+      if (all > 4) {
+        EXPECT_LT(tiles.tilesRead(), all) << name;
+      }
+    }
+  }
+}
+
+// A measured path: its legs' geodesics are GeographicLib's (length and azimuth), their lengths
+// along the ground the profiles', and the sums theirs.
+TEST(Profile, APathIsItsLegs) {
+  const clipmap::Store store = clipmap::Store::open(test::storeDir() + "/srtm3.tcs");
+  const measure::GroundModel ground(store, false, measure::GroundModel::Load::Tiles);
+  const std::vector<geo::LatLon> places = {{57.70, 11.97}, {57.65, 11.80}, {57.72, 11.70}};
+  const measure::PathMeasure m = measure::measurePath(ground, places);
+  ASSERT_EQ(m.legs.size(), 2u);
+  double sum = 0, sumGround = 0;
+  for (size_t i = 0; i < 2; ++i) {
+    double s12 = 0, azi1 = 0, azi2 = 0;
+    GeographicLib::Geodesic::WGS84().Inverse(places[i].latDeg, places[i].lonDeg, places[i + 1].latDeg,
+                                             places[i + 1].lonDeg, s12, azi1, azi2);
+    EXPECT_NEAR(m.legs[i].geodesicM, s12, 1e-6);
+    EXPECT_NEAR(m.legs[i].azimuthDeg, azi1, 1e-9);
+    const auto p =
+        measure::profile(ground, places[i], places[i + 1], measure::samplesPerCell(ground, places[i], places[i + 1]));
+    EXPECT_EQ(m.legs[i].surfaceM, measure::profileStats(p).surfaceM);
+    EXPECT_EQ(m.legs[i].fromHeightM, ground.storeHeightAt(places[i]));
+    EXPECT_LE(m.legs[i].line.size(), 65u);
+    EXPECT_NEAR(m.legs[i].line.back().distanceM, s12, 1e-6);
+    sum += s12;
+    sumGround += m.legs[i].surfaceM;
+  }
+  EXPECT_NEAR(m.geodesicM, sum, 1e-6);
+  EXPECT_NEAR(m.surfaceM, sumGround, 1e-6);
+  EXPECT_TRUE(measure::measurePath(ground, {places[0]}).legs.empty());
+}
+
 // --sea-surface on a store with bathymetry: ETOPO5's Kattegat floor (7..24 m deep here) becomes
 // the sea's surface (0 above the geoid), and over it the horizon is where the earth curves away,
 // as over SRTM3's sea; without it the sight line runs on under the water to the floor.

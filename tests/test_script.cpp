@@ -13,6 +13,7 @@
 
 #include "app/cli/Args.h"
 #include "app/cli/CommandLine.h"
+#include "app/measure/Profile.h"
 #include "app/render/EglContext.h"
 #include "app/render/GlobeFrame.h"
 #include "app/viewer/Script.h"
@@ -445,6 +446,37 @@ TEST_F(ScriptTest, NumericArgumentsAreStrict) {
     EXPECT_EQ(model_->pose().altM, start.altM);
     EXPECT_EQ(model_->pose().latDeg, start.latDeg);
   }
+}
+
+// The measuring tool's path from a script: places as goto takes them, the ground under a pixel,
+// undo and clear; the summary's lengths are measure::measurePath's over the whole of level 0
+// (the model reads it a tile at a time); a place on no store is one line and adds nothing.
+TEST_F(ScriptTest, MeasureAddsPlacesAndPrintsThePathsLengths) {
+  model_->caster()->render(model_->camera());  // a frame to pick from
+  const Ran r = run({"measure -7.96, -34.90", "measure 7d57'30\"S 34d51'W", "measure pick", "measure undo",
+                     "measure 50, 10", "measure nowhere", "measure"});
+  EXPECT_TRUE(r.failed);  // the place off the store
+  EXPECT_NE(r.err.find("line 5: measure: 50.000000, 10.000000 is on no store shown"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 6: measure: 'nowhere' is not a position"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("line 2"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("line 3"), std::string::npos) << r.err;
+  ASSERT_EQ(model_->measurePlaces().size(), 2u) << r.out << r.err;
+  EXPECT_NEAR(model_->measurePlaces()[1].latDeg, -(7 + 57.5 / 60), 1e-12);
+  const measure::GroundModel whole(*store_);
+  const measure::PathMeasure m = measure::measurePath(whole, model_->measurePlaces());
+  ASSERT_EQ(m.legs.size(), 1u);
+  EXPECT_EQ(model_->measurement().surfaceM, m.surfaceM);
+  EXPECT_GT(m.surfaceM, m.geodesicM);
+  char line[200];
+  std::snprintf(line, sizeof line, "measure: 2 places, %.1f m along the geodesic, %.1f m along the ground", m.geodesicM,
+                m.surfaceM);
+  EXPECT_NE(r.out.find(line), std::string::npos) << r.out;
+  // pick: three places (the centre's ground), then undo back to two.
+  EXPECT_NE(r.out.find("measure: 3 places"), std::string::npos) << r.out;
+  const Ran c = run({"measure clear", "measure pick 99999 0"});
+  EXPECT_TRUE(model_->measurePlaces().empty());
+  EXPECT_NE(c.out.find("measure: no places"), std::string::npos) << c.out;
+  EXPECT_NE(c.err.find("measure pick: PX '99999' is not a number in 0..63 px"), std::string::npos) << c.err;
 }
 
 TEST_F(ScriptTest, GotoRangeIsTheCameraDistanceToTheTarget) {

@@ -27,9 +27,11 @@ const char* kRenderFooter =
 
 const char* kViewFooter =
     "Keys: W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, O home,\n"
-    "1-7 view modes, R refinement, V vsync, P screenshot (+ JSON sidecar), F record a flight, H help, F1 HUD.\n"
+    "1-7 view modes, R refinement, V vsync, P screenshot (+ JSON sidecar), F record a flight, M measure (click the\n"
+    "ground: a path's length along the geodesic and the ground; Backspace undo, Delete clear), H help, F1 HUD.\n"
     "Script commands (--script): goto POSITION [@ RANGE], flyto, home, camera, fly, zoom, orbit, set OPTION VALUE,\n"
-    "get OPTION, mode, refine, lod, frames N, screenshot PNG, windowshot PNG, hud on|off, help, record, play, quit.";
+    "get OPTION, mode, refine, lod, frames N, wait [MAXFRAMES], measure [PLACE|pick|undo|clear], screenshot PNG,\n"
+    "windowshot PNG, hud on|off, help, record, play, quit.";
 
 const std::vector<OptionDecl> kCameraOptions = {
     {"--camera", "LAT,LON,ALT,HEADING,PITCH[,ROLL]", "deg, m", "the overview", "the camera pose"},
@@ -91,12 +93,15 @@ const std::vector<CommandDecl>& commands() {
        0,
        runInfo,
        ""},
-      {"render", "headless ray cast (EGL) of one view or a flight -> PNG / EXR", "STORE",
+      {"render", "headless ray cast (EGL) of one view or a flight -> PNG / JPEG / TIFF / EXR / video", "STORE",
        "the tile store (with --from-json: the sidecar's unless given); several: cast together on one globe, "
        "each at its place, the finest wins where it covers the ground",
        0, 64,
        concat(kCameraOptions,
-              {{"-o", "PNG", "", "", "8-bit sRGB image (with --flight: a directory or a PATTERN with one %0Nd)"},
+              {{"-o", "IMAGE", "", "",
+                "the image, by its name: .png, .jpg, .tif (8-bit sRGB) or .exr (half float, linear); with --flight: a "
+                "directory, a PATTERN with one %0Nd, or a video (.mp4, .mov, .mkv: H.264; .webm: VP9; .gif) encoded "
+                "by ffmpeg at 1/--step frames a second"},
                {"--exr", "EXR", "", "", "float channels: lat, lon, height, col, row, distance, level, steps"},
                {"--from-json", "SHOT.json", "", "", "re-render a viewer screenshot from its sidecar"},
                {"--flight", "F.csv", "", "",

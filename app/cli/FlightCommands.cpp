@@ -1,5 +1,6 @@
-// `terracast render STORE... --flight F -o frames/frame_%05d.png`: a flight's frames as PNGs (one
-// store live, as a viewer streams it; several stores on one globe, each frame settled).
+// `terracast render STORE... --flight F -o frames/frame_%05d.png|flight.mp4`: a flight's frames as
+// images or one video through ffmpeg (one store live, as a viewer streams it; several stores on
+// one globe, each frame settled).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "app/render/ImageFiles.h"
 #include "app/render/RayCaster.h"
 #include "app/render/StoreStack.h"
+#include "app/render/VideoFile.h"
 #include "clipmap/Store.h"
 #include "geo/AtomicFile.h"
 #include "geo/Error.h"
@@ -61,11 +63,55 @@ FramePattern parseFramePattern(const std::string& o) {
   return f;
 }
 
+/// Where the frames go, in order: image files by the pattern, or one video (render::VideoFile)
+/// that appears only when the last frame is in. Ctrl-C (or SIGTERM, SIGHUP) stops after the
+/// frame being written: the images so far stay, a video is not written.
+class FrameSink {
+ public:
+  FrameSink(const std::string& o, int w, int h, double step) : out_(o) {
+    if (render::isVideoName(o)) {
+      if (!(step >= 1e-3))
+        throw Error("--step: a video shows a frame every step: at most 1000 frames a second (--step 0.001 or more)");
+      video_ = std::make_unique<render::VideoFile>(o, w, h, 1.0 / step);
+    } else {
+      frames_ = parseFramePattern(o);
+      if (o.find('%') == std::string::npos) {
+        std::error_code ec;
+        std::filesystem::create_directories(o, ec);
+        if (ec) throw fileError(o, "cannot create the frames' directory: " + ec.message());
+      }
+      geo::checkCanWrite(frames_.path(0), "-o");  // before anything is rendered
+    }
+    cancel_ = catchBuildSignals();
+  }
+  void add(const render::Frame& f) {
+    if (video_)
+      video_->add(f);
+    else
+      render::writeDisplayImage(frames_.path(n_), f);
+    ++n_;
+    if (cancel_->load()) {
+      if (video_) throw fileError(out_, "interrupted after " + std::to_string(n_) + " frames: no video written");
+      throw Error("interrupted after " + std::to_string(n_) + " frames (written up to " + frames_.path(n_ - 1) + ")");
+    }
+  }
+  void finish() {
+    if (video_) video_->finish();
+  }
+
+ private:
+  std::string out_;
+  FramePattern frames_;
+  std::unique_ptr<render::VideoFile> video_;
+  const std::atomic<bool>* cancel_ = nullptr;
+  int n_ = 0;
+};
+
 }  // namespace
 
 int runRenderFlight(const Args& a, bool cpuBackend) {
   if (a.positional.empty() || !a.get("-o"))
-    throw Error("usage: terracast render STORE... --flight F.csv -o DIR|PATTERN.png [--step S]");
+    throw Error("usage: terracast render STORE... --flight F.csv -o DIR|PATTERN.png|VIDEO.mp4 [--step S]");
   const geo::Flight flight = geo::Flight::load(*a.get("--flight"));
   const double step = flightStep(a, 1.0 / 30.0);
   const int n = flightFrameCount(flight, step);  // before anything is written
@@ -74,16 +120,10 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
   const int w = ro.width, h = ro.height;
   const double fov = ro.fovDeg;
   const std::string pattern = *a.get("-o");
-  const FramePattern frames = parseFramePattern(pattern);
-  if (pattern.find('%') == std::string::npos) {
-    std::error_code ec;
-    std::filesystem::create_directories(pattern, ec);
-    if (ec) throw fileError(pattern, "cannot create the frames' directory: " + ec.message());
-  }
-  geo::checkCanWrite(frames.path(0), "-o");  // before anything is rendered
-  render::placemarksOf(ro);                 // a bad placemark file too
+  render::placemarksOf(ro);  // a bad placemark file before anything is started
   std::vector<clipmap::Store> stores;
   for (const std::string& p : a.positional) stores.push_back(clipmap::Store::open(p));
+  FrameSink sink(pattern, w, h, step);  // ffmpeg started, or the frames' directory made
   if (cpuBackend) {
     // Every frame cast by the CPU backend, every level in memory (nothing streams).
     if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
@@ -94,8 +134,9 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
       const geo::CameraPose pose = flight.at(flight.startTime() + i * step);
       render::Frame f = caster.render(geo::makeCamera(g, pose, fov, w, h));
       render::drawFurniture(f, {&stores[0]}, pose, co);
-      render::writeDisplayImage(frames.path(i), f);
+      sink.add(f);
     }
+    sink.finish();
     if (!a.has("--quiet")) std::printf("%d frames written (%s), %s\n", n, pattern.c_str(), caster.describe().c_str());
     return 0;
   }
@@ -111,8 +152,9 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
       const geo::CameraPose pose = flight.at(flight.startTime() + i * step);
       render::Frame f = stack.render(pose);
       render::drawFurniture(f, ptrs, pose, ro, stack.sceneHeights());
-      render::writeDisplayImage(frames.path(i), f);
+      sink.add(f);
     }
+    sink.finish();
     if (!a.has("--quiet"))
       std::printf("%d frames written (%s), %zu stores, each frame settled\n", n, pattern.c_str(), stores.size());
     return 0;
@@ -126,8 +168,9 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     caster.step(cam);  // residency for this frame, as in a live flight
     render::Frame f = caster.render(cam);
     render::drawFurniture(f, {&store}, pose, ro);
-    render::writeDisplayImage(frames.path(i), f);
+    sink.add(f);
   }
+  sink.finish();
   if (!a.has("--quiet")) std::printf("%d frames written (%s)\n", n, pattern.c_str());
   return 0;
 }

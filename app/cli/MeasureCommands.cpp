@@ -58,7 +58,7 @@ std::string place(const geo::LatLon& ll) {
 int runLos(const Args& a) {
   if (a.positional.size() != 1) throw Error("usage: terracast los STORE --from PLACE --to PLACE");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const measure::GroundModel ground(store, a.has("--sea-surface"));
+  const measure::GroundModel ground(store, a.has("--sea-surface"), measure::GroundModel::Load::Tiles);
   const geo::NumberRange heights{-1e4, 1e8, "m"};
   const double fromH = a.number("--from-height", 2.0, heights), toH = a.number("--to-height", 0.0, heights);
   const bool absolute = a.has("--absolute");
@@ -123,15 +123,11 @@ int runProfile(const Args& a) {
   const auto plot = a.get("--plot");
   if (plot) geo::checkCanWrite(*plot, "--plot");
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const measure::GroundModel ground(store, a.has("--sea-surface"));
+  const measure::GroundModel ground(store, a.has("--sea-surface"), measure::GroundModel::Load::Tiles);
   const geo::LatLon from = placeOption(a, "--from", ground, store.path());
   const geo::LatLon to = placeOption(a, "--to", ground, store.path());
-  double length = 0;
-  GeographicLib::Geodesic::WGS84().Inverse(from.latDeg, from.lonDeg, to.latDeg, to.lonDeg, length);
   // By default a sample per level-0 cell along the way (the smaller cell side at either end).
-  const double cell = std::min(ground.cellMetresAt(from), ground.cellMetresAt(to));
-  const int perCell = int(std::min(1e6, std::ceil(length / cell) + 1));
-  const int samples = a.integer("--samples", std::max(perCell, 2), 2, 1000000, "samples");
+  const int samples = a.integer("--samples", measure::samplesPerCell(ground, from, to), 2, 1000000, "samples");
   const std::vector<measure::ProfilePoint> pts = measure::profile(ground, from, to, samples);
   std::string csv = "distance_m,lat,lon,height_m\n";
   for (const measure::ProfilePoint& p : pts) {
@@ -156,9 +152,11 @@ int runProfile(const Args& a) {
     for (const measure::ProfilePoint& p : pts) spec.points.push_back({p.distanceM / 1000.0, p.heightM, 0, "", false});
     writePlotPng(*plot, spec);
   }
-  std::printf("%s: %d samples over %.1f m (geodesic), heights %.2f .. %.2f m (%s), ascent %.1f m, descent %.1f m%s\n",
-              out->c_str(), samples, s.lengthM, s.minM, s.maxM, datum, s.ascentM, s.descentM,
-              s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
+  std::printf(
+      "%s: %d samples over %.1f m (geodesic), %.1f m along the ground, heights %.2f .. %.2f m (%s), ascent %.1f m, "
+      "descent %.1f m%s\n",
+      out->c_str(), samples, s.lengthM, s.surfaceM, s.minM, s.maxM, datum, s.ascentM, s.descentM,
+      s.nodata ? (", " + std::to_string(s.nodata) + " on nodata").c_str() : "");
   return 0;
 }
 

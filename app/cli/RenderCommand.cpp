@@ -11,6 +11,7 @@
 #include "app/render/EglContext.h"
 #include "app/render/FrameFurniture.h"
 #include "app/render/ImageFiles.h"
+#include "app/render/VideoFile.h"
 #include "app/render/RayCaster.h"
 #include "app/render/Sidecar.h"
 #include "app/render/StoreStack.h"
@@ -220,7 +221,8 @@ int runRender(const Args& a) {
   };
   if (!a.get("-o") && !a.get("--exr")) throw Error("nothing to write: give -o out.png and/or --exr out.exr");
   if (auto o = a.get("-o"); o && !render::isDisplayImageName(*o))
-    throw Error(*o + ": -o writes PNG, JPEG, TIFF or OpenEXR; give a name ending in " + render::kDisplayImageNames);
+    throw Error(*o + ": -o writes PNG, JPEG, TIFF or OpenEXR; give a name ending in " + render::kDisplayImageNames +
+                (render::isVideoName(*o) ? " (a video is made of a flight: --flight F.csv)" : ""));
   if (auto e = a.get("--exr"); e && !endsWith(*e, ".exr")) throw Error(*e + ": --exr writes OpenEXR; give a .exr name");
   if (a.has("--sidecar") && !a.get("-o")) throw Error("--sidecar writes PNG.json beside -o PNG: give -o");
   // Where the outputs go is checked before anything is rendered (issue 11).

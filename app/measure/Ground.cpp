@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "geo/Error.h"
 #include "geo/Globe.h"
 #include "geo/Proj.h"
 
@@ -13,24 +14,35 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-GroundModel::GroundModel(const clipmap::Store& store, bool seaSurface)
+GroundModel::GroundModel(const clipmap::Store& store, bool seaSurface, Load load)
     : georef_(store.manifest().georef()),
       geoid_(store.manifest().datum == geo::HeightDatum::Geoid),
+      sea_(seaSurface),
       width_(store.manifest().width),
       height_(store.manifest().height),
-      wrap_(georef_.wrapColumns()),
-      h_(store.readLevel(0)) {
-  if (!seaSurface) return;
-  for (int64_t r = 0; r < height_; ++r)
-    for (int64_t c = 0; c < width_; ++c) {
-      float& h = h_[size_t(r * width_ + c)];
-      if (std::isnan(h)) continue;
+      wrap_(georef_.wrapColumns()) {
+  if (load == Load::Tiles) {
+    store_ = &store;
+    tileW_ = store.manifest().tileW;
+    tileH_ = store.manifest().tileH;
+    tilesX_ = (width_ + tileW_ - 1) / tileW_;
+    return;
+  }
+  h_ = store.readLevel(0);
+  if (sea_) raiseToSea(h_.data(), 0, 0, width_, height_, width_);
+}
+
+void GroundModel::raiseToSea(float* h, int64_t col0, int64_t row0, int64_t w, int64_t rows, int64_t stride) const {
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t c = 0; c < w; ++c) {
+      float& v = h[size_t(r * stride + c)];
+      if (std::isnan(v)) continue;
       double sea = 0;
       if (!geoid_) {
-        const geo::LatLon p = georef_.gridToGeo(glm::dvec2(double(c) + 0.5, double(r) + 0.5));
+        const geo::LatLon p = georef_.gridToGeo(glm::dvec2(double(col0 + c) + 0.5, double(row0 + r) + 0.5));
         sea = geo::proj::egm96UndulationM(p.latDeg, p.lonDeg);
       }
-      h = std::max(h, float(sea));
+      v = std::max(v, float(sea));
     }
 }
 
@@ -38,7 +50,33 @@ double GroundModel::sample(int64_t col, int64_t row) const {
   if (wrap_ > 0) col = ((col % wrap_) + wrap_) % wrap_;
   col = std::clamp<int64_t>(col, 0, width_ - 1);
   row = std::clamp<int64_t>(row, 0, height_ - 1);
+  if (store_) return tileSample(col, row);
   return double(h_[size_t(row * width_ + col)]);
+}
+
+double GroundModel::tileSample(int64_t col, int64_t row) const {
+  const int64_t tx = col / tileW_, ty = row / tileH_, key = tx + ty * tilesX_;
+  if (key != lastKey_) {
+    auto it = tiles_.find(key);
+    if (it == tiles_.end()) {
+      constexpr size_t kMaxBytes = size_t(256) << 20;
+      const size_t tileBytes = size_t(tileW_) * size_t(tileH_) * sizeof(float);
+      if ((tiles_.size() + 1) * tileBytes > kMaxBytes) tiles_.clear();  // start afresh: samples move along a line
+      std::vector<float> t(size_t(tileW_) * size_t(tileH_));
+      const clipmap::TileStatus st = store_->readTile(0, int(tx), int(ty), t.data());
+      if (st != clipmap::TileStatus::Ok)
+        throw fileError(store_->path(), "tile 0/" + std::to_string(tx) + "/" + std::to_string(ty) + ": " +
+                                            clipmap::toString(st) + " (rebuild the store with terracast build)");
+      if (sea_)
+        raiseToSea(t.data(), tx * tileW_, ty * tileH_, std::min<int64_t>(tileW_, width_ - tx * tileW_),
+                   std::min<int64_t>(tileH_, height_ - ty * tileH_), tileW_);
+      ++tilesRead_;
+      it = tiles_.emplace(key, std::move(t)).first;
+    }
+    lastKey_ = key;
+    last_ = it->second.data();
+  }
+  return double(last_[size_t(row - (row / tileH_) * tileH_) * size_t(tileW_) + size_t(col - tx * tileW_)]);
 }
 
 glm::dvec2 GroundModel::gridOf(const geo::LatLon& ll) const {

@@ -5,6 +5,8 @@
 // a measurement needs them so. Any CRS the store has.
 
 #include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "clipmap/Store.h"
@@ -12,13 +14,21 @@
 
 namespace tc::measure {
 
-/// Level 0 of a store in memory, sampled as the renderer's refined surface.
+/// Level 0 of a store, sampled as the renderer's refined surface: all of it in memory, or only
+/// the tiles that the samples touch (a line of sight or a profile across a store of any size).
 class GroundModel {
  public:
+  /// Whole: level 0 read at once (the viewshed's many threads sample it). Tiles: each level-0
+  /// tile read when a sample first needs it and kept (up to ~256 MB, then the cache starts
+  /// afresh); the store must outlive the model, and one thread samples it.
+  enum class Load { Whole, Tiles };
   /// `seaSurface`: the sea's surface is ground, not its floor: heights below mean sea level are
   /// raised to it (0 in a geoid store; EGM96's geoid at the cell in an ellipsoidal one), for
   /// stores with bathymetry (ETOPO5) where a sight line over the sea would otherwise pass under water.
-  explicit GroundModel(const clipmap::Store& store, bool seaSurface = false);
+  /// Throws tc::Error naming the store and tile for a damaged tile (Tiles: when it is sampled).
+  explicit GroundModel(const clipmap::Store& store, bool seaSurface = false, Load load = Load::Whole);
+  /// The level-0 tiles read so far (Load::Tiles; 0 for Whole).
+  int64_t tilesRead() const { return tilesRead_; }
   /// The ground height (metres above the ellipsoid) at a place: bilinear between the four cell centres around it
   /// (clamped at the grid's edges, wrapped across a 360-degree grid's seam); where some of the
   /// four are nodata, the nearest cell's height; NaN where that is nodata or off the grid.
@@ -47,11 +57,22 @@ class GroundModel {
 
  private:
   double sample(int64_t col, int64_t row) const;
+  double tileSample(int64_t col, int64_t row) const;
+  void raiseToSea(float* h, int64_t col0, int64_t row0, int64_t w, int64_t rows, int64_t stride) const;
   bool onGrid(glm::dvec2 g) const;
   geo::Georef georef_;
   bool geoid_ = false;  ///< the store's heights are above the geoid
+  bool sea_ = false;
   int64_t width_ = 0, height_ = 0, wrap_ = 0;
-  std::vector<float> h_;
+  std::vector<float> h_;  ///< Load::Whole: level 0
+  // Load::Tiles: the store, the tiles read (by tx + ty * tilesX), the last one sampled.
+  const clipmap::Store* store_ = nullptr;
+  int tileW_ = 0, tileH_ = 0;
+  int64_t tilesX_ = 0;
+  mutable std::unordered_map<int64_t, std::vector<float>> tiles_;
+  mutable int64_t lastKey_ = -1;
+  mutable const float* last_ = nullptr;
+  mutable int64_t tilesRead_ = 0;
 };
 
 }  // namespace tc::measure

@@ -63,37 +63,50 @@ std::vector<draw::Placemark> placemarksOf(const RenderOptions& o) {
   return all;
 }
 
-std::function<std::optional<std::pair<double, double>>(const draw::Placemark&)> placemarkProjector(
-    const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose, const RenderOptions& o, int w,
-    int h) {
+ImageProjector imageProjector(const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
+                              const RenderOptions& o, int w, int h) {
   if (stores.empty()) return {};
   const geo::Georef g0 = stores.front()->manifest().georef();
   const double scale = o.heightScale;
+  // The height given, else the ground of the finest store holding the place (none: not drawn).
+  const auto heightOf = [stores](double lat, double lon, double heightM) -> std::optional<double> {
+    const clipmap::Store* s = finestHolding(stores, {lat, lon});
+    if (!s) return std::nullopt;  // off every grid (beyond a UTM frame too)
+    return std::isnan(heightM) ? s->groundHeight({lat, lon}) : heightM;
+  };
   if (castOnGlobe(o, g0)) {
     const geo::GlobeCamera cam = geo::makeGlobeCamera(pose, o.fovDeg, w, h);
-    return [cam, stores, scale, w, h](const draw::Placemark& p) -> std::optional<std::pair<double, double>> {
-      const clipmap::Store* s = finestHolding(stores, {p.latDeg, p.lonDeg});
-      if (!s) return std::nullopt;
-      const double z = s->groundHeight({p.latDeg, p.lonDeg}) * scale;
+    return [cam, heightOf, scale, w, h](double lat, double lon,
+                                        double heightM) -> std::optional<std::pair<double, double>> {
+      const std::optional<double> z = heightOf(lat, lon, heightM);
       glm::dvec2 sc;
-      if (!cam.project(geo::ecefFromGeodetic(p.latDeg, p.lonDeg, z), sc)) return std::nullopt;
+      if (!z || !cam.project(geo::ecefFromGeodetic(lat, lon, *z * scale), sc)) return std::nullopt;
       return std::make_pair(sc.x * w, (1 - sc.y) * h);
     };
   }
   const geo::Camera cam = geo::makeCamera(g0, pose, o.fovDeg, w, h);
-  return [cam, stores, g0, scale, w, h](const draw::Placemark& p) -> std::optional<std::pair<double, double>> {
-    const clipmap::Store* s = finestHolding(stores, {p.latDeg, p.lonDeg});
-    if (!s) return std::nullopt;  // off every grid (beyond a UTM frame too): not drawn
+  return [cam, heightOf, g0, scale, w, h](double lat, double lon,
+                                          double heightM) -> std::optional<std::pair<double, double>> {
+    const std::optional<double> z = heightOf(lat, lon, heightM);
+    if (!z) return std::nullopt;
     glm::dvec2 cr;
     try {
-      cr = g0.geoToGrid({p.latDeg, p.lonDeg});
+      cr = g0.geoToGrid({lat, lon});
     } catch (const std::exception&) {
       return std::nullopt;
     }
     glm::dvec2 sc;
-    if (!cam.projectGrid({cr.x, cr.y, s->groundHeight({p.latDeg, p.lonDeg}) * scale}, sc)) return std::nullopt;
+    if (!cam.projectGrid({cr.x, cr.y, *z * scale}, sc)) return std::nullopt;
     return std::make_pair(sc.x * w, (1 - sc.y) * h);
   };
+}
+
+std::function<std::optional<std::pair<double, double>>(const draw::Placemark&)> placemarkProjector(
+    const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose, const RenderOptions& o, int w,
+    int h) {
+  ImageProjector p = imageProjector(stores, pose, o, w, h);
+  if (!p) return {};
+  return [p](const draw::Placemark& m) { return p(m.latDeg, m.lonDeg, std::nan("")); };
 }
 
 draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clipmap::Store*>& stores,

@@ -30,6 +30,14 @@ draw::FurnitureScene furnitureScene(const Frame& frame, const std::vector<const 
 /// "--placemarks: FILE: ..." where the file cannot be read as points. Any thread.
 std::vector<draw::Placemark> placemarksOf(const RenderOptions& o);
 
+/// Where a place at a height (the store's metres, unscaled; NaN: the ground there, level 0 of
+/// the finest of `stores` holding it) projects in a w x h image seen from `pose`: pixels from
+/// the top left; nothing behind the camera or off every grid. The globe's camera where the first
+/// store is cast on the globe, else its flat frame's (the curved frame's drop left out).
+using ImageProjector =
+    std::function<std::optional<std::pair<double, double>>(double latDeg, double lonDeg, double heightM)>;
+ImageProjector imageProjector(const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
+                              const RenderOptions& o, int w, int h);
 /// Where a placemark's ground point (the finest of `stores` holding it, heights times
 /// o.heightScale) projects in a w x h image seen from `pose`: the globe's camera where the first
 /// store is cast on the globe, else its flat frame's (the curved frame's drop left out). Nothing

@@ -252,6 +252,7 @@ void Hud::helpOverlay(const ViewerModel& model) {
       "wheel: zoom towards the cursor    G: goto from the terminal (or the goto field)\n"
       "O / Home: back to the overview (the whole globe)    click a placemark: fly there\n"
       "1-7: view modes    R: refinement    V: vsync    P: screenshot + JSON\n"
+      "M: measure (click the ground: a path; Backspace undo, Delete clear)\n"
       "F: record a flight    H: this help    F1: HUD on/off    Esc: quit");
   ImGui::End();
 }
@@ -301,7 +302,7 @@ void Hud::furniture(ViewerModel& model) {
   }
   const draw::FurnitureLayout l = draw::layoutFurniture(sc, o.furniture, o.coords);
   // A click on a placemark (its marker or label) flies there, as a goto does.
-  if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ImGui::GetIO().WantCaptureMouse)
+  if (!measuring && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ImGui::GetIO().WantCaptureMouse)
     for (size_t k = 0; k < l.placemarks.size(); ++k) {
       const draw::FurnitureLayout::PlacemarkState& p = l.placemarks[k];
       if (p.seen && mouse.x >= p.x0 && mouse.x < p.x1 && mouse.y >= p.y0 && mouse.y < p.y1) {
@@ -333,11 +334,53 @@ void Hud::furniture(ViewerModel& model) {
   }
 }
 
+void Hud::measureTool(ViewerModel& model) {
+  const std::vector<geo::LatLon>& places = model.measurePlaces();
+  if (!measuring && places.empty()) return;
+  const render::RenderOptions& o = model.options();
+  const measure::PathMeasure& m = model.measurement();
+  // The path on the ground: each leg through its profile's samples, a dot at every place.
+  const render::ImageProjector project = render::imageProjector(model.stores(), model.pose(), o, o.width, o.height);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const ImU32 line = IM_COL32(255, 220, 40, 255), shade = IM_COL32(0, 0, 0, 160);
+  if (project) {
+    for (const measure::PathLeg& leg : m.legs) {
+      std::vector<ImVec2> pts;
+      for (const measure::ProfilePoint& p : leg.line) {
+        const auto px = project(p.ll.latDeg, p.ll.lonDeg, p.heightM);
+        if (px) pts.emplace_back(float(px->first), float(px->second));
+      }
+      if (pts.size() < 2) continue;
+      dl->AddPolyline(pts.data(), int(pts.size()), shade, ImDrawFlags_None, 4.f);
+      dl->AddPolyline(pts.data(), int(pts.size()), line, ImDrawFlags_None, 2.f);
+    }
+    for (const geo::LatLon& ll : places)
+      if (const auto px = project(ll.latDeg, ll.lonDeg, std::nan(""))) {
+        dl->AddCircleFilled(ImVec2(float(px->first), float(px->second)), 5.f, shade);
+        dl->AddCircleFilled(ImVec2(float(px->first), float(px->second)), 3.5f, line);
+      }
+  }
+  ImGui::SetNextWindowPos(ImVec2(float(o.width) - 8, 8), ImGuiCond_FirstUseEver, ImVec2(1, 0));
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("measure", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  if (measuring) ImGui::TextDisabled("click the ground to add a place; Backspace: undo, Delete: clear, M: done");
+  const auto km = [](double v) { return v < 10000 ? v : v / 1000; };
+  const auto unit = [](double v) { return v < 10000 ? "m" : "km"; };
+  for (size_t i = 0; i < m.legs.size(); ++i) {
+    const measure::PathLeg& l = m.legs[i];
+    ImGui::Text("%zu: %.4g %s geodesic, %.4g %s ground, az %03.0f, %+.1f m", i + 1, km(l.geodesicM), unit(l.geodesicM),
+                km(l.surfaceM), unit(l.surfaceM), std::fmod(l.azimuthDeg + 360, 360), l.toHeightM - l.fromHeightM);
+  }
+  ImGui::TextUnformatted(model.measureSummary().c_str() + std::strlen("measure: "));
+  ImGui::End();
+}
+
 bool Hud::draw(ViewerModel& model, const render::FrameTiming& last, bool& vsync) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   furniture(model);  // drawn with the HUD hidden too (set furniture none takes it away)
+  measureTool(model);
   bool vsyncToggled = false;
   if (visible) {
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);

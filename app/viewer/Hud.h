@@ -36,6 +36,7 @@ class Hud {
 
   bool visible = true;  ///< F1
   bool help = false;    ///< the keys overlay
+  bool measuring = false;  ///< M: the measuring tool (a click adds the place under it to the path)
   std::string message;  ///< the last bad entry (a value, a place), shown until the next good one
   std::string cursor = "-";
 
@@ -58,6 +59,8 @@ class Hud {
   void helpOverlay(const ViewerModel& model);
   /// The map furniture (o.furniture) over the image, under the HUD's windows.
   void furniture(ViewerModel& model);
+  /// The measured path (its legs on the ground) and a window with its lengths.
+  void measureTool(ViewerModel& model);
 
   std::vector<float> frameMs_ = std::vector<float>(120, 0.f);
   size_t frameIdx_ = 0;

@@ -155,6 +155,34 @@ void fileCommand(Context& c, const std::string& cmd, const std::string& rest) {
   }
 }
 
+/// measure [POSITION | pick [PX PY] | undo | clear]: the measuring tool's path, then its summary.
+void measureCommand(Context& c, const std::string& cmd, const std::string& rest) {
+  const std::vector<std::string> w = words(rest);
+  if (w.empty()) {
+  } else if (w[0] == "clear" || w[0] == "undo") {
+    if (w.size() > 1) throw Error(cmd + " " + w[0] + ": takes no arguments");
+    w[0] == "clear" ? c.m.measureClear() : c.m.measureUndo();
+  } else if (w[0] == "pick") {
+    const render::RenderOptions& o = c.m.options();
+    const std::string px = rest.substr(rest.find("pick") + 4);
+    const auto v = numbers(cmd + " pick", px,
+                           {{"PX", {0, double(o.width - 1), "px"}}, {"PY", {0, double(o.height - 1), "px"}}}, 0);
+    if (v.size() == 1) throw Error(cmd + " pick: expected [PX PY]");
+    if (!c.m.measurePick(v.empty() ? o.width / 2.0 : v[0], v.empty() ? o.height / 2.0 : v[1]))
+      throw Error(cmd + " pick: no ground under that pixel");
+  } else {
+    geo::LatLon ll;
+    try {
+      ll = geo::parseGoto(rest);  // decimal, DMS, UTM or MGRS, as goto
+    } catch (const Error& e) {
+      const std::string why = e.what(), prefix = "--goto: ";
+      throw Error(cmd + ": " + (why.rfind(prefix, 0) == 0 ? why.substr(prefix.size()) : why));
+    }
+    c.m.measureAdd(ll);
+  }
+  c.out << c.m.measureSummary() << "\n";
+}
+
 const std::vector<std::pair<std::string, Handler>>& handlers() {
   static const std::vector<std::pair<std::string, Handler>> h = {
       {"goto", placeCommand},
@@ -182,6 +210,7 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
          const std::vector<double> v = numbers(cmd, r, {{"MAXFRAMES", {1, 1e6, "", true}}}, 0);
          c.req.waitFrames = v.empty() ? kWaitFramesDefault : int(v[0]);
        }},
+      {"measure", measureCommand},
       {"screenshot", fileCommand},
       {"windowshot", fileCommand},
       {"record", fileCommand},

@@ -19,6 +19,10 @@
 //                              has ended and every tile the view wants is resident (nothing
 //                              pending, loaded or uploaded); at most MAXFRAMES (default 10000),
 //                              else the line fails ("wait: not settled after N frames")
+//   measure [PLACE | pick [PX PY] | undo | clear]
+//                              the measuring tool's path: a place added (as goto takes it, or the
+//                              ground under a pixel, default the centre), the last one taken off,
+//                              or all; prints the path's length along the geodesics and the ground
 //   screenshot FILE.png        the view and its JSON sidecar
 //   windowshot FILE.png        the window as shown, HUD included
 //   hud on|off, help on|off, record [FILE], play FILE, quit

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
@@ -56,6 +57,8 @@ struct Window {
   bool vsync = true, quit = false;
   double lastX = 0, lastY = 0;  // the cursor at the last frame
   bool looking = false, orbiting = false;
+  double pressX = 0, pressY = 0;  // where the left button went down
+  bool dragged = false;           // it has moved more than a click's few pixels since
   render::FrameTiming lastFrame;
   int waited = 0;  // frames drawn in a script's wait so far
 };
@@ -84,7 +87,10 @@ void onKey(Window& w, int key) {
     if (size_t(key - GLFW_KEY_1) < modes.size()) m.setOption("mode", modes[size_t(key - GLFW_KEY_1)]);
   }
   if (key == GLFW_KEY_R) m.setOption("refine", nextChoice("refine", m.option("refine")));
-  if (key == GLFW_KEY_O || key == GLFW_KEY_HOME) m.home(true);  // the whole globe (or store) again
+  if (key == GLFW_KEY_O || key == GLFW_KEY_HOME) m.home(true);
+  if (key == GLFW_KEY_M) w.hud->measuring = !w.hud->measuring;
+  if (key == GLFW_KEY_BACKSPACE) m.measureUndo();
+  if (key == GLFW_KEY_DELETE) m.measureClear();  // the whole globe (or store) again
   if (key == GLFW_KEY_G) {
     std::printf("goto (decimal, DMS, UTM or MGRS): ");
     std::fflush(stdout);
@@ -98,7 +104,7 @@ void onKey(Window& w, int key) {
     w.hud->help = !w.hud->help;
     std::printf(
         "W/S/A/D fly, Q/E down/up, Shift x5, right drag look, left drag orbit, wheel zoom, G goto, O home (the "
-        "overview), 1-7 modes, R refine, V vsync, P screenshot, F record a flight, F1 HUD, Esc quit\n");
+        "overview), 1-7 modes, R refine, V vsync, P screenshot, F record a flight, M measure, F1 HUD, Esc quit\n");
   }
 }
 
@@ -137,8 +143,20 @@ void steer(Window& w, double dt) {
   const bool rmb = !hudMouse && glfwGetMouseButton(w.glfw, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
   const bool lmb = !hudMouse && glfwGetMouseButton(w.glfw, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
   if (rmb && w.looking) m.look(0.2 * (x - w.lastX), -0.2 * (y - w.lastY));
-  if (lmb && !w.orbiting) m.pickPivot(x, y);
-  if (lmb && w.orbiting) m.orbit(0.3 * (x - w.lastX), -0.3 * (y - w.lastY));
+  if (lmb && !w.orbiting) {
+    m.pickPivot(x, y);
+    w.pressX = x, w.pressY = y, w.dragged = false;
+  }
+  w.dragged = w.dragged || std::hypot(x - w.pressX, y - w.pressY) > 4;
+  // Measuring, a click (no drag) adds the place under it; a drag still orbits.
+  if (lmb && w.orbiting && (w.dragged || !w.hud->measuring)) m.orbit(0.3 * (x - w.lastX), -0.3 * (y - w.lastY));
+  if (!lmb && w.orbiting && !w.dragged && w.hud->measuring) {
+    try {
+      if (m.measurePick(x, y)) std::printf("%s\n", m.measureSummary().c_str());
+    } catch (const std::exception& e) {
+      w.hud->message = e.what();
+    }
+  }
   w.looking = rmb;
   w.orbiting = lmb;
   w.lastX = x;

@@ -375,4 +375,76 @@ void ViewerModel::screenshot(const std::string& png) {
   render::writeSidecar(png + ".json", store_.path(), pose_, ro_);
 }
 
+void ViewerModel::measureAdd(const geo::LatLon& ll) {
+  bool held = false;
+  for (const clipmap::Store* st : stores()) {
+    try {
+      const glm::dvec2 g = st->manifest().georef().geoToGrid(ll);
+      held =
+          held || (g.x >= 0 && g.y >= 0 && g.x <= double(st->manifest().width) && g.y <= double(st->manifest().height));
+    } catch (const std::exception&) {  // far outside a UTM zone
+    }
+  }
+  if (!held) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
+    throw Error(std::string("measure: ") + b + " is on no store shown");
+  }
+  measurePlaces_.push_back(ll);
+  remeasure();
+}
+
+bool ViewerModel::measurePick(double px, double py) {
+  glm::dvec3 hit;
+  if (!probe(px, py, hit)) return false;
+  measureAdd(georef_.gridToGeo({hit.x, hit.y}));
+  return true;
+}
+
+void ViewerModel::measureUndo() {
+  if (!measurePlaces_.empty()) measurePlaces_.pop_back();
+  remeasure();
+}
+
+void ViewerModel::measureClear() {
+  measurePlaces_.clear();
+  remeasure();
+}
+
+void ViewerModel::remeasure() {
+  // The finest store under every place alike (a city store for a path inside it), else the first.
+  const clipmap::Store* st = &store_;
+  if (!measurePlaces_.empty()) {
+    const int i = render::finestFootprintAt(footprints_, measurePlaces_[0]);
+    bool same = true;
+    for (const geo::LatLon& ll : measurePlaces_) same = same && render::finestFootprintAt(footprints_, ll) == i;
+    if (same && i > 0) st = more_[size_t(i - 1)];
+  }
+  std::unique_ptr<measure::GroundModel>& g = measureGround_[st];
+  if (!g) g = std::make_unique<measure::GroundModel>(*st, false, measure::GroundModel::Load::Tiles);
+  measurement_ = measure::measurePath(*g, measurePlaces_);
+}
+
+std::string ViewerModel::measureSummary() const {
+  const measure::PathMeasure& m = measurement_;
+  const auto length = [](double v) {
+    char b[48];
+    if (v < 10000)
+      std::snprintf(b, sizeof b, "%.1f m", v);
+    else
+      std::snprintf(b, sizeof b, "%.3f km", v / 1000);
+    return std::string(b);
+  };
+  char b[256];
+  if (measurePlaces_.empty()) return "measure: no places (click the ground with the measuring tool, or measure PLACE)";
+  if (m.legs.empty()) {
+    std::snprintf(b, sizeof b, "measure: 1 place, %.6f, %.6f", measurePlaces_[0].latDeg, measurePlaces_[0].lonDeg);
+    return b;
+  }
+  const double dh = m.legs.back().toHeightM - m.legs.front().fromHeightM;
+  std::snprintf(b, sizeof b, "measure: %zu places, %s along the geodesic, %s along the ground, height %+.1f m",
+                measurePlaces_.size(), length(m.geodesicM).c_str(), length(m.surfaceM).c_str(), dh);
+  return b;
+}
+
 }  // namespace tc::viewer

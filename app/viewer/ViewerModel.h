@@ -6,11 +6,13 @@
 // render::RayCaster, so every method that renders or probes runs on the GL thread; without a
 // caster (before startRendering) the options and the pose still work, and probing finds nothing.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "app/measure/Profile.h"
 #include "app/render/RayCaster.h"
 #include "app/render/RenderOptions.h"
 #include "app/render/StoreStack.h"
@@ -121,6 +123,21 @@ class ViewerModel {
   /// Plays a flight file (tc::Error if it cannot be read).
   void play(const std::string& path);
 
+  // --- Measuring (issue 16): a path of picked places; its length along the geodesics
+  // (GeographicLib) and along the ground (level 0, a sample per cell, as `terracast profile`),
+  // on the finest store that holds every place (read a tile at a time).
+  /// Adds a place (tc::Error if no store shown holds it).
+  void measureAdd(const geo::LatLon& ll);
+  /// Adds the place under pixel (px, py); false (nothing added) when the pixel shows no terrain.
+  bool measurePick(double px, double py);
+  void measureUndo();  ///< the last place off
+  void measureClear();
+  const std::vector<geo::LatLon>& measurePlaces() const { return measurePlaces_; }
+  /// The path's legs and lengths (recomputed when the places change).
+  const measure::PathMeasure& measurement() const { return measurement_; }
+  /// One line: places, lengths (geodesic, along the ground), the height change end to end.
+  std::string measureSummary() const;
+
   /// The current view rendered (settled by the caster) to `png`, with a JSON sidecar beside it
   /// (`png`.json: store, camera, every option) that `terracast render --from-json` reproduces.
   void screenshot(const std::string& png);
@@ -148,6 +165,10 @@ class ViewerModel {
   double recordT_ = 0;
   std::optional<geo::Flight> playback_;
   double playT_ = 0;
+  std::vector<geo::LatLon> measurePlaces_;
+  measure::PathMeasure measurement_;
+  std::map<const clipmap::Store*, std::unique_ptr<measure::GroundModel>> measureGround_;  // by store, tiles kept
+  void remeasure();
 };
 
 }  // namespace tc::viewer
