@@ -94,6 +94,10 @@ TEST(Viewshed, AgreesWithGdalViewshedOnTheSameGrid) {
   // Kattegat: north of Gothenburg, in its hills, south of it, and on the coast.
   const int observers[][2] = {{600, 150}, {620, 300}, {650, 550}, {450, 250}};
   int64_t cells = 0, agree = 0, near = 0;
+  // By the sight line's direction: its angle (degrees, 0..22.5) from the nearest axis or diagonal
+  // of the grid, where GDAL's reference planes interpolate nothing (the line meets the
+  // neighbouring cell's centre): cells and disagreements per degree.
+  int64_t byAngle[23][2] = {};
   double tGdal = 0, tOurs = 0;
   for (const auto& ob : observers) {
     const double ox = gt[0] + (ob[0] + 0.5) * gt[1], oy = gt[3] + (ob[1] + 0.5) * gt[5];
@@ -135,6 +139,10 @@ TEST(Viewshed, AgreesWithGdalViewshedOnTheSameGrid) {
         ++n;
         const bool seen = ours == measure::Viewshed::kVisible;
         weVisible += seen;
+        const double deg = std::atan2(double(r - ob[1]), double(c - ob[0])) * 180 / M_PI;
+        int64_t* bin = byAngle[std::min(22, int(std::abs(std::remainder(deg, 45.0))))];
+        ++bin[0];
+        bin[1] += seen != (theirs == 255);
         if (seen == (theirs == 255)) {
           ++same;
           continue;
@@ -180,6 +188,24 @@ TEST(Viewshed, AgreesWithGdalViewshedOnTheSameGrid) {
   // under 1 % of the cells.
   EXPECT_GE(double(agree), 0.97 * double(cells));
   EXPECT_GE(double(agree + near), 0.99 * double(cells));
+  // Where GDAL's method interpolates nothing (within 1 degree of the grid's axes and diagonals)
+  // the two agree on 99.0 % of the cells (the rest: near the observer, and the ground between
+  // cell centres, which GDAL does not see); the disagreements grow as the lines turn away from
+  // them, to 5 % at 22.5 degrees where the reference planes interpolate most: GDAL's
+  // approximation, not ours.
+  const auto share = [&](int lo, int hi, int k) {
+    int64_t a = 0, b = 0;
+    for (int i = lo; i <= hi; ++i) a += byAngle[i][k], b += byAngle[i][0];
+    return double(a) / double(b);
+  };
+  for (int i = 0; i <= 22; ++i)
+    std::printf("%2d-%2d degrees from an axis or diagonal: %5lld cells, %.2f %% disagree\n", i, i + 1,
+                (long long)byAngle[i][0], 100.0 * double(byAngle[i][1]) / double(byAngle[i][0]));
+  const double exact = share(0, 0, 1), midway = share(20, 22, 1);
+  std::printf("on the exact directions %.2f %% agree, 20-22.5 degrees off them %.2f %%\n", 100 * (1 - exact),
+              100 * (1 - midway));
+  EXPECT_GE(1 - exact, 0.985);  // 99.01 % measured
+  EXPECT_GT(midway, 3 * exact);  // 4.4 % against 1.0 %
 }
 
 // terracast viewshed: a GeoTIFF on the store's grid holding the library's answer, or one line
