@@ -76,6 +76,10 @@ TEST(FurnitureRender, OnlyTheFurnituresPixelsChange) {
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.png"));
+  // A misspelt part: the nearest name suggested.
+  const test::CmdResult typo = test::runTerracast(base + "x.png --furniture legend,scle", tmp.path());
+  EXPECT_EQ(typo.rc, 1);
+  EXPECT_NE(typo.err.find("('scle' is not one of them); did you mean scale?"), std::string::npos) << typo.err;
 }
 
 TEST(FurnitureRender, ScaleBarMatchesThePinholeStraightDown) {

@@ -231,6 +231,48 @@ TEST(Viewer, HudAndMapFurnitureCoverAtMostATenthOfTheWindowAndWaitSettles) {
   std::printf("HUD panel + map furniture cover %.1f %% of a 1280 x 720 window\n", 100 * frac);
 }
 
+// The measuring tool (M; the script's measure): two places picked under pixels on one row are
+// joined on the ground by the yellow path, drawn through its profile's samples, and its lengths
+// printed; nothing else of the image changes but the path, its dots and the measure window.
+TEST(Viewer, TheMeasuringToolDrawsItsPathOnTheGround) {
+  test::TempDir tmp;
+  {
+    std::ofstream s(tmp / "m.txt");
+    s << "goto 57.70, 11.80 @ 8000\nhud off\nset furniture none\nwait\nwindowshot " << tmp / "off.png"
+      << "\nmeasure pick 60 120\nmeasure pick 260 120\nframes 2\nwindowshot " << tmp / "on.png"
+      << "\nquit\n";
+  }
+  const std::string log = tmp / "view.log";
+  ASSERT_EQ(sh(test::xvfbRun(tmp) + std::string(TC_TERRACAST) + " view '" + test::storeDir() +
+               "/srtm3.tcs' --size 320x180 --script '" + tmp / "m.txt" + "' > '" + log + "' 2>&1"),
+            0);
+  std::ifstream lf(log);
+  const std::string out((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(out.find("measure: 2 places, "), std::string::npos) << out;
+  EXPECT_NE(out.find(" along the ground"), std::string::npos) << out;
+  OIIO::ImageBuf on(tmp / "on.png"), off(tmp / "off.png");
+  ASSERT_TRUE(on.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  ASSERT_TRUE(off.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  const int w = 320, h = 180;
+  std::vector<unsigned char> a(size_t(w * h * 4)), b(a.size());
+  on.get_pixels(on.roi(), OIIO::TypeDesc::UINT8, a.data());
+  off.get_pixels(off.roi(), OIIO::TypeDesc::UINT8, b.data());
+  // Every column between the two places has a new yellow pixel within 3 rows of row 120.
+  int columns = 0, elsewhere = 0;
+  for (int x = 64; x < 256; ++x) {
+    bool yellow = false;
+    for (int y = 117; y <= 123; ++y) {
+      const unsigned char *p = &a[size_t(y * w + x) * 4], *q = &b[size_t(y * w + x) * 4];
+      yellow = yellow || (p[0] > 200 && p[1] > 170 && p[2] < 110 && q[2] != p[2]);  // new, and yellow
+    }
+    columns += yellow;
+  }
+  for (int y = 140; y < h; ++y)  // below the path and the window: the image alone
+    for (int x = 0; x < w; ++x) elsewhere += a[size_t(y * w + x) * 4 + 1] != b[size_t(y * w + x) * 4 + 1];
+  EXPECT_GE(columns, 185) << "of 192 columns";
+  EXPECT_EQ(elsewhere, 0);
+}
+
 TEST(Viewer, ScriptSetAndGetGoThroughTheOptionsModel) {
   // Through the binary: `set` and `get`, a bad value's one-line error (the options model's), the
   // script going on, exit status 1 at the end; the screenshot carries the good value only.

@@ -40,9 +40,12 @@ enum FurniturePart : unsigned {
   kAllFurniture = kLegend | kScaleBar | kNorthArrow | kReadout
 };
 
+/// The name nearest to a misspelt one among candidates ("" for none near): the options model's.
+using NearestName = std::function<std::string(const std::string& bad, const std::vector<std::string>& candidates)>;
 /// "none", "all", or a comma list of legend, scale, north, readout (any order, repeats allowed).
-/// Throws tc::Error "'TEXT' is not none, all, or a comma list of ... ('PART' is not one of them)".
-unsigned parseFurniture(const std::string& text);
+/// Throws tc::Error "'TEXT' is not none, all, or a comma list of ... ('PART' is not one of them;
+/// did you mean NEAREST?)", the hint where `nearest` finds one.
+unsigned parseFurniture(const std::string& text, const NearestName& nearest = {});
 /// What parseFurniture reads back identically: "none", "all" or the parts in the order above.
 std::string formatFurniture(unsigned parts);
 /// The valid values, for help and errors.

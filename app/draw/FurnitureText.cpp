@@ -67,7 +67,7 @@ std::string formatPlacemarks(const std::vector<Placemark>& placemarks) {
   return s;
 }
 
-unsigned parseFurniture(const std::string& text) {
+unsigned parseFurniture(const std::string& text, const NearestName& nearest) {
   const std::string t = trim(text);
   if (t == "none" || t.empty()) return 0;
   if (t == "all") return kAllFurniture;
@@ -78,9 +78,14 @@ unsigned parseFurniture(const std::string& text) {
     unsigned bit = 0;
     for (const PartName& n : kParts)
       if (p == n.name) bit = n.bit;
-    if (bit == 0)
+    if (bit == 0) {
+      std::vector<std::string> names = {"none", "all"};
+      for (const PartName& n : kParts) names.emplace_back(n.name);
+      const std::string near = nearest ? nearest(p, names) : std::string();
       throw Error("'" + text + "' is not " + kFurnitureValues +
-                  (p == t ? std::string() : " ('" + p + "' is not one of them)"));
+                  (p == t ? std::string() : " ('" + p + "' is not one of them)") +
+                  (near.empty() ? "" : "; did you mean " + near + "?"));
+    }
     parts |= bit;
   }
   return parts;

@@ -40,6 +40,12 @@ const clipmap::Store* finestHolding(const std::vector<const clipmap::Store*>& st
 
 }  // namespace
 
+std::pair<double, double> legendRange(const clipmap::Manifest& m, const RenderOptions& o,
+                                      const std::optional<std::pair<double, double>>& sceneHeights) {
+  if (o.colormapRange) return *o.colormapRange;
+  return sceneHeights ? *sceneHeights : std::make_pair(m.hMinM, m.hMaxM);
+}
+
 std::vector<draw::Placemark> placemarksOf(const RenderOptions& o) {
   std::vector<draw::Placemark> all = o.placemarks;
   if (o.placemarksFile.empty()) return all;
@@ -136,8 +142,7 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
   if ((o.mode == ViewMode::Colormap || o.mode == ViewMode::Split) && !stores.empty()) {
     const clipmap::Manifest& m = stores.front()->manifest();
     colormap = frameColormap(m, o, sceneHeights);
-    const std::pair<double, double> data = sceneHeights ? *sceneHeights : std::make_pair(m.hMinM, m.hMaxM);
-    const std::pair<double, double> r = o.colormapRange ? *o.colormapRange : data;
+    const std::pair<double, double> r = legendRange(m, o, sceneHeights);
     s.colormap = &colormap;
     s.legendLoM = r.first;
     s.legendHiM = r.second;

@@ -25,6 +25,11 @@ draw::FurnitureScene furnitureScene(const Frame& frame, const std::vector<const 
                                     const std::optional<std::pair<double, double>>& sceneHeights,
                                     layers::Colormap& colormap);
 
+/// The heights the legend spans: --colormap-range, else the scene's (several stores) or the
+/// store's data range, as the casters fit the colour map (frameColormap).
+std::pair<double, double> legendRange(const clipmap::Manifest& m, const RenderOptions& o,
+                                      const std::optional<std::pair<double, double>>& sceneHeights);
+
 /// Every placemark the options ask for: o.placemarks, then the points of o.placemarksFile (read
 /// once per file and modification time, kept for the process). Throws tc::Error
 /// "--placemarks: FILE: ..." where the file cannot be read as points. Any thread.

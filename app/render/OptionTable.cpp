@@ -328,7 +328,13 @@ std::vector<OptionSpec> makeTable() {
        kAll,
        false,
        [](const O& o) { return draw::formatFurniture(o.furniture); },
-       [](O& o, const std::string& v) { named("furniture", [&] { o.furniture = draw::parseFurniture(v); }); }},
+       [](O& o, const std::string& v) {
+         named("furniture", [&] {
+           o.furniture = draw::parseFurniture(v, [](const std::string& bad, const std::vector<std::string>& names) {
+             return nearestName(bad, names);
+           });
+         });
+       }},
       {"placemark",
        "map furniture",
        T::Text,

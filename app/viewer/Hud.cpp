@@ -289,8 +289,7 @@ void Hud::furniture(ViewerModel& model) {
     const clipmap::Manifest& m = model.store().manifest();
     const std::optional<std::pair<double, double>> scene =
         st ? std::optional(st->sceneHeights()) : std::optional<std::pair<double, double>>();
-    const std::pair<double, double> data = scene ? *scene : std::make_pair(m.hMinM, m.hMaxM);
-    const std::pair<double, double> r = o.colormapRange ? *o.colormapRange : data;
+    const std::pair<double, double> r = render::legendRange(m, o, scene);
     const std::string key = o.colormap + "|" + std::to_string(r.first) + "/" + std::to_string(r.second);
     if (key != colormapKey_) {
       colormap_ = render::frameColormap(m, o, scene);
@@ -371,7 +370,9 @@ void Hud::measureTool(ViewerModel& model) {
     ImGui::Text("%zu: %.4g %s geodesic, %.4g %s ground, az %03.0f, %+.1f m", i + 1, km(l.geodesicM), unit(l.geodesicM),
                 km(l.surfaceM), unit(l.surfaceM), std::fmod(l.azimuthDeg + 360, 360), l.toHeightM - l.fromHeightM);
   }
-  ImGui::TextUnformatted(model.measureSummary().c_str() + std::strlen("measure: "));
+  if (m.legs.size() > 1 || m.legs.empty())
+    ImGui::Text("%zu places: %.4g %s geodesic, %.4g %s ground", places.size(), km(m.geodesicM), unit(m.geodesicM),
+                km(m.surfaceM), unit(m.surfaceM));
   ImGui::End();
 }
 
