@@ -479,6 +479,25 @@ TEST_F(ScriptTest, MeasureAddsPlacesAndPrintsThePathsLengths) {
   EXPECT_NE(c.err.find("measure pick: PX '99999' is not a number in 0..63 px"), std::string::npos) << c.err;
 }
 
+// Flying up for minutes (0.8 x the height above the ground a second) stops at the navigation's
+// ceiling, on the flat frame and on the globe: the pose stays finite (fuzz_script found a long
+// `fly` taking it to inf and NaN, then NaN into a grid cell: tests/corpus/script/crash-*).
+TEST_F(ScriptTest, FlyingUpForMinutesStopsAtTheCeiling) {
+  const clipmap::Store etopo5 = clipmap::Store::open(test::storeDir() + "/etopo5.tcs");
+  for (const clipmap::Store* st : {static_cast<const clipmap::Store*>(store_.get()), &etopo5}) {
+    render::RenderOptions ro = cli::renderOptionsFrom(cli::Args{});
+    ro.width = 64;
+    ro.height = 48;
+    model_ = std::make_unique<viewer::ViewerModel>(*st, ro);
+    model_->overview();
+    const Ran r = run({"fly 1 0.5 5 20", "fly -3 0 10 20"});
+    EXPECT_FALSE(r.failed) << r.err;
+    const geo::CameraPose& p = model_->pose();
+    EXPECT_TRUE(std::isfinite(p.latDeg) && std::isfinite(p.lonDeg) && std::isfinite(p.headingDeg)) << st->path();
+    EXPECT_EQ(p.altM, viewer::ViewerModel::kMaxAltitudeM) << st->path();
+  }
+}
+
 TEST_F(ScriptTest, GotoRangeIsTheCameraDistanceToTheTarget) {
   const geo::Georef& g = model_->georef();
   const glm::dvec2 gp = g.geoToGrid({-8.0084, -34.875});

@@ -172,6 +172,9 @@ void ViewerModel::moveTo(const geo::CameraPose& target, bool animate) {
 double ViewerModel::groundAt(const geo::LatLon& ll) const { return groundStore(ll).groundHeight(ll); }
 
 void ViewerModel::keepAboveGround() {
+  // Never beyond goto's farthest range either: flying up grows 0.8 x AGL a second, which a long
+  // `fly` (or held key) would take past any double to inf and the pose to NaN.
+  pose_.altM = std::min(pose_.altM, kMaxAltitudeM);
   const geo::LatLon ll{pose_.latDeg, pose_.lonDeg};
   pose_.altM = std::max(pose_.altM, render::lowestAltitudeM(groundStore(ll), ll, ro_.heightScale));
 }
@@ -217,14 +220,12 @@ void ViewerModel::fly(double dt, double fwd, double right, double up, double boo
   const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
   const geo::Camera c = camera();
   const glm::dvec2 g{c.posGrid.x + de / georef_.metresPerColumn(), c.posGrid.y - dn / georef_.metresPerRow()};
-  geo::LatLon ll;
   try {
-    ll = georef_.gridToGeo(g);
-  } catch (const Error&) {  // the edge of a UTM store's frame (35 degrees from its meridian): stay
-    return;
+    const geo::LatLon ll = georef_.gridToGeo(g);
+    pose_.latDeg = ll.latDeg;
+    pose_.lonDeg = ll.lonDeg;
+  } catch (const Error&) {  // the edge of a UTM store's frame (35 degrees from its meridian): stay there
   }
-  pose_.latDeg = ll.latDeg;
-  pose_.lonDeg = ll.lonDeg;
   pose_.altM += v * up;
   keepAboveGround();
 }

@@ -27,6 +27,7 @@ namespace tc::viewer {
 class ViewerModel {
  public:
   static constexpr double kGotoRangeM = 2000;  ///< goto's distance from the target unless given
+  static constexpr double kMaxAltitudeM = 1e9;  ///< the highest the navigation goes (goto's farthest range)
 
   /// `options` as the command line gave them, checked against the store (render::validateFor: a
   /// mode that needs a colour layer the store lacks is a tc::Error now, not a sidecar that lies
@@ -88,7 +89,7 @@ class ViewerModel {
   /// Ground height (metres, unscaled) under a lat/lon; the data's minimum outside or for nodata.
   double groundAt(const geo::LatLon& ll) const;
   /// Never below the surface: at least 2 m (or 5 % of a cell on coarse grids) above it, scaled
-  /// (render::lowestAltitudeM).
+  /// (render::lowestAltitudeM); never above kMaxAltitudeM.
   void keepAboveGround();
 
   // --- Navigation. Angles in degrees, distances in metres, pixels from the top left.
