@@ -3,28 +3,33 @@
 # Runs several scripts/fuzz.sh at once, one per target, each with its own number of fuzzing
 # processes, from prebuilt binaries; returns the tables, the logs and any findings.
 #
-#   here:   scripts/device_fuzz.sh --pack          # .device/fuzz/{bin,lib} from build-fuzz/ (scripts/fuzz.sh builds it)
-#   device: scripts/device_fuzz.sh SECONDS TARGET=JOBS...   e.g. 560 manifest=2 goto=2 cpt=5
-#           (carry .device; writes $OUT/fuzz-TARGET.txt, $OUT/fuzz-logs.tar.gz)
+#   here:   [TARGETS="tile script"] scripts/device_fuzz.sh --pack   # .device/fuzz/ from build-fuzz/ (scripts/fuzz.sh builds it)
+#   device: scripts/device_fuzz.sh SECONDS TARGET=JOBS...   e.g. 540 script=11 tile=5
+#           (carry .device/fuzz; writes $OUT/fuzz-TARGET.txt, $OUT/fuzz-logs.tar.gz). Keep
+#           SECONDS some 40 s under the call's limit: the fork mode takes a while to wrap up.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if [ "${1:-}" = --pack ]; then
-  rm -rf .device/fuzz && mkdir -p .device/fuzz/bin .device/fuzz/lib  # after scripts/device_globe.sh --pack
-  for t in manifest tile cpt flight sidecar script goto; do  # stripped: the carry limit is 64 MiB
+  # Stripped binaries and their whole shared-library closure beyond glibc, compressed (the carry
+  # limit is 64 MiB: carry .device/fuzz alone). TARGETS picks the targets (default: all).
+  rm -rf .device/fuzz && mkdir -p .device/fuzz/bin
+  for t in ${TARGETS:-manifest tile cpt flight sidecar script goto codec}; do
     strip --strip-debug -o ".device/fuzz/bin/fuzz_$t" "build-fuzz/tests/fuzz/fuzz_$t"
   done
+  cp "$(command -v zstd)" .device/fuzz/bin/
   git rev-parse --short HEAD > .device/fuzz/bin/commit
-  # Their shared libraries beyond glibc (ldd build-fuzz/tests/fuzz/fuzz_*).
-  # (The ones scripts/device_globe.sh also packs into .device/lib are taken from there.)
-  for l in libGeographicLib.so.23 libImath-3_1.so.29 libOpenColorIO.so.2.1 libepoxy.so.0 libexpat.so.1 \
-           libgcc_s.so.1 libpystring.so.0 libstdc++.so.6 libyaml-cpp.so.0.7; do
-    [ -f ".device/lib/$l" ] || cp -L "/usr/lib/x86_64-linux-gnu/$l" .device/fuzz/lib/
-  done
+  l=$(mktemp -d)
+  ldd .device/fuzz/bin/fuzz_* | awk '/=>/{print $3}' | sort -u |
+    grep -v 'libc\.so\|libm\.so\|libdl\.so\|libpthread\|librt\.so\|ld-linux' | xargs -I{} cp -L {} "$l"/
+  tar cf - -C "$l" . | zstd -q -19 -T0 -f -o .device/fuzz/libs.tar.zst
+  rm -rf "$l"
   du -sh .device/fuzz
   exit 0
 fi
 secs="$1"; shift
-export LD_LIBRARY_PATH=$PWD/.device/fuzz/lib:$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+mkdir -p /tmp/fz/lib
+[ -f /tmp/fz/lib/.done ] || { .device/fuzz/bin/zstd -d -q -c .device/fuzz/libs.tar.zst | tar xf - -C /tmp/fz/lib && touch /tmp/fz/lib/.done; }
+export LD_LIBRARY_PATH=/tmp/fz/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 # The tile and script targets write small stores: in memory, not on the disk.
 export TMPDIR=/dev/shm
 echo "device: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), binaries of $(cat .device/fuzz/bin/commit)"
