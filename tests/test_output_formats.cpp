@@ -182,7 +182,10 @@ TEST(OutputFormats, VideoWithoutAWorkingFfmpeg) {
       << none.err;
   EXPECT_NE(none.err.find("apt-get install ffmpeg"), std::string::npos) << none.err;
   EXPECT_EQ(fails.rc, 1);
-  EXPECT_NE(fails.err.find("v.mp4: ffmpeg stopped after 0 frames (exit 1)"), std::string::npos) << fails.err;
+  // When ffmpeg's exit is seen depends on the pipe: at a frame ("stopped after N frames") or at
+  // the end ("failed"); either way its status.
+  EXPECT_NE(fails.err.find("v.mp4: ffmpeg "), std::string::npos) << fails.err;
+  EXPECT_NE(fails.err.find("(exit 1)"), std::string::npos) << fails.err;
   EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"f.csv", "stderr.txt"}));
   // A video of a still: pointed to --flight.
   const test::CmdResult still =
