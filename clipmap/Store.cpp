@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -49,6 +50,24 @@ std::string parentAdvice(std::string dir) {
 
 }  // namespace
 
+/// What point queries (cellHeight, groundHeight) reuse: the georeference and the tiles they read
+/// last, most recent first. A mutex, as readTile's callers may be on several threads.
+struct Store::PointCache {
+  static constexpr size_t kTiles = 8;
+  struct Tile {
+    int level, tx, ty;
+    TileStatus status;
+    std::vector<float> texels;
+  };
+  geo::Georef georef;
+  std::mutex mutex;
+  std::vector<Tile> tiles;
+};
+
+Store::Store() : points_(std::make_unique<PointCache>()) {}
+
+const geo::Georef& Store::georef() const { return points_->georef; }
+
 Store Store::open(const std::string& dir, Texel texel) {
   if (isPartialPath(dir)) throw fileError(dir, "is an unfinished build (*.partial-*), not a store; build it again");
   struct stat st {};
@@ -69,6 +88,7 @@ Store Store::open(const std::string& dir, Texel texel) {
   Store s;
   s.dir_ = dir;
   s.manifest_ = Manifest::parse(mpath, text);
+  s.points_->georef = s.manifest_.georef();  // Manifest::parse has checked that it makes one
   s.bytesOnDisk_ = uint64_t(text.size());
   const Manifest& m = s.manifest_;
   if (m.texel != texel) {
@@ -101,6 +121,7 @@ Store& Store::operator=(Store&& o) noexcept {
     manifest_ = std::move(o.manifest_);
     fds_ = std::move(o.fds_);
     bytesOnDisk_ = o.bytesOnDisk_;
+    points_ = std::move(o.points_);
     o.fds_.clear();
   }
   return *this;
@@ -170,14 +191,32 @@ float Store::cellHeight(int level, int64_t col, int64_t row) const {
   if (level < 0 || level >= m.levelCount()) return NAN;
   const LevelInfo& li = m.levels[size_t(level)];
   if (col < 0 || row < 0 || col >= li.width || row >= li.height) return NAN;
-  std::vector<float> t(size_t(m.tileW) * size_t(m.tileH));
-  if (readTile(level, int(col / m.tileW), int(row / m.tileH), t.data()) != TileStatus::Ok) return NAN;
-  return t[size_t(row % m.tileH) * size_t(m.tileW) + size_t(col % m.tileW)];
+  const int tx = int(col / m.tileW), ty = int(row / m.tileH);
+  const size_t at = size_t(row % m.tileH) * size_t(m.tileW) + size_t(col % m.tileW);
+  PointCache& c = *points_;
+  std::lock_guard<std::mutex> lock(c.mutex);
+  auto hit = std::find_if(c.tiles.begin(), c.tiles.end(),
+                          [&](const PointCache::Tile& t) { return t.level == level && t.tx == tx && t.ty == ty; });
+  if (hit == c.tiles.end()) {
+    PointCache::Tile t{level, tx, ty, TileStatus::Ok, {}};
+    if (c.tiles.size() == PointCache::kTiles) {  // the least recent one's buffer is reused
+      t.texels = std::move(c.tiles.back().texels);
+      c.tiles.pop_back();
+    }
+    t.texels.resize(size_t(m.tileW) * size_t(m.tileH));
+    t.status = readTile(level, tx, ty, t.texels.data());
+    c.tiles.insert(c.tiles.begin(), std::move(t));
+    hit = c.tiles.begin();
+  } else if (hit != c.tiles.begin()) {
+    std::rotate(c.tiles.begin(), hit, hit + 1);
+    hit = c.tiles.begin();
+  }
+  return hit->status == TileStatus::Ok ? hit->texels[at] : NAN;
 }
 
 double Store::groundHeight(const geo::LatLon& ll) const {
   try {
-    const geo::Georef georef = manifest_.georef();
+    const geo::Georef& georef = this->georef();
     const glm::dvec2 g = georef.geoToGrid(ll);
     // On the grid's east or south edge (a pole of a global store): the cell inside.
     const auto cell = [](double v, int64_t n) { return v == double(n) ? n - 1 : int64_t(std::floor(v)); };
@@ -189,7 +228,7 @@ double Store::groundHeight(const geo::LatLon& ll) const {
 }
 
 glm::dvec3 Store::placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const {
-  const geo::Georef georef = manifest_.georef();
+  const geo::Georef& georef = this->georef();
   glm::dvec2 g{-1, -1};
   try {
     g = georef.geoToGrid(ll);

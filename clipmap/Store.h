@@ -42,22 +42,27 @@ class Store {
   /// in memory order), 0 (transparent) beyond the grid's last tile.
   std::vector<uint32_t> readLevelRgba8(int level) const;
   /// The height of level-`level` cell (col, row) in metres (reads its tile); NaN for nodata, a
-  /// damaged tile or a cell outside the level.
+  /// damaged tile or a cell outside the level. The last few tiles read this way are kept: the
+  /// viewer asks under its camera every frame.
   float cellHeight(int level, int64_t col, int64_t row) const;
   /// The level-0 height (metres) under a place; the data's minimum outside the grid or for nodata.
   double groundHeight(const geo::LatLon& ll) const;
+  /// The level-0 grid's georeference, made once when the store opens.
+  const geo::Georef& georef() const;
   /// A place (goto) as a grid point on the ground, z = height x heightScale; throws tc::Error
   /// "WHAT: PLACE is outside STORE" when the grid does not hold it.
   glm::dvec3 placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const;
 
  private:
-  Store() = default;
+  struct PointCache;
+  Store();
   template <class T>
   std::vector<T> readLevelAs(int level, T fill) const;
   std::string dir_;
   Manifest manifest_;
   std::vector<int> fds_;
   uint64_t bytesOnDisk_ = 0;
+  std::unique_ptr<PointCache> points_;
 };
 
 }  // namespace tc::clipmap

@@ -168,6 +168,60 @@ TEST(Pyramid, FlippedByteInATileIsDetected) {
   EXPECT_EQ(st.readTile(0, 1, 1, tile.data()), clipmap::TileStatus::ChecksumMismatch);
 }
 
+TEST(Pyramid, PointQueriesReadWhatTheLevelsHold) {
+  // cellHeight keeps the last few tiles it read: queries hopping over more tiles than it keeps,
+  // on every level, in an order that revisits some, give what the whole levels hold; a damaged
+  // tile's cells read NaN (every time, not only the first), the cells around it their values.
+  test::TempDir tmp;
+  const auto g = randomGrid(200, 180, 11, 0.05);
+  test::MemorySource src(200, 180, g);
+  clipmap::BuildOptions bo;
+  bo.tileSize = 16;  // 13 x 12 tiles at level 0
+  clipmap::buildStore(src, tmp / "s.tcs", bo);
+  {
+    std::fstream f(tmp / "s.tcs/level_00.f32", std::ios::in | std::ios::out | std::ios::binary);
+    const std::streamoff off = (2 * 13 + 3) * 16 * 16 * 4 + 17;  // tile (3, 2)
+    f.seekg(off);
+    char c = 0;
+    f.read(&c, 1);
+    c = char(c ^ 0x40);
+    f.seekp(off);
+    f.write(&c, 1);
+  }
+  const clipmap::Store st = clipmap::Store::open(tmp / "s.tcs");
+  const clipmap::Manifest& m = st.manifest();
+  std::mt19937 rng(5);
+  int damaged = 0, compared = 0;
+  for (int l = 0; l < m.levelCount(); ++l) {
+    const clipmap::LevelInfo& li = m.levels[size_t(l)];
+    std::vector<float> level(size_t(li.width * li.height), kNan);
+    if (l > 0) level = st.readLevel(l);
+    for (int64_t r = 0; l == 0 && r < li.height; ++r)
+      for (int64_t c = 0; c < li.width; ++c) level[size_t(r * li.width + c)] = bruteMax(g, 200, 180, 0, c, r);
+    std::uniform_int_distribution<int64_t> col(0, li.width - 1), row(0, li.height - 1);
+    for (int i = 0; i < 3000; ++i) {
+      const int64_t c = col(rng), r = row(rng);
+      const float got = st.cellHeight(l, c, r), want = level[size_t(r * li.width + c)];
+      if (l == 0 && c / 16 == 3 && r / 16 == 2) {
+        EXPECT_TRUE(std::isnan(got)) << c << ", " << r << " is in the damaged tile";
+        ++damaged;
+      } else if (std::isnan(want)) {
+        EXPECT_TRUE(std::isnan(got)) << "level " << l << " " << c << ", " << r;
+      } else {
+        ASSERT_EQ(got, want) << "level " << l << " " << c << ", " << r;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(damaged, 5);
+  EXPECT_GT(compared, 8000);
+  EXPECT_TRUE(std::isnan(st.cellHeight(0, 200, 0)));
+  EXPECT_TRUE(std::isnan(st.cellHeight(m.levelCount(), 0, 0)));
+  // The georeference is the manifest's.
+  EXPECT_EQ(st.georef().width(), 200);
+  EXPECT_EQ(st.georef().transform().dx, m.transform.dx);
+}
+
 TEST(Pyramid, TruncatedLevelFileMakesTheStoreInvalid) {
   test::TempDir tmp;
   test::MemorySource src(40, 40, randomGrid(40, 40, 4, 0));

@@ -107,7 +107,7 @@ int runBenchCpu(const cli::Args& a) {
     ro.earth = render::EarthModel::Flat;
   }
   const clipmap::Store store = clipmap::Store::open(a.positional[0]);
-  const geo::Georef g = store.manifest().georef();
+  const geo::Georef g = store.georef();
   geo::CameraPose pose = render::overviewPose(store, ro);
   if (auto c = a.get("--camera")) {
     try {

@@ -78,7 +78,7 @@ int runBenchExtremes(const cli::Args& a) {
                                      std::to_string(count) + " (--cameras)");
       cams = {cams[size_t(only)]};
     }
-    StoreRun run{name, storeKind(store.manifest().georef()), runExtremeCameras(caster, store, pyr, cams, w, h), 0};
+    StoreRun run{name, storeKind(store.georef()), runExtremeCameras(caster, store, pyr, cams, w, h), 0};
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const CameraResult& r : run.results) {
       const ExtremeCamera& c = r.camera;

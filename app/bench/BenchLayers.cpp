@@ -28,7 +28,7 @@ int runBenchLayers(const cli::Args& a) {
       "LOD rule, all tiles resident, hillshaded\n\n",
       b.warmup, b.repeats);
   for (const BenchStore& s : b.stores) {
-    const geo::Georef g = s.store.manifest().georef();
+    const geo::Georef g = s.store.georef();
     render::RenderOptions base;
     base.mode = render::ViewMode::Textured;  // opens the stack; the sets switch layers below
     render::RayCaster caster(s.store, base);

@@ -40,7 +40,7 @@ int runBenchShading(const cli::Args& a) {
   std::printf("device: %s | %s\n", ctx.renderer().c_str(), ctx.version().c_str());
   printHeader(b.warmup, b.repeats);
   for (const BenchStore& s : b.stores) {
-    const geo::Georef g = s.store.manifest().georef();
+    const geo::Georef g = s.store.georef();
     render::RenderOptions base;
     base.earth = render::EarthModel::Flat;  // the flat frame, as its recorded numbers
     base.mode = render::ViewMode::Textured;  // loads the colour layer; the modes switch below

@@ -106,7 +106,7 @@ BenchStore openBenchStore(const std::string& spec, const cli::Args& a) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0) throw Error("'" + spec + "' is not NAME=STORE");
   BenchStore b{spec.substr(0, eq), clipmap::Store::open(spec.substr(eq + 1)), {}};
-  b.views = loadViews(viewsFileFor(b.name, a), b.store.manifest().georef());
+  b.views = loadViews(viewsFileFor(b.name, a), b.store.georef());
   return b;
 }
 

@@ -82,7 +82,7 @@ int runBenchViews(const cli::Args& a) {
       "hit %% | mean level |\n");
   std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const BenchStore& s : b.stores) {
-    const geo::Georef g = s.store.manifest().georef();
+    const geo::Georef g = s.store.georef();
     // globe: the globe on a geographic store, the curved frame on a projected one.
     std::vector<render::EarthModel> earths;
     if (earthArg != "globe") earths.push_back(render::EarthModel::Flat);

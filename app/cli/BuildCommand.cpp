@@ -145,7 +145,7 @@ int buildVectorLayer(const Args& a, const std::string& out, int tileSize, const 
   const std::string name = layerName(a, "--vector");
   const layers::VectorStyle style = layers::parseVectorStyle(a.get("--vector-style").value_or(""));
   const clipmap::Store store = clipmap::Store::open(out);
-  const geo::Georef g = store.manifest().georef();
+  const geo::Georef g = store.georef();
   // Texels per height cell each way: --vector-resolution, else the most of 1..4 that keeps the
   // layer's level 0 within 8192 texels a side (a layer is RGBA8, 4 bytes a texel).
   const int finer = a.has("--vector-resolution")
@@ -233,7 +233,7 @@ int runBuild(const Args& a) {
   if (colorOnly) {
     const std::string name = layerName(a);
     const clipmap::Store store = clipmap::Store::open(out);
-    const std::unique_ptr<layers::ColorSource> ci = readColorOption(a, store.manifest().georef());
+    const std::unique_ptr<layers::ColorSource> ci = readColorOption(a, store.georef());
     const std::string dir = clipmap::colorLayerDir(out, name);
     const clipmap::BuildStats cs = clipmap::buildColorLayer(*ci, dir, colorTile, a.has("--force"), cancel);
     if (!a.has("--quiet"))

@@ -127,7 +127,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
   if (cpuBackend) {
     // Every frame cast by the CPU backend, every level in memory (nothing streams).
     if (stores.size() > 1) throw Error("--backend cpu: one store (several stores are cast by the GL backend)");
-    const geo::Georef g = stores[0].manifest().georef();
+    const geo::Georef g = stores[0].georef();
     const render::RenderOptions co = render::cpuBackendOptions(ro);
     render::CpuCaster caster(stores[0], co, a.integer("--threads", 0, 1, 4096, "threads"));
     for (int i = 0; i < n; ++i) {
@@ -160,7 +160,7 @@ int runRenderFlight(const Args& a, bool cpuBackend) {
     return 0;
   }
   const clipmap::Store& store = stores[0];
-  const geo::Georef g = store.manifest().georef();
+  const geo::Georef g = store.georef();
   render::RayCaster caster(store, ro);
   for (int i = 0; i < n; ++i) {
     const geo::CameraPose pose = flight.at(flight.startTime() + i * step);

@@ -64,7 +64,7 @@ enum class Backend { Gl, Cpu };
 /// ground is lifted above it (CameraGround.h) with a warning; the sidecar holds the pose used.
 int renderStill(const Args& a, const clipmap::Store& store, geo::CameraPose pose, const render::RenderOptions& ro,
                 const std::string& source, Backend backend) {
-  const geo::Georef georef = store.manifest().georef();
+  const geo::Georef georef = store.georef();
   geo::Camera cam;
   try {
     cam = geo::makeCamera(georef, pose, ro.fovDeg, ro.width, ro.height);
@@ -140,7 +140,7 @@ int renderStack(const Args& a, const std::vector<const clipmap::Store*>& stores,
   std::vector<geo::Georef> georefs;
   std::vector<std::string> paths;
   for (size_t i = 0; i < stack.size(); ++i) {
-    georefs.push_back(stack.store(i).manifest().georef());
+    georefs.push_back(stack.store(i).georef());
     paths.push_back(stack.store(i).path());
   }
   if (auto o = a.get("-o")) render::writeDisplayImage(*o, f);

@@ -15,7 +15,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 GroundModel::GroundModel(const clipmap::Store& store, bool seaSurface, Load load)
-    : georef_(store.manifest().georef()),
+    : georef_(store.georef()),
       geoid_(store.manifest().datum == geo::HeightDatum::Geoid),
       sea_(seaSurface),
       width_(store.manifest().width),

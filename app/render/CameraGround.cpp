@@ -13,7 +13,7 @@ namespace tc::render {
 double groundClearanceM(const geo::Georef& georef) { return std::max(2.0, 0.05 * georef.metresPerColumn()); }
 
 double lowestAltitudeM(const clipmap::Store& store, const geo::LatLon& ll, double heightScale) {
-  return store.groundHeight(ll) * heightScale + groundClearanceM(store.manifest().georef());
+  return store.groundHeight(ll) * heightScale + groundClearanceM(store.georef());
 }
 
 std::string liftAboveGround(const clipmap::Store& store, geo::CameraPose& pose, double heightScale) {
@@ -30,7 +30,7 @@ std::string liftAboveGround(const clipmap::Store& store, geo::CameraPose& pose, 
 
 geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, double rangeM, double headingDeg,
                          double pitchDeg, const RenderOptions& o, const std::string& what) {
-  const geo::Georef georef = store.manifest().georef();
+  const geo::Georef georef = store.georef();
   const glm::dvec3 target = store.placeOnGround(place, o.heightScale, what);
   if (castOnGlobe(o, georef))
     return geo::lookAtGlobe({place.latDeg, place.lonDeg, target.z}, rangeM, headingDeg, pitchDeg);
@@ -52,7 +52,7 @@ geo::CameraPose gotoPose(const clipmap::Store& store, const geo::LatLon& place, 
 
 geo::CameraPose overviewPose(const clipmap::Store& store, const RenderOptions& o) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  const geo::Georef georef = store.manifest().georef();
+  const geo::Georef georef = store.georef();
   const double halfFov = 0.5 * o.fovDeg * kDeg;
   // The narrower half angle of the view (a tall window is narrower across).
   const double halfNarrow = std::min(halfFov, std::atan(std::tan(halfFov) * double(o.width) / double(o.height)));

@@ -43,7 +43,7 @@ std::shared_ptr<const Coverage> coverageOf(const clipmap::Store& store) {
 }
 
 Footprint footprintOf(const clipmap::Store& store) {
-  const geo::Georef g = store.manifest().georef();
+  const geo::Georef g = store.georef();
   Footprint f;
   f.name = store.path();
   f.geographic = g.crs().kind == geo::CrsKind::Geographic;

@@ -72,7 +72,7 @@ std::vector<draw::Placemark> placemarksOf(const RenderOptions& o) {
 ImageProjector imageProjector(const std::vector<const clipmap::Store*>& stores, const geo::CameraPose& pose,
                               const RenderOptions& o, int w, int h) {
   if (stores.empty()) return {};
-  const geo::Georef g0 = stores.front()->manifest().georef();
+  const geo::Georef g0 = stores.front()->georef();
   const double scale = o.heightScale;
   // The height given, else the ground of the finest store holding the place (none: not drawn).
   const auto heightOf = [stores](double lat, double lon, double heightM) -> std::optional<double> {
@@ -123,7 +123,7 @@ draw::FurnitureScene furnitureScene(const Frame& f, const std::vector<const clip
   s.width = f.width;
   s.height = f.height;
   std::vector<geo::Georef> georefs;
-  for (const clipmap::Store* st : stores) georefs.push_back(st->manifest().georef());
+  for (const clipmap::Store* st : stores) georefs.push_back(st->georef());
   s.ground = [&f, georefs](int px, int py) -> std::optional<draw::GroundPoint> {
     if (px < 0 || py < 0 || px >= f.width || py >= f.height) return std::nullopt;
     const size_t i = size_t(py) * size_t(f.width) + size_t(px);

@@ -36,7 +36,7 @@ constexpr size_t kHolesBufferBytes = 32 + kMaxHoles * 6 * sizeof(glm::dvec4);
 }  // namespace
 
 RayCaster::RayCaster(const clipmap::Store& store, const RenderOptions& options) : store_(store), opt_(options) {
-  opt_.earth = earthFor(opt_, store_.manifest().georef());  // auto: the globe for a geographic store
+  opt_.earth = earthFor(opt_, store_.georef());  // auto: the globe for a geographic store
   display_ = std::make_unique<DisplayTransform>(opt_.display);
   program_ = buildComputeProgram("raycast.comp", {{"ocio_display.glsl", display_->glsl()}});
   GLint blockBytes = 0;
@@ -67,7 +67,7 @@ void RayCaster::setHoles(const std::vector<Footprint>& finer) {
   globeCover_.clear();
   gridCover_.clear();
   std::vector<uint32_t> masks;
-  const geo::Georef georef = store_.manifest().georef();
+  const geo::Georef georef = store_.georef();
   for (const Footprint& f : finer) {
     const int64_t offset = int64_t(masks.size());
     if (f.coverage) masks.insert(masks.end(), f.coverage->bits.begin(), f.coverage->bits.end());
@@ -88,7 +88,7 @@ void RayCaster::setHoles(const std::vector<Footprint>& finer) {
 
 void RayCaster::ensureGlobe(EarthModel earth) {
   if (earth != EarthModel::Globe || globeBuffer_ || store_.manifest().crs.kind != geo::CrsKind::Geographic) return;
-  const std::vector<double> data = globeBuffer(store_.manifest().georef());
+  const std::vector<double> data = globeBuffer(store_.georef());
   glCreateBuffers(1, &globeBuffer_);
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
 }
@@ -133,7 +133,7 @@ uint64_t RayCaster::bytesUploaded() const {
 
 void RayCaster::setOptions(const RenderOptions& o) {
   const bool cmapChanged = o.colormap != opt_.colormap || o.colormapRange != opt_.colormapRange;
-  const EarthModel earth = earthFor(o, store_.manifest().georef());
+  const EarthModel earth = earthFor(o, store_.georef());
   ensureGlobe(earth);
   opt_ = o;
   opt_.earth = earth;
@@ -281,7 +281,7 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   const bool globe = frameModel(cam) == FrameModel::Globe;
   if (globe) {
     // The camera in double (globe.glsl's g_cam): the only per-frame part of the buffer.
-    const GlobeFrame g = globeFrame(store_.manifest().georef(), cam);
+    const GlobeFrame g = globeFrame(store_.georef(), cam);
     const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};
     glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, camEcef);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);

@@ -83,7 +83,7 @@ StoreStack::StoreStack(const std::vector<const clipmap::Store*>& stores, const R
   // geographic frame has its own scale (the metres of a degree at its reference latitude), so
   // two stores cast flat would not meet.
   for (size_t i = 0; i < stores_.size(); ++i) {
-    const geo::Georef g = stores_[i]->manifest().georef();
+    const geo::Georef g = stores_[i]->georef();
     if (g.crs().kind != geo::CrsKind::Geographic || earthFor(opt_, g) == EarthModel::Globe) continue;
     throw Error(stores_[i]->path() + ": several stores meet on the globe, and this geographic store would be cast flat (" +
                 (opt_.refine == RefineMode::Bicubic
@@ -129,7 +129,7 @@ std::vector<StoreStack::View> StoreStack::views(const geo::CameraPose& pose) con
   const glm::dvec3 nadir = geo::ecefFromGeodetic(pose.latDeg, pose.lonDeg, 0.0);
   const double pixelAngle = opt_.fovDeg * kDeg / double(opt_.height);
   for (size_t i = 0; i < stores_.size(); ++i) {
-    const geo::Georef georef = stores_[i]->manifest().georef();
+    const geo::Georef georef = stores_[i]->georef();
     try {
       out[i].cam = geo::makeCamera(georef, storePose(i, pose), opt_.fovDeg, opt_.width, opt_.height);
     } catch (const std::exception& e) {
@@ -244,8 +244,8 @@ bool StoreStack::probe(const geo::CameraPose& pose, int px, int py, size_t& stor
   glGetTextureSubImage(depth_.get(), 0, px, py, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, sizeof v, v);
   if (std::isnan(v[0]) || v[1] < 0 || size_t(v[1]) >= stores_.size()) return false;
   storeIndex = size_t(v[1]);
-  const geo::Camera cam = geo::makeCamera(stores_[storeIndex]->manifest().georef(), storePose(storeIndex, pose),
-                                         opt_.fovDeg, opt_.width, opt_.height);
+  const geo::Camera cam =
+      geo::makeCamera(stores_[storeIndex]->georef(), storePose(storeIndex, pose), opt_.fovDeg, opt_.width, opt_.height);
   if (!casters_[storeIndex]->probe(cam, px, py, out)) return false;
   out.z += shifts_[storeIndex].metres;
   return true;

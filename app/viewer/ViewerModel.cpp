@@ -49,7 +49,7 @@ Error unknownOption(std::string_view name, unsigned scope) {
 
 ViewerModel::ViewerModel(const clipmap::Store& store, render::RenderOptions options,
                          std::vector<const clipmap::Store*> more)
-    : store_(store), georef_(store.manifest().georef()), ro_(std::move(options)), more_(std::move(more)) {
+    : store_(store), georef_(store.georef()), ro_(std::move(options)), more_(std::move(more)) {
   ro_.streaming = true;
   render::validateForStores(ro_, storePaths());
   for (const clipmap::Store* s : stores()) footprints_.push_back(render::footprintOf(*s));
@@ -246,7 +246,7 @@ bool ViewerModel::probe(double px, double py, glm::dvec3& colRowHeight) const {
       return true;
     }
     try {
-      const glm::dvec2 g = georef_.geoToGrid(stack_->store(i).manifest().georef().gridToGeo({h.x, h.y}));
+      const glm::dvec2 g = georef_.geoToGrid(stack_->store(i).georef().gridToGeo({h.x, h.y}));
       colRowHeight = {g.x, g.y, h.z};
       return true;
     } catch (const std::exception&) {
@@ -380,7 +380,7 @@ void ViewerModel::measureAdd(const geo::LatLon& ll) {
   bool held = false;
   for (const clipmap::Store* st : stores()) {
     try {
-      const glm::dvec2 g = st->manifest().georef().geoToGrid(ll);
+      const glm::dvec2 g = st->georef().geoToGrid(ll);
       held =
           held || (g.x >= 0 && g.y >= 0 && g.x <= double(st->manifest().width) && g.y <= double(st->manifest().height));
     } catch (const std::exception&) {  // far outside a UTM zone
