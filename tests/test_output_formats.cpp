@@ -192,4 +192,15 @@ TEST(OutputFormats, VideoWithoutAWorkingFfmpeg) {
       test::runTerracast("render '" + test::storeDir() + "/srtm3.tcs' --backend cpu -o s.mp4", tmp.path());
   EXPECT_EQ(still.rc, 1);
   EXPECT_NE(still.err.find("(a video is made of a flight: --flight F.csv)"), std::string::npos) << still.err;
+  // A kind of video ffmpeg could write but terracast does not: one line, not a frames directory.
+  for (const char* name : {"v.avi", "v.M4V", "v.ogv"}) {
+    const test::CmdResult other = test::runTerracast(
+        "render '" + test::storeDir() + "/srtm3.tcs' --backend cpu --flight f.csv --step 0.5 --size 64x36 -o " + name,
+        tmp.path());
+    EXPECT_EQ(other.rc, 1) << name;
+    EXPECT_NE(other.err.find(std::string(name) + ": is a kind of video terracast does not write: name it .mp4, "),
+              std::string::npos)
+        << other.err;
+  }
+  EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"f.csv", "stderr.txt"}));
 }

@@ -75,6 +75,17 @@ std::vector<float> randomGrid(int64_t w, int64_t h, unsigned seed, double nodata
   return g;
 }
 
+/// XORs one byte of a file with `mask`: a damaged tile.
+void flipBits(const std::string& path, std::streamoff off, int mask) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(off);
+  char c = 0;
+  f.read(&c, 1);
+  c = char(c ^ mask);
+  f.seekp(off);
+  f.write(&c, 1);
+}
+
 }  // namespace
 
 TEST(Pyramid, LevelCountAndSizes) {
@@ -152,16 +163,7 @@ TEST(Pyramid, FlippedByteInATileIsDetected) {
   clipmap::BuildOptions bo;
   bo.tileSize = 16;
   clipmap::buildStore(src, tmp / "s.tcs", bo);
-  {
-    std::fstream f(tmp / "s.tcs/level_00.f32", std::ios::in | std::ios::out | std::ios::binary);
-    const std::streamoff off = 4 * 16 * 16 * 4 + 100;  // tile index 4 = (1, 1) of 3 x 3
-    f.seekg(off);
-    char c = 0;
-    f.read(&c, 1);
-    c = char(c ^ 0x10);
-    f.seekp(off);
-    f.write(&c, 1);
-  }
+  flipBits(tmp / "s.tcs/level_00.f32", 4 * 16 * 16 * 4 + 100, 0x10);  // tile index 4 = (1, 1) of 3 x 3
   const clipmap::Store st = clipmap::Store::open(tmp / "s.tcs");
   std::vector<float> tile(16 * 16);
   EXPECT_EQ(st.readTile(0, 0, 1, tile.data()), clipmap::TileStatus::Ok);
@@ -178,16 +180,7 @@ TEST(Pyramid, PointQueriesReadWhatTheLevelsHold) {
   clipmap::BuildOptions bo;
   bo.tileSize = 16;  // 13 x 12 tiles at level 0
   clipmap::buildStore(src, tmp / "s.tcs", bo);
-  {
-    std::fstream f(tmp / "s.tcs/level_00.f32", std::ios::in | std::ios::out | std::ios::binary);
-    const std::streamoff off = (2 * 13 + 3) * 16 * 16 * 4 + 17;  // tile (3, 2)
-    f.seekg(off);
-    char c = 0;
-    f.read(&c, 1);
-    c = char(c ^ 0x40);
-    f.seekp(off);
-    f.write(&c, 1);
-  }
+  flipBits(tmp / "s.tcs/level_00.f32", (2 * 13 + 3) * 16 * 16 * 4 + 17, 0x40);  // tile (3, 2)
   const clipmap::Store st = clipmap::Store::open(tmp / "s.tcs");
   const clipmap::Manifest& m = st.manifest();
   std::mt19937 rng(5);

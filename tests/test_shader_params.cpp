@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include "app/render/DisplayTransform.h"
 #include "app/render/EglContext.h"
 #include "app/render/RayCaster.h"
@@ -243,4 +245,24 @@ TEST(ShaderLint, NoVectorComponentWrittenByAVariableIndex) {
     }
   }
   EXPECT_GE(files, 10);
+}
+
+TEST(ShaderSources, ADirectoryInTheEnvironmentOverridesByName) {
+  // $TC_SHADER_DIR (shader variants without a rebuild): a file there replaces the embedded one
+  // of its name, includes resolve through it too, and a name it lacks stays embedded.
+  const std::string embedded = render::expandShaderSource("lod.glsl", {});
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tc-shaders-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "refine.glsl") << "// a variant\n#include \"lod.glsl\"\n";
+  ::setenv("TC_SHADER_DIR", dir.c_str(), 1);
+  const std::string over = render::expandShaderSource("refine.glsl", {});
+  const std::string lod = render::expandShaderSource("lod.glsl", {});
+  const std::string given = render::expandShaderSource("refine.glsl", {{"refine.glsl", "// given"}});
+  ::unsetenv("TC_SHADER_DIR");
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(over, "// a variant\n" + embedded + "\n");  // an include ends with its own line end
+  EXPECT_EQ(lod, embedded);
+  EXPECT_EQ(given, "// given\n");  // sources passed in win over both
+  EXPECT_NE(render::expandShaderSource("refine.glsl", {}), over);
 }

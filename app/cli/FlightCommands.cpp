@@ -69,6 +69,9 @@ FramePattern parseFramePattern(const std::string& o) {
 class FrameSink {
  public:
   FrameSink(const std::string& o, int w, int h, double step) : out_(o) {
+    if (render::isOtherVideoName(o))
+      throw fileError(o, "is a kind of video terracast does not write: name it " + std::string(render::kVideoNames) +
+                             " (or convert the .mp4 with ffmpeg)");
     if (render::isVideoName(o)) {
       if (!(step >= 1e-3))
         throw Error("--step: a video shows a frame every step: at most 1000 frames a second (--step 0.001 or more)");

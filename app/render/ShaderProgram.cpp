@@ -1,5 +1,7 @@
 #include "app/render/ShaderProgram.h"
 
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -8,9 +10,28 @@
 
 namespace tc::render {
 
+namespace {
+
+/// $TC_SHADER_DIR/NAME where that variable names a directory holding NAME: shader work (and A/B
+/// runs of shader variants on the GPU device) without rebuilding; empty otherwise.
+std::string shaderOverride(const std::string& name) {
+  const char* dir = std::getenv("TC_SHADER_DIR");
+  if (!dir || !*dir) return "";
+  std::ifstream f(std::string(dir) + "/" + name, std::ios::binary);
+  if (!f) return "";
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
 std::string expandShaderSource(const std::string& name, const ShaderSources& extra) {
   auto it = extra.find(name);
-  const char* src = it != extra.end() ? it->second.c_str() : shaders::embeddedShader(name);
+  const std::string over = it == extra.end() ? shaderOverride(name) : "";
+  const char* src = it != extra.end() ? it->second.c_str()
+                    : !over.empty()   ? over.c_str()
+                                      : shaders::embeddedShader(name);
   if (!src) throw Error("shader '" + name + "' is not embedded in this build");
   std::istringstream in(src);
   std::ostringstream out;

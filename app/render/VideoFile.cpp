@@ -64,6 +64,15 @@ struct IgnoreSigpipe {
 
 bool isVideoName(const std::string& path) { return containerOf(path) != nullptr; }
 
+bool isOtherVideoName(const std::string& path) {
+  static const char* const kOthers[] = {".avi", ".m4v", ".mpg", ".mpeg", ".mp2", ".m2v", ".ts",  ".mts", ".m2ts",
+                                        ".ogv", ".ogg", ".wmv", ".asf",  ".flv", ".f4v", ".3gp", ".vob", ".apng"};
+  const std::string e = lowerExtension(path);
+  for (const char* o : kOthers)
+    if (e == o) return true;
+  return false;
+}
+
 std::string findFfmpeg() {
   if (const char* e = std::getenv("TC_FFMPEG"); e && *e) return executable(e) ? e : "";
   const char* path = std::getenv("PATH");

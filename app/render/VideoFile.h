@@ -13,6 +13,9 @@ namespace tc::render {
 
 /// Whether `path` names a video: .mp4, .mov, .mkv, .webm or .gif (case-insensitive).
 bool isVideoName(const std::string& path);
+/// Whether `path` ends like a video of a kind terracast does not write (.avi, .m4v, .mpg, .ogv,
+/// .wmv, .flv, ...): refused rather than taken for a frames directory.
+bool isOtherVideoName(const std::string& path);
 /// For errors: what a video's name may end in.
 inline constexpr const char* kVideoNames = ".mp4, .mov, .mkv, .webm or .gif";
 /// The ffmpeg that videos are encoded with: $TC_FFMPEG if set, else `ffmpeg` on PATH; empty
