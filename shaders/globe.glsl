@@ -11,7 +11,7 @@
 // and its grid row says where the pole lies in the grid. A level-l cell's edges are every 2^l-th.
 
 layout(std430, binding = 1) readonly buffer Globe {
-  dvec4 g_cam;    // camera position, ECEF metres
+  dvec4 g_cam;    // camera position, ECEF metres; w: its shell height (the H whose shell it is on)
   dvec4 g_axes;   // a, b (metres), e^2, unused
   dvec4 g_edge[];
 };
@@ -118,6 +118,145 @@ bool shellInterval(dvec3 d, double hM, out double t0, out double t1) {
   t0 = min(x0, x1);
   t1 = max(x0, x1);
   return true;
+}
+
+// --- The walk's tests in float, relative to the camera -----------------------------------------
+// Every edge test and crossing is "the camera's value for that edge + the ray's part": the
+// camera's part is what cancels (ECEF magnitudes, 6.4e6 m, to metres), so the host computes it
+// per frame in double and rounds it (globeRelTable): near the camera it is small and exact to
+// float's precision; the ray's part (t times a float of the direction) is as precise as t is.
+// The shells' camera term comes from g_cam.w. NVIDIA's double rate made the double walk 0.2-0.4x
+// the flat frame's speed (docs/BENCHMARKS.md, "The globe's double arithmetic").
+layout(std430, binding = 4) readonly buffer GlobeRel {
+  vec4 g_rel[];  // [i], i = 0..W: eastOf(cam, i), sin lon, cos lon, 0; [W + 1 + j], j = 0..H: the
+                 // cone function of row edge j at the camera ((z - z0)^2 c^2 - s^2 rho^2), z - z0,
+                 // sin lat, cos lat (0 at a pole edge)
+};
+
+// The ray's float terms: its direction, cam.xy . d.xy and cam.z d.z (from double), the camera's
+// rho^2 and z^2.
+struct RayF {
+  vec3 d;
+  float P, Q, rho2, z2;
+};
+RayF rayF(dvec3 d) {
+  RayF R;
+  R.d = vec3(d);
+  R.P = float(g_cam.x * d.x + g_cam.y * d.y);
+  R.Q = float(g_cam.z * d.z);
+  vec3 c = vec3(g_cam.xyz);
+  R.rho2 = c.x * c.x + c.y * c.y;
+  R.z2 = c.z * c.z;
+  return R;
+}
+
+vec4 colRel(int i) { return g_rel[clamp(i, 0, u_heightLayer.grid.x)]; }
+vec4 rowRel(int j) { return g_rel[u_heightLayer.grid.x + 1 + clamp(j, 0, u_heightLayer.grid.y)]; }
+
+// eastOf at cam + t d.
+float eastOfF(RayF R, float t, int i) {
+  vec4 e = colRel(i);
+  return e.x + t * (e.z * R.d.y - e.y * R.d.x);
+}
+// A value with northOf's sign at cam + t d: the cone function there, whose sign is northOf's on
+// the cone's own nappe (the side of its apex that its parallel is on) and says nothing beyond.
+float northOfF(RayF R, float t, int j) {
+  vec4 e = rowRel(j);
+  if (e.w == 0.0) return e.z > 0.0 ? -1.0 : 1.0;  // pole edge: all is south of the north pole, north of the south
+  float zz = e.y + t * R.d.z;                      // z - z0
+  if (e.z == 0.0) return zz;                       // the equator's plane
+  float c2 = e.w * e.w, s2 = e.z * e.z;
+  float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
+  float B = 2.0 * (e.y * R.d.z * c2 - s2 * R.P);
+  float f = e.x + t * (B + t * A);
+  if (e.z > 0.0) return zz <= 0.0 ? -1.0 : f;
+  return zz >= 0.0 ? 1.0 : -f;
+}
+double crossMeridianF(RayF R, int i, double tMin) {
+  vec4 e = colRel(i);
+  float nd = e.z * R.d.y - e.y * R.d.x;
+  if (nd == 0.0) return DBIG;
+  double t = double(-e.x / nd);
+  return t > tMin ? t : DBIG;
+}
+double crossConeF(RayF R, int j, double tMin) {
+  vec4 e = rowRel(j);
+  if (e.w == 0.0) return DBIG;  // a pole: the cone is the axis, never crossed
+  if (e.z == 0.0) {
+    if (R.d.z == 0.0) return DBIG;
+    double t = double(-e.y / R.d.z);
+    return t > tMin ? t : DBIG;
+  }
+  float c2 = e.w * e.w, s2 = e.z * e.z;
+  float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
+  float B = 2.0 * (e.y * R.d.z * c2 - s2 * R.P);
+  float C = e.x;
+  float r0 = BIG, r1 = BIG;
+  if (A == 0.0) {
+    if (B != 0.0) r0 = -C / B;
+  } else {
+    float disc = B * B - 4.0 * A * C;
+    if (disc < 0.0) return DBIG;
+    float sq = sqrt(disc);
+    float q = -0.5 * (B + (B >= 0.0 ? sq : -sq));
+    r0 = q / A;
+    r1 = q != 0.0 ? C / q : BIG;
+    if (r0 > r1) { float x = r0; r0 = r1; r1 = x; }
+  }
+  if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0) return double(r0);
+  if (double(r1) > tMin && r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0) return double(r1);
+  return DBIG;
+}
+// shellInterval in float: the camera's term of the shell equation, rho^2/A^2 + z^2/B^2 - 1 (what
+// cancels), from the camera's own shell height hc as (hc - h) times terms that do not cancel.
+bool shellIntervalF(RayF R, float hM, out double t0, out double t1) {
+  float a = float(g_axes.x), b = float(g_axes.y), hc = float(g_cam.w);
+  float A = a + hM, Bz = b + hM, Ac = a + hc, Bc = b + hc;
+  float k = (A / Bz) * (A / Bz);
+  // Everything times A^2: a' = |v|^2 A^2, b' = (o . v) A^2, c' = (|o|^2 - 1) A^2.
+  float dh = float(g_cam.w - double(hM));
+  float c = dh * (R.rho2 * (2.0 * a + hM + hc) / (Ac * Ac) + k * R.z2 * (2.0 * b + hM + hc) / (Bc * Bc));
+  float aa = R.d.x * R.d.x + R.d.y * R.d.y + k * R.d.z * R.d.z, bb = R.P + k * R.Q;
+  float disc = bb * bb - aa * c;
+  if (disc < 0.0) return false;
+  float r = sqrt(disc);
+  float q = -(bb + (bb >= 0.0 ? r : -r));
+  float x0 = q / aa, x1 = q != 0.0 ? c / q : -bb / aa;
+  t0 = double(min(x0, x1));
+  t1 = double(max(x0, x1));
+  return true;
+}
+// A shell crossing found in float (t, relative error about 1e-7), polished by one Newton step
+// in double on the shell's equation: the hit's depth and height are double's again. Grazing
+// rays (where the step would be large) keep t.
+double polishShell(dvec3 d, double hM, double t) {
+  double iA = rcpD(g_axes.x + hM), iB = rcpD(g_axes.y + hM);
+  double iA2 = iA * iA, iB2 = iB * iB;
+  dvec3 p = g_cam.xyz + t * d;
+  double F = (p.x * p.x + p.y * p.y) * iA2 + p.z * p.z * iB2 - 1.0;
+  double dF = 2.0 * ((p.x * d.x + p.y * d.y) * iA2 + p.z * d.z * iB2);
+  if (dF == 0.0) return t;
+  double step = F * rcpD(dF);
+  return abs(step) <= 1e-5 * abs(t) + 1e-3 ? t - step : t;
+}
+int findColF(RayF R, float t, int lo, int hi) {  // findCol at cam + t d
+  while (hi - lo > 1) {
+    int m = (lo + hi) / 2;
+    if (eastOfF(R, t, m) >= 0.0) lo = m; else hi = m;
+  }
+  return lo;
+}
+int findRowF(RayF R, float t, int lo, int hi) {  // findRow at cam + t d
+  while (hi - lo > 1) {
+    int m = (lo + hi) / 2;
+    if (northOfF(R, t, m) <= 0.0) lo = m; else hi = m;
+  }
+  return lo;
+}
+bool insideFootprintF(RayF R, float t) {
+  ivec2 W = u_heightLayer.grid;
+  bool rows = northOfF(R, t, 0) <= 0.0 && northOfF(R, t, W.y) >= 0.0;
+  return rows && (u_wrapCols > 0 || (eastOfF(R, t, 0) >= 0.0 && eastOfF(R, t, W.x) <= 0.0));
 }
 
 // The level-0 column or row edge index under p among [lo, hi] (binary search by sign tests).
@@ -282,19 +421,20 @@ bool refineLinearGlobe(GlobeLocal L, int l, ivec2 c, float h, double te, out dou
 Hit traverseGlobe(dvec3 d, double tMin) {
   Hit r = noHit();
   ivec2 W = u_heightLayer.grid;
+  RayF R = rayF(d);
   double tTop0, tTop1;
-  if (!shellInterval(d, double(u_boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;
+  if (!shellIntervalF(R, u_boxZ.y, tTop0, tTop1) || tTop1 < 0.0) return r;
   double t = max(tTop0, tMin);
   // The box's bottom is the store's H_min shell: where the ray goes under it the walk ends (a
   // ray under every box, as through the flat box's bottom face; boxes at H_min are still hit
   // there, as on the flat path).
   double tEnd = tTop1, b0, b1;
-  if (shellInterval(d, double(u_boxZ.x), b0, b1) && b1 >= t) tEnd = min(tEnd, max(b0, t));
+  if (shellIntervalF(R, u_boxZ.x, b0, b1) && b1 >= t) tEnd = min(tEnd, max(b0, t));
   // Longitude is monotone along a straight line (its projection on the equatorial plane sweeps
   // one way round the axis): the sign of (cam x d).z says which way.
   bool eastward = g_cam.x * d.y - g_cam.y * d.x > 0.0;
-  dvec3 p = g_cam.xyz + t * d;
-  if (!insideFootprint(p)) {
+  double tp = t;  // where the walk starts: the grid's cell there
+  if (!insideFootprintF(R, float(t))) {
     // A regional grid seen from outside: the ray enters its footprint through one of its four
     // walls (the first crossing whose point lies on the grid), below the top shell.
     double best = DBIG;
@@ -308,10 +448,10 @@ Hit traverseGlobe(dvec3 d, double tMin) {
     }
     if (best >= DBIG) return r;
     t = best;
-    p = g_cam.xyz + (t + 1e-3) * d;
+    tp = t + max(1e-3, 1e-6 * t);
   }
   int l = u_heightLayer.levels - 1;
-  ivec2 c0 = ivec2(findCol(p, 0, W.x), findRow(p, 0, W.y));
+  ivec2 c0 = ivec2(findColF(R, float(tp), 0, W.x), findRowF(R, float(tp), 0, W.y));
   ivec2 c = c0 >> l;
   // The exit crossings of the cell: a move east or west keeps its row's (the cones are the
   // same and not crossed before the new t), a move north or south its column's; a change of
@@ -323,23 +463,23 @@ Hit traverseGlobe(dvec3 d, double tMin) {
     ivec2 size = u_heightLayer.level[l].size;
     int west = c.x << l, east = min((c.x + 1) << l, W.x);
     int north = c.y << l, south = min((c.y + 1) << l, W.y);
-    if (keep != 2) tx = crossMeridian(d, eastward ? east : west, t);
+    if (keep != 2) tx = crossMeridianF(R, eastward ? east : west, t);
     if (keep != 1) {
-      tn = crossCone(d, north, t);
-      ts = crossCone(d, south, t);
+      tn = crossConeF(R, north, t);
+      ts = crossConeF(R, south, t);
     }
     keep = 0;
     double tExit = min(tx, min(tn, ts));
     float h = cellHeight(l, c);
     double s0, s1;
-    if (h > -1e37 && shellInterval(d, double(h), s0, s1) && s1 >= t && s0 <= min(tExit, tEnd)) {
+    if (h > -1e37 && shellIntervalF(R, h, s0, s1) && s1 >= t && s0 <= min(tExit, tEnd)) {
       double th = max(t, s0);
-      dvec3 ph = g_cam.xyz + th * d;
+      float thF = float(th);
       bool descend = false;
       float area = -1.0;  // the stop's globeFaceArea, once measured (descent test, refinement)
       // The level-0 cell under the box hit (two binary searches over the cell's edges), once
       // for the tile map, the LOD rule and the refinement.
-      ivec2 a0 = l > 0 ? ivec2(findCol(ph, west, east), findRow(ph, north, south)) : c;
+      ivec2 a0 = l > 0 ? ivec2(findColF(R, thF, west, east), findRowF(R, thF, north, south)) : c;
       if (l > 0) {
         int low = 0;
         if (!u_heightLayer.allResident) {
@@ -351,8 +491,8 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       if (descend) {
         int halfSpan = 1 << (l - 1);
         ivec2 child = c * 2;
-        if (west + halfSpan < east && eastOf(ph, west + halfSpan) >= 0.0) child.x += 1;
-        if (north + halfSpan < south && northOf(ph, north + halfSpan) <= 0.0) child.y += 1;
+        if (west + halfSpan < east && eastOfF(R, thF, west + halfSpan) >= 0.0) child.x += 1;
+        if (north + halfSpan < south && northOfF(R, thF, north + halfSpan) <= 0.0) child.y += 1;
         l -= 1;
         c = child;
         t = th;
@@ -365,9 +505,11 @@ Hit traverseGlobe(dvec3 d, double tMin) {
         if (u_refine == TC_REFINE_AUTO && area < 0.0) area = globeFaceArea(a0.x, a0.y, double(h));
         refineChoice(vec3(0.0), l, area, method, steps);
       }
+      if (s0 >= t) th = polishShell(d, double(h), th);  // a hit on the cell's top (a descent passes its s0 on)
       double tr = th;
       vec3 q = vec3(0.0);
       bool refined = true;
+      dvec3 ph = g_cam.xyz + th * d;
       if (method != TC_REFINE_NONE) {
         r.lowFetches += 8;
         GlobeLocal L = globeLocal(ph, d, h, a0);

@@ -116,4 +116,39 @@ std::vector<double> globeBuffer(const geo::Georef& georef) {
   return out;
 }
 
+double shellHeightOf(const glm::dvec3& p) {
+  const double a = geo::wgs84EquatorialRadiusM(), b = geo::wgs84PolarRadiusM();
+  const double r2 = p.x * p.x + p.y * p.y, z2 = p.z * p.z;
+  double h = std::sqrt(r2 + z2) - std::sqrt((a * a * r2 + b * b * z2) / std::max(r2 + z2, 1.0));  // about the height
+  for (int k = 0; k < 6; ++k) {  // F(h) = r2 / (a + h)^2 + z2 / (b + h)^2 - 1, decreasing in h
+    const double A = a + h, B = b + h;
+    const double F = r2 / (A * A) + z2 / (B * B) - 1.0, dF = -2.0 * (r2 / (A * A * A) + z2 / (B * B * B));
+    if (dF == 0.0) break;
+    h -= F / dF;
+  }
+  return h;
+}
+
+glm::dvec4 globeCamera(const glm::dvec3& camEcef) { return {camEcef, shellHeightOf(camEcef)}; }
+
+std::vector<float> globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height,
+                                 const glm::dvec3& cam) {
+  const double e2 = edges[6];
+  const double rho2 = cam.x * cam.x + cam.y * cam.y;
+  std::vector<float> out;
+  out.reserve(size_t(4 * (width + 1 + height + 1)));
+  const double* col = edges.data() + 8;
+  for (int64_t i = 0; i <= width; ++i, col += 4) {
+    const double s = col[0], c = col[1];
+    out.insert(out.end(), {float(-s * cam.x + c * cam.y), float(s), float(c), 0.0f});
+  }
+  const double* row = col;
+  for (int64_t j = 0; j <= height; ++j, row += 4) {
+    const double s = row[0], c = row[1], n = row[2];
+    const double zz = cam.z + e2 * n * s;  // z - z0, z0 = -e^2 N sin(lat)
+    out.insert(out.end(), {float(zz * zz * c * c - s * s * rho2), float(zz), float(s), float(c)});
+  }
+  return out;
+}
+
 }  // namespace tc::render

@@ -3,10 +3,12 @@
 // the earth-centred frame (WGS84, GeographicLib), and the level-0 cell edges that
 // shaders/globe.glsl reads, in double.
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "app/render/RenderOptions.h"
 #include "geo/Camera.h"
@@ -61,5 +63,20 @@ GlobeFrame globeFrame(const geo::Georef& georef, const geo::Camera& cam);
 /// sin/cos there), the grid row of the clamped edge where it moved. Throws tc::Error
 /// for a georef that is not geographic.
 std::vector<double> globeBuffer(const geo::Georef& georef);
+
+/// The camera's shell height: the H whose shell (semi-axes a + H, b + H, as globe.glsl's boxes)
+/// passes through ECEF point p (Newton from the geodetic guess; exact to micrometres).
+double shellHeightOf(const glm::dvec3& p);
+
+/// globe.glsl's header dvec4 for a frame: the camera (ECEF) and its shell height.
+glm::dvec4 globeCamera(const glm::dvec3& camEcef);
+
+/// globe.glsl's `GlobeRel` buffer for a frame (4 floats an edge): per column edge i, eastOf the
+/// camera (its signed distance from the meridian plane), sin lon, cos lon, 0; per row edge j, the
+/// cone function at the camera ((z - z0)^2 cos^2 - sin^2 rho^2), z - z0, sin lat, cos lat. Each
+/// in double from `edges` (globeBuffer's) and the camera, then rounded: the walk's terms that
+/// cancel, so that the rest of it runs in float.
+std::vector<float> globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height,
+                                 const glm::dvec3& camEcef);
 
 }  // namespace tc::render

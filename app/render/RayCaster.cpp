@@ -88,9 +88,13 @@ void RayCaster::setHoles(const std::vector<Footprint>& finer) {
 
 void RayCaster::ensureGlobe(EarthModel earth) {
   if (earth != EarthModel::Globe || globeBuffer_ || store_.manifest().crs.kind != geo::CrsKind::Geographic) return;
-  const std::vector<double> data = globeBuffer(store_.georef());
+  globeEdges_ = globeBuffer(store_.georef());
+  const std::vector<double>& data = globeEdges_;
   glCreateBuffers(1, &globeBuffer_);
   glNamedBufferStorage(globeBuffer_, GLsizeiptr(data.size() * sizeof(double)), data.data(), GL_DYNAMIC_STORAGE_BIT);
+  const size_t relBytes = size_t(store_.georef().width() + 1 + store_.georef().height() + 1) * 4 * sizeof(float);
+  glCreateBuffers(1, &globeRelBuffer_);
+  glNamedBufferStorage(globeRelBuffer_, GLsizeiptr(relBytes), nullptr, GL_DYNAMIC_STORAGE_BIT);
 }
 
 void RayCaster::openColorLayers() {
@@ -150,6 +154,7 @@ RayCaster::~RayCaster() {
   heights_.reset();
   if (cmapBuffer_) glDeleteBuffers(1, &cmapBuffer_);
   if (globeBuffer_) glDeleteBuffers(1, &globeBuffer_);
+  if (globeRelBuffer_) glDeleteBuffers(1, &globeRelBuffer_);
   if (holesBuffer_) glDeleteBuffers(1, &holesBuffer_);
   if (masksBuffer_) glDeleteBuffers(1, &masksBuffer_);
   if (centreFence_) glDeleteSync(centreFence_);
@@ -280,11 +285,16 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cmapBuffer_);
   const bool globe = frameModel(cam) == FrameModel::Globe;
   if (globe) {
-    // The camera in double (globe.glsl's g_cam): the only per-frame part of the buffer.
+    // The camera in double with its shell height (globe.glsl's g_cam): the per-frame part of the
+    // Globe buffer; the GlobeRel table (the walk's camera-relative terms) is all per frame.
     const GlobeFrame g = globeFrame(store_.georef(), cam);
-    const double camEcef[4] = {g.posEcef.x, g.posEcef.y, g.posEcef.z, 0.0};
-    glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, camEcef);
+    const glm::dvec4 camEcef = globeCamera(g.posEcef);
+    glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, &camEcef);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);
+    const std::vector<float> rel =
+        globeRelTable(globeEdges_, store_.georef().width(), store_.georef().height(), g.posEcef);
+    glNamedBufferSubData(globeRelBuffer_, 0, GLsizeiptr(rel.size() * sizeof(float)), rel.data());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, globeRelBuffer_);
   }
   {
     // holes.glsl: the count, then the constraints of the frame model's kind, then their coverage

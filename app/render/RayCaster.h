@@ -162,6 +162,8 @@ class RayCaster {
   ParamsBuffer params_;
   GLuint cmapBuffer_ = 0;
   GLuint globeBuffer_ = 0;  ///< globe.glsl's Globe buffer (--earth globe)
+  GLuint globeRelBuffer_ = 0;       ///< globe.glsl's GlobeRel buffer, per frame
+  std::vector<double> globeEdges_;  ///< the Globe buffer's contents (globeRelTable reads its edges)
   GLuint holesBuffer_ = 0;  ///< holes.glsl's Holes buffer (rewritten by each dispatch)
   GLuint masksBuffer_ = 0;  ///< holes.glsl's HoleMasks: the finer stores' Coverage bits
   std::vector<glm::dvec4> globeHoles_, gridHoles_, globeCover_, gridCover_;

@@ -17,7 +17,9 @@ struct GlobeWalk : FlatWalk {
 
   const glm::dvec4* gEdge = nullptr;  ///< globeBuffer's edges (after its two header dvec4s)
   dvec3 gCam{0};                      ///< the camera, ECEF metres
+  double gCamShellH = 0;              ///< its shell height (globe.glsl's g_cam.w)
   dvec3 gAxes{0};                     ///< a, b (metres), e^2
+  const glm::vec4* gRel = nullptr;    ///< globeRelTable's, this frame
 
   glm::dvec2 colEdge(int i) const { return glm::dvec2(gEdge[std::clamp(i, 0, u.heightLayer.grid.x)]); }
   const glm::dvec4& rowEdge4(int j) const {
@@ -92,6 +94,129 @@ struct GlobeWalk : FlatWalk {
     t0 = std::min(x0, x1);
     t1 = std::max(x0, x1);
     return true;
+  }
+
+  // --- globe.glsl's float tests, relative to the camera ----------------------------------------
+
+  struct RayF {
+    vec3 d;
+    float P, Q, rho2, z2;
+  };
+  RayF rayF(dvec3 d) const {
+    RayF R;
+    R.d = vec3(d);
+    R.P = float(gCam.x * d.x + gCam.y * d.y);
+    R.Q = float(gCam.z * d.z);
+    vec3 c = vec3(gCam);
+    R.rho2 = c.x * c.x + c.y * c.y;
+    R.z2 = c.z * c.z;
+    return R;
+  }
+  const glm::vec4& colRel(int i) const { return gRel[std::clamp(i, 0, u.heightLayer.grid.x)]; }
+  const glm::vec4& rowRel(int j) const {
+    return gRel[u.heightLayer.grid.x + 1 + std::clamp(j, 0, u.heightLayer.grid.y)];
+  }
+  float eastOfF(const RayF& R, float t, int i) const {
+    const glm::vec4& e = colRel(i);
+    return e.x + t * (e.z * R.d.y - e.y * R.d.x);
+  }
+  float northOfF(const RayF& R, float t, int j) const {
+    const glm::vec4& e = rowRel(j);
+    if (e.w == 0.0f) return e.z > 0.0f ? -1.0f : 1.0f;
+    float zz = e.y + t * R.d.z;
+    if (e.z == 0.0f) return zz;
+    float c2 = e.w * e.w, s2 = e.z * e.z;
+    float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
+    float B = 2.0f * (e.y * R.d.z * c2 - s2 * R.P);
+    float f = e.x + t * (B + t * A);
+    if (e.z > 0.0f) return zz <= 0.0f ? -1.0f : f;
+    return zz >= 0.0f ? 1.0f : -f;
+  }
+  double crossMeridianF(const RayF& R, int i, double tMin) const {
+    const glm::vec4& e = colRel(i);
+    float nd = e.z * R.d.y - e.y * R.d.x;
+    if (nd == 0.0f) return DBIG;
+    double t = double(-e.x / nd);
+    return t > tMin ? t : DBIG;
+  }
+  double crossConeF(const RayF& R, int j, double tMin) const {
+    const glm::vec4& e = rowRel(j);
+    if (e.w == 0.0f) return DBIG;
+    if (e.z == 0.0f) {
+      if (R.d.z == 0.0f) return DBIG;
+      double t = double(-e.y / R.d.z);
+      return t > tMin ? t : DBIG;
+    }
+    float c2 = e.w * e.w, s2 = e.z * e.z;
+    float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
+    float B = 2.0f * (e.y * R.d.z * c2 - s2 * R.P);
+    float C = e.x;
+    float r0 = BIG, r1 = BIG;
+    if (A == 0.0f) {
+      if (B != 0.0f) r0 = -C / B;
+    } else {
+      float disc = B * B - 4.0f * A * C;
+      if (disc < 0.0f) return DBIG;
+      float sq = std::sqrt(disc);
+      float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
+      r0 = q / A;
+      r1 = q != 0.0f ? C / q : BIG;
+      if (r0 > r1) std::swap(r0, r1);
+    }
+    if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0f) return double(r0);
+    if (double(r1) > tMin && r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0f) return double(r1);
+    return DBIG;
+  }
+  bool shellIntervalF(const RayF& R, float hM, double& t0, double& t1) const {
+    float a = float(gAxes.x), b = float(gAxes.y), hc = float(gCamShellH);
+    float A = a + hM, Bz = b + hM, Ac = a + hc, Bc = b + hc;
+    float k = (A / Bz) * (A / Bz);
+    float dh = float(gCamShellH - double(hM));
+    float c = dh * (R.rho2 * (2.0f * a + hM + hc) / (Ac * Ac) + k * R.z2 * (2.0f * b + hM + hc) / (Bc * Bc));
+    float aa = R.d.x * R.d.x + R.d.y * R.d.y + k * R.d.z * R.d.z, bb = R.P + k * R.Q;
+    float disc = bb * bb - aa * c;
+    if (disc < 0.0f) return false;
+    float r = std::sqrt(disc);
+    float q = -(bb + (bb >= 0.0f ? r : -r));
+    float x0 = q / aa, x1 = q != 0.0f ? c / q : -bb / aa;
+    t0 = double(std::min(x0, x1));
+    t1 = double(std::max(x0, x1));
+    return true;
+  }
+  double polishShell(dvec3 d, double hM, double t) const {
+    double iA = 1.0 / (gAxes.x + hM), iB = 1.0 / (gAxes.y + hM);
+    double iA2 = iA * iA, iB2 = iB * iB;
+    dvec3 p = gCam + t * d;
+    double F = (p.x * p.x + p.y * p.y) * iA2 + p.z * p.z * iB2 - 1.0;
+    double dF = 2.0 * ((p.x * d.x + p.y * d.y) * iA2 + p.z * d.z * iB2);
+    if (dF == 0.0) return t;
+    double step = F / dF;
+    return std::abs(step) <= 1e-5 * std::abs(t) + 1e-3 ? t - step : t;
+  }
+  int findColF(const RayF& R, float t, int lo, int hi) const {
+    while (hi - lo > 1) {
+      int m = (lo + hi) / 2;
+      if (eastOfF(R, t, m) >= 0.0f)
+        lo = m;
+      else
+        hi = m;
+    }
+    return lo;
+  }
+  int findRowF(const RayF& R, float t, int lo, int hi) const {
+    while (hi - lo > 1) {
+      int m = (lo + hi) / 2;
+      if (northOfF(R, t, m) <= 0.0f)
+        lo = m;
+      else
+        hi = m;
+    }
+    return lo;
+  }
+  bool insideFootprintF(const RayF& R, float t) const {
+    ivec2 W = u.heightLayer.grid;
+    bool rows = northOfF(R, t, 0) <= 0.0f && northOfF(R, t, W.y) >= 0.0f;
+    return rows && (u.wrapCols > 0 || (eastOfF(R, t, 0) >= 0.0f && eastOfF(R, t, W.x) <= 0.0f));
   }
 
   int findCol(dvec3 p, int lo, int hi) const {
@@ -224,14 +349,15 @@ struct GlobeWalk : FlatWalk {
     Hit r;
     r.p = vec3(0.0f);
     ivec2 W = u.heightLayer.grid;
+    const RayF R = rayF(d);
     double tTop0, tTop1;
-    if (!shellInterval(d, double(u.boxZ.y), tTop0, tTop1) || tTop1 < 0.0) return r;
+    if (!shellIntervalF(R, u.boxZ.y, tTop0, tTop1) || tTop1 < 0.0) return r;
     double t = std::max(tTop0, tMin);
     double tEnd = tTop1, b0, b1;
-    if (shellInterval(d, double(u.boxZ.x), b0, b1) && b1 >= t) tEnd = std::min(tEnd, std::max(b0, t));
+    if (shellIntervalF(R, u.boxZ.x, b0, b1) && b1 >= t) tEnd = std::min(tEnd, std::max(b0, t));
     bool eastward = gCam.x * d.y - gCam.y * d.x > 0.0;
-    dvec3 p = gCam + t * d;
-    if (!insideFootprint(p)) {
+    double tp = t;
+    if (!insideFootprintF(R, float(t))) {
       double best = DBIG;
       const double cand[4] = {u.wrapCols > 0 ? DBIG : crossMeridian(d, 0, t),
                               u.wrapCols > 0 ? DBIG : crossMeridian(d, W.x, t), crossCone(d, 0, t),
@@ -243,10 +369,10 @@ struct GlobeWalk : FlatWalk {
       }
       if (best >= DBIG) return r;
       t = best;
-      p = gCam + (t + 1e-3) * d;
+      tp = t + std::max(1e-3, 1e-6 * t);
     }
     int l = u.heightLayer.levels - 1;
-    ivec2 c0 = ivec2(findCol(p, 0, W.x), findRow(p, 0, W.y));
+    ivec2 c0 = ivec2(findColF(R, float(tp), 0, W.x), findRowF(R, float(tp), 0, W.y));
     ivec2 c = c0 >> l;
     double tx = DBIG, tn = DBIG, ts = DBIG;
     int keep = 0;  // globe.glsl: 1 the row's crossings stand, 2 the column's
@@ -255,27 +381,27 @@ struct GlobeWalk : FlatWalk {
       ivec2 sz = size[size_t(l)];
       int west = c.x << l, east = std::min((c.x + 1) << l, W.x);
       int north = c.y << l, south = std::min((c.y + 1) << l, W.y);
-      if (keep != 2) tx = crossMeridian(d, eastward ? east : west, t);
+      if (keep != 2) tx = crossMeridianF(R, eastward ? east : west, t);
       if (keep != 1) {
-        tn = crossCone(d, north, t);
-        ts = crossCone(d, south, t);
+        tn = crossConeF(R, north, t);
+        ts = crossConeF(R, south, t);
       }
       keep = 0;
       double tExit = std::min(tx, std::min(tn, ts));
       float h = cellHeight(l, c);
       double s0, s1;
-      if (h > -1e37f && shellInterval(d, double(h), s0, s1) && s1 >= t && s0 <= std::min(tExit, tEnd)) {
+      if (h > -1e37f && shellIntervalF(R, h, s0, s1) && s1 >= t && s0 <= std::min(tExit, tEnd)) {
         double th = std::max(t, s0);
-        dvec3 ph = gCam + th * d;
+        const float thF = float(th);
         bool descend = false;
         float area = -1.0f;
-        ivec2 a0 = l > 0 ? ivec2(findCol(ph, west, east), findRow(ph, north, south)) : c;
+        ivec2 a0 = l > 0 ? ivec2(findColF(R, thF, west, east), findRowF(R, thF, north, south)) : c;
         if (l > 0) descend = globeLodAllowsDescent(a0.x, a0.y, double(h), l, area);  // every level resident
         if (descend) {
           int halfSpan = 1 << (l - 1);
           ivec2 child = c * 2;
-          if (west + halfSpan < east && eastOf(ph, west + halfSpan) >= 0.0) child.x += 1;
-          if (north + halfSpan < south && northOf(ph, north + halfSpan) <= 0.0) child.y += 1;
+          if (west + halfSpan < east && eastOfF(R, thF, west + halfSpan) >= 0.0f) child.x += 1;
+          if (north + halfSpan < south && northOfF(R, thF, north + halfSpan) <= 0.0f) child.y += 1;
           l -= 1;
           c = child;
           t = th;
@@ -286,6 +412,8 @@ struct GlobeWalk : FlatWalk {
           if (u.refine == TC_REFINE_AUTO && area < 0.0f) area = globeFaceArea(a0.x, a0.y, double(h));
           refineChoice(vec3(0.0f), l, area, method, steps);
         }
+        if (s0 >= t) th = polishShell(d, double(h), th);  // a hit on the cell's top (a descent passes its s0 on)
+        const dvec3 ph = gCam + th * d;
         double tr = th;
         vec3 q = vec3(0.0f);
         bool refined = true;
