@@ -167,15 +167,20 @@ std::string VideoFile::ffmpegMessage() const {
   return clean.empty() ? "no message" : clean;
 }
 
+int VideoFile::reap() {
+  int st = 0;
+  while (::waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  return st;
+}
+
 void VideoFile::abort() {
   if (pipe_ >= 0) ::close(pipe_);
   pipe_ = -1;
   if (pid_ > 0) {
     ::kill(pid_, SIGTERM);
-    int st = 0;
-    while (::waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
+    reap();
   }
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
   if (!log_.empty()) ::unlink(log_.c_str());
@@ -201,10 +206,7 @@ void VideoFile::add(const Frame& f) {
       // ffmpeg has gone: say how it ended.
       ::close(pipe_);
       pipe_ = -1;
-      int st = 0;
-      while (::waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
-      }
-      pid_ = -1;
+      const int st = reap();
       fail("ffmpeg stopped after " + std::to_string(frames_) + " frames" +
            (WIFEXITED(st) ? " (exit " + std::to_string(WEXITSTATUS(st)) + ")" : " (killed)"));
     }
@@ -218,10 +220,7 @@ void VideoFile::finish() {
   if (done_) throw fileError(path_, "the video is already finished");
   ::close(pipe_);
   pipe_ = -1;
-  int st = 0;
-  while (::waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
-  }
-  pid_ = -1;
+  const int st = reap();
   if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
     fail(WIFEXITED(st) ? "ffmpeg failed (exit " + std::to_string(WEXITSTATUS(st)) + ")" : "ffmpeg was killed");
   // ffmpeg closed the file; make it durable before it appears under its name.

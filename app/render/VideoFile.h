@@ -43,6 +43,8 @@ class VideoFile {
   int frames() const { return frames_; }
 
  private:
+  /// Waits for ffmpeg to end (through EINTR) and forgets it: its wait status.
+  int reap();
   void abort();
   [[noreturn]] void fail(const std::string& why);
   std::string ffmpegMessage() const;
