@@ -227,20 +227,23 @@ double Store::groundHeight(const geo::LatLon& ll) const {
   }
 }
 
+bool Store::holds(const geo::LatLon& ll) const {
+  try {
+    const glm::dvec2 g = georef().geoToGrid(ll);
+    return g.x >= 0 && g.y >= 0 && g.x <= double(georef().width()) && g.y <= double(georef().height());
+  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
+    return false;
+  }
+}
+
 glm::dvec3 Store::placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const {
   const geo::Georef& georef = this->georef();
-  glm::dvec2 g{-1, -1};
-  try {
-    g = georef.geoToGrid(ll);
-  } catch (const std::exception&) {
-  }
-  // The grid's closed extent: a global store's poles (row H) and a regional one's east and south
-  // edges are on it.
-  if (!(g.x >= 0 && g.y >= 0 && g.x <= double(georef.width()) && g.y <= double(georef.height()))) {
+  if (!holds(ll)) {
     char b[96];
     std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
     throw Error(what + ": " + b + " is outside " + dir_);
   }
+  const glm::dvec2 g = georef.geoToGrid(ll);
   const double col = g.x < double(georef.width()) ? g.x : std::nextafter(double(georef.width()), 0.0);
   const double row = g.y < double(georef.height()) ? g.y : std::nextafter(double(georef.height()), 0.0);
   return {col, row, groundHeight(ll) * heightScale};

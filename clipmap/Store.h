@@ -47,6 +47,9 @@ class Store {
   float cellHeight(int level, int64_t col, int64_t row) const;
   /// The level-0 height (metres) under a place; the data's minimum outside the grid or for nodata.
   double groundHeight(const geo::LatLon& ll) const;
+  /// Whether a place is on the level-0 grid's closed extent (a global store's poles, a regional
+  /// one's east and south edges included).
+  bool holds(const geo::LatLon& ll) const;
   /// The level-0 grid's georeference, made once when the store opens.
   const geo::Georef& georef() const;
   /// A place (goto) as a grid point on the ground, z = height x heightScale; throws tc::Error

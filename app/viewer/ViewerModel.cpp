@@ -377,16 +377,8 @@ void ViewerModel::screenshot(const std::string& png) {
 }
 
 void ViewerModel::measureAdd(const geo::LatLon& ll) {
-  bool held = false;
-  for (const clipmap::Store* st : stores()) {
-    try {
-      const glm::dvec2 g = st->georef().geoToGrid(ll);
-      held =
-          held || (g.x >= 0 && g.y >= 0 && g.x <= double(st->manifest().width) && g.y <= double(st->manifest().height));
-    } catch (const std::exception&) {  // far outside a UTM zone
-    }
-  }
-  if (!held) {
+  const std::vector<const clipmap::Store*> shown = stores();
+  if (std::none_of(shown.begin(), shown.end(), [&](const clipmap::Store* st) { return st->holds(ll); })) {
     char b[64];
     std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
     throw Error(std::string("measure: ") + b + " is on no store shown");
