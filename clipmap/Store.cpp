@@ -214,39 +214,47 @@ float Store::cellHeight(int level, int64_t col, int64_t row) const {
   return hit->status == TileStatus::Ok ? hit->texels[at] : NAN;
 }
 
-double Store::groundHeight(const geo::LatLon& ll) const {
+bool Store::gridOf(const geo::LatLon& ll, glm::dvec2& g) const {
   try {
-    const geo::Georef& georef = this->georef();
-    const glm::dvec2 g = georef.geoToGrid(ll);
-    // On the grid's east or south edge (a pole of a global store): the cell inside.
-    const auto cell = [](double v, int64_t n) { return v == double(n) ? n - 1 : int64_t(std::floor(v)); };
-    const float h = cellHeight(0, cell(g.x, georef.width()), cell(g.y, georef.height()));
-    return std::isnan(h) ? manifest_.hMinM : double(h);
+    g = georef().geoToGrid(ll);
   } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
-    return manifest_.hMinM;
+    g = glm::dvec2(-1);
+    return false;
   }
+  // The grid's closed extent: a global store's poles (row H) and a regional one's east and south
+  // edges are on it.
+  return g.x >= 0 && g.y >= 0 && g.x <= double(georef().width()) && g.y <= double(georef().height());
+}
+
+double Store::groundHeightAt(glm::dvec2 g) const {
+  // On the grid's east or south edge (a pole of a global store): the cell inside.
+  const auto cell = [](double v, int64_t n) { return v == double(n) ? n - 1 : int64_t(std::floor(v)); };
+  const float h = cellHeight(0, cell(g.x, georef().width()), cell(g.y, georef().height()));
+  return std::isnan(h) ? manifest_.hMinM : double(h);
+}
+
+double Store::groundHeight(const geo::LatLon& ll) const {
+  glm::dvec2 g;
+  gridOf(ll, g);
+  return groundHeightAt(g);  // off the grid: cellHeight's NaN, the minimum
 }
 
 bool Store::holds(const geo::LatLon& ll) const {
-  try {
-    const glm::dvec2 g = georef().geoToGrid(ll);
-    return g.x >= 0 && g.y >= 0 && g.x <= double(georef().width()) && g.y <= double(georef().height());
-  } catch (const std::exception&) {  // far outside a UTM zone: no grid position at all
-    return false;
-  }
+  glm::dvec2 g;
+  return gridOf(ll, g);
 }
 
 glm::dvec3 Store::placeOnGround(const geo::LatLon& ll, double heightScale, const std::string& what) const {
-  const geo::Georef& georef = this->georef();
-  if (!holds(ll)) {
+  glm::dvec2 g;
+  if (!gridOf(ll, g)) {
     char b[96];
     std::snprintf(b, sizeof b, "%.6f, %.6f", ll.latDeg, ll.lonDeg);
     throw Error(what + ": " + b + " is outside " + dir_);
   }
-  const glm::dvec2 g = georef.geoToGrid(ll);
-  const double col = g.x < double(georef.width()) ? g.x : std::nextafter(double(georef.width()), 0.0);
-  const double row = g.y < double(georef.height()) ? g.y : std::nextafter(double(georef.height()), 0.0);
-  return {col, row, groundHeight(ll) * heightScale};
+  const double w = double(georef().width()), h = double(georef().height());
+  const double col = g.x < w ? g.x : std::nextafter(w, 0.0);
+  const double row = g.y < h ? g.y : std::nextafter(h, 0.0);
+  return {col, row, groundHeightAt(g) * heightScale};
 }
 
 }  // namespace tc::clipmap

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "clipmap/Manifest.h"
@@ -59,6 +60,10 @@ class Store {
  private:
   struct PointCache;
   Store();
+  /// ll's level-0 grid position (-1, -1 where it has none) and whether it is on the closed extent.
+  bool gridOf(const geo::LatLon& ll, glm::dvec2& g) const;
+  /// groundHeight at a grid position.
+  double groundHeightAt(glm::dvec2 g) const;
   template <class T>
   std::vector<T> readLevelAs(int level, T fill) const;
   std::string dir_;

@@ -121,15 +121,14 @@ Frame CpuCaster::render(const geo::Camera& cam) {
     k.colors.push_back(std::move(cl));
   }
   for (const clipmap::LevelInfo& li : m.levels) k.size.push_back({int(li.width), int(li.height)});
-  std::vector<float> rel;  // globe.glsl's GlobeRel table for this frame
   if (p.globe != 0) {
     // globe.glsl's buffer: a, b, e^2 in its second header dvec4, the edges after; the camera per frame.
     k.gEdge = reinterpret_cast<const glm::dvec4*>(globe_.data() + 8);
     k.gAxes = {globe_[4], globe_[5], globe_[6]};
     k.gCam = globeFrame(m.georef(), cam).posEcef;
     k.gCamShellH = shellHeightOf(k.gCam);
-    rel = globeRelTable(globe_, m.width, m.height, k.gCam);
-    k.gRel = reinterpret_cast<const glm::vec4*>(rel.data());
+    globeRelTable(globe_, m.width, m.height, k.gCam, globeRel_);
+    k.gRel = reinterpret_cast<const glm::vec4*>(globeRel_.data());
   }
   for (const layers::ColorSlice& s : cm.slices)
     k.slices.push_back({float(s.z0), float(s.z1), {s.c0[0], s.c0[1], s.c0[2]}, {s.c1[0], s.c1[1], s.c1[2]}});

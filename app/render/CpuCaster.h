@@ -51,6 +51,7 @@ class CpuCaster {
   int threads_ = 1;
   std::vector<std::vector<float>> levels_;  ///< [level][row * width + col], metres, NaN = nodata
   std::vector<double> globe_;  ///< globeBuffer (the globe: a geographic store, earth globe)
+  std::vector<float> globeRel_;  ///< globeRelTable's, the last frame (its memory reused)
   struct ColorLayer {
     std::unique_ptr<clipmap::Store> store;
     ColorAlignment align;

@@ -131,11 +131,11 @@ double shellHeightOf(const glm::dvec3& p) {
 
 glm::dvec4 globeCamera(const glm::dvec3& camEcef) { return {camEcef, shellHeightOf(camEcef)}; }
 
-std::vector<float> globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height,
-                                 const glm::dvec3& cam) {
+void globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height, const glm::dvec3& cam,
+                   std::vector<float>& out) {
   const double e2 = edges[6];
   const double rho2 = cam.x * cam.x + cam.y * cam.y;
-  std::vector<float> out;
+  out.clear();
   out.reserve(size_t(4 * (width + 1 + height + 1)));
   const double* col = edges.data() + 8;
   for (int64_t i = 0; i <= width; ++i, col += 4) {
@@ -148,7 +148,6 @@ std::vector<float> globeRelTable(const std::vector<double>& edges, int64_t width
     const double zz = cam.z + e2 * n * s;  // z - z0, z0 = -e^2 N sin(lat)
     out.insert(out.end(), {float(zz * zz * c * c - s * s * rho2), float(zz), float(s), float(c)});
   }
-  return out;
 }
 
 }  // namespace tc::render

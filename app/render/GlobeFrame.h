@@ -75,8 +75,9 @@ glm::dvec4 globeCamera(const glm::dvec3& camEcef);
 /// camera (its signed distance from the meridian plane), sin lon, cos lon, 0; per row edge j, the
 /// cone function at the camera ((z - z0)^2 cos^2 - sin^2 rho^2), z - z0, sin lat, cos lat. Each
 /// in double from `edges` (globeBuffer's) and the camera, then rounded: the walk's terms that
-/// cancel, so that the rest of it runs in float.
-std::vector<float> globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height,
-                                 const glm::dvec3& camEcef);
+/// cancel, so that the rest of it runs in float. Written into `out` (its memory reused frame to
+/// frame).
+void globeRelTable(const std::vector<double>& edges, int64_t width, int64_t height, const glm::dvec3& camEcef,
+                   std::vector<float>& out);
 
 }  // namespace tc::render

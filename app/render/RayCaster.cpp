@@ -291,9 +291,8 @@ void RayCaster::dispatch(const geo::Camera& cam, double& gpuMs, double& wallMs) 
     const glm::dvec4 camEcef = globeCamera(g.posEcef);
     glNamedBufferSubData(globeBuffer_, 0, sizeof camEcef, &camEcef);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, globeBuffer_);
-    const std::vector<float> rel =
-        globeRelTable(globeEdges_, store_.georef().width(), store_.georef().height(), g.posEcef);
-    glNamedBufferSubData(globeRelBuffer_, 0, GLsizeiptr(rel.size() * sizeof(float)), rel.data());
+    globeRelTable(globeEdges_, store_.georef().width(), store_.georef().height(), g.posEcef, globeRel_);
+    glNamedBufferSubData(globeRelBuffer_, 0, GLsizeiptr(globeRel_.size() * sizeof(float)), globeRel_.data());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, globeRelBuffer_);
   }
   {

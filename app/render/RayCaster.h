@@ -164,6 +164,7 @@ class RayCaster {
   GLuint globeBuffer_ = 0;  ///< globe.glsl's Globe buffer (--earth globe)
   GLuint globeRelBuffer_ = 0;       ///< globe.glsl's GlobeRel buffer, per frame
   std::vector<double> globeEdges_;  ///< the Globe buffer's contents (globeRelTable reads its edges)
+  std::vector<float> globeRel_;     ///< the GlobeRel table of the last frame (its memory reused)
   GLuint holesBuffer_ = 0;  ///< holes.glsl's Holes buffer (rewritten by each dispatch)
   GLuint masksBuffer_ = 0;  ///< holes.glsl's HoleMasks: the finer stores' Coverage bits
   std::vector<glm::dvec4> globeHoles_, gridHoles_, globeCover_, gridCover_;
