@@ -273,6 +273,27 @@ TEST_F(ScriptTest, OnTheGlobeFlyZoomAndOrbitWorkInEcef) {
   EXPECT_NEAR(std::remainder(model_->pose().lonDeg - 180, 360.0), 0, 1e-9);
   EXPECT_NEAR(std::remainder(model_->pose().headingDeg - 180, 360.0), 0, 1e-6);
   EXPECT_LT(model_->pose().latDeg, 89.5);
+  // The script's `fly` walks one geodesic line where the keys take a GeographicLib Direct step a
+  // frame: the same path, frame for frame — a slanted course climbing over the pole and across
+  // the antimeridian, and one climbing to thousands of km, where each frame goes far (a new line
+  // every 2,000 km).
+  for (const auto& [start, line] : std::vector<std::pair<geo::CameraPose, std::string>>{
+           {{89.9, 179.5, 2000, 20, -30, 0}, "fly 1 0.4 0.3 5"}, {{-30, -170, 2000, 250, -30, 0}, "fly 1 -0.2 1 9"}}) {
+    model_->setPose(start);
+    const Ran fr = run({line});
+    ASSERT_FALSE(fr.failed) << fr.err;
+    const geo::CameraPose byLine = model_->pose();
+    model_->setPose(start);
+    std::istringstream w(line.substr(4));
+    double f = 0, rt = 0, u = 0, secs = 0;
+    w >> f >> rt >> u >> secs;
+    for (double t = 0; t < secs; t += 1.0 / 60.0) model_->fly(1.0 / 60.0, f, rt, u, 1);
+    const geo::CameraPose& byFrame = model_->pose();
+    const double apart = glm::length(ecef(byLine) - ecef(byFrame));
+    EXPECT_LT(apart, 1e-6 * byFrame.altM + 1e-3) << line << " from " << start.latDeg << "," << start.lonDeg;
+    EXPECT_NEAR(std::remainder(byLine.headingDeg - byFrame.headingDeg, 360.0), 0, 1e-6) << line;
+    EXPECT_GT(glm::length(ecef(byFrame) - ecef(start)), 1e4) << line;  // it went somewhere
+  }
   // Zoom at an off-centre pixel: half the distance, the point where it was on the screen.
   model_->setPose({45, 7, 300000, 0, -60, 0});
   glm::dvec3 h;

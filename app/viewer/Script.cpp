@@ -104,7 +104,9 @@ void navigationCommand(Context& c, const std::string& cmd, const std::string& re
     const auto v =
         numbers(cmd, rest,
                 {{"FORWARD", {-10, 10}}, {"RIGHT", {-10, 10}}, {"UP", {-10, 10}}, {"SECONDS", {0, 600, "s"}}}, 4);
-    for (double t = 0; t < v[3]; t += 1.0 / 60.0) c.m.fly(1.0 / 60.0, v[0], v[1], v[2], 1.0);
+    long frames = 0;  // as many as a 60-Hz clock counts to SECONDS
+    for (double t = 0; t < v[3]; t += 1.0 / 60.0) ++frames;
+    c.m.flySteps(frames, 1.0 / 60.0, v[0], v[1], v[2], 1.0);
   } else if (cmd == "zoom") {  // the wheel at a pixel (default the centre)
     const render::RenderOptions& o = c.m.options();
     const auto v = numbers(

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <GeographicLib/Geodesic.hpp>
+#include <GeographicLib/GeodesicLine.hpp>
 
 #include "app/render/CameraGround.h"
 #include "app/render/GlobeFrame.h"
@@ -171,12 +173,15 @@ void ViewerModel::moveTo(const geo::CameraPose& target, bool animate) {
 
 double ViewerModel::groundAt(const geo::LatLon& ll) const { return groundStore(ll).groundHeight(ll); }
 
-void ViewerModel::keepAboveGround() {
+double ViewerModel::clampAltitude() {
   // Never beyond goto's farthest range either: flying up grows 0.8 x AGL a second, which a long
   // `fly` (or held key) would take past any double to inf and the pose to NaN.
   pose_.altM = std::min(pose_.altM, kMaxAltitudeM);
   const geo::LatLon ll{pose_.latDeg, pose_.lonDeg};
-  pose_.altM = std::max(pose_.altM, render::lowestAltitudeM(groundStore(ll), ll, ro_.heightScale));
+  const clipmap::Store& under = groundStore(ll);
+  const double groundM = under.groundHeight(ll);  // render::lowestAltitudeM, the height kept
+  pose_.altM = std::max(pose_.altM, groundM * ro_.heightScale + render::groundClearanceM(under.georef()));
+  return groundM;
 }
 
 std::string ViewerModel::placeCamera(const geo::CameraPose& p) {
@@ -197,37 +202,59 @@ void ViewerModel::gotoText(const std::string& text, double rangeM, bool animate,
   moveTo(target, animate);
 }
 
-void ViewerModel::fly(double dt, double fwd, double right, double up, double boost) {
-  const double agl = std::max(5.0, pose_.altM - groundAt({pose_.latDeg, pose_.lonDeg}) * ro_.heightScale);
-  const double v = 0.8 * agl * boost * dt;  // metres this frame
+void ViewerModel::flySteps(long steps, double dt, double fwd, double right, double up, double boost) {
+  if (steps <= 0) return;
+  double groundM = groundAt({pose_.latDeg, pose_.lonDeg});
   if (onGlobe()) {
     // Along the geodesic (GeographicLib) in the direction of travel, the heading carried with it:
-    // straight ahead follows a great circle, over the poles and across the antimeridian too.
-    const double dist = v * std::hypot(fwd, right);
-    if (dist > 0) {
-      const double course = pose_.headingDeg + std::atan2(right, fwd) / kDeg;
-      double lat = 0, lon = 0, azi2 = 0;
-      GeographicLib::Geodesic::WGS84().Direct(pose_.latDeg, pose_.lonDeg, course, dist, lat, lon, azi2);
-      pose_.latDeg = lat;
-      pose_.lonDeg = std::remainder(lon, 360.0);
-      pose_.headingDeg = std::remainder(pose_.headingDeg + (azi2 - course), 360.0);
+    // straight ahead follows a great circle, over the poles and across the antimeridian too. The
+    // course stays at the same angle to the carried heading, so the frames walk one geodesic: one
+    // line, positions along it (a fresh line every 2,000 km, or every frame when a frame goes
+    // farther, as high up; GeographicLib's Direct each frame gives the same course).
+    const double turn = std::atan2(right, fwd) / kDeg;  // the course from the heading
+    const double across = std::hypot(fwd, right);
+    constexpr double kLineM = 2e6;
+    std::optional<GeographicLib::GeodesicLine> line;
+    double along = 0;
+    for (long i = 0; i < steps; ++i) {
+      const double agl = std::max(5.0, pose_.altM - groundM * ro_.heightScale);
+      const double v = 0.8 * agl * boost * dt;  // metres this frame
+      const double dist = v * across;
+      if (dist > 0) {
+        if (!line || along > kLineM) {
+          line.emplace(GeographicLib::Geodesic::WGS84(), pose_.latDeg, pose_.lonDeg, pose_.headingDeg + turn,
+                       GeographicLib::Geodesic::LATITUDE | GeographicLib::Geodesic::LONGITUDE |
+                           GeographicLib::Geodesic::AZIMUTH | GeographicLib::Geodesic::DISTANCE_IN);
+          along = 0;
+        }
+        along += dist;
+        double lat = 0, lon = 0, azi2 = 0;
+        line->Position(along, lat, lon, azi2);
+        pose_.latDeg = lat;
+        pose_.lonDeg = std::remainder(lon, 360.0);
+        pose_.headingDeg = std::remainder(azi2 - turn, 360.0);
+      }
+      pose_.altM += v * up;
+      groundM = clampAltitude();
     }
-    pose_.altM += v * up;
-    keepAboveGround();
     return;
   }
-  const double h = pose_.headingDeg * kDeg;
-  const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
-  const geo::Camera c = camera();
-  const glm::dvec2 g{c.posGrid.x + de / georef_.metresPerColumn(), c.posGrid.y - dn / georef_.metresPerRow()};
-  try {
-    const geo::LatLon ll = georef_.gridToGeo(g);
-    pose_.latDeg = ll.latDeg;
-    pose_.lonDeg = ll.lonDeg;
-  } catch (const Error&) {  // the edge of a UTM store's frame (35 degrees from its meridian): stay there
+  for (long i = 0; i < steps; ++i) {
+    const double agl = std::max(5.0, pose_.altM - groundM * ro_.heightScale);
+    const double v = 0.8 * agl * boost * dt;  // metres this frame
+    const double h = pose_.headingDeg * kDeg;
+    const double de = v * (fwd * std::sin(h) + right * std::cos(h)), dn = v * (fwd * std::cos(h) - right * std::sin(h));
+    const geo::Camera c = camera();
+    const glm::dvec2 g{c.posGrid.x + de / georef_.metresPerColumn(), c.posGrid.y - dn / georef_.metresPerRow()};
+    try {
+      const geo::LatLon ll = georef_.gridToGeo(g);
+      pose_.latDeg = ll.latDeg;
+      pose_.lonDeg = ll.lonDeg;
+    } catch (const Error&) {  // the edge of a UTM store's frame (35 degrees from its meridian): stay there
+    }
+    pose_.altM += v * up;
+    groundM = clampAltitude();
   }
-  pose_.altM += v * up;
-  keepAboveGround();
 }
 
 void ViewerModel::look(double dHeadingDeg, double dPitchDeg) {

@@ -90,7 +90,7 @@ class ViewerModel {
   double groundAt(const geo::LatLon& ll) const;
   /// Never below the surface: at least 2 m (or 5 % of a cell on coarse grids) above it, scaled
   /// (render::lowestAltitudeM); never above kMaxAltitudeM.
-  void keepAboveGround();
+  void keepAboveGround() { clampAltitude(); }
 
   // --- Navigation. Angles in degrees, distances in metres, pixels from the top left.
   /// Puts a typed position (decimal, DMS, UTM, MGRS) on the screen centre, `rangeM` metres away
@@ -100,7 +100,11 @@ class ViewerModel {
                 double pitchDeg = -45);
   /// Keyboard flight in the local frame: forward/right along the ground, up; speed by height
   /// above the ground (0.8 x AGL per second, times `boost`).
-  void fly(double dt, double fwd, double right, double up, double boost);
+  void fly(double dt, double fwd, double right, double up, double boost) { flySteps(1, dt, fwd, right, up, boost); }
+  /// `steps` such frames of `dt` seconds each with the same keys held (the script's `fly`). On
+  /// the globe the straight course is one geodesic: followed along one GeographicLib line, each
+  /// frame's ground read once.
+  void flySteps(long steps, double dt, double fwd, double right, double up, double boost);
   /// Mouse look: turns the heading and pitch (pitch kept within +-89).
   void look(double dHeadingDeg, double dPitchDeg);
   /// Moves along the line to the point under pixel (px, py) to `factor` times its distance;
@@ -149,6 +153,8 @@ class ViewerModel {
   const clipmap::Store& groundStore(const geo::LatLon& ll) const;
   /// To `target`: animated (the goto path) or at once, kept above the ground.
   void moveTo(const geo::CameraPose& target, bool animate);
+  /// keepAboveGround(); returns the ground height (metres, unscaled) it read under the camera.
+  double clampAltitude();
 
   const clipmap::Store& store_;
   geo::Georef georef_;
