@@ -179,13 +179,15 @@ double crossMeridianF(RayF R, int i, double tMin) {
   double t = double(-e.x / nd);
   return t > tMin ? t : DBIG;
 }
-double crossConeF(RayF R, int j, double tMin) {
+// The cone's first crossing after tMin (x) and the one after that (y; DBIG for none): a cell's
+// exit through a cone is the next cell's entry through it, whose exit through it is then y.
+dvec2 crossConeF(RayF R, int j, double tMin) {
   vec4 e = rowRel(j);
-  if (e.w == 0.0) return DBIG;  // a pole: the cone is the axis, never crossed
+  if (e.w == 0.0) return dvec2(DBIG);  // a pole: the cone is the axis, never crossed
   if (e.z == 0.0) {
-    if (R.d.z == 0.0) return DBIG;
+    if (R.d.z == 0.0) return dvec2(DBIG);
     double t = double(-e.y / R.d.z);
-    return t > tMin ? t : DBIG;
+    return dvec2(t > tMin ? t : DBIG, DBIG);
   }
   float c2 = e.w * e.w, s2 = e.z * e.z;
   float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
@@ -196,17 +198,20 @@ double crossConeF(RayF R, int j, double tMin) {
     if (B != 0.0) r0 = -C / B;
   } else {
     float disc = B * B - 4.0 * A * C;
-    if (disc < 0.0) return DBIG;
+    if (disc < 0.0) return dvec2(DBIG);
     float sq = sqrt(disc);
     float q = -0.5 * (B + (B >= 0.0 ? sq : -sq));
     r0 = q / A;
     r1 = q != 0.0 ? C / q : BIG;
     if (r0 > r1) { float x = r0; r0 = r1; r1 = x; }
   }
-  if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0) return double(r0);
-  if (double(r1) > tMin && r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0) return double(r1);
-  return DBIG;
+  bool ok1 = r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0;
+  if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0)
+    return dvec2(double(r0), ok1 && r1 > r0 ? double(r1) : DBIG);
+  return dvec2(ok1 && double(r1) > tMin ? double(r1) : DBIG, DBIG);
 }
+// A crossing pair (crossConeF) from t on: the next crossing after t and the one after it.
+dvec2 crossingsAfter(dvec2 c, double t) { return c.x > t ? c : dvec2(c.y > t ? c.y : DBIG, DBIG); }
 // shellInterval in float: the camera's term of the shell equation, rho^2/A^2 + z^2/B^2 - 1 (what
 // cancels), from the camera's own shell height hc as (hc - h) times terms that do not cancel.
 bool shellIntervalF(RayF R, float hM, out double t0, out double t1) {
@@ -453,23 +458,23 @@ Hit traverseGlobe(dvec3 d, double tMin) {
   int l = u_heightLayer.levels - 1;
   ivec2 c0 = ivec2(findColF(R, float(tp), 0, W.x), findRowF(R, float(tp), 0, W.y));
   ivec2 c = c0 >> l;
-  // The exit crossings of the cell: a move east or west keeps its row's (the cones are the
-  // same and not crossed before the new t), a move north or south its column's; a change of
-  // level makes all three anew (keep: 0 none, 1 the row's, 2 the column's).
-  double tx = DBIG, tn = DBIG, ts = DBIG;
-  int keep = 0;
+  // The exit crossings of the cell, each made only where its edge is new: a move east or west
+  // keeps the row's cones; a move north or south the column's meridian, and the cone crossed
+  // (the new cell's entry) gives its other crossing as that side's exit; a descent keeps the
+  // edges the child shares with its parent; a climb makes all anew. tn, ts: the north and south
+  // cones' next crossing (x) and the one after it (y).
+  double tx = DBIG;
+  dvec2 tn = dvec2(DBIG), ts = dvec2(DBIG);
+  bool newX = true, newN = true, newS = true;
   for (int step = 0; step < u_stepCap; ++step) {
     r.steps = step + 1;
     ivec2 size = u_heightLayer.level[l].size;
     int west = c.x << l, east = min((c.x + 1) << l, W.x);
     int north = c.y << l, south = min((c.y + 1) << l, W.y);
-    if (keep != 2) tx = crossMeridianF(R, eastward ? east : west, t);
-    if (keep != 1) {
-      tn = crossConeF(R, north, t);
-      ts = crossConeF(R, south, t);
-    }
-    keep = 0;
-    double tExit = min(tx, min(tn, ts));
+    if (newX) tx = crossMeridianF(R, eastward ? east : west, t);
+    if (newN) tn = crossConeF(R, north, t);
+    if (newS) ts = crossConeF(R, south, t);
+    double tExit = min(tx, min(tn.x, ts.x));
     float h = cellHeight(l, c);
     double s0, s1;
     if (h > -1e37 && shellIntervalF(R, h, s0, s1) && s1 >= t && s0 <= min(tExit, tEnd)) {
@@ -496,6 +501,13 @@ Hit traverseGlobe(dvec3 d, double tMin) {
         l -= 1;
         c = child;
         t = th;
+        // The edges the child shares with the cell: their crossings after th stand.
+        int cw = c.x << l, ce = min((c.x + 1) << l, W.x), cn = c.y << l, cs = min((c.y + 1) << l, W.y);
+        newX = (eastward ? ce != east : cw != west) || !(tx > t);
+        newN = cn != north;
+        newS = cs != south;
+        if (!newN) tn = crossingsAfter(tn, t);
+        if (!newS) ts = crossingsAfter(ts, t);
         continue;
       }
       // §3.6 on the globe: linear refinement (bicubic is the flat and curved frames'; the host
@@ -523,7 +535,7 @@ Hit traverseGlobe(dvec3 d, double tMin) {
       } else {
         // A box hit: its place within the cell, at the ray's height there (under the top on a
         // side wall).
-        q = globeGridPointIn(ph, a0, float(shellHeight(ph, double(h))));
+        q = globeGridPointIn(ph, a0, s0 >= t ? h : float(shellHeight(ph, double(h))));  // on the top: h
       }
       if (refined) {
         r.hit = true;
@@ -539,22 +551,25 @@ Hit traverseGlobe(dvec3 d, double tMin) {
     if (tExit >= DBIG) return r;  // leaves the shell of the store for good
     t = tExit;
     ivec2 prev = c;
+    newX = newN = newS = false;
     if (tExit == tx) {
       c.x += eastward ? 1 : -1;
       if (u_wrapCols > 0) c.x = (c.x + size.x) % size.x;
-      keep = 1;
-    } else if (tExit == tn) {
+      newX = true;
+    } else if (tExit == tn.x) {
       c.y -= 1;
-      keep = 2;
+      ts = dvec2(tn.y, DBIG);  // the cone just crossed is the new cell's south edge
+      newN = true;
     } else {
       c.y += 1;
-      keep = 2;
+      tn = dvec2(ts.y, DBIG);
+      newS = true;
     }
     if (outsideGrid(c, size)) return r;
     if (t > tEnd) return r;  // past the top shell or under the bottom: nothing beyond is hit
     int lPrev = l;
     climb(l, c, prev, r.lowFetches);
-    if (l != lPrev) keep = 0;
+    if (l != lPrev) newX = newN = newS = true;
   }
   return r;  // step cap
 }

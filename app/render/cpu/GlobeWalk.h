@@ -139,13 +139,13 @@ struct GlobeWalk : FlatWalk {
     double t = double(-e.x / nd);
     return t > tMin ? t : DBIG;
   }
-  double crossConeF(const RayF& R, int j, double tMin) const {
+  dvec2 crossConeF(const RayF& R, int j, double tMin) const {  // globe.glsl: the next two crossings
     const glm::vec4& e = rowRel(j);
-    if (e.w == 0.0f) return DBIG;
+    if (e.w == 0.0f) return dvec2(DBIG);
     if (e.z == 0.0f) {
-      if (R.d.z == 0.0f) return DBIG;
+      if (R.d.z == 0.0f) return dvec2(DBIG);
       double t = double(-e.y / R.d.z);
-      return t > tMin ? t : DBIG;
+      return dvec2(t > tMin ? t : DBIG, DBIG);
     }
     float c2 = e.w * e.w, s2 = e.z * e.z;
     float A = R.d.z * R.d.z * c2 - s2 * (R.d.x * R.d.x + R.d.y * R.d.y);
@@ -156,17 +156,19 @@ struct GlobeWalk : FlatWalk {
       if (B != 0.0f) r0 = -C / B;
     } else {
       float disc = B * B - 4.0f * A * C;
-      if (disc < 0.0f) return DBIG;
+      if (disc < 0.0f) return dvec2(DBIG);
       float sq = std::sqrt(disc);
       float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
       r0 = q / A;
       r1 = q != 0.0f ? C / q : BIG;
       if (r0 > r1) std::swap(r0, r1);
     }
-    if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0f) return double(r0);
-    if (double(r1) > tMin && r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0f) return double(r1);
-    return DBIG;
+    const bool ok1 = r1 < BIG && (e.y + r1 * R.d.z) * e.z > 0.0f;
+    if (double(r0) > tMin && r0 < BIG && (e.y + r0 * R.d.z) * e.z > 0.0f)
+      return dvec2(double(r0), ok1 && r1 > r0 ? double(r1) : DBIG);
+    return dvec2(ok1 && double(r1) > tMin ? double(r1) : DBIG, DBIG);
   }
+  static dvec2 crossingsAfter(dvec2 c, double t) { return c.x > t ? c : dvec2(c.y > t ? c.y : DBIG, DBIG); }
   bool shellIntervalF(const RayF& R, float hM, double& t0, double& t1) const {
     float a = float(gAxes.x), b = float(gAxes.y), hc = float(gCamShellH);
     float A = a + hM, Bz = b + hM, Ac = a + hc, Bc = b + hc;
@@ -374,20 +376,18 @@ struct GlobeWalk : FlatWalk {
     int l = u.heightLayer.levels - 1;
     ivec2 c0 = ivec2(findColF(R, float(tp), 0, W.x), findRowF(R, float(tp), 0, W.y));
     ivec2 c = c0 >> l;
-    double tx = DBIG, tn = DBIG, ts = DBIG;
-    int keep = 0;  // globe.glsl: 1 the row's crossings stand, 2 the column's
+    double tx = DBIG;  // globe.glsl: each exit crossing made only where its edge is new
+    dvec2 tn(DBIG), ts(DBIG);
+    bool newX = true, newN = true, newS = true;
     for (int step = 0; step < u.stepCap; ++step) {
       r.steps = step + 1;
       ivec2 sz = size[size_t(l)];
       int west = c.x << l, east = std::min((c.x + 1) << l, W.x);
       int north = c.y << l, south = std::min((c.y + 1) << l, W.y);
-      if (keep != 2) tx = crossMeridianF(R, eastward ? east : west, t);
-      if (keep != 1) {
-        tn = crossConeF(R, north, t);
-        ts = crossConeF(R, south, t);
-      }
-      keep = 0;
-      double tExit = std::min(tx, std::min(tn, ts));
+      if (newX) tx = crossMeridianF(R, eastward ? east : west, t);
+      if (newN) tn = crossConeF(R, north, t);
+      if (newS) ts = crossConeF(R, south, t);
+      double tExit = std::min(tx, std::min(tn.x, ts.x));
       float h = cellHeight(l, c);
       double s0, s1;
       if (h > -1e37f && shellIntervalF(R, h, s0, s1) && s1 >= t && s0 <= std::min(tExit, tEnd)) {
@@ -405,6 +405,13 @@ struct GlobeWalk : FlatWalk {
           l -= 1;
           c = child;
           t = th;
+          const int cw = c.x << l, ce = std::min((c.x + 1) << l, W.x), cn = c.y << l,
+                    cs = std::min((c.y + 1) << l, W.y);
+          newX = (eastward ? ce != east : cw != west) || !(tx > t);
+          newN = cn != north;
+          newS = cs != south;
+          if (!newN) tn = crossingsAfter(tn, t);
+          if (!newS) ts = crossingsAfter(ts, t);
           continue;
         }
         int method = TC_REFINE_NONE, steps = 0;
@@ -426,7 +433,7 @@ struct GlobeWalk : FlatWalk {
             q = vec3(L.g0, L.h0);
           }
         } else {
-          q = globeGridPoint(ph, west, east, north, south, float(shellHeight(ph, double(h))));
+          q = globeGridPoint(ph, west, east, north, south, s0 >= t ? h : float(shellHeight(ph, double(h))));
         }
         if (refined) {
           r.hit = true;
@@ -441,22 +448,25 @@ struct GlobeWalk : FlatWalk {
       if (tExit >= DBIG) return r;
       t = tExit;
       ivec2 prev = c;
+      newX = newN = newS = false;
       if (tExit == tx) {
         c.x += eastward ? 1 : -1;
         if (u.wrapCols > 0) c.x = (c.x + sz.x) % sz.x;
-        keep = 1;
-      } else if (tExit == tn) {
+        newX = true;
+      } else if (tExit == tn.x) {
         c.y -= 1;
-        keep = 2;
+        ts = dvec2(tn.y, DBIG);
+        newN = true;
       } else {
         c.y += 1;
-        keep = 2;
+        tn = dvec2(ts.y, DBIG);
+        newS = true;
       }
       if (outsideGrid(c, sz)) return r;
       if (t > tEnd) return r;
       const int lPrev = l;
       climb(l, c, prev);
-      if (l != lPrev) keep = 0;
+      if (l != lPrev) newX = newN = newS = true;
     }
     return r;
   }

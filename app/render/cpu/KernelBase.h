@@ -15,6 +15,7 @@
 
 namespace tc::render::cpu {
 
+using glm::dvec2;
 using glm::dvec3;
 using glm::ivec2;
 using glm::vec2;
