@@ -3,6 +3,11 @@
 # real ETOPO5 and SRTM3 stores at 1920x1080, each rule flat and on the globe, interleaved.
 #   here:   scripts/device_globe.sh --pack   # .device/bin/terracast-device (stripped), its libraries (compressed), the stores
 #   device: scripts/device_globe.sh          # (carry .device and .gl) writes $OUT/globe_views.{md,csv}
+#   device: scripts/device_globe.sh --variants [ROUNDS] DIR...
+#           shader variants (each DIR a $TC_SHADER_DIR: e.g. DIR/globe.glsl) against the embedded
+#           shaders, one binary: base, DIR1, DIR2, ..., repeated ROUNDS times (default 2), each run
+#           `bench views --earth both`; all of it in one $OUT/variants.tar.gz (the device returns
+#           at most 8 files a call). Compare globe/flat within a run: the clock moves between runs.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if [ "${1:-}" = --pack ]; then
@@ -34,5 +39,24 @@ fi
 source scripts/device_env.sh
 unpack_stores
 echo "terracast-device $(cat .device/bin/terracast-device.commit)"
+if [ "${1:-}" = --variants ]; then
+  shift
+  rounds=2
+  [[ "${1:-}" =~ ^[0-9]+$ ]] && { rounds=$1; shift; }
+  r=$(mktemp -d)
+  for k in $(seq "$rounds"); do
+    for v in base "$@"; do
+      n=$(basename "$v")_$k
+      shaders=/nonexistent
+      [ "$v" = base ] || shaders=$(cd "$v" && pwd)
+      TC_SHADER_DIR=$shaders .device/bin/terracast-device bench views etopo5="$D/test-stores/etopo5.tcs" \
+        srtm3="$D/test-stores/srtm3.tcs" --earth both --size 1920x1080 --repeats 3 --warmup 100 \
+        --csv "$r/$n.csv" > "$r/$n.md" 2>&1 || echo "$n failed: $(tail -1 "$r/$n.md")"
+      echo "$n done at ${SECONDS}s"
+    done
+  done
+  tar czf "$OUT/variants.tar.gz" -C "$r" .
+  exit 0
+fi
 .device/bin/terracast-device bench views etopo5="$D/test-stores/etopo5.tcs" srtm3="$D/test-stores/srtm3.tcs" \
   --earth both --size 1920x1080 --repeats 5 --warmup 50 --csv "$OUT/globe_views.csv" | tee "$OUT/globe_views.md"
